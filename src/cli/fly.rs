@@ -1,0 +1,223 @@
+//! `quadplan fly`: fly nine waypoints on a map and report the mission figures.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use glam::DVec3;
+use serde_json::json;
+
+use quadplan::model::VehicleParams;
+use quadplan::planning::Map;
+use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
+
+/// Arguments of `fly`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FlyArgs {
+    /// Map file (TOML, see maps/README.md).
+    #[arg(long, default_value = "maps/map1.toml")]
+    pub map: PathBuf,
+    /// JSON file with 9 [x, y, z] waypoints; default: the paper's hybrid waypoints stored in the map.
+    #[arg(long)]
+    pub waypoints: Option<PathBuf>,
+    /// Payload mass picked up at the hold point (kg).
+    #[arg(long, default_value_t = 1.0)]
+    pub payload_kg: f64,
+    /// Vehicle parameter file; default: the embedded assets/quadcopter.toml.
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Sensor-noise seed.
+    #[arg(long, default_value_t = 1)]
+    pub noise_seed: u64,
+    /// Turn sensor noise off.
+    #[arg(long)]
+    pub no_noise: bool,
+    /// Write JSON to FILE, or to stdout with `-`.
+    #[arg(long)]
+    pub json: Option<String>,
+}
+
+impl FlyArgs {
+    /// `fly` on map 1 with the paper's hybrid waypoints, printed as a table.
+    pub fn default_demo() -> Self {
+        Self {
+            map: PathBuf::from("maps/map1.toml"),
+            waypoints: None,
+            payload_kg: 1.0,
+            vehicle: None,
+            noise_seed: 1,
+            no_noise: false,
+            json: None,
+        }
+    }
+}
+
+/// Loads the vehicle (with the payload applied) from a file or the embedded default.
+pub fn load_vehicle(path: Option<&PathBuf>, payload_kg: f64) -> Result<VehicleParams> {
+    let base = match path {
+        Some(p) => VehicleParams::from_file(p)?,
+        None => VehicleParams::default(),
+    };
+    base.with_payload_kg(payload_kg)
+        .with_context(|| format!("--payload-kg {payload_kg}"))
+}
+
+/// Loads a map, or a built-in one when `path` names `map1..3.toml` and the file is absent.
+pub fn load_map(path: &PathBuf, uav_radius_m: f64) -> Result<Map> {
+    if !path.exists() {
+        if let Some(n) = builtin_number(path) {
+            return Ok(Map::builtin(n, uav_radius_m)?);
+        }
+    }
+    Ok(Map::load(path, uav_radius_m)?)
+}
+
+fn builtin_number(path: &std::path::Path) -> Option<usize> {
+    match path.file_name()?.to_str()? {
+        "map1.toml" => Some(1),
+        "map2.toml" => Some(2),
+        "map3.toml" => Some(3),
+        _ => None,
+    }
+}
+
+/// Reads a JSON array of [x, y, z] points.
+pub fn read_waypoints(path: &PathBuf) -> Result<Vec<DVec3>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let value: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not valid JSON", path.display()))?;
+    let Some(rows) = value.as_array() else {
+        bail!(
+            "{}: expected a JSON array of [x, y, z] points",
+            path.display()
+        );
+    };
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let xyz = row
+                .as_array()
+                .filter(|a| a.len() == 3)
+                .and_then(|a| a.iter().map(|v| v.as_f64()).collect::<Option<Vec<f64>>>())
+                .with_context(|| {
+                    format!(
+                        "{}: waypoints[{i}] must be [x, y, z] numbers, got {row}",
+                        path.display()
+                    )
+                })?;
+            Ok(DVec3::new(xyz[0], xyz[1], xyz[2]))
+        })
+        .collect()
+}
+
+/// The report as the `flight` JSON object (trajectory downsampled to <= 2000 rows).
+pub fn flight_json(r: &FlightReport) -> serde_json::Value {
+    let stride = r.telemetry.len().div_ceil(2000).max(1);
+    let trajectory: Vec<[f64; 5]> = r
+        .telemetry
+        .iter()
+        .step_by(stride)
+        .map(|row| [row.t_s, row.pos_m.x, row.pos_m.y, row.pos_m.z, row.mass_kg])
+        .collect();
+    json!({
+        "total_path_m": r.total_path_m,
+        "mean_error_m": r.mean_error_m,
+        "rmse_m": r.rmse_m,
+        "max_error_m": r.max_error_m,
+        "mission_time_s": r.mission_time_s,
+        "energy_j": r.energy_j,
+        "energy_efficiency_pct": r.energy_efficiency_pct,
+        "saturated_steps": r.saturated_steps,
+        "min_clearance_m": r.min_clearance_m,
+        "collided": r.collided,
+        "hold_time_s": r.hold_time_s,
+        "release_time_s": r.release_time_s,
+        "trajectory": trajectory,
+    })
+}
+
+/// Writes `value` to stdout (`-`) or a file, the file atomically.
+pub fn write_json(target: &str, value: &serde_json::Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(value)?;
+    if target == "-" {
+        println!("{text}");
+        return Ok(());
+    }
+    let tmp = format!("{target}.tmp");
+    std::fs::write(&tmp, text).with_context(|| format!("cannot write {tmp}"))?;
+    std::fs::rename(&tmp, target).with_context(|| format!("cannot write {target}"))?;
+    Ok(())
+}
+
+/// Runs `fly`.
+pub fn run(args: &FlyArgs) -> Result<()> {
+    let vehicle = load_vehicle(args.vehicle.as_ref(), args.payload_kg)?;
+    let map = load_map(&args.map, vehicle.uav_radius_m())?;
+    let waypoints = match &args.waypoints {
+        Some(path) => read_waypoints(path)?,
+        None => map
+            .paper_result("hho-gwo")
+            .map(|p| p.waypoints_m.clone())
+            .with_context(|| {
+                format!(
+                    "{}: no --waypoints given and the map has no paper waypoints",
+                    args.map.display()
+                )
+            })?,
+    };
+    let mut cfg = FlightConfig {
+        seed: args.noise_seed,
+        ..FlightConfig::default()
+    };
+    if args.no_noise {
+        cfg.noise = quadplan::control::SensorNoise::NONE;
+    }
+    let report = fly_mission(&vehicle, &map, &waypoints, &cfg)?;
+    let value = json!({
+        "uav_radius_m": vehicle.uav_radius_m(),
+        "payload_kg": vehicle.mass.payload_kg,
+        "waypoints": waypoints.iter().map(|w| w.to_array()).collect::<Vec<_>>(),
+        "flight": flight_json(&report),
+    });
+    match &args.json {
+        Some(target) => write_json(target, &value)?,
+        None => print_table(&map, &report, vehicle.uav_radius_m()),
+    }
+    Ok(())
+}
+
+fn print_table(map: &Map, r: &FlightReport, uav_radius_m: f64) {
+    println!(
+        "{}: flight through 9 waypoints (UAV radius {uav_radius_m:.3} m)",
+        map.name
+    );
+    let rows = [
+        (
+            "total path (m, climb included)",
+            format!("{:.2}", r.total_path_m),
+        ),
+        (
+            "mean tracking error, Eq. 52 (m)",
+            format!("{:.3}", r.mean_error_m),
+        ),
+        ("RMS tracking error (m)", format!("{:.3}", r.rmse_m)),
+        ("max tracking error (m)", format!("{:.3}", r.max_error_m)),
+        ("mission time (s)", format!("{:.2}", r.mission_time_s)),
+        ("energy (kJ)", format!("{:.2}", r.energy_j / 1000.0)),
+        (
+            "energy efficiency, Eq. 53 (%)",
+            format!("{:.2}", r.energy_efficiency_pct),
+        ),
+        ("motor-saturated steps", r.saturated_steps.to_string()),
+        ("min clearance (m)", format!("{:.3}", r.min_clearance_m)),
+        ("collided", r.collided.to_string()),
+        ("payload held at (s)", format!("{:.2}", r.hold_time_s)),
+        (
+            "payload released at (s)",
+            format!("{:.2}", r.release_time_s),
+        ),
+    ];
+    for (k, v) in rows {
+        println!("  {k:<34} {v:>10}");
+    }
+}

@@ -1,0 +1,36 @@
+//! Headless commands: `fly` and `bench` (more arrive with the planner).
+//!
+//! The binary edge: parses arguments with clap, loads files, calls the pure
+//! core, prints JSON or a table. Errors are `anyhow` with the file or field named.
+
+pub mod bench;
+pub mod fly;
+
+use clap::{Parser, Subcommand};
+
+/// quadplan: plan and fly a quadcopter payload hold-and-release mission.
+#[derive(Debug, Parser)]
+#[command(name = "quadplan", version, about)]
+pub struct Cli {
+    /// What to do; without a command, flies map 1 with the paper's hybrid waypoints.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Fly the mission through given waypoints and print the figures.
+    Fly(fly::FlyArgs),
+    /// Print benchmark figures (medians) for the flight core.
+    Bench(bench::BenchArgs),
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Some(Command::Fly(args)) => fly::run(&args),
+        Some(Command::Bench(args)) => bench::run(&args),
+        None => fly::run(&fly::FlyArgs::default_demo()),
+    }
+}

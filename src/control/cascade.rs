@@ -1,0 +1,271 @@
+//! The cascaded PID flight controller (Eq. 7-20) with its state estimator.
+//!
+//! Loops and rates (the physics steps at 1 kHz):
+//! - position x/y, 50 Hz (Eq. 10-11): PID on the estimated position error with
+//!   the reference velocity (through the D term) and acceleration as
+//!   feed-forward, giving a desired world acceleration; turned into desired
+//!   roll/pitch for the current yaw, with the tilt limited.
+//! - altitude, 250 Hz (Eq. 12): PID + m g feed-forward, divided by
+//!   cos(roll) cos(pitch) for tilt compensation, gives the thrust u_1.
+//! - attitude, 250 Hz (Eq. 13-15): PID on angle errors gives body-rate setpoints.
+//! - body rate, 1 kHz (Eq. 16-18): PID on rate errors gives angular
+//!   accelerations, times the nominal inertia gives torques u_2..u_4.
+//! - mixing (Eq. 19-20) in [`super::mixer`].
+//!
+//! The controller knows only the **empty** vehicle's mass and inertia. When the
+//! payload is picked up, the altitude integrator (allowed up to 5 m/s^2 of
+//! extra acceleration command, enough for a payload of 1.5 kg on this airframe)
+//! absorbs the missing m g; no mass is passed in for free.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use super::kalman::{FilterTuning, RotationFilter, TranslationFilter, wrap_angle};
+use super::mixer::{MixOutput, mix};
+use super::pid::{Pid, PidGains};
+use super::sensors::Sensors;
+use crate::model::{GRAVITY_M_S2, MassProperties, Quadcopter, VehicleParams, VehicleState, Wrench};
+
+/// What the controller is asked to track at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Setpoint {
+    /// Desired position (m, world).
+    pub pos_world_m: DVec3,
+    /// Desired velocity (m/s, world), used as feed-forward.
+    pub vel_world_m_s: DVec3,
+    /// Desired acceleration (m/s^2, world), used as feed-forward.
+    pub acc_world_m_s2: DVec3,
+    /// Desired yaw (rad).
+    pub yaw_rad: f64,
+}
+
+/// Gains and limits of every loop.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerGains {
+    /// Position x/y: error (m) -> acceleration (m/s^2).
+    pub pos_xy: PidGains,
+    /// Altitude: error (m) -> acceleration (m/s^2).
+    pub pos_z: PidGains,
+    /// Roll/pitch: angle error (rad) -> body rate (rad/s).
+    pub att_rp: PidGains,
+    /// Yaw: angle error (rad) -> body rate (rad/s).
+    pub att_yaw: PidGains,
+    /// Roll/pitch rate: rate error (rad/s) -> angular acceleration (rad/s^2).
+    pub rate_rp: PidGains,
+    /// Yaw rate: rate error (rad/s) -> angular acceleration (rad/s^2).
+    pub rate_yaw: PidGains,
+    /// Maximum tilt commanded by the position loop (rad).
+    pub max_tilt_rad: f64,
+    /// Physics steps per attitude/altitude update (1 kHz / 4 = 250 Hz).
+    pub attitude_every: u32,
+    /// Physics steps per position update (1 kHz / 20 = 50 Hz).
+    pub position_every: u32,
+}
+
+impl Default for ControllerGains {
+    fn default() -> Self {
+        let pid = |kp, ki, kd, i_limit, out_limit| PidGains {
+            kp,
+            ki,
+            kd,
+            i_limit,
+            out_limit,
+        };
+        Self {
+            // Natural frequency 2 rad/s, damping 0.9: well under the attitude loop's 8 rad/s.
+            pos_xy: pid(4.0, 0.4, 3.6, 1.5, 6.0),
+            // 5 rad/s, critically damped; Ki < Kp Kd keeps the third-order loop stable.
+            pos_z: pid(25.0, 15.0, 10.0, 5.0, 10.0),
+            att_rp: pid(8.0, 0.5, 0.0, 0.2, 4.0),
+            att_yaw: pid(3.0, 0.2, 0.0, 0.2, 1.5),
+            // 30 rad/s bandwidth, under the 50 rad/s motor lag.
+            rate_rp: pid(30.0, 10.0, 0.0, 10.0, 200.0),
+            rate_yaw: pid(10.0, 2.0, 0.0, 5.0, 20.0),
+            max_tilt_rad: 30f64.to_radians(),
+            attitude_every: 4,
+            position_every: 20,
+        }
+    }
+}
+
+/// Estimator + cascade: reads the sensors on its own schedule and returns motor commands.
+#[derive(Clone, Debug)]
+pub struct FlightController {
+    gains: ControllerGains,
+    params: VehicleParams,
+    nominal: MassProperties,
+    inv_nominal_inertia: DVec3,
+    tuning: FilterTuning,
+    translation: TranslationFilter,
+    rotation: RotationFilter,
+    pid_pos: [Pid; 3],
+    pid_att: [Pid; 3],
+    pid_rate: [Pid; 3],
+    acc_cmd_world: DVec3,
+    euler_cmd_rad: DVec3,
+    rates_cmd_rad_s: DVec3,
+    thrust_cmd_n: f64,
+    ang_accel_cmd: DVec3,
+    step: u64,
+}
+
+impl FlightController {
+    /// A controller for `params`, its filters started at `start` (known at take-off).
+    pub fn new(
+        params: VehicleParams,
+        gains: ControllerGains,
+        sensors: &Sensors,
+        start: &VehicleState,
+    ) -> Self {
+        let n = sensors.noise();
+        let tuning = FilterTuning {
+            pos_std_m: n.pos_std_m,
+            att_std_rad: n.att_std_rad,
+            gyro_std_rad_s: n.gyro_std_rad_s,
+            accel_psd: 0.05 + 0.02 * n.accel_std_m_s2,
+            ang_accel_psd: 400.0,
+        };
+        let nominal = params.mass_properties(false);
+        Self {
+            gains,
+            nominal,
+            inv_nominal_inertia: nominal.inertia_kg_m2.recip(),
+            tuning,
+            translation: TranslationFilter::new(start.pos_world_m),
+            rotation: RotationFilter::new(start.euler_rad().z),
+            pid_pos: Default::default(),
+            pid_att: Default::default(),
+            pid_rate: Default::default(),
+            acc_cmd_world: DVec3::ZERO,
+            euler_cmd_rad: DVec3::new(0.0, 0.0, start.euler_rad().z),
+            rates_cmd_rad_s: DVec3::ZERO,
+            thrust_cmd_n: nominal.mass_kg * GRAVITY_M_S2,
+            ang_accel_cmd: DVec3::ZERO,
+            step: 0,
+            params,
+        }
+    }
+
+    /// Estimated position (m).
+    pub fn estimated_pos_world_m(&self) -> DVec3 {
+        self.translation.pos_world_m()
+    }
+
+    /// One 1 kHz control step: sense, estimate, run the loops due now, mix.
+    /// `quad` and `truth` stand for the real vehicle: the sensors read them.
+    pub fn step(
+        &mut self,
+        sensors: &mut Sensors,
+        quad: &Quadcopter,
+        truth: &VehicleState,
+        sp: &Setpoint,
+        dt_s: f64,
+    ) -> MixOutput {
+        let g = &self.gains;
+        let att_due = self.step % u64::from(g.attitude_every.max(1)) == 0;
+        let pos_due = self.step % u64::from(g.position_every.max(1)) == 0;
+        self.step += 1;
+
+        // Estimation: rotation at 1 kHz; translation driven by the accelerometer
+        // at 250 Hz and fixed by position at 50 Hz.
+        self.rotation
+            .predict(&self.tuning, self.ang_accel_cmd, dt_s);
+        self.rotation.update_gyro(&self.tuning, sensors.gyro(truth));
+        let dt_att = dt_s * f64::from(g.attitude_every.max(1));
+        let dt_pos = dt_s * f64::from(g.position_every.max(1));
+        if att_due {
+            self.rotation
+                .update_attitude(&self.tuning, sensors.attitude(truth));
+            let e = self.rotation.euler_rad();
+            let world_from_body = glam::DQuat::from_euler(glam::EulerRot::ZYX, e.z, e.y, e.x);
+            let acc_world = world_from_body * sensors.accelerometer(quad, truth)
+                - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
+            self.translation.predict(&self.tuning, acc_world, dt_att);
+        }
+        if pos_due {
+            self.translation
+                .update_position(&self.tuning, sensors.position(truth));
+        }
+        let pos = self.translation.pos_world_m();
+        let vel = self.translation.vel_world_m_s();
+        let euler = self.rotation.euler_rad();
+        let rates = self.rotation.rates_body_rad_s();
+
+        if pos_due {
+            self.position_loop(sp, pos, vel, euler.z, dt_pos);
+        }
+        if att_due {
+            self.attitude_altitude_loop(sp, pos, vel, euler, dt_att);
+        }
+        // Body-rate loop, every step.
+        let g = &self.gains;
+        let e = self.rates_cmd_rad_s - rates;
+        let alpha = DVec3::new(
+            self.pid_rate[0].update(&g.rate_rp, e.x, 0.0, dt_s),
+            self.pid_rate[1].update(&g.rate_rp, e.y, 0.0, dt_s),
+            self.pid_rate[2].update(&g.rate_yaw, e.z, 0.0, dt_s),
+        );
+        let j = self.nominal.inertia_kg_m2;
+        let demand = Wrench {
+            thrust_n: self.thrust_cmd_n,
+            torque_body_nm: j * alpha + rates.cross(j * rates),
+        };
+        let out = mix(&self.params, &demand);
+        // The filter's input is what the motors were actually asked for.
+        self.ang_accel_cmd = out.achieved.torque_body_nm * self.inv_nominal_inertia;
+        out
+    }
+
+    fn position_loop(&mut self, sp: &Setpoint, pos: DVec3, vel: DVec3, yaw: f64, dt: f64) {
+        let g = &self.gains;
+        let e = sp.pos_world_m - pos;
+        let de = sp.vel_world_m_s - vel;
+        let ax = sp.acc_world_m_s2.x + self.pid_pos[0].update(&g.pos_xy, e.x, de.x, dt);
+        let ay = sp.acc_world_m_s2.y + self.pid_pos[1].update(&g.pos_xy, e.y, de.y, dt);
+        self.acc_cmd_world.x = ax;
+        self.acc_cmd_world.y = ay;
+        // Thrust direction in the yaw frame: f = (a_fwd, a_left, g + a_z).
+        let (s, c) = yaw.sin_cos();
+        let a_fwd = c * ax + s * ay;
+        let a_left = -s * ax + c * ay;
+        let fz = (GRAVITY_M_S2 + self.acc_cmd_world.z).max(0.2 * GRAVITY_M_S2);
+        let mut horiz = glam::DVec2::new(a_fwd, a_left);
+        let max_h = fz * g.max_tilt_rad.tan();
+        if horiz.length() > max_h {
+            horiz = horiz.normalize() * max_h;
+        }
+        // Body z in the yaw frame is (sin(pitch) cos(roll), -sin(roll), cos(pitch) cos(roll)).
+        let pitch = horiz.x.atan2(fz);
+        let roll = (-horiz.y).atan2((horiz.x * horiz.x + fz * fz).sqrt());
+        self.euler_cmd_rad = DVec3::new(roll, pitch, sp.yaw_rad);
+    }
+
+    fn attitude_altitude_loop(
+        &mut self,
+        sp: &Setpoint,
+        pos: DVec3,
+        vel: DVec3,
+        euler: DVec3,
+        dt: f64,
+    ) {
+        let g = &self.gains;
+        // Altitude (Eq. 12) with the nominal (empty) mass as feed-forward.
+        let ez = sp.pos_world_m.z - pos.z;
+        let dez = sp.vel_world_m_s.z - vel.z;
+        let az = sp.acc_world_m_s2.z + self.pid_pos[2].update(&g.pos_z, ez, dez, dt);
+        self.acc_cmd_world.z = az;
+        let tilt = (euler.x.cos() * euler.y.cos()).max(0.5);
+        self.thrust_cmd_n = (self.nominal.mass_kg * (GRAVITY_M_S2 + az) / tilt).max(0.0);
+        // Attitude (Eq. 13-15).
+        let e = DVec3::new(
+            self.euler_cmd_rad.x - euler.x,
+            self.euler_cmd_rad.y - euler.y,
+            wrap_angle(self.euler_cmd_rad.z - euler.z),
+        );
+        self.rates_cmd_rad_s = DVec3::new(
+            self.pid_att[0].update(&g.att_rp, e.x, 0.0, dt),
+            self.pid_att[1].update(&g.att_rp, e.y, 0.0, dt),
+            self.pid_att[2].update(&g.att_yaw, e.z, 0.0, dt),
+        );
+    }
+}

@@ -1,0 +1,140 @@
+//! Motor mixing (inverse of Eq. 6, the paper's Eq. 19-20) with saturation priorities.
+//!
+//! When the demanded wrench does not fit in [0, w_max^2] per motor, authority is
+//! given up in this order: yaw torque first, then collective thrust (shifted so
+//! roll and pitch fit), and only last roll/pitch (scaled). Attitude control is
+//! what keeps a quadcopter upright, so it is the last to go.
+
+use glam::DVec3;
+
+use crate::model::{VehicleParams, Wrench};
+
+/// Motor speed commands from the mixer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MixOutput {
+    /// Commanded motor speeds in [0, w_max] (rad/s).
+    pub motor_rad_s: [f64; 4],
+    /// True when the demanded wrench had to be modified to fit the motor limits.
+    pub saturated: bool,
+    /// The wrench these commands produce once the motors reach them.
+    pub achieved: Wrench,
+}
+
+/// Converts a demanded thrust and body torque into four motor speeds.
+pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
+    let kt = p.rotor.thrust_coeff_n_s2;
+    let kd = p.rotor.drag_torque_coeff_nm_s2;
+    let l = p.mass.arm_length_m;
+    let w2_max = p.rotor.max_speed_rad_s.powi(2);
+    let tau: DVec3 = demand.torque_body_nm;
+
+    // Inverse of rotors::wrench_from_speeds, split into roll/pitch, yaw and collective parts (w^2 units).
+    let rp = [
+        -tau.y / (2.0 * l * kt),
+        tau.x / (2.0 * l * kt),
+        tau.y / (2.0 * l * kt),
+        -tau.x / (2.0 * l * kt),
+    ];
+    let yaw = [
+        tau.z / (4.0 * kd),
+        -tau.z / (4.0 * kd),
+        tau.z / (4.0 * kd),
+        -tau.z / (4.0 * kd),
+    ];
+    let collective = demand.thrust_n.max(0.0) / (4.0 * kt);
+    let mut saturated = demand.thrust_n < 0.0;
+
+    let range = |d: &[f64; 4]| {
+        let hi = d.iter().cloned().fold(f64::MIN, f64::max);
+        let lo = d.iter().cloned().fold(f64::MAX, f64::min);
+        (lo, hi)
+    };
+
+    // Roll/pitch alone wider than the motor range: scale them down, drop yaw.
+    let (lo, hi) = range(&rp);
+    let mut diff = rp;
+    let mut yaw_scale = 1.0;
+    if hi - lo > w2_max {
+        let k = w2_max / (hi - lo);
+        diff = rp.map(|d| d * k);
+        yaw_scale = 0.0;
+        saturated = true;
+    } else {
+        let with_yaw: [f64; 4] = std::array::from_fn(|i| rp[i] + yaw[i]);
+        let (ylo, yhi) = range(&with_yaw);
+        if yhi - ylo > w2_max {
+            // Largest yaw share that fits; the spread is convex in the share, bisect it.
+            let (mut a, mut b) = (0.0, 1.0);
+            for _ in 0..30 {
+                let m = 0.5 * (a + b);
+                let d: [f64; 4] = std::array::from_fn(|i| rp[i] + m * yaw[i]);
+                let (l2, h2) = range(&d);
+                if h2 - l2 > w2_max { b = m } else { a = m }
+            }
+            yaw_scale = a;
+            saturated = true;
+        }
+    }
+    for i in 0..4 {
+        diff[i] += yaw_scale * yaw[i];
+    }
+    // Shift the collective so every motor fits in [0, w_max^2].
+    let (lo, hi) = range(&diff);
+    let c = collective.clamp(-lo, (w2_max - hi).max(-lo));
+    if (c - collective).abs() > 1e-9 * w2_max {
+        saturated = true;
+    }
+    let w2: [f64; 4] = std::array::from_fn(|i| (c + diff[i]).clamp(0.0, w2_max));
+    MixOutput {
+        motor_rad_s: w2.map(f64::sqrt),
+        saturated,
+        achieved: Wrench {
+            thrust_n: kt * (w2[0] + w2[1] + w2[2] + w2[3]),
+            torque_body_nm: DVec3::new(
+                l * kt * (w2[1] - w2[3]),
+                l * kt * (w2[2] - w2[0]),
+                kd * (w2[0] - w2[1] + w2[2] - w2[3]),
+            ),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::rotors::wrench_from_speeds;
+
+    #[test]
+    fn mixing_inverts_eq6_when_unsaturated() {
+        let p = VehicleParams::default();
+        let demand = Wrench {
+            thrust_n: 30.0,
+            torque_body_nm: DVec3::new(0.3, -0.2, 0.05),
+        };
+        let out = mix(&p, &demand);
+        assert!(!out.saturated);
+        let back = wrench_from_speeds(&p, &out.motor_rad_s);
+        assert!((back.torque_body_nm - out.achieved.torque_body_nm).length() < 1e-9);
+        assert!((back.thrust_n - 30.0).abs() < 1e-9);
+        assert!((back.torque_body_nm - demand.torque_body_nm).length() < 1e-9);
+    }
+
+    #[test]
+    fn saturation_keeps_roll_pitch_and_drops_yaw() {
+        let p = VehicleParams::default();
+        let demand = Wrench {
+            thrust_n: 40.0,
+            torque_body_nm: DVec3::new(1.0, 0.0, 3.0),
+        };
+        let out = mix(&p, &demand);
+        assert!(out.saturated);
+        let back = wrench_from_speeds(&p, &out.motor_rad_s);
+        assert!((back.torque_body_nm.x - 1.0).abs() < 1e-6, "{back:?}");
+        assert!(back.torque_body_nm.z < 3.0);
+        assert!(
+            out.motor_rad_s
+                .iter()
+                .all(|w| *w >= 0.0 && *w <= p.rotor.max_speed_rad_s)
+        );
+    }
+}

@@ -1,0 +1,14 @@
+//! Flight control: cascaded PID loops, motor mixing, sensors and Kalman filters.
+//!
+//! Takes plain state and setpoints, returns motor commands. Knows nothing of
+//! planning or rendering.
+
+pub mod cascade;
+pub mod kalman;
+pub mod mixer;
+pub mod pid;
+pub mod sensors;
+
+pub use cascade::{ControllerGains, FlightController, Setpoint};
+pub use mixer::MixOutput;
+pub use sensors::{SensorNoise, Sensors};

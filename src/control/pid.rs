@@ -1,0 +1,88 @@
+//! A PID term with integrator clamping and conditional integration (anti-windup).
+
+use serde::{Deserialize, Serialize};
+
+/// Gains and limits of one PID loop. Units depend on the loop (documented at its use).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PidGains {
+    /// Proportional gain.
+    pub kp: f64,
+    /// Integral gain (per second).
+    pub ki: f64,
+    /// Derivative gain (seconds).
+    pub kd: f64,
+    /// Bound on |ki * integral|, the integrator's share of the output.
+    pub i_limit: f64,
+    /// Bound on |output|.
+    pub out_limit: f64,
+}
+
+/// State of one PID loop.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pid {
+    integral: f64,
+}
+
+impl Pid {
+    /// Output for `error` and its time derivative `error_rate`, integrating over `dt_s`.
+    ///
+    /// The derivative is passed in (from the state estimate) rather than
+    /// differenced, so a setpoint step gives no derivative kick and noise is not
+    /// amplified. The integrator is clamped to `i_limit` and frozen while the
+    /// output saturates in the direction the error would push it.
+    pub fn update(&mut self, g: &PidGains, error: f64, error_rate: f64, dt_s: f64) -> f64 {
+        let unclamped = g.kp * error + g.ki * self.integral + g.kd * error_rate;
+        let saturating = unclamped.abs() >= g.out_limit && unclamped.signum() == error.signum();
+        if !saturating && g.ki > 0.0 {
+            let limit = g.i_limit / g.ki;
+            self.integral = (self.integral + error * dt_s).clamp(-limit, limit);
+        }
+        (g.kp * error + g.ki * self.integral + g.kd * error_rate).clamp(-g.out_limit, g.out_limit)
+    }
+
+    /// The integrator's current contribution for gains `g`.
+    pub fn integral_term(&self, g: &PidGains) -> f64 {
+        g.ki * self.integral
+    }
+
+    /// Clears the integrator.
+    pub fn reset(&mut self) {
+        self.integral = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integrator_is_clamped() {
+        let g = PidGains {
+            kp: 0.0,
+            ki: 1.0,
+            kd: 0.0,
+            i_limit: 2.0,
+            out_limit: 10.0,
+        };
+        let mut pid = Pid::default();
+        for _ in 0..1000 {
+            pid.update(&g, 1.0, 0.0, 0.1);
+        }
+        assert!((pid.integral_term(&g) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn output_is_clamped_and_integrator_freezes() {
+        let g = PidGains {
+            kp: 100.0,
+            ki: 1.0,
+            kd: 0.0,
+            i_limit: 50.0,
+            out_limit: 1.0,
+        };
+        let mut pid = Pid::default();
+        let out = pid.update(&g, 1.0, 0.0, 1.0);
+        assert_eq!(out, 1.0);
+        assert_eq!(pid.integral_term(&g), 0.0);
+    }
+}

@@ -1,0 +1,70 @@
+//! The library's error type: every failure names the field, file or cause.
+
+use thiserror::Error;
+
+/// Result alias used across the library.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in the pure core.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS message.
+        message: String,
+    },
+    /// A document did not parse (the message carries line and column).
+    #[error("cannot parse {what}: {message}")]
+    Parse {
+        /// What was being parsed.
+        what: String,
+        /// Parser message.
+        message: String,
+    },
+    /// A value parsed but is not acceptable.
+    #[error("invalid {field}: {reason}")]
+    Invalid {
+        /// Dotted path of the offending field, e.g. `obstacles[2].radius_m`.
+        field: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// Something happened in a named file.
+    #[error("{path}: {source}")]
+    InFile {
+        /// The file.
+        path: String,
+        /// The underlying error.
+        source: Box<Error>,
+    },
+}
+
+impl Error {
+    /// Shorthand for [`Error::Invalid`].
+    pub fn invalid(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        Error::Invalid {
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Wraps the error with the file it came from.
+    pub fn in_file(self, path: &std::path::Path) -> Self {
+        Error::InFile {
+            path: path.display().to_string(),
+            source: Box::new(self),
+        }
+    }
+}
+
+/// Fails with [`Error::Invalid`] unless every component is finite.
+pub fn check_finite3(field: &str, v: [f64; 3]) -> Result<()> {
+    if v.iter().all(|c| c.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::invalid(field, format!("must be finite, got {v:?}")))
+    }
+}

@@ -1,0 +1,258 @@
+//! Rigid-body dynamics of the quadcopter (Eq. 1-4) and its fixed-step RK4 integrator.
+//!
+//! Frames: the world frame is **Z up** (x east, y north, z up, metres), the body
+//! frame is x forward, y left, z up. The paper prints Eq. 3 for z down (gravity
+//! +g, thrust -u_1); converted once here, it reads
+//!   m a_world = R_world_from_body (0, 0, u_1) - K_d v_world - m g z_world.
+//! Attitude is a unit quaternion (no gimbal lock); Euler angles (Z-Y-X: yaw,
+//! pitch, roll, Eq. 1) are derived for control and telemetry. Rotational
+//! dynamics are Euler's equations in the body frame with the rotor
+//! gyroscopic term: J w_dot = tau - w x (J w) - w x h_rotors.
+//! Motor speeds follow their commands through a first-order lag and stay in
+//! [0, w_max].
+
+use glam::{DQuat, DVec3};
+
+use super::params::{GRAVITY_M_S2, MassProperties, VehicleParams};
+use super::rotors::{net_rotor_speed_rad_s, wrench_from_speeds};
+
+/// Full simulated state of the vehicle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VehicleState {
+    /// Position of the centre of mass in the world frame (m).
+    pub pos_world_m: DVec3,
+    /// Velocity in the world frame (m/s).
+    pub vel_world_m_s: DVec3,
+    /// Attitude: rotates body vectors into the world frame.
+    pub world_from_body: DQuat,
+    /// Body angular rates p, q, r (rad/s).
+    pub rates_body_rad_s: DVec3,
+    /// Actual motor speeds (rad/s).
+    pub motor_rad_s: [f64; 4],
+}
+
+impl VehicleState {
+    /// At rest at `pos_world_m`, level, motors spinning at `motor_rad_s`.
+    pub fn at_rest(pos_world_m: DVec3, motor_rad_s: f64) -> Self {
+        Self {
+            pos_world_m,
+            vel_world_m_s: DVec3::ZERO,
+            world_from_body: DQuat::IDENTITY,
+            rates_body_rad_s: DVec3::ZERO,
+            motor_rad_s: [motor_rad_s; 4],
+        }
+    }
+
+    /// Euler angles (roll, pitch, yaw) in radians, Z-Y-X convention (Eq. 1).
+    pub fn euler_rad(&self) -> DVec3 {
+        euler_zyx_rad(self.world_from_body)
+    }
+}
+
+/// Roll, pitch, yaw (rad) of a unit quaternion, Z-Y-X convention (Eq. 1).
+/// Written out: glam's generic conversion goes through a matrix and is several
+/// times slower, and the 250 Hz attitude sensor calls this.
+pub fn euler_zyx_rad(q: DQuat) -> DVec3 {
+    let roll = (2.0 * (q.w * q.x + q.y * q.z)).atan2(1.0 - 2.0 * (q.x * q.x + q.y * q.y));
+    let pitch = (2.0 * (q.w * q.y - q.z * q.x)).clamp(-1.0, 1.0).asin();
+    let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+    DVec3::new(roll, pitch, yaw)
+}
+
+/// Time derivative of [`VehicleState`].
+#[derive(Clone, Copy, Debug)]
+struct StateRate {
+    vel: DVec3,
+    acc: DVec3,
+    quat_dot: DQuat,
+    rates_dot: DVec3,
+    motor_dot: [f64; 4],
+}
+
+/// The plant: parameters, current mass properties and the integrator step.
+#[derive(Clone, Debug)]
+pub struct Quadcopter {
+    params: VehicleParams,
+    mass: MassProperties,
+    power_coeff_w_s3: f64,
+    // Reciprocals used in the derivative, evaluated 4000 times per simulated second.
+    inv_mass_per_kg: f64,
+    inv_inertia: DVec3,
+    inv_motor_tau_per_s: f64,
+}
+
+impl Quadcopter {
+    /// A vehicle without payload.
+    pub fn new(params: VehicleParams) -> Self {
+        let power_coeff_w_s3 = params.power_coeff_w_s3();
+        let mut quad = Self {
+            mass: params.mass_properties(false),
+            inv_mass_per_kg: 0.0,
+            inv_inertia: DVec3::ZERO,
+            inv_motor_tau_per_s: 1.0 / params.rotor.motor_time_constant_s,
+            params,
+            power_coeff_w_s3,
+        };
+        quad.set_payload(false);
+        quad
+    }
+
+    /// The airframe constants.
+    pub fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+
+    /// Current true mass and inertia.
+    pub fn mass_properties(&self) -> MassProperties {
+        self.mass
+    }
+
+    /// Picks up (true) or drops (false) the payload: mass and inertia step (Eq. 5).
+    pub fn set_payload(&mut self, held: bool) {
+        self.mass = self.params.mass_properties(held);
+        self.inv_mass_per_kg = 1.0 / self.mass.mass_kg;
+        self.inv_inertia = self.mass.inertia_kg_m2.recip();
+    }
+
+    /// Total electrical power at the given motor speeds (Eq. 21), W.
+    pub fn power_w(&self, motor_rad_s: &[f64; 4]) -> f64 {
+        self.power_coeff_w_s3 * motor_rad_s.iter().map(|w| w * w * w).sum::<f64>()
+    }
+
+    /// What an ideal accelerometer reads: non-gravitational acceleration
+    /// (thrust and drag over mass) in the body frame (m/s^2).
+    pub fn specific_force_body_m_s2(&self, s: &VehicleState) -> DVec3 {
+        let wrench = wrench_from_speeds(&self.params, &s.motor_rad_s);
+        let drag_world = DVec3::from_array(self.params.drag.linear_n_s_per_m) * s.vel_world_m_s;
+        let drag_body = s.world_from_body.inverse() * drag_world;
+        (DVec3::new(0.0, 0.0, wrench.thrust_n) - drag_body) * self.inv_mass_per_kg
+    }
+
+    fn rate(&self, s: &VehicleState, motor_cmd_rad_s: &[f64; 4]) -> StateRate {
+        let p = &self.params;
+        let wrench = wrench_from_speeds(p, &s.motor_rad_s);
+        // Body z axis in the world frame, the third column of the rotation matrix.
+        let q = s.world_from_body;
+        let z_body = DVec3::new(
+            2.0 * (q.x * q.z + q.w * q.y),
+            2.0 * (q.y * q.z - q.w * q.x),
+            1.0 - 2.0 * (q.x * q.x + q.y * q.y),
+        );
+        let thrust_world = z_body * wrench.thrust_n;
+        let drag = DVec3::from_array(p.drag.linear_n_s_per_m) * s.vel_world_m_s;
+        let acc = (thrust_world - drag) * self.inv_mass_per_kg - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
+
+        let w = s.rates_body_rad_s;
+        let j = self.mass.inertia_kg_m2;
+        let h_rotors = DVec3::new(
+            0.0,
+            0.0,
+            -p.rotor.rotor_inertia_kg_m2 * net_rotor_speed_rad_s(&s.motor_rad_s),
+        );
+        let rates_dot =
+            (wrench.torque_body_nm - w.cross(j * w) - w.cross(h_rotors)) * self.inv_inertia;
+        let quat_dot = s.world_from_body * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
+
+        let motor_dot = std::array::from_fn(|i| {
+            (motor_cmd_rad_s[i] - s.motor_rad_s[i]) * self.inv_motor_tau_per_s
+        });
+        StateRate {
+            vel: s.vel_world_m_s,
+            acc,
+            quat_dot,
+            rates_dot,
+            motor_dot,
+        }
+    }
+
+    /// Advances the state by `dt_s` with one classical Runge-Kutta 4 step, the
+    /// motor commands held constant over the step (zero-order hold).
+    pub fn step_rk4(
+        &self,
+        s: &VehicleState,
+        motor_cmd_rad_s: &[f64; 4],
+        dt_s: f64,
+    ) -> VehicleState {
+        let w_max = self.params.rotor.max_speed_rad_s;
+        let cmd = motor_cmd_rad_s.map(|w| w.clamp(0.0, w_max));
+        let k1 = self.rate(s, &cmd);
+        let k2 = self.rate(&advance(s, &k1, 0.5 * dt_s), &cmd);
+        let k3 = self.rate(&advance(s, &k2, 0.5 * dt_s), &cmd);
+        let k4 = self.rate(&advance(s, &k3, dt_s), &cmd);
+        let h6 = dt_s / 6.0;
+        let mut next = *s;
+        next.pos_world_m += (k1.vel + 2.0 * (k2.vel + k3.vel) + k4.vel) * h6;
+        next.vel_world_m_s += (k1.acc + 2.0 * (k2.acc + k3.acc) + k4.acc) * h6;
+        next.world_from_body = (s.world_from_body
+            + (k1.quat_dot + (k2.quat_dot + k3.quat_dot) * 2.0 + k4.quat_dot) * h6)
+            .normalize();
+        next.rates_body_rad_s +=
+            (k1.rates_dot + 2.0 * (k2.rates_dot + k3.rates_dot) + k4.rates_dot) * h6;
+        for i in 0..4 {
+            let d = k1.motor_dot[i] + 2.0 * (k2.motor_dot[i] + k3.motor_dot[i]) + k4.motor_dot[i];
+            next.motor_rad_s[i] = (s.motor_rad_s[i] + d * h6).clamp(0.0, w_max);
+        }
+        next
+    }
+}
+
+fn advance(s: &VehicleState, d: &StateRate, h: f64) -> VehicleState {
+    VehicleState {
+        pos_world_m: s.pos_world_m + d.vel * h,
+        vel_world_m_s: s.vel_world_m_s + d.acc * h,
+        world_from_body: s.world_from_body + d.quat_dot * h,
+        rates_body_rad_s: s.rates_body_rad_s + d.rates_dot * h,
+        motor_rad_s: std::array::from_fn(|i| s.motor_rad_s[i] + d.motor_dot[i] * h),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn euler_matches_glam() {
+        let q = DQuat::from_euler(glam::EulerRot::ZYX, 0.7, -0.3, 0.2);
+        let e = euler_zyx_rad(q);
+        assert!((e - DVec3::new(0.2, -0.3, 0.7)).length() < 1e-12, "{e:?}");
+    }
+
+    #[test]
+    fn hover_speed_balances_gravity() {
+        let quad = Quadcopter::new(VehicleParams::default());
+        let w = quad
+            .params()
+            .hover_speed_rad_s(quad.mass_properties().mass_kg);
+        let mut s = VehicleState::at_rest(DVec3::new(0.0, 0.0, 10.0), w);
+        for _ in 0..1000 {
+            s = quad.step_rk4(&s, &[w; 4], 1e-3);
+        }
+        assert!((s.pos_world_m.z - 10.0).abs() < 1e-9, "{:?}", s.pos_world_m);
+        assert!(s.rates_body_rad_s.length() < 1e-12);
+    }
+
+    #[test]
+    fn free_fall_matches_gravity() {
+        let quad = Quadcopter::new(VehicleParams::default());
+        let mut s = VehicleState::at_rest(DVec3::ZERO, 0.0);
+        for _ in 0..1000 {
+            s = quad.step_rk4(&s, &[0.0; 4], 1e-3);
+        }
+        // With drag the fall is slightly shorter than g t^2 / 2.
+        let z = -s.pos_world_m.z;
+        assert!(z < 0.5 * GRAVITY_M_S2 && z > 0.48 * GRAVITY_M_S2, "{z}");
+    }
+
+    #[test]
+    fn front_motor_faster_pitches_nose_up() {
+        // tau_y = l K_T (w3^2 - w1^2): front (1) faster -> negative pitch rate (nose up in FLU).
+        let quad = Quadcopter::new(VehicleParams::default());
+        let w = 600.0;
+        let s0 = VehicleState::at_rest(DVec3::ZERO, w);
+        let mut s = s0;
+        s.motor_rad_s = [w + 20.0, w, w - 20.0, w];
+        let s1 = quad.step_rk4(&s, &s.motor_rad_s, 1e-3);
+        assert!(s1.rates_body_rad_s.y < 0.0);
+        assert!(s1.rates_body_rad_s.x.abs() < 1e-6 * s1.rates_body_rad_s.y.abs());
+    }
+}

@@ -1,0 +1,282 @@
+//! Map files: spherical obstacles, the mission's start / hold / release points and the search box.
+//!
+//! The schema is documented in `maps/README.md`. Parsing reports TOML syntax
+//! errors with line and column; [`Map::validate`] then names the offending
+//! field (`obstacles[2].radius_m`, `mission.hold_m`, ...). A map is only used
+//! after it validates against the vehicle's collision radius.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result, check_finite3};
+
+/// The most obstacles a map may hold (the planner's cost is linear in it).
+pub const MAX_OBSTACLES: usize = 256;
+
+/// A spherical obstacle.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    /// Centre (m, world).
+    pub center_m: DVec3,
+    /// Radius (m).
+    pub radius_m: f64,
+}
+
+/// The mission's fixed points.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionPoints {
+    /// Waypoint 1, reached by a vertical climb from (x, y, 0) (m).
+    pub start_m: DVec3,
+    /// Waypoint 5: payload pick-up (m).
+    pub hold_m: DVec3,
+    /// Waypoint 9: payload release (m).
+    pub release_m: DVec3,
+}
+
+impl MissionPoints {
+    /// The ground point below the start, where the vehicle takes off.
+    pub fn takeoff_m(&self) -> DVec3 {
+        DVec3::new(self.start_m.x, self.start_m.y, 0.0)
+    }
+}
+
+/// Axis-aligned search box for the free waypoints.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bounds {
+    /// Lower corner (m).
+    pub min_m: DVec3,
+    /// Upper corner (m).
+    pub max_m: DVec3,
+}
+
+impl Bounds {
+    /// True when `p` lies in the box (inclusive).
+    pub fn contains(&self, p: DVec3) -> bool {
+        p.cmpge(self.min_m).all() && p.cmple(self.max_m).all()
+    }
+}
+
+/// A result published in the paper (Tables 2-5), for side-by-side comparison.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperResult {
+    /// Algorithm name: `pso`, `gwo`, `hho` or `hho-gwo`.
+    pub algo: String,
+    /// Planned path length, waypoint 1 to 9 (m).
+    pub path_length_m: f64,
+    /// Flown path including the climb (m).
+    pub total_path_m: f64,
+    /// The paper's "RMSE" (Eq. 52 as printed, a mean Euclidean error) (m).
+    pub rmse_m: f64,
+    /// Mission time (s).
+    pub mission_time_s: f64,
+    /// Energy efficiency, Eq. 53 (%).
+    pub energy_efficiency_pct: f64,
+    /// The nine published waypoints (m).
+    pub waypoints_m: Vec<DVec3>,
+}
+
+/// A planning map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Map {
+    /// Display name.
+    pub name: String,
+    /// Fixed mission points.
+    pub mission: MissionPoints,
+    /// Search box.
+    pub bounds: Bounds,
+    /// Spherical obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    /// The paper's published results on this map, if any.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub paper: Vec<PaperResult>,
+}
+
+/// The paper's three maps, embedded (the web build has no file system).
+pub const BUILTIN_MAPS: [(&str, &str); 3] = [
+    ("map1", include_str!("../../maps/map1.toml")),
+    ("map2", include_str!("../../maps/map2.toml")),
+    ("map3", include_str!("../../maps/map3.toml")),
+];
+
+impl Map {
+    /// Parses a TOML document without validating it.
+    pub fn parse(text: &str) -> Result<Self> {
+        toml::from_str(text).map_err(|e| Error::Parse {
+            what: "map".into(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Parses and validates against a vehicle of collision radius `uav_radius_m`.
+    pub fn from_toml(text: &str, uav_radius_m: f64) -> Result<Self> {
+        let map = Self::parse(text)?;
+        map.validate(uav_radius_m)?;
+        Ok(map)
+    }
+
+    /// Reads, parses and validates a map file.
+    pub fn load(path: &std::path::Path, uav_radius_m: f64) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml(&text, uav_radius_m).map_err(|e| e.in_file(path))
+    }
+
+    /// One of the paper's maps by number (1-3), validated.
+    pub fn builtin(number: usize, uav_radius_m: f64) -> Result<Self> {
+        let (_, text) = BUILTIN_MAPS
+            .get(number.wrapping_sub(1))
+            .ok_or_else(|| Error::invalid("map", format!("built-in maps are 1-3, got {number}")))?;
+        Self::from_toml(text, uav_radius_m)
+    }
+
+    /// Serialises to TOML (for saving an edited map).
+    pub fn to_toml(&self) -> Result<String> {
+        toml::to_string_pretty(self).map_err(|e| Error::Parse {
+            what: "map (serialising)".into(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Checks every field; the first problem is returned with its field name.
+    pub fn validate(&self, uav_radius_m: f64) -> Result<()> {
+        if self.obstacles.len() > MAX_OBSTACLES {
+            return Err(Error::invalid(
+                "obstacles",
+                format!(
+                    "{} obstacles, at most {MAX_OBSTACLES} are supported",
+                    self.obstacles.len()
+                ),
+            ));
+        }
+        let b = &self.bounds;
+        check_finite3("bounds.min_m", b.min_m.to_array())?;
+        check_finite3("bounds.max_m", b.max_m.to_array())?;
+        if !b.min_m.cmplt(b.max_m).all() {
+            return Err(Error::invalid(
+                "bounds",
+                format!(
+                    "min_m {:?} must be below max_m {:?} on every axis",
+                    b.min_m, b.max_m
+                ),
+            ));
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            check_finite3(&format!("obstacles[{i}].center_m"), o.center_m.to_array())?;
+            if !(o.radius_m.is_finite() && o.radius_m > 0.0) {
+                return Err(Error::invalid(
+                    format!("obstacles[{i}].radius_m"),
+                    format!(
+                        "obstacle {} radius must be a finite number > 0, got {}",
+                        i + 1,
+                        o.radius_m
+                    ),
+                ));
+            }
+        }
+        let m = &self.mission;
+        for (field, p) in [
+            ("mission.start_m", m.start_m),
+            ("mission.hold_m", m.hold_m),
+            ("mission.release_m", m.release_m),
+        ] {
+            check_finite3(field, p.to_array())?;
+            if !b.contains(p) {
+                return Err(Error::invalid(
+                    field,
+                    format!(
+                        "{p:?} lies outside the bounds {:?} .. {:?}",
+                        b.min_m, b.max_m
+                    ),
+                ));
+            }
+            if let Some((i, o)) = self
+                .obstacles
+                .iter()
+                .enumerate()
+                .find(|(_, o)| p.distance(o.center_m) < o.radius_m + uav_radius_m)
+            {
+                return Err(Error::invalid(
+                    field,
+                    format!(
+                        "{p:?} is inside obstacle {} (centre {:?}, radius {} m) inflated by the UAV radius {uav_radius_m:.3} m",
+                        i + 1,
+                        o.center_m,
+                        o.radius_m
+                    ),
+                ));
+            }
+        }
+        if m.start_m.distance(m.hold_m) < 1e-6 || m.hold_m.distance(m.release_m) < 1e-6 {
+            return Err(Error::invalid(
+                "mission",
+                "start, hold and release must be distinct points",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The paper's published result for `algo`, if the map carries one.
+    pub fn paper_result(&self, algo: &str) -> Option<&PaperResult> {
+        self.paper.iter().find(|p| p.algo == algo)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const R: f64 = 0.377;
+
+    #[test]
+    fn builtin_maps_validate() {
+        for n in 1..=3 {
+            let m = Map::builtin(n, R).unwrap();
+            assert_eq!(m.obstacles.len(), 7);
+            assert_eq!(m.paper.len(), 3);
+        }
+        assert!(Map::builtin(4, R).is_err());
+    }
+
+    #[test]
+    fn bad_radius_names_the_obstacle() {
+        let text = BUILTIN_MAPS[0]
+            .1
+            .replacen("radius_m = 2.0", "radius_m = -1.0", 1);
+        let err = Map::from_toml(&text, R).unwrap_err().to_string();
+        assert!(err.contains("obstacles[0].radius_m"), "{err}");
+    }
+
+    #[test]
+    fn hold_inside_obstacle_is_rejected() {
+        let mut m = Map::builtin(1, R).unwrap();
+        m.obstacles[0].center_m = m.mission.hold_m + DVec3::new(0.0, 0.0, 2.2);
+        let err = m.validate(R).unwrap_err().to_string();
+        assert!(
+            err.contains("mission.hold_m") && err.contains("obstacle 1"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn syntax_error_has_a_line_number() {
+        let err = Map::parse("name = \"x\"\n[mission\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("line 2"), "{err}");
+    }
+
+    #[test]
+    fn toml_round_trip() {
+        let m = Map::builtin(2, R).unwrap();
+        let again = Map::from_toml(&m.to_toml().unwrap(), R).unwrap();
+        assert_eq!(m, again);
+    }
+}

@@ -1,0 +1,287 @@
+//! The mission runner: fly a reference with the full loop (plant, sensors,
+//! filters, cascade) at a fixed step, switching the payload at the hold and
+//! release times, and measure the figures of the paper's Table 5.
+//!
+//! The payload is attached when the reference arrives at the hold point and
+//! detached when it arrives at the release point (deterministic events on the
+//! reference clock). There is no ground-contact model: the hold point at z = 0
+//! is flown like any other point.
+
+use glam::DVec3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::reference::{MissionReference, ReferenceParams};
+use crate::control::{ControllerGains, FlightController, SensorNoise, Sensors, Setpoint};
+use crate::error::{Error, Result, check_finite3};
+use crate::model::{Quadcopter, VehicleParams, VehicleState};
+use crate::planning::Map;
+use crate::planning::collision::min_clearance_m;
+use crate::planning::path::{HOLD_INDEX, MISSION_WAYPOINTS};
+
+/// How to fly: step, noise, seed, reference limits and gains.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlightConfig {
+    /// Physics and inner-loop step (s); 1 ms = 1 kHz.
+    pub dt_s: f64,
+    /// Sensor noise.
+    pub noise: SensorNoise,
+    /// Seed of the sensor-noise generator.
+    pub seed: u64,
+    /// Reference speed profile and pauses.
+    pub reference: ReferenceParams,
+    /// Controller gains.
+    pub gains: ControllerGains,
+    /// Physics steps between recorded telemetry rows (10 -> 100 Hz).
+    pub record_every: u32,
+}
+
+impl Default for FlightConfig {
+    fn default() -> Self {
+        Self {
+            dt_s: 1e-3,
+            noise: SensorNoise::DEFAULT,
+            seed: 1,
+            reference: ReferenceParams::default(),
+            gains: ControllerGains::default(),
+            record_every: 10,
+        }
+    }
+}
+
+/// One telemetry row.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TelemetryRow {
+    /// Time (s).
+    pub t_s: f64,
+    /// True position (m).
+    pub pos_m: DVec3,
+    /// Reference position (m).
+    pub ref_m: DVec3,
+    /// True mass (kg).
+    pub mass_kg: f64,
+    /// Roll, pitch, yaw (rad).
+    pub euler_rad: DVec3,
+    /// Motor speeds (rad/s).
+    pub motor_rad_s: [f64; 4],
+    /// Energy used so far (J).
+    pub energy_j: f64,
+}
+
+/// The mission figures (Table 5 and more), all measured on the simulated flight.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlightReport {
+    /// Flown path length, climb included (m).
+    pub total_path_m: f64,
+    /// Mean Euclidean tracking error, Eq. 52 as printed (m).
+    pub mean_error_m: f64,
+    /// Root-mean-square tracking error (m).
+    pub rmse_m: f64,
+    /// Largest tracking error (m).
+    pub max_error_m: f64,
+    /// Mission time, take-off to the end of the release pause (s).
+    pub mission_time_s: f64,
+    /// Electrical energy used, Eq. 21/23 integrated (J).
+    pub energy_j: f64,
+    /// Eq. 53 with the airframe's battery energy (%).
+    pub energy_efficiency_pct: f64,
+    /// Control steps in which the mixer had to give up demanded thrust or torque.
+    pub saturated_steps: u64,
+    /// Smallest clearance of the flown trajectory: centre distance - radius - UAV radius (m).
+    pub min_clearance_m: f64,
+    /// True when the clearance went negative.
+    pub collided: bool,
+    /// Time the payload was picked up (s).
+    pub hold_time_s: f64,
+    /// Time the payload was released (s).
+    pub release_time_s: f64,
+    /// Telemetry every `record_every` steps.
+    #[serde(skip)]
+    pub telemetry: Vec<TelemetryRow>,
+}
+
+/// Checks a waypoint list against the map: nine finite points, with 1, 5 and 9
+/// at the map's start, hold and release.
+pub fn check_waypoints(map: &Map, waypoints_m: &[DVec3]) -> Result<[DVec3; MISSION_WAYPOINTS]> {
+    if waypoints_m.len() != MISSION_WAYPOINTS {
+        return Err(Error::invalid(
+            "waypoints",
+            format!(
+                "expected {MISSION_WAYPOINTS} points [x, y, z], got {}",
+                waypoints_m.len()
+            ),
+        ));
+    }
+    for (i, w) in waypoints_m.iter().enumerate() {
+        check_finite3(&format!("waypoints[{i}]"), w.to_array())?;
+    }
+    let fixed = [
+        (0, map.mission.start_m, "start"),
+        (HOLD_INDEX, map.mission.hold_m, "hold"),
+        (MISSION_WAYPOINTS - 1, map.mission.release_m, "release"),
+    ];
+    for (i, p, name) in fixed {
+        if waypoints_m[i].distance(p) > 1e-6 {
+            return Err(Error::invalid(
+                format!("waypoints[{i}]"),
+                format!(
+                    "waypoint {} must be the map's {name} point {p:?}, got {:?}",
+                    i + 1,
+                    waypoints_m[i]
+                ),
+            ));
+        }
+    }
+    Ok(std::array::from_fn(|i| waypoints_m[i]))
+}
+
+/// Flies the mission through `waypoints_m` on `map` and measures it.
+/// `params` carries the payload mass.
+pub fn fly_mission(
+    params: &VehicleParams,
+    map: &Map,
+    waypoints_m: &[DVec3],
+    cfg: &FlightConfig,
+) -> Result<FlightReport> {
+    let wps = check_waypoints(map, waypoints_m)?;
+    params.validate()?;
+    cfg.noise.validate()?;
+    if !(cfg.dt_s.is_finite() && cfg.dt_s > 0.0 && cfg.dt_s <= 0.01) {
+        return Err(Error::invalid(
+            "dt_s",
+            format!("must be in (0, 0.01] s, got {}", cfg.dt_s),
+        ));
+    }
+    let reference = MissionReference::new(map.mission.takeoff_m(), &wps, &cfg.reference)?;
+    let mut report = fly_reference(params, &reference, cfg, |t| {
+        if t >= reference.release_time_s() {
+            PayloadEvent::Released
+        } else if t >= reference.hold_time_s() {
+            PayloadEvent::Held
+        } else {
+            PayloadEvent::None
+        }
+    });
+    let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
+    report.min_clearance_m = min_clearance_m(&path, &map.obstacles, params.uav_radius_m());
+    report.collided = report.min_clearance_m < 0.0;
+    Ok(report)
+}
+
+/// Payload state requested at a given time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PayloadEvent {
+    /// Not yet picked up.
+    None,
+    /// Held.
+    Held,
+    /// Released.
+    Released,
+}
+
+/// Anything that gives a setpoint for a time and lasts a known duration.
+pub trait Reference {
+    /// Setpoint at `t_s`; `cursor` is the caller's scratch for forward walks.
+    fn sample(&self, t_s: f64, cursor: &mut usize) -> Setpoint;
+    /// Length of the run (s).
+    fn duration_s(&self) -> f64;
+}
+
+impl Reference for MissionReference {
+    fn sample(&self, t_s: f64, cursor: &mut usize) -> Setpoint {
+        self.sample_with_cursor(t_s, cursor)
+    }
+    fn duration_s(&self) -> f64 {
+        MissionReference::duration_s(self)
+    }
+}
+
+/// Flies any reference from rest at its first point (motors at hover speed),
+/// with `payload(t)` deciding when the payload is on board. Clearance is left
+/// at +inf (no map); [`fly_mission`] fills it in.
+pub fn fly_reference(
+    params: &VehicleParams,
+    reference: &impl Reference,
+    cfg: &FlightConfig,
+    payload: impl Fn(f64) -> PayloadEvent,
+) -> FlightReport {
+    let mut quad = Quadcopter::new(params.clone());
+    let mut cursor = 0;
+    let start = reference.sample(0.0, &mut cursor).pos_world_m;
+    let hover = params.hover_speed_rad_s(quad.mass_properties().mass_kg);
+    let mut state = VehicleState::at_rest(start, hover);
+    let mut sensors = Sensors::new(cfg.noise, ChaCha8Rng::seed_from_u64(cfg.seed));
+    let mut fc = FlightController::new(params.clone(), cfg.gains.clone(), &sensors, &state);
+
+    let steps = (reference.duration_s() / cfg.dt_s).ceil() as u64;
+    let record_every = u64::from(cfg.record_every.max(1));
+    let mut r = FlightReport {
+        total_path_m: 0.0,
+        mean_error_m: 0.0,
+        rmse_m: 0.0,
+        max_error_m: 0.0,
+        mission_time_s: steps as f64 * cfg.dt_s,
+        energy_j: 0.0,
+        energy_efficiency_pct: 100.0,
+        saturated_steps: 0,
+        min_clearance_m: f64::INFINITY,
+        collided: false,
+        hold_time_s: f64::NAN,
+        release_time_s: f64::NAN,
+        telemetry: Vec::with_capacity((steps / record_every + 2) as usize),
+    };
+    let (mut err_sum, mut err2_sum) = (0.0, 0.0);
+    let mut held = false;
+    let mut power_w = quad.power_w(&state.motor_rad_s);
+    for k in 0..=steps {
+        let t = k as f64 * cfg.dt_s;
+        match payload(t) {
+            PayloadEvent::Held if !held => {
+                held = true;
+                quad.set_payload(true);
+                r.hold_time_s = t;
+            }
+            PayloadEvent::Released if held => {
+                held = false;
+                quad.set_payload(false);
+                r.release_time_s = t;
+            }
+            _ => {}
+        }
+        let sp = reference.sample(t, &mut cursor);
+        let err = state.pos_world_m.distance(sp.pos_world_m);
+        err_sum += err;
+        err2_sum += err * err;
+        r.max_error_m = r.max_error_m.max(err);
+        if k % record_every == 0 {
+            r.telemetry.push(TelemetryRow {
+                t_s: t,
+                pos_m: state.pos_world_m,
+                ref_m: sp.pos_world_m,
+                mass_kg: quad.mass_properties().mass_kg,
+                euler_rad: state.euler_rad(),
+                motor_rad_s: state.motor_rad_s,
+                energy_j: r.energy_j,
+            });
+        }
+        if k == steps {
+            break;
+        }
+        let out = fc.step(&mut sensors, &quad, &state, &sp, cfg.dt_s);
+        r.saturated_steps += u64::from(out.saturated);
+        let next = quad.step_rk4(&state, &out.motor_rad_s, cfg.dt_s);
+        r.total_path_m += next.pos_world_m.distance(state.pos_world_m);
+        // Trapezoidal integration of Eq. 23.
+        let next_power_w = quad.power_w(&next.motor_rad_s);
+        r.energy_j += 0.5 * (power_w + next_power_w) * cfg.dt_s;
+        power_w = next_power_w;
+        state = next;
+    }
+    let n = (steps + 1) as f64;
+    r.mean_error_m = err_sum / n;
+    r.rmse_m = (err2_sum / n).sqrt();
+    let battery = params.energy.battery_energy_j;
+    r.energy_efficiency_pct = (battery - r.energy_j) / battery * 100.0;
+    r
+}

@@ -1,0 +1,10 @@
+//! Mission simulation: the timed reference and the closed-loop runner that
+//! measures a flight. Pure core: plain data in, plain data out.
+
+pub mod mission;
+pub mod reference;
+
+pub use mission::{
+    FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_reference,
+};
+pub use reference::{MissionReference, ReferenceParams};

@@ -1,0 +1,315 @@
+//! The time-parameterised reference the controller tracks.
+//!
+//! Geometry comes from [`crate::planning::path`] (the same curve the planner
+//! scores): a vertical climb from the take-off point to waypoint 1, the leg to
+//! the hold point, a hover pause (pick-up), the leg to the release point and a
+//! hover pause (release). Along each stop-to-stop leg the speed profile is the
+//! fastest one under three limits: the cruise speed, the tangential
+//! acceleration limit, and v^2 kappa <= the lateral acceleration limit in
+//! turns; it starts and ends at rest (forward/backward pass over the samples).
+//! Between two samples the tangential acceleration is constant, so position,
+//! velocity and acceleration are mutually consistent.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::control::Setpoint;
+use crate::error::{Error, Result};
+use crate::planning::path::{MISSION_WAYPOINTS, SampledLeg, mission_legs};
+
+/// Speed and timing limits of the reference.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceParams {
+    /// Cruise speed (m/s).
+    pub cruise_speed_m_s: f64,
+    /// Tangential acceleration limit (m/s^2).
+    pub max_accel_m_s2: f64,
+    /// Lateral (centripetal) acceleration limit in turns (m/s^2).
+    pub max_lateral_accel_m_s2: f64,
+    /// Hover time at the hold point, payload picked up at its start (s).
+    pub hold_pause_s: f64,
+    /// Hover time at the release point, payload released at its start (s).
+    pub release_pause_s: f64,
+}
+
+impl Default for ReferenceParams {
+    fn default() -> Self {
+        Self {
+            cruise_speed_m_s: 1.0,
+            max_accel_m_s2: 0.5,
+            max_lateral_accel_m_s2: 1.0,
+            hold_pause_s: 3.0,
+            release_pause_s: 3.0,
+        }
+    }
+}
+
+impl ReferenceParams {
+    /// Rejects non-positive speeds and accelerations and negative pauses, naming the field.
+    pub fn validate(&self) -> Result<()> {
+        for (f, v) in [
+            ("cruise_speed_m_s", self.cruise_speed_m_s),
+            ("max_accel_m_s2", self.max_accel_m_s2),
+            ("max_lateral_accel_m_s2", self.max_lateral_accel_m_s2),
+        ] {
+            if !(v.is_finite() && v > 0.0 && v <= 20.0) {
+                return Err(Error::invalid(f, format!("must be in (0, 20], got {v}")));
+            }
+        }
+        for (f, v) in [
+            ("hold_pause_s", self.hold_pause_s),
+            ("release_pause_s", self.release_pause_s),
+        ] {
+            if !(v.is_finite() && (0.0..=600.0).contains(&v)) {
+                return Err(Error::invalid(f, format!("must be in [0, 600] s, got {v}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A knot of the timed reference.
+#[derive(Clone, Copy, Debug)]
+struct Knot {
+    t_s: f64,
+    pos_m: DVec3,
+    tangent: DVec3,
+    curvature_per_m: DVec3,
+    speed_m_s: f64,
+    /// Tangential acceleration on the interval to the next knot (m/s^2).
+    accel_to_next_m_s2: f64,
+}
+
+/// The timed mission reference.
+#[derive(Clone, Debug)]
+pub struct MissionReference {
+    knots: Vec<Knot>,
+    hold_time_s: f64,
+    release_time_s: f64,
+}
+
+impl MissionReference {
+    /// Builds the reference from the take-off point and the nine waypoints.
+    pub fn new(
+        takeoff_m: DVec3,
+        waypoints_m: &[DVec3; MISSION_WAYPOINTS],
+        p: &ReferenceParams,
+    ) -> Result<Self> {
+        p.validate()?;
+        let climb = SampledLeg::through(&[takeoff_m, waypoints_m[0]]);
+        let [to_hold, to_release] = mission_legs(waypoints_m);
+        let mut knots = Vec::new();
+        push_leg(&mut knots, &climb, p);
+        push_leg(&mut knots, &to_hold, p);
+        let hold_time_s = knots.last().map_or(0.0, |k| k.t_s);
+        push_pause(&mut knots, p.hold_pause_s);
+        push_leg(&mut knots, &to_release, p);
+        let release_time_s = knots.last().map_or(0.0, |k| k.t_s);
+        push_pause(&mut knots, p.release_pause_s);
+        Ok(Self {
+            knots,
+            hold_time_s,
+            release_time_s,
+        })
+    }
+
+    /// Time at which the reference arrives at the hold point (s).
+    pub fn hold_time_s(&self) -> f64 {
+        self.hold_time_s
+    }
+
+    /// Time at which the reference arrives at the release point (s).
+    pub fn release_time_s(&self) -> f64 {
+        self.release_time_s
+    }
+
+    /// End of the reference, after the release pause (s).
+    pub fn duration_s(&self) -> f64 {
+        self.knots.last().map_or(0.0, |k| k.t_s)
+    }
+
+    /// The reference's knots as a polyline (climb included).
+    pub fn polyline_m(&self) -> Vec<DVec3> {
+        let mut out: Vec<DVec3> = Vec::with_capacity(self.knots.len());
+        for k in &self.knots {
+            if out.last() != Some(&k.pos_m) {
+                out.push(k.pos_m);
+            }
+        }
+        out
+    }
+
+    /// Position, velocity and acceleration at time `t_s` (clamped to the reference's span).
+    pub fn sample(&self, t_s: f64) -> Setpoint {
+        let mut cursor = 0;
+        self.sample_with_cursor(t_s, &mut cursor)
+    }
+
+    /// [`Self::sample`] for a caller that walks forward in time: `cursor` keeps
+    /// the last knot index, so a step costs O(1) instead of a binary search.
+    pub fn sample_with_cursor(&self, t_s: f64, cursor: &mut usize) -> Setpoint {
+        let n = self.knots.len();
+        if n == 0 {
+            return Setpoint::default();
+        }
+        let t = t_s.clamp(0.0, self.duration_s());
+        let last = n.saturating_sub(2);
+        let mut i = (*cursor).min(last);
+        if self.knots[i].t_s > t {
+            i = self
+                .knots
+                .partition_point(|k| k.t_s <= t)
+                .saturating_sub(1)
+                .min(last);
+        }
+        while i < last && self.knots[i + 1].t_s <= t {
+            i += 1;
+        }
+        *cursor = i;
+        let a = &self.knots[i];
+        let Some(b) = self.knots.get(i + 1) else {
+            return still(a.pos_m);
+        };
+        let tau = (t - a.t_s).max(0.0);
+        let ds_total = a.pos_m.distance(b.pos_m);
+        if ds_total < 1e-12 {
+            return still(a.pos_m);
+        }
+        let speed = (a.speed_m_s + a.accel_to_next_m_s2 * tau).max(0.0);
+        let s = (a.speed_m_s * tau + 0.5 * a.accel_to_next_m_s2 * tau * tau).clamp(0.0, ds_total);
+        let f = s / ds_total;
+        let tangent = a.tangent.lerp(b.tangent, f).normalize_or(a.tangent);
+        let curvature = a.curvature_per_m.lerp(b.curvature_per_m, f);
+        Setpoint {
+            pos_world_m: a.pos_m.lerp(b.pos_m, f),
+            vel_world_m_s: tangent * speed,
+            acc_world_m_s2: tangent * a.accel_to_next_m_s2 + curvature * speed * speed,
+            yaw_rad: 0.0,
+        }
+    }
+}
+
+fn still(pos_world_m: DVec3) -> Setpoint {
+    Setpoint {
+        pos_world_m,
+        ..Setpoint::default()
+    }
+}
+
+fn push_pause(knots: &mut Vec<Knot>, pause_s: f64) {
+    if let Some(last) = knots.last().copied() {
+        if pause_s > 0.0 {
+            knots.push(Knot {
+                t_s: last.t_s + pause_s,
+                ..last
+            });
+        }
+    }
+}
+
+/// Appends a stop-to-stop leg with its speed profile, continuing the clock.
+fn push_leg(knots: &mut Vec<Knot>, leg: &SampledLeg, p: &ReferenceParams) {
+    let samples = &leg.samples;
+    let n = samples.len();
+    if n < 2 {
+        return;
+    }
+    let ds: Vec<f64> = samples
+        .windows(2)
+        .map(|w| w[0].pos_m.distance(w[1].pos_m))
+        .collect();
+    let mut v: Vec<f64> = samples
+        .iter()
+        .map(|s| {
+            let k = s.curvature_per_m.length();
+            if k > 1e-9 {
+                p.cruise_speed_m_s
+                    .min((p.max_lateral_accel_m_s2 / k).sqrt())
+            } else {
+                p.cruise_speed_m_s
+            }
+        })
+        .collect();
+    v[0] = 0.0;
+    v[n - 1] = 0.0;
+    for i in 1..n {
+        v[i] = v[i].min((v[i - 1] * v[i - 1] + 2.0 * p.max_accel_m_s2 * ds[i - 1]).sqrt());
+    }
+    for i in (0..n - 1).rev() {
+        v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * p.max_accel_m_s2 * ds[i]).sqrt());
+    }
+    let mut t = knots.last().map_or(0.0, |k| k.t_s);
+    // The leg's first sample coincides with the previous leg's last knot: replace it.
+    if knots
+        .last()
+        .is_some_and(|k| k.pos_m.distance(samples[0].pos_m) < 1e-9)
+    {
+        knots.pop();
+    }
+    for i in 0..n {
+        let accel = if i + 1 < n && ds[i] > 0.0 {
+            (v[i + 1] * v[i + 1] - v[i] * v[i]) / (2.0 * ds[i])
+        } else {
+            0.0
+        };
+        knots.push(Knot {
+            t_s: t,
+            pos_m: samples[i].pos_m,
+            tangent: samples[i].tangent,
+            curvature_per_m: samples[i].curvature_per_m,
+            speed_m_s: v[i],
+            accel_to_next_m_s2: accel,
+        });
+        if i + 1 < n {
+            let vsum = v[i] + v[i + 1];
+            t += if vsum > 0.0 { 2.0 * ds[i] / vsum } else { 0.0 };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table2_hybrid() -> [DVec3; 9] {
+        let m = crate::planning::Map::builtin(1, 0.377).unwrap();
+        let w = &m.paper_result("hho-gwo").unwrap().waypoints_m;
+        std::array::from_fn(|i| w[i])
+    }
+
+    #[test]
+    fn reference_visits_the_stops_and_respects_limits() {
+        let p = ReferenceParams::default();
+        let wps = table2_hybrid();
+        let r = MissionReference::new(DVec3::ZERO, &wps, &p).unwrap();
+        assert!(r.sample(0.0).pos_world_m.length() < 1e-12);
+        assert!(r.sample(r.hold_time_s()).pos_world_m.distance(wps[4]) < 1e-9);
+        assert!(r.sample(r.release_time_s()).pos_world_m.distance(wps[8]) < 1e-9);
+        assert!(r.release_time_s() > r.hold_time_s() + p.hold_pause_s);
+        let mut t = 0.0;
+        while t < r.duration_s() {
+            let s = r.sample(t);
+            assert!(s.vel_world_m_s.length() <= p.cruise_speed_m_s + 1e-9);
+            let lateral = s.acc_world_m_s2
+                - s.vel_world_m_s.normalize_or_zero()
+                    * s.acc_world_m_s2.dot(s.vel_world_m_s.normalize_or_zero());
+            assert!(
+                lateral.length() <= p.max_lateral_accel_m_s2 * 1.3,
+                "t={t} lateral {}",
+                lateral.length()
+            );
+            t += 0.01;
+        }
+    }
+
+    #[test]
+    fn velocity_is_the_derivative_of_position() {
+        let r = MissionReference::new(DVec3::ZERO, &table2_hybrid(), &ReferenceParams::default())
+            .unwrap();
+        let h = 1e-4;
+        for t in [5.0, 20.0, 30.0, 45.0] {
+            let fd = (r.sample(t + h).pos_world_m - r.sample(t - h).pos_world_m) / (2.0 * h);
+            assert!((fd - r.sample(t).vel_world_m_s).length() < 0.05, "t={t}");
+        }
+    }
+}
