@@ -7,14 +7,12 @@
 //! - [`control`]: cascaded PID, mixer, sensors, Kalman filters.
 //! - [`planning`]: maps, the reference curve, exact clearance (parry3d).
 //! - [`sim`]: the timed reference and the mission runner with its figures.
-//! - [`math`]: the one place glam and nalgebra types meet.
 //!
 //! Conventions: SI units, suffixed in names (`_m`, `_s`, `_rad`, `_n`);
 //! world frame Z up; body frame x forward, y left, z up.
 
 pub mod control;
 pub mod error;
-pub mod math;
 pub mod model;
 pub mod planning;
 pub mod sim;

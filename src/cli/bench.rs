@@ -66,10 +66,7 @@ fn bench_flight(runs: usize) -> Result<()> {
     let steps = (first.mission_time_s / cfg.dt_s).round();
     let mut times = Vec::with_capacity(runs);
     for seed in 0..runs as u64 {
-        let cfg = FlightConfig {
-            seed,
-            ..cfg.clone()
-        };
+        let cfg = FlightConfig { seed, ..cfg.clone() };
         let t0 = Instant::now();
         let r = fly_mission(&vehicle, &map, &wps, &cfg)?;
         times.push(t0.elapsed().as_secs_f64() * 1e3);

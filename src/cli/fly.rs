@@ -1,6 +1,6 @@
 //! `quadplan fly`: fly nine waypoints on a map and report the mission figures.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use glam::DVec3;
@@ -20,7 +20,7 @@ pub struct FlyArgs {
     #[arg(long)]
     pub waypoints: Option<PathBuf>,
     /// Payload mass picked up at the hold point (kg).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub payload_kg: f64,
     /// Vehicle parameter file; default: the embedded assets/quadcopter.toml.
     #[arg(long)]
@@ -61,36 +61,26 @@ pub fn load_vehicle(path: Option<&PathBuf>, payload_kg: f64) -> Result<VehiclePa
         .with_context(|| format!("--payload-kg {payload_kg}"))
 }
 
-/// Loads a map, or a built-in one when `path` names `map1..3.toml` and the file is absent.
-pub fn load_map(path: &PathBuf, uav_radius_m: f64) -> Result<Map> {
-    if !path.exists() {
-        if let Some(n) = builtin_number(path) {
-            return Ok(Map::builtin(n, uav_radius_m)?);
-        }
+/// Loads a map file. `maps/map1.toml` .. `maps/map3.toml` fall back to the
+/// embedded copies when run outside the repository (a note goes to stderr).
+pub fn load_map(path: &Path, uav_radius_m: f64) -> Result<Map> {
+    let builtin = (1..=3).find(|n| path == Path::new(&format!("maps/map{n}.toml")));
+    if let Some(n) = builtin
+        && !path.exists()
+    {
+        eprintln!("note: {} not found here, using the embedded map {n}", path.display());
+        return Ok(Map::builtin(n, uav_radius_m)?);
     }
     Ok(Map::load(path, uav_radius_m)?)
 }
 
-fn builtin_number(path: &std::path::Path) -> Option<usize> {
-    match path.file_name()?.to_str()? {
-        "map1.toml" => Some(1),
-        "map2.toml" => Some(2),
-        "map3.toml" => Some(3),
-        _ => None,
-    }
-}
-
 /// Reads a JSON array of [x, y, z] points.
-pub fn read_waypoints(path: &PathBuf) -> Result<Vec<DVec3>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let value: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not valid JSON", path.display()))?;
+pub fn read_waypoints(path: &Path) -> Result<Vec<DVec3>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))?;
     let Some(rows) = value.as_array() else {
-        bail!(
-            "{}: expected a JSON array of [x, y, z] points",
-            path.display()
-        );
+        bail!("{}: expected a JSON array of [x, y, z] points", path.display());
     };
     rows.iter()
         .enumerate()
@@ -192,14 +182,8 @@ fn print_table(map: &Map, r: &FlightReport, uav_radius_m: f64) {
         map.name
     );
     let rows = [
-        (
-            "total path (m, climb included)",
-            format!("{:.2}", r.total_path_m),
-        ),
-        (
-            "mean tracking error, Eq. 52 (m)",
-            format!("{:.3}", r.mean_error_m),
-        ),
+        ("total path (m, climb included)", format!("{:.2}", r.total_path_m)),
+        ("mean tracking error, Eq. 52 (m)", format!("{:.3}", r.mean_error_m)),
         ("RMS tracking error (m)", format!("{:.3}", r.rmse_m)),
         ("max tracking error (m)", format!("{:.3}", r.max_error_m)),
         ("mission time (s)", format!("{:.2}", r.mission_time_s)),
@@ -212,10 +196,7 @@ fn print_table(map: &Map, r: &FlightReport, uav_radius_m: f64) {
         ("min clearance (m)", format!("{:.3}", r.min_clearance_m)),
         ("collided", r.collided.to_string()),
         ("payload held at (s)", format!("{:.2}", r.hold_time_s)),
-        (
-            "payload released at (s)",
-            format!("{:.2}", r.release_time_s),
-        ),
+        ("payload released at (s)", format!("{:.2}", r.release_time_s)),
     ];
     for (k, v) in rows {
         println!("  {k:<34} {v:>10}");

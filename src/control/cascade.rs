@@ -64,23 +64,25 @@ pub struct ControllerGains {
 
 impl Default for ControllerGains {
     fn default() -> Self {
-        let pid = |kp, ki, kd, i_limit, out_limit| PidGains {
+        let pid = |kp, ki, kd, i_limit, out_limit, i_zone| PidGains {
             kp,
             ki,
             kd,
             i_limit,
             out_limit,
+            i_zone,
         };
+        let all = f64::INFINITY;
         Self {
             // Natural frequency 2 rad/s, damping 0.9: well under the attitude loop's 8 rad/s.
-            pos_xy: pid(4.0, 0.4, 3.6, 1.5, 6.0),
+            pos_xy: pid(4.0, 0.4, 3.6, 1.5, 6.0, 0.3),
             // 5 rad/s, critically damped; Ki < Kp Kd keeps the third-order loop stable.
-            pos_z: pid(25.0, 15.0, 10.0, 5.0, 10.0),
-            att_rp: pid(8.0, 0.5, 0.0, 0.2, 4.0),
-            att_yaw: pid(3.0, 0.2, 0.0, 0.2, 1.5),
+            pos_z: pid(25.0, 15.0, 10.0, 5.0, 10.0, 0.3),
+            att_rp: pid(8.0, 0.5, 0.0, 0.2, 4.0, all),
+            att_yaw: pid(3.0, 0.2, 0.0, 0.2, 1.5, all),
             // 30 rad/s bandwidth, under the 50 rad/s motor lag.
-            rate_rp: pid(30.0, 10.0, 0.0, 10.0, 200.0),
-            rate_yaw: pid(10.0, 2.0, 0.0, 5.0, 20.0),
+            rate_rp: pid(30.0, 10.0, 0.0, 10.0, 200.0, all),
+            rate_yaw: pid(10.0, 2.0, 0.0, 5.0, 20.0, all),
             max_tilt_rad: 30f64.to_radians(),
             attitude_every: 4,
             position_every: 20,
@@ -111,12 +113,7 @@ pub struct FlightController {
 
 impl FlightController {
     /// A controller for `params`, its filters started at `start` (known at take-off).
-    pub fn new(
-        params: VehicleParams,
-        gains: ControllerGains,
-        sensors: &Sensors,
-        start: &VehicleState,
-    ) -> Self {
+    pub fn new(params: VehicleParams, gains: ControllerGains, sensors: &Sensors, start: &VehicleState) -> Self {
         let n = sensors.noise();
         let tuning = FilterTuning {
             pos_std_m: n.pos_std_m,
@@ -162,29 +159,25 @@ impl FlightController {
         dt_s: f64,
     ) -> MixOutput {
         let g = &self.gains;
-        let att_due = self.step % u64::from(g.attitude_every.max(1)) == 0;
-        let pos_due = self.step % u64::from(g.position_every.max(1)) == 0;
+        let att_due = self.step.is_multiple_of(u64::from(g.attitude_every.max(1)));
+        let pos_due = self.step.is_multiple_of(u64::from(g.position_every.max(1)));
         self.step += 1;
 
         // Estimation: rotation at 1 kHz; translation driven by the accelerometer
         // at 250 Hz and fixed by position at 50 Hz.
-        self.rotation
-            .predict(&self.tuning, self.ang_accel_cmd, dt_s);
+        self.rotation.predict(&self.tuning, self.ang_accel_cmd, dt_s);
         self.rotation.update_gyro(&self.tuning, sensors.gyro(truth));
         let dt_att = dt_s * f64::from(g.attitude_every.max(1));
         let dt_pos = dt_s * f64::from(g.position_every.max(1));
         if att_due {
-            self.rotation
-                .update_attitude(&self.tuning, sensors.attitude(truth));
+            self.rotation.update_attitude(&self.tuning, sensors.attitude(truth));
             let e = self.rotation.euler_rad();
             let world_from_body = glam::DQuat::from_euler(glam::EulerRot::ZYX, e.z, e.y, e.x);
-            let acc_world = world_from_body * sensors.accelerometer(quad, truth)
-                - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
+            let acc_world = world_from_body * sensors.accelerometer(quad, truth) - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
             self.translation.predict(&self.tuning, acc_world, dt_att);
         }
         if pos_due {
-            self.translation
-                .update_position(&self.tuning, sensors.position(truth));
+            self.translation.update_position(&self.tuning, sensors.position(truth));
         }
         let pos = self.translation.pos_world_m();
         let vel = self.translation.vel_world_m_s();
@@ -240,14 +233,7 @@ impl FlightController {
         self.euler_cmd_rad = DVec3::new(roll, pitch, sp.yaw_rad);
     }
 
-    fn attitude_altitude_loop(
-        &mut self,
-        sp: &Setpoint,
-        pos: DVec3,
-        vel: DVec3,
-        euler: DVec3,
-        dt: f64,
-    ) {
+    fn attitude_altitude_loop(&mut self, sp: &Setpoint, pos: DVec3, vel: DVec3, euler: DVec3, dt: f64) {
         let g = &self.gains;
         // Altitude (Eq. 12) with the nominal (empty) mass as feed-forward.
         let ez = sp.pos_world_m.z - pos.z;

@@ -15,6 +15,10 @@ pub struct PidGains {
     pub i_limit: f64,
     /// Bound on |output|.
     pub out_limit: f64,
+    /// The integrator runs only while |error| <= this (integral separation:
+    /// a large step is handled by P and D, so the integrator cannot wind up
+    /// during the transient and overshoot).
+    pub i_zone: f64,
 }
 
 /// State of one PID loop.
@@ -33,7 +37,7 @@ impl Pid {
     pub fn update(&mut self, g: &PidGains, error: f64, error_rate: f64, dt_s: f64) -> f64 {
         let unclamped = g.kp * error + g.ki * self.integral + g.kd * error_rate;
         let saturating = unclamped.abs() >= g.out_limit && unclamped.signum() == error.signum();
-        if !saturating && g.ki > 0.0 {
+        if !saturating && g.ki > 0.0 && error.abs() <= g.i_zone {
             let limit = g.i_limit / g.ki;
             self.integral = (self.integral + error * dt_s).clamp(-limit, limit);
         }
@@ -63,6 +67,7 @@ mod tests {
             kd: 0.0,
             i_limit: 2.0,
             out_limit: 10.0,
+            i_zone: f64::INFINITY,
         };
         let mut pid = Pid::default();
         for _ in 0..1000 {
@@ -79,10 +84,33 @@ mod tests {
             kd: 0.0,
             i_limit: 50.0,
             out_limit: 1.0,
+            i_zone: f64::INFINITY,
         };
         let mut pid = Pid::default();
         let out = pid.update(&g, 1.0, 0.0, 1.0);
         assert_eq!(out, 1.0);
         assert_eq!(pid.integral_term(&g), 0.0);
+    }
+}
+
+#[cfg(test)]
+mod zone_tests {
+    use super::*;
+
+    #[test]
+    fn integrator_waits_for_the_zone() {
+        let g = PidGains {
+            kp: 1.0,
+            ki: 1.0,
+            kd: 0.0,
+            i_limit: 10.0,
+            out_limit: 100.0,
+            i_zone: 0.5,
+        };
+        let mut pid = Pid::default();
+        pid.update(&g, 1.0, 0.0, 1.0);
+        assert_eq!(pid.integral_term(&g), 0.0);
+        pid.update(&g, 0.4, 0.0, 1.0);
+        assert!((pid.integral_term(&g) - 0.4).abs() < 1e-12);
     }
 }

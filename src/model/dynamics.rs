@@ -149,13 +149,10 @@ impl Quadcopter {
             0.0,
             -p.rotor.rotor_inertia_kg_m2 * net_rotor_speed_rad_s(&s.motor_rad_s),
         );
-        let rates_dot =
-            (wrench.torque_body_nm - w.cross(j * w) - w.cross(h_rotors)) * self.inv_inertia;
+        let rates_dot = (wrench.torque_body_nm - w.cross(j * w) - w.cross(h_rotors)) * self.inv_inertia;
         let quat_dot = s.world_from_body * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
 
-        let motor_dot = std::array::from_fn(|i| {
-            (motor_cmd_rad_s[i] - s.motor_rad_s[i]) * self.inv_motor_tau_per_s
-        });
+        let motor_dot = std::array::from_fn(|i| (motor_cmd_rad_s[i] - s.motor_rad_s[i]) * self.inv_motor_tau_per_s);
         StateRate {
             vel: s.vel_world_m_s,
             acc,
@@ -167,12 +164,7 @@ impl Quadcopter {
 
     /// Advances the state by `dt_s` with one classical Runge-Kutta 4 step, the
     /// motor commands held constant over the step (zero-order hold).
-    pub fn step_rk4(
-        &self,
-        s: &VehicleState,
-        motor_cmd_rad_s: &[f64; 4],
-        dt_s: f64,
-    ) -> VehicleState {
+    pub fn step_rk4(&self, s: &VehicleState, motor_cmd_rad_s: &[f64; 4], dt_s: f64) -> VehicleState {
         let w_max = self.params.rotor.max_speed_rad_s;
         let cmd = motor_cmd_rad_s.map(|w| w.clamp(0.0, w_max));
         let k1 = self.rate(s, &cmd);
@@ -183,11 +175,9 @@ impl Quadcopter {
         let mut next = *s;
         next.pos_world_m += (k1.vel + 2.0 * (k2.vel + k3.vel) + k4.vel) * h6;
         next.vel_world_m_s += (k1.acc + 2.0 * (k2.acc + k3.acc) + k4.acc) * h6;
-        next.world_from_body = (s.world_from_body
-            + (k1.quat_dot + (k2.quat_dot + k3.quat_dot) * 2.0 + k4.quat_dot) * h6)
-            .normalize();
-        next.rates_body_rad_s +=
-            (k1.rates_dot + 2.0 * (k2.rates_dot + k3.rates_dot) + k4.rates_dot) * h6;
+        next.world_from_body =
+            (s.world_from_body + (k1.quat_dot + (k2.quat_dot + k3.quat_dot) * 2.0 + k4.quat_dot) * h6).normalize();
+        next.rates_body_rad_s += (k1.rates_dot + 2.0 * (k2.rates_dot + k3.rates_dot) + k4.rates_dot) * h6;
         for i in 0..4 {
             let d = k1.motor_dot[i] + 2.0 * (k2.motor_dot[i] + k3.motor_dot[i]) + k4.motor_dot[i];
             next.motor_rad_s[i] = (s.motor_rad_s[i] + d * h6).clamp(0.0, w_max);
@@ -220,9 +210,7 @@ mod tests {
     #[test]
     fn hover_speed_balances_gravity() {
         let quad = Quadcopter::new(VehicleParams::default());
-        let w = quad
-            .params()
-            .hover_speed_rad_s(quad.mass_properties().mass_kg);
+        let w = quad.params().hover_speed_rad_s(quad.mass_properties().mass_kg);
         let mut s = VehicleState::at_rest(DVec3::new(0.0, 0.0, 10.0), w);
         for _ in 0..1000 {
             s = quad.step_rk4(&s, &[w; 4], 1e-3);

@@ -187,11 +187,7 @@ impl VehicleParams {
         let arm2 = m.arm_length_m.powi(2) * m.motor_kg;
         MassProperties {
             mass_kg: 4.0 * m.motor_kg + m.center_kg + payload,
-            inertia_kg_m2: DVec3::new(
-                sphere + 2.0 * arm2,
-                sphere + 2.0 * arm2,
-                sphere + 4.0 * arm2,
-            ),
+            inertia_kg_m2: DVec3::new(sphere + 2.0 * arm2, sphere + 2.0 * arm2, sphere + 4.0 * arm2),
         }
     }
 
@@ -236,10 +232,7 @@ fn positive(field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(
-            field,
-            format!("must be a finite number > 0, got {v}"),
-        ))
+        Err(Error::invalid(field, format!("must be a finite number > 0, got {v}")))
     }
 }
 
@@ -247,10 +240,7 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(
-            field,
-            format!("must be a finite number >= 0, got {v}"),
-        ))
+        Err(Error::invalid(field, format!("must be a finite number >= 0, got {v}")))
     }
 }
 
@@ -287,10 +277,7 @@ mod tests {
 
     #[test]
     fn heavy_payload_is_rejected() {
-        let err = VehicleParams::default()
-            .with_payload_kg(5.0)
-            .unwrap_err()
-            .to_string();
+        let err = VehicleParams::default().with_payload_kg(5.0).unwrap_err().to_string();
         assert!(err.contains("thrust-to-weight"), "{err}");
     }
 

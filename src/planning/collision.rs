@@ -56,11 +56,7 @@ mod tests {
             center_m: DVec3::new(5.0, 2.0, 0.0),
             radius_m: 1.0,
         };
-        let c = min_clearance_m(
-            &[DVec3::ZERO, DVec3::new(10.0, 0.0, 0.0)],
-            &[obstacle],
-            0.25,
-        );
+        let c = min_clearance_m(&[DVec3::ZERO, DVec3::new(10.0, 0.0, 0.0)], &[obstacle], 0.25);
         assert!((c - 0.75).abs() < 1e-12);
     }
 }

@@ -162,10 +162,7 @@ impl Map {
         if !b.min_m.cmplt(b.max_m).all() {
             return Err(Error::invalid(
                 "bounds",
-                format!(
-                    "min_m {:?} must be below max_m {:?} on every axis",
-                    b.min_m, b.max_m
-                ),
+                format!("min_m {:?} must be below max_m {:?} on every axis", b.min_m, b.max_m),
             ));
         }
         for (i, o) in self.obstacles.iter().enumerate() {
@@ -191,10 +188,7 @@ impl Map {
             if !b.contains(p) {
                 return Err(Error::invalid(
                     field,
-                    format!(
-                        "{p:?} lies outside the bounds {:?} .. {:?}",
-                        b.min_m, b.max_m
-                    ),
+                    format!("{p:?} lies outside the bounds {:?} .. {:?}", b.min_m, b.max_m),
                 ));
             }
             if let Some((i, o)) = self
@@ -247,9 +241,7 @@ mod tests {
 
     #[test]
     fn bad_radius_names_the_obstacle() {
-        let text = BUILTIN_MAPS[0]
-            .1
-            .replacen("radius_m = 2.0", "radius_m = -1.0", 1);
+        let text = BUILTIN_MAPS[0].1.replacen("radius_m = 2.0", "radius_m = -1.0", 1);
         let err = Map::from_toml(&text, R).unwrap_err().to_string();
         assert!(err.contains("obstacles[0].radius_m"), "{err}");
     }
@@ -259,17 +251,12 @@ mod tests {
         let mut m = Map::builtin(1, R).unwrap();
         m.obstacles[0].center_m = m.mission.hold_m + DVec3::new(0.0, 0.0, 2.2);
         let err = m.validate(R).unwrap_err().to_string();
-        assert!(
-            err.contains("mission.hold_m") && err.contains("obstacle 1"),
-            "{err}"
-        );
+        assert!(err.contains("mission.hold_m") && err.contains("obstacle 1"), "{err}");
     }
 
     #[test]
     fn syntax_error_has_a_line_number() {
-        let err = Map::parse("name = \"x\"\n[mission\n")
-            .unwrap_err()
-            .to_string();
+        let err = Map::parse("name = \"x\"\n[mission\n").unwrap_err().to_string();
         assert!(err.contains("line 2"), "{err}");
     }
 

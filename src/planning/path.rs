@@ -41,10 +41,7 @@ impl SampledLeg {
 
     /// Length of the sampled polyline (m).
     pub fn length_m(&self) -> f64 {
-        self.samples
-            .windows(2)
-            .map(|w| w[0].pos_m.distance(w[1].pos_m))
-            .sum()
+        self.samples.windows(2).map(|w| w[0].pos_m.distance(w[1].pos_m)).sum()
     }
 
     /// Sample positions.
@@ -82,14 +79,7 @@ pub fn spline_into(points: &[DVec3], per_segment: usize, visit: &mut impl FnMut(
         let last = if seg == n - 2 { per } else { per - 1 };
         for k in 0..=last {
             let tau = h[seg] * k as f64 / per as f64;
-            visit(cubic_sample(
-                pts[seg],
-                pts[seg + 1],
-                m[seg],
-                m[seg + 1],
-                h[seg],
-                tau,
-            ));
+            visit(cubic_sample(pts[seg], pts[seg + 1], m[seg], m[seg + 1], h[seg], tau));
         }
     }
 }
@@ -144,6 +134,27 @@ fn cubic_sample(p0: DVec3, p1: DVec3, m0: DVec3, m1: DVec3, h: f64, tau: f64) ->
     }
 }
 
+/// Number of waypoints of a mission: start, 3 free, hold, 3 free, release.
+pub const MISSION_WAYPOINTS: usize = 9;
+/// Index of the hold waypoint (waypoint 5).
+pub const HOLD_INDEX: usize = 4;
+
+/// The two planned legs of a mission: waypoint 1 to 5 (to the hold) and 5 to 9
+/// (to the release). The vehicle stops at the hold, so the curve may turn
+/// sharply there.
+pub fn mission_legs(waypoints_m: &[DVec3; MISSION_WAYPOINTS]) -> [SampledLeg; 2] {
+    [
+        SampledLeg::through(&waypoints_m[..=HOLD_INDEX]),
+        SampledLeg::through(&waypoints_m[HOLD_INDEX..]),
+    ]
+}
+
+/// The planned reference (waypoint 1 to 9) as one dense polyline.
+pub fn planned_polyline(waypoints_m: &[DVec3; MISSION_WAYPOINTS]) -> Vec<DVec3> {
+    let [a, b] = mission_legs(waypoints_m);
+    a.positions().chain(b.positions().skip(1)).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -173,11 +184,7 @@ mod tests {
     fn straight_line_has_zero_curvature() {
         let leg = SampledLeg::through(&[DVec3::ZERO, DVec3::new(0.0, 0.0, 15.0)]);
         assert!((leg.length_m() - 15.0).abs() < 1e-9);
-        assert!(
-            leg.samples
-                .iter()
-                .all(|s| s.curvature_per_m.length() < 1e-9)
-        );
+        assert!(leg.samples.iter().all(|s| s.curvature_per_m.length() < 1e-9));
     }
 
     #[test]
@@ -200,25 +207,4 @@ mod tests {
         let inward = -mid.pos_m.normalize();
         assert!(mid.curvature_per_m.normalize().dot(inward) > 0.99);
     }
-}
-
-/// Number of waypoints of a mission: start, 3 free, hold, 3 free, release.
-pub const MISSION_WAYPOINTS: usize = 9;
-/// Index of the hold waypoint (waypoint 5).
-pub const HOLD_INDEX: usize = 4;
-
-/// The two planned legs of a mission: waypoint 1 to 5 (to the hold) and 5 to 9
-/// (to the release). The vehicle stops at the hold, so the curve may turn
-/// sharply there.
-pub fn mission_legs(waypoints_m: &[DVec3; MISSION_WAYPOINTS]) -> [SampledLeg; 2] {
-    [
-        SampledLeg::through(&waypoints_m[..=HOLD_INDEX]),
-        SampledLeg::through(&waypoints_m[HOLD_INDEX..]),
-    ]
-}
-
-/// The planned reference (waypoint 1 to 9) as one dense polyline.
-pub fn planned_polyline(waypoints_m: &[DVec3; MISSION_WAYPOINTS]) -> Vec<DVec3> {
-    let [a, b] = mission_legs(waypoints_m);
-    a.positions().chain(b.positions().skip(1)).collect()
 }

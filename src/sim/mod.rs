@@ -4,7 +4,5 @@
 pub mod mission;
 pub mod reference;
 
-pub use mission::{
-    FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_reference,
-};
+pub use mission::{FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_reference};
 pub use reference::{MissionReference, ReferenceParams};

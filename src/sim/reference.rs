@@ -90,11 +90,7 @@ pub struct MissionReference {
 
 impl MissionReference {
     /// Builds the reference from the take-off point and the nine waypoints.
-    pub fn new(
-        takeoff_m: DVec3,
-        waypoints_m: &[DVec3; MISSION_WAYPOINTS],
-        p: &ReferenceParams,
-    ) -> Result<Self> {
+    pub fn new(takeoff_m: DVec3, waypoints_m: &[DVec3; MISSION_WAYPOINTS], p: &ReferenceParams) -> Result<Self> {
         p.validate()?;
         let climb = SampledLeg::through(&[takeoff_m, waypoints_m[0]]);
         let [to_hold, to_release] = mission_legs(waypoints_m);
@@ -156,11 +152,7 @@ impl MissionReference {
         let last = n.saturating_sub(2);
         let mut i = (*cursor).min(last);
         if self.knots[i].t_s > t {
-            i = self
-                .knots
-                .partition_point(|k| k.t_s <= t)
-                .saturating_sub(1)
-                .min(last);
+            i = self.knots.partition_point(|k| k.t_s <= t).saturating_sub(1).min(last);
         }
         while i < last && self.knots[i + 1].t_s <= t {
             i += 1;
@@ -197,13 +189,13 @@ fn still(pos_world_m: DVec3) -> Setpoint {
 }
 
 fn push_pause(knots: &mut Vec<Knot>, pause_s: f64) {
-    if let Some(last) = knots.last().copied() {
-        if pause_s > 0.0 {
-            knots.push(Knot {
-                t_s: last.t_s + pause_s,
-                ..last
-            });
-        }
+    if let Some(last) = knots.last().copied()
+        && pause_s > 0.0
+    {
+        knots.push(Knot {
+            t_s: last.t_s + pause_s,
+            ..last
+        });
     }
 }
 
@@ -214,17 +206,13 @@ fn push_leg(knots: &mut Vec<Knot>, leg: &SampledLeg, p: &ReferenceParams) {
     if n < 2 {
         return;
     }
-    let ds: Vec<f64> = samples
-        .windows(2)
-        .map(|w| w[0].pos_m.distance(w[1].pos_m))
-        .collect();
+    let ds: Vec<f64> = samples.windows(2).map(|w| w[0].pos_m.distance(w[1].pos_m)).collect();
     let mut v: Vec<f64> = samples
         .iter()
         .map(|s| {
             let k = s.curvature_per_m.length();
             if k > 1e-9 {
-                p.cruise_speed_m_s
-                    .min((p.max_lateral_accel_m_s2 / k).sqrt())
+                p.cruise_speed_m_s.min((p.max_lateral_accel_m_s2 / k).sqrt())
             } else {
                 p.cruise_speed_m_s
             }
@@ -240,10 +228,7 @@ fn push_leg(knots: &mut Vec<Knot>, leg: &SampledLeg, p: &ReferenceParams) {
     }
     let mut t = knots.last().map_or(0.0, |k| k.t_s);
     // The leg's first sample coincides with the previous leg's last knot: replace it.
-    if knots
-        .last()
-        .is_some_and(|k| k.pos_m.distance(samples[0].pos_m) < 1e-9)
-    {
+    if knots.last().is_some_and(|k| k.pos_m.distance(samples[0].pos_m) < 1e-9) {
         knots.pop();
     }
     for i in 0..n {
@@ -291,8 +276,7 @@ mod tests {
             let s = r.sample(t);
             assert!(s.vel_world_m_s.length() <= p.cruise_speed_m_s + 1e-9);
             let lateral = s.acc_world_m_s2
-                - s.vel_world_m_s.normalize_or_zero()
-                    * s.acc_world_m_s2.dot(s.vel_world_m_s.normalize_or_zero());
+                - s.vel_world_m_s.normalize_or_zero() * s.acc_world_m_s2.dot(s.vel_world_m_s.normalize_or_zero());
             assert!(
                 lateral.length() <= p.max_lateral_accel_m_s2 * 1.3,
                 "t={t} lateral {}",
@@ -304,8 +288,7 @@ mod tests {
 
     #[test]
     fn velocity_is_the_derivative_of_position() {
-        let r = MissionReference::new(DVec3::ZERO, &table2_hybrid(), &ReferenceParams::default())
-            .unwrap();
+        let r = MissionReference::new(DVec3::ZERO, &table2_hybrid(), &ReferenceParams::default()).unwrap();
         let h = 1e-4;
         for t in [5.0, 20.0, 30.0, 45.0] {
             let fd = (r.sample(t + h).pos_world_m - r.sample(t - h).pos_world_m) / (2.0 * h);
