@@ -5,6 +5,7 @@
 //! Module map (pure core, no GPU or UI dependencies):
 //! - [`model`]: airframe constants, 6-DOF dynamics (RK4), rotors, power.
 //! - [`control`]: cascaded PID, mixer, sensors, Kalman filters.
+//! - [`optim`]: PSO, GWO, HHO and the hybrid, generic and steppable.
 //! - [`planning`]: maps, the reference curve, exact clearance (parry3d).
 //! - [`sim`]: the timed reference and the mission runner with its figures.
 //!
@@ -14,6 +15,7 @@
 pub mod control;
 pub mod error;
 pub mod model;
+pub mod optim;
 pub mod planning;
 pub mod sim;
 

@@ -1,0 +1,136 @@
+//! The search space, the objective trait and the evaluation budget.
+//!
+//! Every algorithm spends objective evaluations through [`Evaluator`], which
+//! counts them, never exceeds the budget, maps NaN to +inf, and evaluates a
+//! batch in parallel (rayon) while keeping results in input order, so the
+//! outcome does not depend on the thread count.
+
+use rand::Rng;
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+
+/// Something to minimise. Implemented for every `Fn(&[f64]) -> f64 + Sync`.
+pub trait Objective: Sync {
+    /// The objective value at `x` (lower is better). NaN counts as +inf.
+    fn evaluate(&self, x: &[f64]) -> f64;
+}
+
+impl<F: Fn(&[f64]) -> f64 + Sync> Objective for F {
+    fn evaluate(&self, x: &[f64]) -> f64 {
+        self(x)
+    }
+}
+
+/// Box bounds of the decision vector.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SearchSpace {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl SearchSpace {
+    /// Bounds `lower[i] < upper[i]`, all finite, at least one dimension.
+    pub fn new(lower: Vec<f64>, upper: Vec<f64>) -> Result<Self> {
+        if lower.is_empty() || lower.len() != upper.len() {
+            return Err(Error::invalid(
+                "bounds",
+                format!(
+                    "need as many lower as upper bounds, at least one: got {} and {}",
+                    lower.len(),
+                    upper.len()
+                ),
+            ));
+        }
+        for (i, (lo, hi)) in lower.iter().zip(&upper).enumerate() {
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(Error::invalid(
+                    format!("bounds[{i}]"),
+                    format!("need finite lower < upper, got {lo} .. {hi}"),
+                ));
+            }
+        }
+        Ok(Self { lower, upper })
+    }
+
+    /// The same interval on every one of `dim` dimensions.
+    pub fn uniform(dim: usize, lower: f64, upper: f64) -> Result<Self> {
+        Self::new(vec![lower; dim], vec![upper; dim])
+    }
+
+    /// Number of dimensions.
+    pub fn dim(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// Lower bounds.
+    pub fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+
+    /// Upper bounds.
+    pub fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+
+    /// Clamps `x` into the box, component by component.
+    pub fn clamp(&self, x: &mut [f64]) {
+        for ((v, lo), hi) in x.iter_mut().zip(&self.lower).zip(&self.upper) {
+            *v = if v.is_nan() { 0.5 * (lo + hi) } else { v.clamp(*lo, *hi) };
+        }
+    }
+
+    /// A uniformly random point of the box.
+    pub fn sample(&self, rng: &mut impl Rng) -> Vec<f64> {
+        self.lower
+            .iter()
+            .zip(&self.upper)
+            .map(|(lo, hi)| lo + rng.random::<f64>() * (hi - lo))
+            .collect()
+    }
+}
+
+/// Counts and caps objective evaluations.
+pub struct Evaluator<'a, O: ?Sized> {
+    objective: &'a O,
+    budget: usize,
+    used: usize,
+    parallel: bool,
+}
+
+impl<'a, O: Objective + ?Sized> Evaluator<'a, O> {
+    /// An evaluator that allows `budget` evaluations.
+    pub fn new(objective: &'a O, budget: usize, parallel: bool) -> Self {
+        Self {
+            objective,
+            budget,
+            used: 0,
+            parallel,
+        }
+    }
+
+    /// Evaluations spent so far.
+    pub fn used(&self) -> usize {
+        self.used
+    }
+
+    /// Evaluations left.
+    pub fn remaining(&self) -> usize {
+        self.budget.saturating_sub(self.used)
+    }
+
+    /// Evaluates the first `min(xs.len(), remaining)` points, in order.
+    pub fn batch(&mut self, xs: &[Vec<f64>]) -> Vec<f64> {
+        let n = xs.len().min(self.remaining());
+        self.used += n;
+        let eval = |x: &Vec<f64>| {
+            let f = self.objective.evaluate(x);
+            if f.is_nan() { f64::INFINITY } else { f }
+        };
+        if self.parallel && n > 1 {
+            xs[..n].par_iter().map(eval).collect()
+        } else {
+            xs[..n].iter().map(eval).collect()
+        }
+    }
+}

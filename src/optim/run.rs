@@ -1,0 +1,360 @@
+//! The steppable run: configuration, initialisation, one iteration at a time.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::best::Best;
+use super::gwo::Gwo;
+use super::hho::Hho;
+use super::problem::{Evaluator, Objective, SearchSpace};
+use super::pso::{Pso, PsoParams};
+use super::state::{IterationRecord, Population, State};
+use crate::error::{Error, Result};
+
+/// The four optimisers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Algorithm {
+    /// Particle swarm optimisation.
+    Pso,
+    /// Grey wolf optimiser.
+    Gwo,
+    /// Harris hawks optimisation.
+    Hho,
+    /// HHO, then GWO from HHO's final population (the paper's Algorithm 4).
+    HhoGwo,
+}
+
+impl Algorithm {
+    /// All four, in the paper's order of presentation.
+    pub const ALL: [Algorithm; 4] = [Algorithm::Pso, Algorithm::Gwo, Algorithm::Hho, Algorithm::HhoGwo];
+
+    /// Short name: `pso`, `gwo`, `hho`, `hho-gwo`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Pso => "pso",
+            Algorithm::Gwo => "gwo",
+            Algorithm::Hho => "hho",
+            Algorithm::HhoGwo => "hho-gwo",
+        }
+    }
+}
+
+impl std::fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Algorithm::ALL
+            .into_iter()
+            .find(|a| a.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| {
+                Error::invalid(
+                    "algorithm",
+                    format!("unknown algorithm {s:?}; use pso, gwo, hho or hho-gwo"),
+                )
+            })
+    }
+}
+
+/// Most agents and iterations accepted (a run beyond this is a typo, not a study).
+pub const MAX_AGENTS: usize = 100_000;
+/// See [`MAX_AGENTS`].
+pub const MAX_ITERATIONS: usize = 1_000_000;
+
+/// How to run an optimiser.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OptimizerConfig {
+    /// Which algorithm.
+    pub algorithm: Algorithm,
+    /// Population size.
+    pub agents: usize,
+    /// Iterations of PSO or GWO. Every algorithm gets the same budget of
+    /// `agents * (iterations + 1)` objective evaluations (the initial population
+    /// included); HHO, whose dives cost extra evaluations, makes fewer iterations.
+    pub iterations: usize,
+    /// Seed of the run's random generator.
+    pub seed: u64,
+    /// Hybrid only: share of the budget spent by HHO before GWO takes over.
+    pub hho_share: f64,
+    /// PSO coefficients.
+    pub pso: PsoParams,
+    /// Evaluate each population in parallel (results do not depend on it).
+    pub parallel: bool,
+}
+
+impl OptimizerConfig {
+    /// Defaults: 30 agents, 500 iterations, seed 1, hybrid share 0.5, parallel.
+    pub fn new(algorithm: Algorithm) -> Self {
+        Self {
+            algorithm,
+            agents: 30,
+            iterations: 500,
+            seed: 1,
+            hho_share: 0.5,
+            pso: PsoParams::default(),
+            parallel: true,
+        }
+    }
+
+    /// Sets the population size.
+    pub fn agents(mut self, agents: usize) -> Self {
+        self.agents = agents;
+        self
+    }
+
+    /// Sets the iteration count (and so the budget).
+    pub fn iterations(mut self, iterations: usize) -> Self {
+        self.iterations = iterations;
+        self
+    }
+
+    /// Sets the seed.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// Total objective evaluations allowed.
+    pub fn budget(&self) -> usize {
+        self.agents.saturating_mul(self.iterations.saturating_add(1))
+    }
+
+    /// Rejects zero or absurd sizes and a hybrid share outside (0, 1).
+    pub fn validate(&self) -> Result<()> {
+        if !(2..=MAX_AGENTS).contains(&self.agents) {
+            return Err(Error::invalid(
+                "agents",
+                format!("need 2..={MAX_AGENTS} agents, got {}", self.agents),
+            ));
+        }
+        if !(1..=MAX_ITERATIONS).contains(&self.iterations) {
+            return Err(Error::invalid(
+                "iterations",
+                format!("need 1..={MAX_ITERATIONS} iterations, got {}", self.iterations),
+            ));
+        }
+        if !(self.hho_share > 0.0 && self.hho_share < 1.0) {
+            return Err(Error::invalid(
+                "hho_share",
+                format!("must be in (0, 1), got {}", self.hho_share),
+            ));
+        }
+        let p = &self.pso;
+        if ![p.w_start, p.w_end, p.c1, p.c2, p.v_max_fraction]
+            .iter()
+            .all(|v| v.is_finite() && *v >= 0.0)
+            || p.v_max_fraction == 0.0
+        {
+            return Err(Error::invalid(
+                "pso",
+                "coefficients must be finite and >= 0, v_max_fraction > 0",
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Engine {
+    Pso(Pso),
+    Gwo(Gwo),
+    Hho(Hho),
+}
+
+/// A run in progress: call [`Run::step`] until it returns false, reading
+/// [`Run::state`] in between (to draw the swarm, for instance).
+pub struct Run<'a, O: Objective + ?Sized> {
+    config: OptimizerConfig,
+    space: SearchSpace,
+    eval: Evaluator<'a, O>,
+    rng: ChaCha8Rng,
+    engine: Engine,
+    best: Best,
+    state: State,
+    phase_start: usize,
+    phase_end: usize,
+}
+
+impl<'a, O: Objective + ?Sized> Run<'a, O> {
+    /// Validates the configuration, draws (or takes) the initial population and evaluates it.
+    ///
+    /// `initial` warm-starts the run: its points (clamped into the box) are used
+    /// first, the rest of the population is drawn at random; extra points are ignored.
+    pub fn new(
+        objective: &'a O,
+        space: SearchSpace,
+        config: OptimizerConfig,
+        initial: Option<&[Vec<f64>]>,
+    ) -> Result<Self> {
+        config.validate()?;
+        let dim = space.dim();
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let mut positions = Vec::with_capacity(config.agents);
+        for (k, x) in initial.unwrap_or(&[]).iter().take(config.agents).enumerate() {
+            if x.len() != dim || !x.iter().all(|v| v.is_finite()) {
+                return Err(Error::invalid(
+                    format!("initial[{k}]"),
+                    format!("need {dim} finite numbers, got {} values", x.len()),
+                ));
+            }
+            let mut x = x.clone();
+            space.clamp(&mut x);
+            positions.push(x);
+        }
+        while positions.len() < config.agents {
+            positions.push(space.sample(&mut rng));
+        }
+        let mut eval = Evaluator::new(objective, config.budget(), config.parallel);
+        let fitness = eval.batch(&positions);
+        let population = Population { positions, fitness };
+        let mut best = Best::none(dim);
+        for (x, f) in population.positions.iter().zip(&population.fitness) {
+            best.consider(x, *f);
+        }
+        let (engine, phase_end) = match config.algorithm {
+            Algorithm::Pso => (Engine::Pso(Pso::new(config.pso, &population)), config.budget()),
+            Algorithm::Gwo => (Engine::Gwo(Gwo::new(&population, &best)), config.budget()),
+            Algorithm::Hho => (Engine::Hho(Hho), config.budget()),
+            Algorithm::HhoGwo => (Engine::Hho(Hho), hybrid_switch(&config)),
+        };
+        let leaders = leaders_of(&engine, &best);
+        let state = State {
+            iteration: 0,
+            evaluations: eval.used(),
+            budget: config.budget(),
+            population,
+            leaders,
+            phase: phase_name(&engine),
+            best_position: best.position.clone(),
+            best_fitness: best.fitness,
+            history: vec![IterationRecord {
+                iteration: 0,
+                evaluations: eval.used(),
+                best_fitness: best.fitness,
+            }],
+        };
+        Ok(Self {
+            phase_start: eval.used(),
+            phase_end,
+            config,
+            space,
+            eval,
+            rng,
+            engine,
+            best,
+            state,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &OptimizerConfig {
+        &self.config
+    }
+
+    /// The observable state after the last iteration.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// True once the budget is spent.
+    pub fn is_done(&self) -> bool {
+        self.eval.remaining() == 0
+    }
+
+    /// Runs one iteration; false (and nothing done) once the budget is spent.
+    pub fn step(&mut self) -> bool {
+        if self.is_done() {
+            return false;
+        }
+        // The hybrid hands HHO's final population to GWO once HHO's share is spent.
+        if self.config.algorithm == Algorithm::HhoGwo
+            && matches!(self.engine, Engine::Hho(_))
+            && self.eval.used() >= self.phase_end
+        {
+            self.engine = Engine::Gwo(Gwo::new(&self.state.population, &self.best));
+            self.phase_start = self.eval.used();
+            self.phase_end = self.config.budget();
+        }
+        let span = self.phase_end.saturating_sub(self.phase_start).max(1);
+        let progress = (self.eval.used() - self.phase_start) as f64 / span as f64;
+        let pop = &mut self.state.population;
+        match &mut self.engine {
+            Engine::Pso(e) => e.step(
+                &self.space,
+                pop,
+                &mut self.best,
+                &mut self.eval,
+                &mut self.rng,
+                progress,
+            ),
+            Engine::Gwo(e) => e.step(
+                &self.space,
+                pop,
+                &mut self.best,
+                &mut self.eval,
+                &mut self.rng,
+                progress,
+            ),
+            Engine::Hho(e) => e.step(
+                &self.space,
+                pop,
+                &mut self.best,
+                &mut self.eval,
+                &mut self.rng,
+                progress,
+            ),
+        }
+        let s = &mut self.state;
+        s.iteration += 1;
+        s.evaluations = self.eval.used();
+        s.leaders = leaders_of(&self.engine, &self.best);
+        s.phase = phase_name(&self.engine);
+        s.best_position.clone_from(&self.best.position);
+        s.best_fitness = self.best.fitness;
+        s.history.push(IterationRecord {
+            iteration: s.iteration,
+            evaluations: s.evaluations,
+            best_fitness: s.best_fitness,
+        });
+        true
+    }
+
+    /// Runs to the end of the budget, calling `observe` after every iteration.
+    pub fn run_observed(mut self, mut observe: impl FnMut(&State)) -> State {
+        while self.step() {
+            observe(&self.state);
+        }
+        self.state
+    }
+
+    /// Runs to the end of the budget.
+    pub fn run(self) -> State {
+        self.run_observed(|_| {})
+    }
+}
+
+/// Evaluation count at which the hybrid switches from HHO to GWO.
+fn hybrid_switch(config: &OptimizerConfig) -> usize {
+    let b = config.budget();
+    ((b as f64 * config.hho_share).round() as usize).clamp(config.agents, b)
+}
+
+fn leaders_of(engine: &Engine, best: &Best) -> super::state::Leaders {
+    match engine {
+        Engine::Pso(e) => e.leaders(best),
+        Engine::Gwo(e) => e.leaders(),
+        Engine::Hho(e) => e.leaders(best),
+    }
+}
+
+fn phase_name(engine: &Engine) -> &'static str {
+    match engine {
+        Engine::Pso(_) => "pso",
+        Engine::Gwo(_) => "gwo",
+        Engine::Hho(_) => "hho",
+    }
+}

@@ -1,0 +1,195 @@
+//! The optimisers on standard 30-dimensional test functions with known optima,
+//! at 30 agents x 500 iterations (15 030 evaluations each, the same for all four).
+//!
+//! Bounds are on the median of three seeds and are set from the literature's
+//! 30-D results at the same population and iteration count:
+//! GWO: Mirjalili et al. 2014, Table 2 (F1 sphere 6.6e-28, F5 Rosenbrock 26.8,
+//! F9 Rastrigin 0.31 +- 47, F10 Ackley 1.1e-13, F11 Griewank 0.0045);
+//! HHO: Heidari et al. 2019, Table 3 (3.95e-97, 1.3e-2, 0, 8.9e-16, 0);
+//! PSO: the GWO paper's PSO column (1.4e-4, 96.7, 46.7, 0.28, 0.0092).
+//! Each bound leaves room of about one or two orders of magnitude (or two
+//! standard deviations) above the published mean, because HHO gets fewer
+//! iterations here (its dives count against the shared budget) and PSO's
+//! coefficients differ; a broken update rule misses them by far more.
+
+use quadplan::optim::{Algorithm, OptimizerConfig, Run, SearchSpace, State, minimize};
+use std::f64::consts::{E, PI};
+
+fn sphere(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum()
+}
+fn rosenbrock(x: &[f64]) -> f64 {
+    x.windows(2)
+        .map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (w[0] - 1.0).powi(2))
+        .sum()
+}
+fn rastrigin(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v - 10.0 * (2.0 * PI * v).cos() + 10.0).sum()
+}
+fn ackley(x: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let s1: f64 = x.iter().map(|v| v * v).sum();
+    let s2: f64 = x.iter().map(|v| (2.0 * PI * v).cos()).sum();
+    -20.0 * (-0.2 * (s1 / n).sqrt()).exp() - (s2 / n).exp() + 20.0 + E
+}
+fn griewank(x: &[f64]) -> f64 {
+    let s: f64 = x.iter().map(|v| v * v).sum::<f64>() / 4000.0;
+    let p: f64 = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (v / ((i + 1) as f64).sqrt()).cos())
+        .product();
+    s - p + 1.0
+}
+
+type TestFn = fn(&[f64]) -> f64;
+
+/// (name, function, half-width of the box, bounds for PSO, GWO, HHO, HHO-GWO)
+const CASES: [(&str, TestFn, f64, [f64; 4]); 5] = [
+    ("sphere", sphere, 100.0, [0.1, 1e-25, 1e-60, 1e-40]),
+    ("rosenbrock", rosenbrock, 30.0, [200.0, 29.0, 0.5, 1.0]),
+    ("rastrigin", rastrigin, 5.12, [100.0, 25.0, 1e-10, 1e-10]),
+    ("ackley", ackley, 32.0, [3.0, 1e-12, 1e-14, 1e-14]),
+    ("griewank", griewank, 600.0, [0.2, 0.05, 1e-12, 1e-12]),
+];
+
+fn median_of_three(f: TestFn, half: f64, algo: Algorithm) -> f64 {
+    let mut v: Vec<f64> = (1..=3)
+        .map(|seed| {
+            let space = SearchSpace::uniform(30, -half, half).unwrap();
+            let s = minimize(&f, space, OptimizerConfig::new(algo).seed(seed)).unwrap();
+            assert_eq!(s.evaluations, 30 * 501, "{algo}: equal budgets");
+            s.best_fitness
+        })
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v[1]
+}
+
+#[test]
+fn every_algorithm_reaches_its_bound_on_every_function() {
+    let mut failures = Vec::new();
+    for (name, f, half, bounds) in CASES {
+        for (algo, bound) in Algorithm::ALL.into_iter().zip(bounds) {
+            let got = median_of_three(f, half, algo);
+            println!("{name:<10} {algo:<8} median {got:.3e} (bound {bound:.0e})");
+            if !(got < bound) {
+                failures.push(format!("{name} {algo}: {got:e} >= {bound:e}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+fn run_in_pool(threads: usize, algo: Algorithm) -> State {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        let space = SearchSpace::uniform(10, -5.12, 5.12).unwrap();
+        minimize(
+            &rastrigin,
+            space,
+            OptimizerConfig::new(algo).agents(20).iterations(100).seed(42),
+        )
+        .unwrap()
+    })
+}
+
+#[test]
+fn same_seed_is_bit_identical_on_one_and_two_threads() {
+    for algo in Algorithm::ALL {
+        let a = run_in_pool(1, algo);
+        let b = run_in_pool(2, algo);
+        assert_eq!(a, b, "{algo}");
+        let c = {
+            let space = SearchSpace::uniform(10, -5.12, 5.12).unwrap();
+            let mut cfg = OptimizerConfig::new(algo).agents(20).iterations(100).seed(43);
+            cfg.parallel = false;
+            minimize(&rastrigin, space, cfg).unwrap()
+        };
+        assert_ne!(a.best_position, c.best_position, "{algo}: another seed, another run");
+    }
+}
+
+#[test]
+fn hybrid_hands_hho_population_to_gwo_once_at_its_share() {
+    let space = SearchSpace::uniform(30, -100.0, 100.0).unwrap();
+    let cfg = OptimizerConfig::new(Algorithm::HhoGwo).agents(30).iterations(100);
+    let budget = cfg.budget();
+    let mut run = Run::new(&sphere, space, cfg, None).unwrap();
+    let mut phases = vec![run.state().phase];
+    let mut before_switch = None;
+    loop {
+        let prev = run.state().clone();
+        if !run.step() {
+            break;
+        }
+        if prev.phase == "hho" && run.state().phase == "gwo" {
+            before_switch = Some(prev);
+        }
+        if phases.last() != Some(&run.state().phase) {
+            phases.push(run.state().phase);
+        }
+    }
+    assert_eq!(phases, ["hho", "gwo"]);
+    let prev = before_switch.unwrap();
+    // HHO stopped once it had spent its half (one HHO iteration costs at most 2 x 30).
+    assert!(
+        prev.evaluations >= budget / 2 && prev.evaluations < budget / 2 + 60,
+        "{}",
+        prev.evaluations
+    );
+    // GWO started from HHO's best: the best value never got worse across the hand-off.
+    let h = &run.state().history;
+    assert!(h.windows(2).all(|w| w[1].best_fitness <= w[0].best_fitness));
+    assert_eq!(run.state().evaluations, budget);
+}
+
+#[test]
+fn warm_start_uses_the_given_population() {
+    let space = SearchSpace::uniform(3, -1.0, 1.0).unwrap();
+    let initial = vec![vec![0.5, 0.5, 0.5], vec![2.0, -2.0, 0.0]];
+    let run = Run::new(
+        &sphere,
+        space,
+        OptimizerConfig::new(Algorithm::Gwo).agents(5),
+        Some(&initial),
+    )
+    .unwrap();
+    let pop = &run.state().population;
+    assert_eq!(pop.positions[0], vec![0.5, 0.5, 0.5]);
+    assert_eq!(pop.positions[1], vec![1.0, -1.0, 0.0], "clamped into the box");
+    assert_eq!(pop.len(), 5);
+    assert!((pop.fitness[0] - 0.75).abs() < 1e-12);
+}
+
+#[test]
+fn bad_configurations_are_named_errors() {
+    let space = SearchSpace::uniform(3, -1.0, 1.0).unwrap();
+    let err = minimize(&sphere, space.clone(), OptimizerConfig::new(Algorithm::Pso).agents(0)).unwrap_err();
+    assert!(err.to_string().contains("agents"), "{err}");
+    let err = minimize(
+        &sphere,
+        space.clone(),
+        OptimizerConfig::new(Algorithm::Pso).iterations(0),
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("iterations"), "{err}");
+    assert!(SearchSpace::new(vec![1.0], vec![0.0]).is_err());
+    assert!(SearchSpace::new(vec![f64::NAN], vec![0.0]).is_err());
+    assert!(
+        "foo"
+            .parse::<Algorithm>()
+            .unwrap_err()
+            .to_string()
+            .contains("unknown algorithm")
+    );
+    // An objective that returns NaN does not poison the run.
+    let nan = |_: &[f64]| f64::NAN;
+    let s = minimize(
+        &nan,
+        space,
+        OptimizerConfig::new(Algorithm::Hho).agents(4).iterations(3),
+    )
+    .unwrap();
+    assert_eq!(s.best_fitness, f64::INFINITY);
+}
