@@ -73,7 +73,7 @@ fn every_algorithm_reaches_its_bound_on_every_function() {
         for (algo, bound) in Algorithm::ALL.into_iter().zip(bounds) {
             let got = median_of_three(f, half, algo);
             println!("{name:<10} {algo:<8} median {got:.3e} (bound {bound:.0e})");
-            if !(got < bound) {
+            if got.is_nan() || got >= bound {
                 failures.push(format!("{name} {algo}: {got:e} >= {bound:e}"));
             }
         }
