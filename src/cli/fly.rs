@@ -17,8 +17,20 @@ pub struct FlyArgs {
     #[arg(long, default_value = "maps/map1.toml")]
     pub map: PathBuf,
     /// JSON file with 9 [x, y, z] waypoints; default: the paper's hybrid waypoints stored in the map.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "algo")]
     pub waypoints: Option<PathBuf>,
+    /// Plan first with this optimiser (pso, gwo, hho, hho-gwo), then fly the plan.
+    #[arg(long, value_parser = super::plan::parse_algorithm)]
+    pub algo: Option<quadplan::optim::Algorithm>,
+    /// Optimiser seed (with --algo).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Population size (with --algo).
+    #[arg(long, default_value_t = 30)]
+    pub agents: usize,
+    /// Iterations (with --algo).
+    #[arg(long, default_value_t = 500)]
+    pub iters: usize,
     /// Payload mass picked up at the hold point (kg).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub payload_kg: f64,
@@ -42,6 +54,10 @@ impl FlyArgs {
         Self {
             map: PathBuf::from("maps/map1.toml"),
             waypoints: None,
+            algo: None,
+            seed: 1,
+            agents: 30,
+            iters: 500,
             payload_kg: 1.0,
             vehicle: None,
             noise_seed: 1,
@@ -143,9 +159,29 @@ pub fn write_json(target: &str, value: &serde_json::Value) -> Result<()> {
 pub fn run(args: &FlyArgs) -> Result<()> {
     let vehicle = load_vehicle(args.vehicle.as_ref(), args.payload_kg)?;
     let map = load_map(&args.map, vehicle.uav_radius_m())?;
-    let waypoints = match &args.waypoints {
-        Some(path) => read_waypoints(path)?,
-        None => map
+    let mut plan_value = None;
+    let waypoints = match (&args.waypoints, args.algo) {
+        (_, Some(algo)) => {
+            let opts = super::plan::PlanOptions {
+                algo,
+                seed: args.seed,
+                agents: args.agents,
+                iters: args.iters,
+                hho_share: 0.5,
+            };
+            let problem = super::plan::problem_for(map.clone(), &vehicle)?;
+            let (out, ms) = super::plan::timed_plan(&problem, opts.config())?;
+            plan_value = Some(super::plan::plan_json(
+                &args.map.display().to_string(),
+                &opts,
+                &problem,
+                &out,
+                ms,
+            ));
+            out.summary.waypoints_m.to_vec()
+        }
+        (Some(path), None) => read_waypoints(path)?,
+        (None, None) => map
             .paper_result("hho-gwo")
             .map(|p| p.waypoints_m.clone())
             .with_context(|| {
@@ -163,15 +199,30 @@ pub fn run(args: &FlyArgs) -> Result<()> {
         cfg.noise = quadplan::control::SensorNoise::NONE;
     }
     let report = fly_mission(&vehicle, &map, &waypoints, &cfg)?;
-    let value = json!({
+    let mut value = json!({
         "uav_radius_m": vehicle.uav_radius_m(),
         "payload_kg": vehicle.mass.payload_kg,
         "waypoints": waypoints.iter().map(|w| w.to_array()).collect::<Vec<_>>(),
         "flight": flight_json(&report),
     });
+    if let Some(p) = plan_value {
+        value["plan"] = p;
+    }
     match &args.json {
         Some(target) => write_json(target, &value)?,
-        None => print_table(&map, &report, vehicle.uav_radius_m()),
+        None => {
+            if let Some(p) = &value.get("plan") {
+                println!(
+                    "planned with {} seed {}: {:.3} m, min clearance {:.3} m, collision-free {}",
+                    p["algo"],
+                    p["seed"],
+                    p["path_length_m"].as_f64().unwrap_or(f64::NAN),
+                    p["min_clearance_m"].as_f64().unwrap_or(f64::NAN),
+                    p["collision_free"]
+                );
+            }
+            print_table(&map, &report, vehicle.uav_radius_m())
+        }
     }
     Ok(())
 }

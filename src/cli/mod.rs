@@ -1,10 +1,12 @@
-//! Headless commands: `fly` and `bench` (more arrive with the planner).
+//! Headless commands: `fly`, `plan`, `reproduce` and `bench`.
 //!
 //! The binary edge: parses arguments with clap, loads files, calls the pure
 //! core, prints JSON or a table. Errors are `anyhow` with the file or field named.
 
 pub mod bench;
 pub mod fly;
+pub mod plan;
+pub mod reproduce;
 
 use clap::{Parser, Subcommand};
 
@@ -22,7 +24,11 @@ pub struct Cli {
 pub enum Command {
     /// Fly the mission through given waypoints and print the figures.
     Fly(fly::FlyArgs),
-    /// Print benchmark figures (medians) for the flight core.
+    /// Plan a path with one optimiser and print it.
+    Plan(plan::PlanArgs),
+    /// Plan and fly every map x algorithm x seed, with statistics and the paper's figures.
+    Reproduce(reproduce::ReproduceArgs),
+    /// Print benchmark figures (medians).
     Bench(bench::BenchArgs),
 }
 
@@ -30,6 +36,8 @@ pub enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Fly(args)) => fly::run(&args),
+        Some(Command::Plan(args)) => plan::run(&args),
+        Some(Command::Reproduce(args)) => reproduce::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         None => fly::run(&fly::FlyArgs::default_demo()),
     }

@@ -14,6 +14,7 @@
 use glam::{DQuat, DVec3};
 
 use super::params::{GRAVITY_M_S2, MassProperties, VehicleParams};
+use super::power::PowerModel;
 use super::rotors::{net_rotor_speed_rad_s, wrench_from_speeds};
 
 /// Full simulated state of the vehicle.
@@ -74,7 +75,7 @@ struct StateRate {
 pub struct Quadcopter {
     params: VehicleParams,
     mass: MassProperties,
-    power_coeff_w_s3: f64,
+    power: PowerModel,
     // Reciprocals used in the derivative, evaluated 4000 times per simulated second.
     inv_mass_per_kg: f64,
     inv_inertia: DVec3,
@@ -84,14 +85,13 @@ pub struct Quadcopter {
 impl Quadcopter {
     /// A vehicle without payload.
     pub fn new(params: VehicleParams) -> Self {
-        let power_coeff_w_s3 = params.power_coeff_w_s3();
         let mut quad = Self {
+            power: PowerModel::new(&params),
             mass: params.mass_properties(false),
             inv_mass_per_kg: 0.0,
             inv_inertia: DVec3::ZERO,
             inv_motor_tau_per_s: 1.0 / params.rotor.motor_time_constant_s,
             params,
-            power_coeff_w_s3,
         };
         quad.set_payload(false);
         quad
@@ -116,7 +116,7 @@ impl Quadcopter {
 
     /// Total electrical power at the given motor speeds (Eq. 21), W.
     pub fn power_w(&self, motor_rad_s: &[f64; 4]) -> f64 {
-        self.power_coeff_w_s3 * motor_rad_s.iter().map(|w| w * w * w).sum::<f64>()
+        self.power.motors_w(motor_rad_s)
     }
 
     /// What an ideal accelerometer reads: non-gravitational acceleration

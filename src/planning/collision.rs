@@ -34,6 +34,21 @@ pub fn distance_to_polyline_m(polyline: &[DVec3], point: DVec3) -> f64 {
     }
 }
 
+/// How deep the segment `a`-`b` reaches into `obstacle` inflated by `inflate_m`:
+/// max(radius + inflate - distance(segment, centre), 0) (m). Cheap when far:
+/// the segment lies within `half_len_m` of its midpoint, so a centre farther
+/// than that plus the inflated radius from the midpoint cannot be reached.
+pub fn segment_penetration_m(a: DVec3, b: DVec3, half_len_m: f64, obstacle: &Obstacle, inflate_m: f64) -> f64 {
+    let reach = obstacle.radius_m + inflate_m;
+    let mid = 0.5 * (a + b);
+    let far = reach + half_len_m;
+    if mid.distance_squared(obstacle.center_m) >= far * far {
+        return 0.0;
+    }
+    let d = Segment::new(a, b).distance_to_local_point(obstacle.center_m, true);
+    (reach - d).max(0.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -48,6 +63,23 @@ mod tests {
         let path = [DVec3::ZERO, DVec3::new(10.0, 0.0, 0.0)];
         let c = min_clearance_m(&path, &[obstacle], 0.3);
         assert!((c - (-0.8)).abs() < 1e-12, "{c}");
+    }
+
+    #[test]
+    fn penetration_agrees_with_clearance() {
+        let o = Obstacle {
+            center_m: DVec3::new(5.0, 0.5, 0.0),
+            radius_m: 1.0,
+        };
+        let (a, b) = (DVec3::ZERO, DVec3::new(10.0, 0.0, 0.0));
+        let p = segment_penetration_m(a, b, 5.0, &o, 0.3);
+        assert!((p - 0.8).abs() < 1e-12);
+        assert!((min_clearance_m(&[a, b], &[o], 0.3) + p).abs() < 1e-12);
+        let far = Obstacle {
+            center_m: DVec3::new(5.0, 9.0, 0.0),
+            radius_m: 1.0,
+        };
+        assert_eq!(segment_penetration_m(a, b, 5.0, &far, 0.3), 0.0);
     }
 
     #[test]

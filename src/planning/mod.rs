@@ -1,7 +1,12 @@
-//! Planning geometry: maps, the reference curve through waypoints, exact collision checks.
+//! Planning: maps, the reference curve through waypoints, exact collision
+//! checks, the paper's objective and the planner that runs an optimiser on it.
 
 pub mod collision;
 pub mod map;
+pub mod objective;
 pub mod path;
+pub mod planner;
 
 pub use map::{Bounds, Map, MissionPoints, Obstacle};
+pub use objective::{CostTerms, ObjectiveWeights, PlanSummary, PlanningProblem};
+pub use planner::{PlanOutcome, plan};

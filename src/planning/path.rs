@@ -6,12 +6,20 @@
 //! derivatives are analytic, so curvature for the speed profile is exact.
 //! Every segment is sampled at [`SAMPLES_PER_SEGMENT`] points; the sampled
 //! polyline is the reference: its length is the planned length and its exact
-//! clearance is what makes a plan collision-free.
+//! clearance is what makes a plan collision-free. The planner's objective
+//! scores the same spline at [`OBJECTIVE_SAMPLES_PER_SEGMENT`].
 
 use glam::DVec3;
 
-/// Samples per spline segment (between two consecutive waypoints).
+/// Samples per spline segment (between two consecutive waypoints) of the
+/// reference that is flown, drawn, reported and checked exactly.
 pub const SAMPLES_PER_SEGMENT: usize = 32;
+/// Samples per spline segment when the planner's objective scores the same
+/// spline: four times coarser, which keeps one evaluation near 3 us. The
+/// objective's safety margin (0.2 m) is far wider than the few millimetres
+/// between the coarse and the dense polyline, and the dense one is what the
+/// exact clearance check sees.
+pub const OBJECTIVE_SAMPLES_PER_SEGMENT: usize = 8;
 
 /// One point of the sampled curve with its local geometry.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,82 +63,139 @@ impl SampledLeg {
 /// Consecutive duplicate points are skipped; fewer than two distinct points
 /// yield that single point.
 pub fn spline_into(points: &[DVec3], per_segment: usize, visit: &mut impl FnMut(PathSample)) {
-    let mut pts: Vec<DVec3> = Vec::with_capacity(points.len());
+    // Mission legs have five points: keep the work on the stack for them.
+    const STACK: usize = 8;
+    if points.len() <= STACK {
+        let mut buf = [[DVec3::ZERO; STACK]; 2];
+        let mut h = [0.0; STACK];
+        let [pts, m] = &mut buf;
+        spline_with_scratch(points, per_segment, pts, m, &mut h, visit);
+    } else {
+        let n = points.len();
+        let (mut pts, mut m, mut h) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n], vec![0.0; n]);
+        spline_with_scratch(points, per_segment, &mut pts, &mut m, &mut h, visit);
+    }
+}
+
+fn spline_with_scratch(
+    points: &[DVec3],
+    per_segment: usize,
+    pts: &mut [DVec3],
+    m: &mut [DVec3],
+    h: &mut [f64],
+    visit: &mut impl FnMut(PathSample),
+) {
+    let mut n = 0;
     for &p in points {
-        if pts.last().is_none_or(|q: &DVec3| q.distance(p) > 1e-9) {
-            pts.push(p);
+        if n == 0 || pts[n - 1].distance(p) > 1e-9 {
+            pts[n] = p;
+            n += 1;
         }
     }
-    if pts.len() < 2 {
-        if let Some(&p) = pts.first() {
+    if n < 2 {
+        if n == 1 {
             visit(PathSample {
-                pos_m: p,
+                pos_m: pts[0],
                 tangent: DVec3::Z,
                 curvature_per_m: DVec3::ZERO,
             });
         }
         return;
     }
-    let n = pts.len();
-    let h: Vec<f64> = pts.windows(2).map(|w| w[0].distance(w[1])).collect();
-    let m = natural_second_derivatives(&pts, &h);
+    let (pts, m, h) = (&pts[..n], &mut m[..n], &mut h[..n - 1]);
+    for i in 0..n - 1 {
+        h[i] = pts[i].distance(pts[i + 1]);
+    }
+    natural_second_derivatives(pts, h, m);
     let per = per_segment.max(1);
+    let du = 1.0 / per as f64;
     for seg in 0..n - 1 {
+        let cubic = Cubic::of_segment(pts[seg], pts[seg + 1], m[seg], m[seg + 1], h[seg]);
         let last = if seg == n - 2 { per } else { per - 1 };
         for k in 0..=last {
-            let tau = h[seg] * k as f64 / per as f64;
-            visit(cubic_sample(pts[seg], pts[seg + 1], m[seg], m[seg + 1], h[seg], tau));
+            visit(cubic.sample(k as f64 * du));
         }
     }
 }
 
-/// Second derivatives at the knots of the natural cubic spline with
-/// chord-length parameter (tridiagonal system, Thomas algorithm).
-fn natural_second_derivatives(p: &[DVec3], h: &[f64]) -> Vec<DVec3> {
+/// Second derivatives `m` at the knots of the natural cubic spline with
+/// chord-length parameter (tridiagonal system, Thomas algorithm, in place).
+fn natural_second_derivatives(p: &[DVec3], h: &[f64], m: &mut [DVec3]) {
     let n = p.len();
-    let mut m = vec![DVec3::ZERO; n];
+    m.fill(DVec3::ZERO);
     if n < 3 {
-        return m;
+        return;
     }
     // Rows i = 1..n-2: h[i-1] M[i-1] + 2 (h[i-1] + h[i]) M[i] + h[i] M[i+1] = rhs[i].
-    let mut diag = vec![0.0; n];
-    let mut rhs = vec![DVec3::ZERO; n];
+    // The forward sweep keeps its modified diagonal in `diag` and right-hand side in `m`.
+    let mut diag = [0.0; 64];
+    let mut diag_heap = Vec::new();
+    let diag: &mut [f64] = if n <= diag.len() {
+        &mut diag[..n]
+    } else {
+        diag_heap.resize(n, 0.0);
+        &mut diag_heap
+    };
     for i in 1..n - 1 {
         diag[i] = 2.0 * (h[i - 1] + h[i]);
-        rhs[i] = 6.0 * ((p[i + 1] - p[i]) / h[i] - (p[i] - p[i - 1]) / h[i - 1]);
+        m[i] = 6.0 * ((p[i + 1] - p[i]) / h[i] - (p[i] - p[i - 1]) / h[i - 1]);
     }
     for i in 2..n - 1 {
         let w = h[i - 1] / diag[i - 1];
         diag[i] -= w * h[i - 1];
-        rhs[i] = rhs[i] - rhs[i - 1] * w;
+        let prev = m[i - 1];
+        m[i] -= prev * w;
     }
+    m[n - 1] = DVec3::ZERO;
     for i in (1..n - 1).rev() {
-        m[i] = (rhs[i] - m[i + 1] * h[i]) / diag[i];
+        let next = m[i + 1];
+        m[i] = (m[i] - next * h[i]) / diag[i];
     }
-    m
 }
 
-/// Position and derivatives on one spline segment at chord parameter `tau` in [0, h].
-fn cubic_sample(p0: DVec3, p1: DVec3, m0: DVec3, m1: DVec3, h: f64, tau: f64) -> PathSample {
-    let a = h - tau;
-    let c0 = p0 / h - m0 * (h / 6.0);
-    let c1 = p1 / h - m1 * (h / 6.0);
-    let pos = m0 * (a * a * a / (6.0 * h)) + m1 * (tau * tau * tau / (6.0 * h)) + c0 * a + c1 * tau;
-    let d1 = -m0 * (a * a / (2.0 * h)) + m1 * (tau * tau / (2.0 * h)) - c0 + c1;
-    let d2 = m0 * (a / h) + m1 * (tau / h);
-    let speed = d1.length();
-    if speed < 1e-12 {
-        return PathSample {
-            pos_m: pos,
-            tangent: (p1 - p0).normalize_or(DVec3::Z),
-            curvature_per_m: DVec3::ZERO,
-        };
+/// One spline segment in power basis over u in [0, 1]: S(u) = a + b u + c u^2 + d u^3.
+struct Cubic {
+    a: DVec3,
+    b: DVec3,
+    c: DVec3,
+    d: DVec3,
+    chord: DVec3,
+}
+
+impl Cubic {
+    /// From the knots p0, p1, their second derivatives m0, m1 (per chord length squared) and the chord length h.
+    fn of_segment(p0: DVec3, p1: DVec3, m0: DVec3, m1: DVec3, h: f64) -> Self {
+        let k = h * h / 6.0;
+        Self {
+            a: p0,
+            b: p1 - p0 - (2.0 * k) * m0 - k * m1,
+            c: (3.0 * k) * m0,
+            d: k * (m1 - m0),
+            chord: p1 - p0,
+        }
     }
-    let t = d1 / speed;
-    PathSample {
-        pos_m: pos,
-        tangent: t,
-        curvature_per_m: (d2 - t * d2.dot(t)) / (speed * speed),
+
+    /// Position, unit tangent and curvature vector at `u`. Curvature is invariant
+    /// to the parameter's scale, so derivatives in u serve.
+    fn sample(&self, u: f64) -> PathSample {
+        let pos = self.a + u * (self.b + u * (self.c + u * self.d));
+        let d1 = self.b + u * (2.0 * self.c + (3.0 * u) * self.d);
+        let d2 = 2.0 * self.c + (6.0 * u) * self.d;
+        let speed2 = d1.length_squared();
+        if speed2 < 1e-24 {
+            return PathSample {
+                pos_m: pos,
+                tangent: self.chord.normalize_or(DVec3::Z),
+                curvature_per_m: DVec3::ZERO,
+            };
+        }
+        let inv_speed = speed2.sqrt().recip();
+        let t = d1 * inv_speed;
+        PathSample {
+            pos_m: pos,
+            tangent: t,
+            curvature_per_m: (d2 - t * d2.dot(t)) * (inv_speed * inv_speed),
+        }
     }
 }
 

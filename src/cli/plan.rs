@@ -1,0 +1,157 @@
+//! `quadplan plan`: run one optimiser on a map and print the plan.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Result;
+use serde_json::json;
+
+use quadplan::model::VehicleParams;
+use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanningProblem, plan};
+use quadplan::sim::ReferenceParams;
+
+use super::fly::{load_map, write_json};
+
+/// Options shared by every command that plans.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlanOptions {
+    /// Optimiser: pso, gwo, hho or hho-gwo.
+    #[arg(long, default_value = "hho-gwo", value_parser = parse_algorithm)]
+    pub algo: Algorithm,
+    /// Seed of the optimiser.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Population size.
+    #[arg(long, default_value_t = 30)]
+    pub agents: usize,
+    /// Iterations (the evaluation budget is agents x (iterations + 1) for every algorithm).
+    #[arg(long, default_value_t = 500)]
+    pub iters: usize,
+    /// Hybrid only: share of the budget HHO spends before GWO takes over.
+    #[arg(long, default_value_t = 0.5)]
+    pub hho_share: f64,
+}
+
+/// Parses an algorithm name for clap.
+pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
+    s.parse::<Algorithm>().map_err(|e| e.to_string())
+}
+
+impl PlanOptions {
+    /// The optimiser configuration (validated later by the run).
+    pub fn config(&self) -> OptimizerConfig {
+        let mut c = OptimizerConfig::new(self.algo)
+            .agents(self.agents)
+            .iterations(self.iters)
+            .seed(self.seed);
+        c.hho_share = self.hho_share;
+        c
+    }
+}
+
+/// Arguments of `plan`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlanArgs {
+    /// Map file (TOML, see maps/README.md).
+    #[arg(long, default_value = "maps/map1.toml")]
+    pub map: PathBuf,
+    #[command(flatten)]
+    pub plan: PlanOptions,
+    /// Write JSON to FILE, or to stdout with `-`.
+    #[arg(long)]
+    pub json: Option<String>,
+}
+
+/// The planning problem for a map with the default airframe and reference.
+pub fn problem_for(map: Map, vehicle: &VehicleParams) -> Result<PlanningProblem> {
+    Ok(PlanningProblem::new(
+        map,
+        vehicle,
+        ReferenceParams::default().cruise_speed_m_s,
+        ObjectiveWeights::default(),
+    )?)
+}
+
+/// Plans and measures the wall time (ms).
+pub fn timed_plan(problem: &PlanningProblem, config: OptimizerConfig) -> Result<(PlanOutcome, f64)> {
+    config.validate()?;
+    let t0 = Instant::now();
+    let out = plan(problem, config, None)?;
+    Ok((out, t0.elapsed().as_secs_f64() * 1e3))
+}
+
+/// The plan as the documented JSON object.
+pub fn plan_json(
+    map_label: &str,
+    opts: &PlanOptions,
+    problem: &PlanningProblem,
+    out: &PlanOutcome,
+    ms: f64,
+) -> serde_json::Value {
+    let s = &out.summary;
+    json!({
+        "map": map_label,
+        "algo": opts.algo.name(),
+        "seed": opts.seed,
+        "agents": opts.agents,
+        "iterations": out.state.iteration,
+        "evaluations": out.state.evaluations,
+        "uav_radius_m": problem.uav_radius_m(),
+        "waypoints": s.waypoints_m.iter().map(|w| w.to_array()).collect::<Vec<_>>(),
+        "reference": s.reference_m.iter().map(|w| w.to_array()).collect::<Vec<_>>(),
+        "path_length_m": s.length_m,
+        "energy_j": s.terms.energy_j,
+        "violation": s.terms.violation,
+        "cost": s.terms.cost,
+        "min_clearance_m": s.min_clearance_m,
+        "min_altitude_m": s.min_altitude_m,
+        "collision_free": s.collision_free,
+        "convergence": out.state.history.iter().map(|r| r.best_fitness).collect::<Vec<_>>(),
+        "convergence_evaluations": out.state.history.iter().map(|r| r.evaluations).collect::<Vec<_>>(),
+        "elapsed_ms": ms,
+    })
+}
+
+/// Runs `plan`.
+pub fn run(args: &PlanArgs) -> Result<()> {
+    let vehicle = VehicleParams::default();
+    let map = load_map(&args.map, vehicle.uav_radius_m())?;
+    let problem = problem_for(map, &vehicle)?;
+    let (out, ms) = timed_plan(&problem, args.plan.config())?;
+    let value = plan_json(&args.map.display().to_string(), &args.plan, &problem, &out, ms);
+    match &args.json {
+        Some(target) => write_json(target, &value)?,
+        None => print_plan(&problem, &args.plan, &out, ms),
+    }
+    Ok(())
+}
+
+fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, ms: f64) {
+    let s = &out.summary;
+    println!(
+        "{}: {} seed {}, {} agents, {} iterations, {} evaluations, {ms:.1} ms",
+        problem.map().name,
+        opts.algo,
+        opts.seed,
+        opts.agents,
+        out.state.iteration,
+        out.state.evaluations
+    );
+    for (i, w) in s.waypoints_m.iter().enumerate() {
+        println!("  waypoint {}: ({:7.3}, {:7.3}, {:7.3})", i + 1, w.x, w.y, w.z);
+    }
+    println!(
+        "  planned length {:.3} m, energy {:.0} J, violation {:.2e}, cost {:.3}",
+        s.length_m, s.terms.energy_j, s.terms.violation, s.terms.cost
+    );
+    println!(
+        "  exact min clearance {:.3} m (UAV radius {:.3} m): {}",
+        s.min_clearance_m,
+        problem.uav_radius_m(),
+        if s.collision_free { "collision-free" } else { "COLLIDES" }
+    );
+    if let Some(p) = problem.map().paper_result(opts.algo.name()) {
+        println!("  paper ({}): {:.2} m", opts.algo, p.path_length_m);
+    }
+}

@@ -1,0 +1,283 @@
+//! The planning objective (Eq. 22-29, Algorithm 1) over the six free waypoints.
+//!
+//! Decision vector: waypoints 2-4 and 6-8, 18 numbers inside the map bounds;
+//! waypoints 1, 5, 9 are the map's start, hold and release. The curve scored is
+//! the reference spline of [`super::path`], sampled at
+//! [`OBJECTIVE_SAMPLES_PER_SEGMENT`](super::path::OBJECTIVE_SAMPLES_PER_SEGMENT)
+//! points per segment; the plan is then checked exactly on the dense
+//! reference that is flown.
+//!
+//! J = (d + w_E E_t)(1 + zeta V), where
+//! - d (m) is the length of the sampled curve (Eq. 22);
+//! - E_t (J) is the energy to fly it at the cruise speed (Eq. 23): at every
+//!   sample the model's thrust for the curve's centripetal acceleration,
+//!   gravity and drag, shared by four motors at K_E w^3 each, with the empty
+//!   mass up to the hold and the payload on board after it. The paper adds
+//!   metres and joules; `w_E` = cruise speed / empty hover power turns joules
+//!   into metre-equivalents (straight level empty flight scores d + d);
+//! - V is the violation (Eq. 27-28), a length-weighted mean over the curve's
+//!   segments of max(1 - (dist - r_uav - margin) / r_obs, 0) for every
+//!   obstacle, plus the depth below ground (z < 0) per metre. Unlike the
+//!   paper's Eq. 24 (which adds r_uav to the distance and so shrinks the
+//!   obstacles) the obstacles are inflated by the UAV radius, and the
+//!   distance is the exact segment distance, so V = 0 means the sampled
+//!   reference clears every inflated obstacle by the margin;
+//! - zeta = 1000, ten times the Yarpiz example's beta: V here is a
+//!   length-weighted mean, so a path that grazes an obstacle over a few
+//!   decimetres has a tiny V, and with beta = 100 grazing could still pay off
+//!   against a detour. With 1000 the penalty's slope exceeds what shortening
+//!   the path can gain, so optima sit on the safe side of the boundary.
+
+use glam::DVec3;
+
+use super::collision::{min_clearance_m, segment_penetration_m};
+use super::map::Map;
+use super::path::{
+    HOLD_INDEX, MISSION_WAYPOINTS, OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, planned_polyline, spline_into,
+};
+use crate::error::{Error, Result};
+use crate::model::{PowerModel, VehicleParams};
+use crate::optim::{Objective, SearchSpace};
+
+/// Samples of one planned leg (five waypoints, four spline segments).
+const LEG_SAMPLES: usize = HOLD_INDEX * PER_SEGMENT + 1;
+
+/// Weights of the objective.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectiveWeights {
+    /// Violation coefficient zeta (Eq. 29).
+    pub zeta: f64,
+    /// Weight on the energy term in metres per joule; `None` = cruise speed / empty hover power.
+    pub energy_weight_m_per_j: Option<f64>,
+    /// Extra clearance demanded on top of the UAV radius (m).
+    pub safety_margin_m: f64,
+}
+
+impl Default for ObjectiveWeights {
+    fn default() -> Self {
+        Self {
+            zeta: 1000.0,
+            energy_weight_m_per_j: None,
+            safety_margin_m: 0.2,
+        }
+    }
+}
+
+/// The terms of J at one decision vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CostTerms {
+    /// d: length of the reference from waypoint 1 to 9 (m).
+    pub length_m: f64,
+    /// E_t: energy at the cruise speed (J).
+    pub energy_j: f64,
+    /// V: violation (dimensionless, 0 when clear).
+    pub violation: f64,
+    /// J.
+    pub cost: f64,
+}
+
+/// A decoded, checked plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanSummary {
+    /// The nine waypoints.
+    pub waypoints_m: [DVec3; MISSION_WAYPOINTS],
+    /// The dense reference from waypoint 1 to 9, as flown.
+    pub reference_m: Vec<DVec3>,
+    /// Length of `reference_m` (m).
+    pub length_m: f64,
+    /// Objective terms (scored on the same spline, sampled coarser).
+    pub terms: CostTerms,
+    /// Exact smallest clearance of the reference: centre distance - radius - UAV radius (m).
+    pub min_clearance_m: f64,
+    /// Lowest point of the reference (m); the ground is z = 0 and the hold
+    /// point is on it, so a spline arriving there can dip a fraction of a
+    /// millimetre below; V penalises it, and it is reported, not hidden.
+    pub min_altitude_m: f64,
+    /// True only when `min_clearance_m >= 0` (never because V = 0 at samples).
+    pub collision_free: bool,
+}
+
+/// The planning problem on one map for one airframe.
+#[derive(Clone, Debug)]
+pub struct PlanningProblem {
+    map: Map,
+    uav_radius_m: f64,
+    power: PowerModel,
+    mass_empty_kg: f64,
+    mass_loaded_kg: f64,
+    cruise_speed_m_s: f64,
+    energy_weight_m_per_j: f64,
+    weights: ObjectiveWeights,
+    space: SearchSpace,
+}
+
+impl PlanningProblem {
+    /// Validates the map against the airframe and the weights, and builds the problem.
+    pub fn new(map: Map, params: &VehicleParams, cruise_speed_m_s: f64, weights: ObjectiveWeights) -> Result<Self> {
+        let uav_radius_m = params.uav_radius_m();
+        map.validate(uav_radius_m)?;
+        params.validate()?;
+        if !(cruise_speed_m_s.is_finite() && cruise_speed_m_s > 0.0) {
+            return Err(Error::invalid(
+                "cruise_speed_m_s",
+                format!("must be > 0, got {cruise_speed_m_s}"),
+            ));
+        }
+        if !(weights.zeta.is_finite() && weights.zeta >= 0.0) {
+            return Err(Error::invalid("zeta", format!("must be >= 0, got {}", weights.zeta)));
+        }
+        if !(weights.safety_margin_m.is_finite() && weights.safety_margin_m >= 0.0) {
+            return Err(Error::invalid(
+                "safety_margin_m",
+                format!("must be >= 0, got {}", weights.safety_margin_m),
+            ));
+        }
+        let power = PowerModel::new(params);
+        let mass_empty_kg = params.mass_properties(false).mass_kg;
+        let hover_w = power.steady_flight_w(mass_empty_kg, DVec3::ZERO, DVec3::ZERO);
+        let energy_weight_m_per_j = match weights.energy_weight_m_per_j {
+            Some(w) if w.is_finite() && w >= 0.0 => w,
+            Some(w) => {
+                return Err(Error::invalid(
+                    "energy_weight_m_per_j",
+                    format!("must be >= 0, got {w}"),
+                ));
+            }
+            None => cruise_speed_m_s / hover_w,
+        };
+        let (lo, hi) = (map.bounds.min_m.to_array(), map.bounds.max_m.to_array());
+        let space = SearchSpace::new((0..6).flat_map(|_| lo).collect(), (0..6).flat_map(|_| hi).collect())?;
+        Ok(Self {
+            mass_loaded_kg: params.mass_properties(true).mass_kg,
+            map,
+            uav_radius_m,
+            power,
+            mass_empty_kg,
+            cruise_speed_m_s,
+            energy_weight_m_per_j,
+            weights,
+            space,
+        })
+    }
+
+    /// The map.
+    pub fn map(&self) -> &Map {
+        &self.map
+    }
+
+    /// The UAV's collision radius (m).
+    pub fn uav_radius_m(&self) -> f64 {
+        self.uav_radius_m
+    }
+
+    /// The 18-dimensional search box.
+    pub fn space(&self) -> SearchSpace {
+        self.space.clone()
+    }
+
+    /// The nine waypoints for a decision vector of 18 numbers.
+    pub fn waypoints(&self, x: &[f64]) -> [DVec3; MISSION_WAYPOINTS] {
+        let free = |k: usize| DVec3::new(x[3 * k], x[3 * k + 1], x[3 * k + 2]);
+        let m = &self.map.mission;
+        [
+            m.start_m,
+            free(0),
+            free(1),
+            free(2),
+            m.hold_m,
+            free(3),
+            free(4),
+            free(5),
+            m.release_m,
+        ]
+    }
+
+    /// The decision vector of nine waypoints (the inverse of [`Self::waypoints`]).
+    pub fn decision_vector(waypoints_m: &[DVec3; MISSION_WAYPOINTS]) -> Vec<f64> {
+        [1, 2, 3, 5, 6, 7]
+            .iter()
+            .flat_map(|&i| waypoints_m[i].to_array())
+            .collect()
+    }
+
+    /// J and its terms at `x`.
+    pub fn terms(&self, x: &[f64]) -> CostTerms {
+        let wps = self.waypoints(x);
+        let inflate = self.uav_radius_m + self.weights.safety_margin_m;
+        let v = self.cruise_speed_m_s;
+        let (mut length, mut energy, mut weighted_violation) = (0.0, 0.0, 0.0);
+        let legs: [(&[DVec3], f64); 2] = [
+            (&wps[..=HOLD_INDEX], self.mass_empty_kg),
+            (&wps[HOLD_INDEX..], self.mass_loaded_kg),
+        ];
+        let mut samples = [DVec3::ZERO; LEG_SAMPLES];
+        for (points, mass_kg) in legs {
+            // Pass 1: sample the leg, accumulating length and energy.
+            let mut n = 0;
+            spline_into(points, PER_SEGMENT, &mut |s| {
+                if n > 0 {
+                    let ds = samples[n - 1].distance(s.pos_m);
+                    length += ds;
+                    let acc = s.curvature_per_m * (v * v);
+                    energy += self.power.steady_flight_w(mass_kg, s.tangent * v, acc) * ds / v;
+                }
+                samples[n] = s.pos_m;
+                n += 1;
+            });
+            // Pass 2: violation, with a box test per spline segment (chunk of
+            // samples) so that only obstacles near a chunk see its segments.
+            for chunk in samples[..n].windows(PER_SEGMENT + 1).step_by(PER_SEGMENT) {
+                let (lo, hi) = chunk
+                    .iter()
+                    .fold((chunk[0], chunk[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+                for o in &self.map.obstacles {
+                    let reach = o.radius_m + inflate;
+                    let gap = (lo - o.center_m).max(o.center_m - hi).max(DVec3::ZERO);
+                    if gap.length_squared() >= reach * reach {
+                        continue;
+                    }
+                    for w in chunk.windows(2) {
+                        let ds = w[0].distance(w[1]);
+                        weighted_violation += segment_penetration_m(w[0], w[1], 0.5 * ds, o, inflate) / o.radius_m * ds;
+                    }
+                }
+                if lo.z < 0.0 {
+                    for w in chunk.windows(2) {
+                        weighted_violation += (-w[0].z.min(w[1].z)).max(0.0) * w[0].distance(w[1]);
+                    }
+                }
+            }
+        }
+        let violation = if length > 0.0 { weighted_violation / length } else { 0.0 };
+        let cost = (length + self.energy_weight_m_per_j * energy) * (1.0 + self.weights.zeta * violation);
+        CostTerms {
+            length_m: length,
+            energy_j: energy,
+            violation,
+            cost,
+        }
+    }
+
+    /// Decodes `x`, builds the flown reference and checks it exactly.
+    pub fn summarize(&self, x: &[f64]) -> PlanSummary {
+        let waypoints_m = self.waypoints(x);
+        let reference_m = planned_polyline(&waypoints_m);
+        let min_clearance_m = min_clearance_m(&reference_m, &self.map.obstacles, self.uav_radius_m);
+        let min_altitude_m = reference_m.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        PlanSummary {
+            waypoints_m,
+            length_m: reference_m.windows(2).map(|w| w[0].distance(w[1])).sum(),
+            terms: self.terms(x),
+            collision_free: min_clearance_m >= 0.0,
+            min_clearance_m,
+            min_altitude_m,
+            reference_m,
+        }
+    }
+}
+
+impl Objective for PlanningProblem {
+    fn evaluate(&self, x: &[f64]) -> f64 {
+        self.terms(x).cost
+    }
+}

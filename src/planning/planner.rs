@@ -1,0 +1,81 @@
+//! Running an optimiser on the planning problem.
+
+use super::objective::{PlanSummary, PlanningProblem};
+use crate::error::Result;
+use crate::optim::{OptimizerConfig, Run, State};
+
+/// A finished plan: the checked result and the optimiser's final state.
+#[derive(Clone, Debug)]
+pub struct PlanOutcome {
+    /// The best plan found, decoded and checked exactly.
+    pub summary: PlanSummary,
+    /// The optimiser's final state (population, convergence history, evaluations).
+    pub state: State,
+}
+
+/// Plans with `config`, warm-started from `initial` decision vectors, or by
+/// default from [`straight_line_population`] (the same start for every
+/// algorithm with the same seed and population size).
+pub fn plan(problem: &PlanningProblem, config: OptimizerConfig, initial: Option<&[Vec<f64>]>) -> Result<PlanOutcome> {
+    let state = start(problem, config, initial)?.run();
+    Ok(PlanOutcome {
+        summary: problem.summarize(&state.best_position),
+        state,
+    })
+}
+
+/// A run on the planning problem, not yet stepped: what the app steps one
+/// iteration per frame. Starts like [`plan`].
+pub fn start<'a>(
+    problem: &'a PlanningProblem,
+    config: OptimizerConfig,
+    initial: Option<&[Vec<f64>]>,
+) -> Result<Run<'a, PlanningProblem>> {
+    let default_start;
+    let initial = match initial {
+        Some(i) => i,
+        None => {
+            default_start = straight_line_population(problem, config.agents, config.seed);
+            &default_start
+        }
+    };
+    Run::new(problem, problem.space(), config, Some(initial))
+}
+
+/// A starting population for path planning: every agent starts on the
+/// straight lines start -> hold -> release (free waypoints at 1/4, 2/4, 3/4
+/// of each line), displaced by Gaussian noise whose spread grows from 0.5 m
+/// for the first agent to half the box's largest side for the last, so the
+/// swarm holds both near-straight paths and wide detours. Clamped into the box.
+pub fn straight_line_population(problem: &PlanningProblem, agents: usize, seed: u64) -> Vec<Vec<f64>> {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let m = &problem.map().mission;
+    let b = &problem.map().bounds;
+    let span = (b.max_m - b.min_m).max_element();
+    // A stream of its own, so the optimiser's stream is the same with or without this start.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x005e_ed1a_7e0f_9a7b);
+    let space = problem.space();
+    (0..agents)
+        .map(|k| {
+            let frac = if agents > 1 {
+                k as f64 / (agents - 1) as f64
+            } else {
+                0.0
+            };
+            let sigma = 0.5 + frac * (0.5 * span - 0.5);
+            let mut x = Vec::with_capacity(18);
+            for (a, c) in [(m.start_m, m.hold_m), (m.hold_m, m.release_m)] {
+                for i in 1..=3 {
+                    let p = a.lerp(c, i as f64 / 4.0);
+                    for axis in 0..3 {
+                        let n: f64 = StandardNormal.sample(&mut rng);
+                        x.push(p[axis] + sigma * n);
+                    }
+                }
+            }
+            space.clamp(&mut x);
+            x
+        })
+        .collect()
+}
