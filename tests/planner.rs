@@ -1,0 +1,108 @@
+//! The planner on the paper's maps: plans must clear every obstacle inflated
+//! by the UAV radius, checked here independently of the library's own check.
+
+use glam::DVec3;
+use quadplan::model::VehicleParams;
+use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::planning::path::planned_polyline;
+use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem, plan};
+
+fn problem(n: usize) -> PlanningProblem {
+    let v = VehicleParams::default();
+    PlanningProblem::new(
+        Map::builtin(n, v.uav_radius_m()).unwrap(),
+        &v,
+        1.0,
+        ObjectiveWeights::default(),
+    )
+    .unwrap()
+}
+
+/// Point-to-segment distance, written out (not parry) so the check is independent.
+fn dist_point_segment(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + ab * t)
+}
+
+#[test]
+fn hybrid_plans_clear_every_obstacle_on_every_map() {
+    for n in 1..=3 {
+        let prob = problem(n);
+        let map = prob.map().clone();
+        for seed in 1..=5 {
+            let out = plan(&prob, OptimizerConfig::new(Algorithm::HhoGwo).seed(seed), None).unwrap();
+            let s = &out.summary;
+            assert_eq!(s.waypoints_m[0], map.mission.start_m);
+            assert_eq!(s.waypoints_m[4], map.mission.hold_m);
+            assert_eq!(s.waypoints_m[8], map.mission.release_m);
+            assert!(s.collision_free, "map {n} seed {seed}: clearance {}", s.min_clearance_m);
+            let mut worst = f64::INFINITY;
+            for w in s.reference_m.windows(2) {
+                for o in &map.obstacles {
+                    worst = worst.min(dist_point_segment(o.center_m, w[0], w[1]) - o.radius_m - prob.uav_radius_m());
+                }
+            }
+            assert!(worst >= 0.0, "map {n} seed {seed}: independent clearance {worst}");
+            assert!((worst - s.min_clearance_m).abs() < 1e-9);
+            let length: f64 = s.reference_m.windows(2).map(|w| w[0].distance(w[1])).sum();
+            assert!((length - s.length_m).abs() < 1e-9);
+            assert_eq!(s.reference_m, planned_polyline(&s.waypoints_m));
+            // Beats the straight-line lower bound only by going around: never shorter than it.
+            let lower =
+                map.mission.start_m.distance(map.mission.hold_m) + map.mission.hold_m.distance(map.mission.release_m);
+            assert!(s.length_m > lower);
+        }
+    }
+}
+
+#[test]
+fn a_straight_path_through_obstacles_is_not_collision_free() {
+    let prob = problem(1);
+    let m = prob.map().mission;
+    let wps: [DVec3; 9] = std::array::from_fn(|i| {
+        if i <= 4 {
+            m.start_m.lerp(m.hold_m, i as f64 / 4.0)
+        } else {
+            m.hold_m.lerp(m.release_m, (i - 4) as f64 / 4.0)
+        }
+    });
+    let x = PlanningProblem::decision_vector(&wps);
+    let s = prob.summarize(&x);
+    assert!(!s.collision_free && s.min_clearance_m < 0.0);
+    assert!(s.terms.violation > 0.0);
+    let good = plan(&prob, OptimizerConfig::new(Algorithm::Pso).seed(1), None).unwrap();
+    assert!(good.summary.terms.cost < s.terms.cost);
+}
+
+#[test]
+fn plans_are_identical_on_one_and_two_threads() {
+    let prob = problem(3);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            plan(
+                &prob,
+                OptimizerConfig::new(Algorithm::HhoGwo).seed(9).iterations(100),
+                None,
+            )
+            .unwrap()
+        })
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.summary.waypoints_m, b.summary.waypoints_m);
+    assert_eq!(a.state.history, b.state.history);
+}
+
+#[test]
+fn a_map_with_the_hold_inside_an_inflated_obstacle_is_rejected() {
+    let v = VehicleParams::default();
+    let mut map = Map::builtin(1, v.uav_radius_m()).unwrap();
+    map.obstacles[3].center_m = map.mission.hold_m + DVec3::new(0.0, 0.0, 2.2);
+    let err = PlanningProblem::new(map, &v, 1.0, ObjectiveWeights::default()).unwrap_err();
+    assert!(err.to_string().contains("mission.hold_m"), "{err}");
+}
