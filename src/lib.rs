@@ -7,6 +7,7 @@
 //! - [`control`]: cascaded PID, mixer, sensors, Kalman filters.
 //! - [`optim`]: PSO, GWO, HHO and the hybrid, generic and steppable.
 //! - [`planning`]: maps, the reference curve, exact clearance (parry3d).
+//! - [`scene`]: the camera and plain draw data built from maps, plans and flights.
 //! - [`sim`]: the timed reference and the mission runner with its figures.
 //!
 //! Conventions: SI units, suffixed in names (`_m`, `_s`, `_rad`, `_n`);
@@ -17,6 +18,9 @@ pub mod error;
 pub mod model;
 pub mod optim;
 pub mod planning;
+#[cfg(feature = "render")]
+pub mod render;
+pub mod scene;
 pub mod sim;
 
 pub use error::{Error, Result};

@@ -6,8 +6,11 @@ use anyhow::Result;
 
 use quadplan::control::SensorNoise;
 use quadplan::model::VehicleParams;
+use quadplan::optim::{Algorithm, Objective, OptimizerConfig};
 use quadplan::planning::Map;
+use quadplan::planning::{PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
+use rayon::prelude::*;
 
 /// Arguments of `bench`.
 #[derive(Debug, Clone, clap::Args)]
@@ -18,6 +21,9 @@ pub struct BenchArgs {
     /// Repetitions; the median is reported.
     #[arg(long, default_value_t = 21)]
     pub runs: usize,
+    /// Seeds per map and algorithm for `quality`.
+    #[arg(long, default_value_t = 100)]
+    pub seeds: u64,
 }
 
 /// Available benchmarks.
@@ -25,6 +31,11 @@ pub struct BenchArgs {
 pub enum BenchKind {
     /// The paper's map-1 hybrid mission at 1 kHz with control, sensors and filters.
     Flight,
+    /// One plan of map 1 (hybrid, 30 x 500) on one thread.
+    Plan,
+    /// Planning quality: each algorithm's median length over --seeds seeds
+    /// against the best-known path of each map (long runs + local polish).
+    Quality,
 }
 
 /// Median and spread of a list of durations (ms).
@@ -47,6 +58,8 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     anyhow::ensure!(args.runs >= 1, "--runs must be at least 1");
     match args.kind {
         BenchKind::Flight => bench_flight(args.runs),
+        BenchKind::Plan => bench_plan(args.runs),
+        BenchKind::Quality => bench_quality(args.seeds),
     }
 }
 
@@ -83,5 +96,118 @@ fn bench_flight(runs: usize) -> Result<()> {
         first.mission_time_s * 1e3 / median,
         median * 1e6 / steps
     );
+    Ok(())
+}
+
+fn bench_plan(runs: usize) -> Result<()> {
+    let vehicle = VehicleParams::default();
+    let problem = super::plan::problem_for(Map::builtin(1, vehicle.uav_radius_m())?, &vehicle)?;
+    let mut times = Vec::with_capacity(runs);
+    let mut evals = 0;
+    for seed in 0..=runs as u64 {
+        let mut config = OptimizerConfig::new(Algorithm::HhoGwo).seed(seed);
+        config.parallel = false;
+        let t0 = Instant::now();
+        let out = plan(&problem, config, None)?;
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        evals = out.state.evaluations;
+        if seed > 0 {
+            times.push(ms); // seed 0 is the warm-up
+        }
+    }
+    let (median, min, max) = summarize_ms(times);
+    println!("plan: map 1, hho-gwo, 30 agents x 500 iterations = {evals} evaluations, one thread");
+    println!(
+        "  runs {runs}: median {median:.1} ms (min {min:.1}, max {max:.1}), {:.2} us per evaluation",
+        median * 1e3 / evals as f64
+    );
+    Ok(())
+}
+
+/// Compass search from `x`: tries +-step on every coordinate, keeps any
+/// improvement, halves the step when none helps, stops below `min_step`.
+fn polish(problem: &PlanningProblem, mut x: Vec<f64>, mut step: f64, min_step: f64) -> Vec<f64> {
+    let space = problem.space();
+    let mut f = problem.evaluate(&x);
+    while step > min_step {
+        let mut improved = false;
+        for j in 0..x.len() {
+            for dir in [1.0, -1.0] {
+                let mut y = x.clone();
+                y[j] += dir * step;
+                space.clamp(&mut y);
+                let fy = problem.evaluate(&y);
+                if fy < f {
+                    (x, f, improved) = (y, fy, true);
+                }
+            }
+        }
+        if !improved {
+            step *= 0.5;
+        }
+    }
+    x
+}
+
+/// The best-known path of a map: long runs of every algorithm from several
+/// seeds, each polished by compass search; the shortest collision-free wins.
+fn best_known(problem: &PlanningProblem) -> Result<f64> {
+    let candidates: Vec<(Algorithm, u64)> = Algorithm::ALL
+        .iter()
+        .flat_map(|&a| (1000..1004).map(move |s| (a, s)))
+        .collect();
+    let lengths = candidates
+        .par_iter()
+        .map(|&(algo, seed)| -> Result<f64> {
+            let mut config = OptimizerConfig::new(algo).agents(60).iterations(2000).seed(seed);
+            config.parallel = false;
+            let out = plan(problem, config, None)?;
+            let x = polish(problem, out.state.best_position, 0.5, 1e-5);
+            let s = problem.summarize(&x);
+            Ok(if s.collision_free { s.length_m } else { f64::INFINITY })
+        })
+        .collect::<Result<Vec<f64>>>()?;
+    Ok(lengths.into_iter().fold(f64::INFINITY, f64::min))
+}
+
+fn bench_quality(seeds: u64) -> Result<()> {
+    anyhow::ensure!(seeds >= 1, "--seeds must be at least 1");
+    let vehicle = VehicleParams::default();
+    println!(
+        "quality: median planned length over seeds 1..={seeds} (30 agents x 500 iterations) vs the best-known \
+         collision-free path (16 runs of 60 x 2000 + compass polish), same objective and 0.2 m margin"
+    );
+    println!(
+        "{:<6} {:<8} {:>10} {:>10} {:>9} {:>8} {:>8}",
+        "map", "algo", "median m", "best m", "vs known", "free", "known m"
+    );
+    for n in 1..=3 {
+        let problem = super::plan::problem_for(Map::builtin(n, vehicle.uav_radius_m())?, &vehicle)?;
+        let t0 = Instant::now();
+        let known = best_known(&problem)?;
+        let known_s = t0.elapsed().as_secs_f64();
+        for algo in Algorithm::ALL {
+            let runs = (1..=seeds)
+                .into_par_iter()
+                .map(|seed| -> Result<(f64, bool)> {
+                    let mut config = OptimizerConfig::new(algo).seed(seed);
+                    config.parallel = false;
+                    let s = plan(&problem, config, None)?.summary;
+                    Ok((s.length_m, s.collision_free))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let lengths: Vec<f64> = runs.iter().map(|r| r.0).collect();
+            let free = runs.iter().filter(|r| r.1).count();
+            let median = super::reproduce::median(&lengths);
+            let best = lengths.iter().cloned().fold(f64::INFINITY, f64::min);
+            println!(
+                "map{n:<3} {:<8} {median:>10.3} {best:>10.3} {:>8.2}% {:>4}/{seeds} {known:>8.3}",
+                algo.name(),
+                (median / known - 1.0) * 100.0,
+                free
+            );
+        }
+        println!("  (best-known search took {known_s:.1} s)");
+    }
     Ok(())
 }

@@ -7,6 +7,8 @@ pub mod bench;
 pub mod fly;
 pub mod plan;
 pub mod reproduce;
+#[cfg(feature = "render")]
+pub mod screenshot;
 
 use clap::{Parser, Subcommand};
 
@@ -28,6 +30,9 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Plan and fly every map x algorithm x seed, with statistics and the paper's figures.
     Reproduce(reproduce::ReproduceArgs),
+    /// Render a stage off-screen to a PNG (software rendering works; no window needed).
+    #[cfg(feature = "render")]
+    Screenshot(screenshot::ScreenshotArgs),
     /// Print benchmark figures (medians).
     Bench(bench::BenchArgs),
 }
@@ -38,6 +43,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Fly(args)) => fly::run(&args),
         Some(Command::Plan(args)) => plan::run(&args),
         Some(Command::Reproduce(args)) => reproduce::run(&args),
+        #[cfg(feature = "render")]
+        Some(Command::Screenshot(args)) => screenshot::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         None => fly::run(&fly::FlyArgs::default_demo()),
     }

@@ -1,0 +1,12 @@
+//! The wgpu renderer (feature `render`): a headless context, the scene
+//! renderer that draws [`crate::scene::DrawData`] into a pass the caller owns,
+//! and off-screen targets that read images back.
+
+pub mod context;
+pub mod mesh;
+pub mod offscreen;
+pub mod renderer;
+
+pub use context::{GpuContext, RenderError};
+pub use offscreen::{FrameTiming, OffscreenTarget, save_png};
+pub use renderer::SceneRenderer;

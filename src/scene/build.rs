@@ -1,0 +1,275 @@
+//! Turns maps, plans, swarms and flights into [`DrawData`].
+//!
+//! Pure: takes core types, returns plain lists. The same builder serves the
+//! window, the browser and the off-screen screenshots.
+
+use glam::{DQuat, DVec3, Vec3};
+
+use super::draw::{DrawData, LineSegment, SphereInstance};
+use super::palette;
+use crate::model::VehicleParams;
+use crate::model::rotors::rotor_positions_body_m;
+use crate::planning::Map;
+
+/// Line widths in physical pixels at scale 1 (multiplied by [`SceneBuilder::px_scale`]).
+const PATH_PX: f32 = 4.0;
+const GRID_PX: f32 = 1.0;
+const AXIS_PX: f32 = 2.5;
+const MARKER_PX: f32 = 3.0;
+
+fn f3(v: DVec3) -> [f32; 3] {
+    v.as_vec3().to_array()
+}
+
+/// What to show of the map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapStyle {
+    /// Draw the obstacles' UAV-radius safety shell.
+    pub safety_shell: bool,
+    /// Draw the ground grid and axes.
+    pub grid: bool,
+}
+
+impl Default for MapStyle {
+    fn default() -> Self {
+        Self {
+            safety_shell: true,
+            grid: true,
+        }
+    }
+}
+
+/// Accumulates draw data for one frame.
+#[derive(Clone, Debug)]
+pub struct SceneBuilder {
+    data: DrawData,
+    /// Multiplies every line width (1 at 96 dpi; 2 on a HiDPI screen or a large image).
+    pub px_scale: f32,
+}
+
+impl SceneBuilder {
+    /// An empty frame on the default background.
+    pub fn new(px_scale: f32) -> Self {
+        Self {
+            data: DrawData {
+                background: palette::background(),
+                ..DrawData::default()
+            },
+            px_scale,
+        }
+    }
+
+    /// Adds one line segment.
+    /// Lines with any transparency go to the translucent list.
+    pub fn line(&mut self, a: DVec3, b: DVec3, width_px: f32, color_a: [f32; 4], color_b: [f32; 4]) {
+        let list = if color_a[3] < 0.999 || color_b[3] < 0.999 {
+            &mut self.data.translucent_lines
+        } else {
+            &mut self.data.lines
+        };
+        list.push(LineSegment {
+            a_m: f3(a),
+            width_px: width_px * self.px_scale,
+            b_m: f3(b),
+            _pad: 0.0,
+            color_a,
+            color_b,
+        });
+    }
+
+    /// Adds a polyline in one colour.
+    pub fn polyline(&mut self, points: &[DVec3], width_px: f32, color: [f32; 4]) {
+        for w in points.windows(2) {
+            self.line(w[0], w[1], width_px, color, color);
+        }
+    }
+
+    fn circle(&mut self, center: DVec3, radius: f64, axis_u: DVec3, axis_v: DVec3, width_px: f32, color: [f32; 4]) {
+        let n = 32;
+        let pts: Vec<DVec3> = (0..=n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                center + radius * (a.cos() * axis_u + a.sin() * axis_v)
+            })
+            .collect();
+        self.polyline(&pts, width_px, color);
+    }
+
+    /// Obstacles (translucent, with the optional safety shell), mission markers,
+    /// the climb from the take-off point, and the ground grid with axes.
+    pub fn map(&mut self, map: &Map, uav_radius_m: f64, style: MapStyle) {
+        for o in &map.obstacles {
+            self.data.translucent_spheres.push(SphereInstance {
+                center_m: f3(o.center_m),
+                radius_m: o.radius_m as f32,
+                color: palette::obstacle(),
+            });
+            if style.safety_shell {
+                self.data.translucent_spheres.push(SphereInstance {
+                    center_m: f3(o.center_m),
+                    radius_m: (o.radius_m + uav_radius_m) as f32,
+                    color: palette::safety_shell(),
+                });
+            }
+        }
+        if style.grid {
+            self.grid(map);
+        }
+        let m = &map.mission;
+        let [start_c, hold_c, release_c] = palette::markers();
+        // Start: a star (four crossed horizontal bars and a small ball; no
+        // vertical bar, which would lie on the climb line).
+        let r = 0.45;
+        for d in [
+            DVec3::X,
+            DVec3::Y,
+            DVec3::new(1.0, 1.0, 0.0).normalize(),
+            DVec3::new(1.0, -1.0, 0.0).normalize(),
+        ] {
+            self.line(m.start_m - r * d, m.start_m + r * d, MARKER_PX, start_c, start_c);
+        }
+        self.ball(m.start_m, 0.12, start_c);
+        // Hold: a square on the ground.
+        let s = 0.45;
+        let corners = [(-s, -s), (s, -s), (s, s), (-s, s), (-s, -s)].map(|(x, y)| m.hold_m + DVec3::new(x, y, 0.0));
+        self.polyline(&corners, MARKER_PX, hold_c);
+        self.ball(m.hold_m, 0.12, hold_c);
+        // Release: a circle facing up.
+        self.circle(m.release_m, 0.45, DVec3::X, DVec3::Y, MARKER_PX, release_c);
+        self.ball(m.release_m, 0.12, release_c);
+        // The climb from the ground.
+        let climb = palette::agent();
+        self.line(
+            m.takeoff_m(),
+            m.start_m,
+            2.0,
+            [climb[0], climb[1], climb[2], 0.8],
+            [climb[0], climb[1], climb[2], 0.8],
+        );
+    }
+
+    /// A 1 m grid on the ground under the map's extent (plus 2 m), and the axes at the origin.
+    fn grid(&mut self, map: &Map) {
+        let (lo, hi) = map_extent(map);
+        let (x0, x1) = ((f64::from(lo.x) - 2.0).floor(), (f64::from(hi.x) + 2.0).ceil());
+        let (y0, y1) = ((f64::from(lo.y) - 2.0).floor(), (f64::from(hi.y) + 2.0).ceil());
+        let g = palette::grid();
+        let mut x = x0;
+        while x <= x1 {
+            self.line(DVec3::new(x, y0, 0.0), DVec3::new(x, y1, 0.0), GRID_PX, g, g);
+            x += 1.0;
+        }
+        let mut y = y0;
+        while y <= y1 {
+            self.line(DVec3::new(x0, y, 0.0), DVec3::new(x1, y, 0.0), GRID_PX, g, g);
+            y += 1.0;
+        }
+        let axes = [
+            (DVec3::X, palette::srgb(200, 40, 40, 1.0)),
+            (DVec3::Y, palette::srgb(40, 150, 40, 1.0)),
+            (DVec3::Z, palette::srgb(40, 70, 200, 1.0)),
+        ];
+        // Lifted 2 cm so the axes do not z-fight with the grid lines under them.
+        let lift = DVec3::new(0.0, 0.0, 0.02);
+        for (d, c) in axes {
+            self.line(lift, lift + d * 2.0, AXIS_PX, c, c);
+        }
+    }
+
+    /// An opaque ball.
+    pub fn ball(&mut self, center: DVec3, radius_m: f64, color: [f32; 4]) {
+        self.data.opaque_spheres.push(SphereInstance {
+            center_m: f3(center),
+            radius_m: radius_m as f32,
+            color,
+        });
+    }
+
+    /// The planned path, thick, with its waypoints as balls.
+    pub fn planned_path(&mut self, reference_m: &[DVec3], waypoints_m: &[DVec3]) {
+        self.polyline(reference_m, PATH_PX, palette::path());
+        for w in waypoints_m {
+            self.ball(*w, 0.14, palette::waypoint());
+        }
+    }
+
+    /// Every agent's candidate path, faint, and the leaders' paths highlighted
+    /// (alpha / rabbit gold, beta orange, delta purple).
+    pub fn swarm(&mut self, agent_paths: &[Vec<DVec3>], leader_paths: &[Vec<DVec3>]) {
+        for p in agent_paths {
+            self.polyline(p, 1.5, palette::agent());
+        }
+        for (p, c) in leader_paths.iter().zip(palette::leaders()) {
+            self.polyline(p, 3.0, c);
+        }
+    }
+
+    /// The flown trail, coloured by tracking error (blue 0 -> red at `max_error_m`).
+    pub fn trail(&mut self, points_m: &[DVec3], errors_m: &[f64], max_error_m: f64) {
+        for (w, e) in points_m.windows(2).zip(errors_m.windows(2)) {
+            self.line(
+                w[0],
+                w[1],
+                3.0,
+                palette::error_color(e[0], max_error_m),
+                palette::error_color(e[1], max_error_m),
+            );
+        }
+    }
+
+    /// The quadcopter at `pos_m` with attitude `world_from_body`: body, four
+    /// arms, rotor discs and, while held, the payload on its tether. Drawn
+    /// `scale` times life size so it reads in a 20 m scene.
+    pub fn quadcopter(
+        &mut self,
+        p: &VehicleParams,
+        pos_m: DVec3,
+        world_from_body: DQuat,
+        payload_held: bool,
+        scale: f64,
+    ) {
+        let frame = palette::airframe();
+        self.ball(pos_m, p.mass.center_radius_m * 0.8 * scale, frame);
+        let up = world_from_body * DVec3::Z;
+        for r in rotor_positions_body_m(p) {
+            let tip = pos_m + world_from_body * (r * scale);
+            self.line(pos_m, tip, 4.0, frame, frame);
+            let u = (world_from_body * r).normalize();
+            let v = up.cross(u);
+            self.circle(
+                tip,
+                p.rotor.propeller_radius_m * scale,
+                u,
+                v,
+                2.0,
+                palette::srgb(90, 90, 100, 1.0),
+            );
+        }
+        if payload_held {
+            let hang = pos_m - DVec3::Z * (0.3 * scale);
+            self.line(pos_m, hang, 1.5, frame, frame);
+            self.ball(hang, 0.07 * scale, palette::payload());
+        }
+    }
+
+    /// The finished frame.
+    pub fn finish(self) -> DrawData {
+        self.data
+    }
+}
+
+/// The box that holds everything worth framing on a map: obstacles, mission
+/// points and the take-off point.
+pub fn map_extent(map: &Map) -> (Vec3, Vec3) {
+    let mut lo = map.mission.takeoff_m();
+    let mut hi = lo;
+    for p in [map.mission.start_m, map.mission.hold_m, map.mission.release_m] {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    for o in &map.obstacles {
+        lo = lo.min(o.center_m - DVec3::splat(o.radius_m));
+        hi = hi.max(o.center_m + DVec3::splat(o.radius_m));
+    }
+    (lo.as_vec3(), hi.as_vec3())
+}

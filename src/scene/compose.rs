@@ -1,0 +1,123 @@
+//! Whole frames for the stages a user looks at: the map, the swarm mid-run,
+//! the plan, and the flight at a given time.
+
+use glam::{DQuat, DVec3};
+
+use super::build::{MapStyle, SceneBuilder};
+use super::draw::DrawData;
+use crate::error::{Error, Result};
+use crate::model::VehicleParams;
+use crate::optim::State;
+use crate::planning::path::{OBJECTIVE_SAMPLES_PER_SEGMENT, spline_into};
+use crate::planning::{Map, PlanSummary, PlanningProblem};
+use crate::sim::FlightReport;
+
+/// What a frame shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Obstacles, mission markers, grid.
+    Scene,
+    /// The optimiser's population mid-run: every agent's path, leaders highlighted.
+    Swarm,
+    /// The planned path and its waypoints.
+    Path,
+    /// The quadcopter at a time of the flight, with its trail.
+    Flight,
+}
+
+impl std::str::FromStr for Stage {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "scene" => Ok(Stage::Scene),
+            "swarm" => Ok(Stage::Swarm),
+            "path" => Ok(Stage::Path),
+            "flight" => Ok(Stage::Flight),
+            _ => Err(Error::invalid(
+                "stage",
+                format!("unknown stage {s:?}; use scene, swarm, path or flight"),
+            )),
+        }
+    }
+}
+
+/// Error above which the trail is drawn fully red (m).
+pub const TRAIL_RED_AT_M: f64 = 0.15;
+/// The quadcopter is drawn this many times life size so it reads in the scene.
+pub const QUAD_DRAW_SCALE: f64 = 3.0;
+
+/// A polyline of the spline through nine waypoints at the objective's resolution (cheap, for swarms).
+pub fn coarse_path(waypoints_m: &[DVec3; 9]) -> Vec<DVec3> {
+    let mut out = Vec::with_capacity(65);
+    for leg in [&waypoints_m[..=4], &waypoints_m[4..]] {
+        let skip_first = !out.is_empty();
+        let mut first = true;
+        spline_into(leg, OBJECTIVE_SAMPLES_PER_SEGMENT, &mut |s| {
+            if !(first && skip_first) {
+                out.push(s.pos_m);
+            }
+            first = false;
+        });
+    }
+    out
+}
+
+/// The map alone.
+pub fn scene_frame(map: &Map, uav_radius_m: f64, px_scale: f32) -> SceneBuilder {
+    let mut b = SceneBuilder::new(px_scale);
+    b.map(map, uav_radius_m, MapStyle::default());
+    b
+}
+
+/// The swarm of `state` on `problem`'s map.
+pub fn swarm_frame(problem: &PlanningProblem, state: &State, px_scale: f32) -> DrawData {
+    let mut b = scene_frame(problem.map(), problem.uav_radius_m(), px_scale);
+    let agents: Vec<Vec<DVec3>> = state
+        .population
+        .positions
+        .iter()
+        .map(|x| coarse_path(&problem.waypoints(x)))
+        .collect();
+    let leaders: Vec<Vec<DVec3>> = state
+        .leaders
+        .positions()
+        .iter()
+        .map(|x| coarse_path(&problem.waypoints(x)))
+        .collect();
+    b.swarm(&agents, &leaders);
+    b.finish()
+}
+
+/// The plan on its map.
+pub fn path_frame(map: &Map, uav_radius_m: f64, plan: &PlanSummary, px_scale: f32) -> DrawData {
+    let mut b = scene_frame(map, uav_radius_m, px_scale);
+    b.planned_path(&plan.reference_m, &plan.waypoints_m);
+    b.finish()
+}
+
+/// The flight at `t_s`: the plan faint, the trail so far coloured by error,
+/// the quadcopter at its pose and the payload while held.
+pub fn flight_frame(
+    map: &Map,
+    vehicle: &VehicleParams,
+    plan: &PlanSummary,
+    flight: &FlightReport,
+    t_s: f64,
+    px_scale: f32,
+) -> DrawData {
+    let mut b = scene_frame(map, vehicle.uav_radius_m(), px_scale);
+    // The plan as a faint guide, so the trail reads on top of it.
+    let guide = super::palette::srgb(33, 102, 172, 0.35);
+    b.polyline(&plan.reference_m, 2.0, guide);
+    let rows: Vec<_> = flight.telemetry.iter().take_while(|r| r.t_s <= t_s).collect();
+    let points: Vec<DVec3> = rows.iter().map(|r| r.pos_m).collect();
+    let errors: Vec<f64> = rows.iter().map(|r| r.pos_m.distance(r.ref_m)).collect();
+    b.trail(&points, &errors, TRAIL_RED_AT_M);
+    if let Some(last) = rows.last() {
+        let e = last.euler_rad;
+        let attitude = DQuat::from_euler(glam::EulerRot::ZYX, e.z, e.y, e.x);
+        let held = last.mass_kg > vehicle.mass_properties(false).mass_kg + 1e-9;
+        b.quadcopter(vehicle, last.pos_m, attitude, held, QUAD_DRAW_SCALE);
+    }
+    b.finish()
+}

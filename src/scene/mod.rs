@@ -1,0 +1,15 @@
+//! What a frame shows, as plain data: the orbit camera, the draw lists and the
+//! builder that fills them from maps, plans, swarms and flights.
+//!
+//! Pure core (no wgpu): the renderer in `crate::render` only draws these lists.
+
+pub mod build;
+pub mod camera;
+pub mod compose;
+pub mod draw;
+pub mod palette;
+
+pub use build::{MapStyle, SceneBuilder, map_extent};
+pub use camera::OrbitCamera;
+pub use compose::Stage;
+pub use draw::{DrawData, LineSegment, SphereInstance};

@@ -1,0 +1,74 @@
+//! Scene colours (linear RGB), chosen to read well on white paper.
+
+/// Linear RGBA from sRGB bytes and an alpha.
+pub fn srgb(r: u8, g: u8, b: u8, a: f32) -> [f32; 4] {
+    let lin = |c: u8| {
+        let c = f32::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    [lin(r), lin(g), lin(b), a]
+}
+
+/// Background: a very light grey.
+pub fn background() -> [f32; 4] {
+    srgb(248, 248, 250, 1.0)
+}
+/// Obstacles: terracotta, translucent.
+pub fn obstacle() -> [f32; 4] {
+    srgb(214, 96, 77, 0.62)
+}
+/// The UAV-radius safety shell around obstacles.
+pub fn safety_shell() -> [f32; 4] {
+    srgb(214, 96, 77, 0.14)
+}
+/// The planned path.
+pub fn path() -> [f32; 4] {
+    srgb(33, 102, 172, 1.0)
+}
+/// Waypoints of the plan.
+pub fn waypoint() -> [f32; 4] {
+    srgb(20, 60, 120, 1.0)
+}
+/// One agent's candidate path.
+pub fn agent() -> [f32; 4] {
+    srgb(90, 110, 140, 0.28)
+}
+/// Leaders: alpha / rabbit, beta, delta.
+pub fn leaders() -> [[f32; 4]; 3] {
+    [srgb(230, 159, 0, 1.0), srgb(213, 94, 0, 0.95), srgb(150, 80, 160, 0.9)]
+}
+/// Mission markers: start, hold, release.
+pub fn markers() -> [[f32; 4]; 3] {
+    [srgb(0, 150, 80, 1.0), srgb(0, 90, 200, 1.0), srgb(200, 0, 120, 1.0)]
+}
+/// Ground grid.
+pub fn grid() -> [f32; 4] {
+    srgb(200, 202, 208, 1.0)
+}
+/// Quadcopter body and arms.
+pub fn airframe() -> [f32; 4] {
+    srgb(40, 40, 46, 1.0)
+}
+/// Payload.
+pub fn payload() -> [f32; 4] {
+    srgb(230, 159, 0, 1.0)
+}
+
+/// Tracking-error colour map: 0 -> blue, `max` and above -> red, through green and yellow.
+pub fn error_color(error_m: f64, max_m: f64) -> [f32; 4] {
+    let t = (error_m / max_m.max(1e-9)).clamp(0.0, 1.0) as f32;
+    let stops = [
+        srgb(49, 54, 149, 1.0),
+        srgb(69, 170, 120, 1.0),
+        srgb(250, 200, 40, 1.0),
+        srgb(215, 48, 39, 1.0),
+    ];
+    let x = t * 3.0;
+    let i = (x.floor() as usize).min(2);
+    let f = x - i as f32;
+    std::array::from_fn(|k| stops[i][k] * (1.0 - f) + stops[i + 1][k] * f)
+}
