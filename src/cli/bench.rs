@@ -36,6 +36,9 @@ pub enum BenchKind {
     /// Planning quality: each algorithm's median length over --seeds seeds
     /// against the best-known path of each map (long runs + local polish).
     Quality,
+    /// A 1280x720 off-screen frame of the full scene: render and readback times.
+    #[cfg(feature = "render")]
+    Render,
 }
 
 /// Median and spread of a list of durations (ms).
@@ -60,6 +63,8 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         BenchKind::Flight => bench_flight(args.runs),
         BenchKind::Plan => bench_plan(args.runs),
         BenchKind::Quality => bench_quality(args.seeds),
+        #[cfg(feature = "render")]
+        BenchKind::Render => bench_render(args.runs),
     }
 }
 
@@ -209,5 +214,93 @@ fn bench_quality(seeds: u64) -> Result<()> {
         }
         println!("  (best-known search took {known_s:.1} s)");
     }
+    Ok(())
+}
+
+#[cfg(feature = "render")]
+fn bench_render(runs: usize) -> Result<()> {
+    use glam::DQuat;
+    use quadplan::render::GpuContext;
+    use quadplan::scene::compose::{QUAD_DRAW_SCALE, TRAIL_RED_AT_M, coarse_path};
+    use quadplan::scene::{OrbitCamera, SceneBuilder, map_extent};
+
+    let vehicle = VehicleParams::default();
+    let map = Map::builtin(1, vehicle.uav_radius_m())?;
+    let problem = super::plan::problem_for(map.clone(), &vehicle)?;
+    // Everything at once: map, 30-agent swarm with leaders, the plan, the quadcopter and its trail.
+    let mut run = quadplan::planning::planner::start(&problem, OptimizerConfig::new(Algorithm::HhoGwo), None)?;
+    while run.state().evaluations < run.state().budget / 4 && run.step() {}
+    let state = run.state().clone();
+    let out = plan(&problem, OptimizerConfig::new(Algorithm::HhoGwo), None)?;
+    let flight = fly_mission(&vehicle, &map, &out.summary.waypoints_m, &FlightConfig::default())?;
+    let mut b = SceneBuilder::new(1.0);
+    b.map(&map, vehicle.uav_radius_m(), Default::default());
+    let agents: Vec<_> = state
+        .population
+        .positions
+        .iter()
+        .map(|x| coarse_path(&problem.waypoints(x)))
+        .collect();
+    let leaders: Vec<_> = state
+        .leaders
+        .positions()
+        .iter()
+        .map(|x| coarse_path(&problem.waypoints(x)))
+        .collect();
+    b.swarm(&agents, &leaders);
+    b.planned_path(&out.summary.reference_m, &out.summary.waypoints_m);
+    let pts: Vec<_> = flight.telemetry.iter().map(|r| r.pos_m).collect();
+    let errs: Vec<_> = flight.telemetry.iter().map(|r| r.pos_m.distance(r.ref_m)).collect();
+    b.trail(&pts, &errs, TRAIL_RED_AT_M);
+    let last = flight.telemetry.last().map(|r| r.pos_m).unwrap_or_default();
+    b.quadcopter(&vehicle, last, DQuat::IDENTITY, true, QUAD_DRAW_SCALE);
+    let draw = b.finish();
+    let (lo, hi) = map_extent(&map);
+    let camera = OrbitCamera::framing(lo, hi);
+
+    let ctx = GpuContext::headless()?;
+    // Screenshots use 4x MSAA; the frame-time target is met with 1x (lines keep their shader AA).
+    for msaa in [4, 1] {
+        bench_render_frames(&ctx, &draw, &camera, runs, msaa)?;
+    }
+    Ok(())
+}
+
+#[cfg(feature = "render")]
+fn bench_render_frames(
+    ctx: &quadplan::render::GpuContext,
+    draw: &quadplan::scene::DrawData,
+    camera: &quadplan::scene::OrbitCamera,
+    runs: usize,
+    msaa: u32,
+) -> Result<()> {
+    use quadplan::render::{OffscreenTarget, SceneRenderer, offscreen::OFFSCREEN_FORMAT};
+    let (ctx, draw, camera) = (ctx, draw, camera);
+    let target = OffscreenTarget::with_samples(ctx, 1280, 720, msaa)?;
+    let mut renderer = SceneRenderer::new(&ctx.device, OFFSCREEN_FORMAT, target.samples());
+    target.render(ctx, &mut renderer, draw, camera)?; // warm-up: pipeline and shader compilation
+    let (mut render_ms, mut readback_ms, mut encode_ms) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..runs {
+        let (img, timing) = target.render(ctx, &mut renderer, draw, camera)?;
+        render_ms.push(timing.render.as_secs_f64() * 1e3);
+        readback_ms.push(timing.readback.as_secs_f64() * 1e3);
+        let t0 = Instant::now();
+        let mut png = Vec::new();
+        img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
+        encode_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    println!(
+        "render: 1280x720 full scene ({} spheres, {} line segments), {}, {}x MSAA",
+        draw.opaque_spheres.len() + draw.translucent_spheres.len(),
+        draw.lines.len() + draw.translucent_lines.len(),
+        ctx.describe(),
+        target.samples()
+    );
+    let (m, lo_ms, hi_ms) = summarize_ms(render_ms);
+    println!("  render (upload + draw + wait), runs {runs}: median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
+    let (m, lo_ms, hi_ms) = summarize_ms(readback_ms);
+    println!("  readback (copy + map + unpad):  median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
+    let (m, lo_ms, hi_ms) = summarize_ms(encode_ms);
+    println!("  PNG encode:                      median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
     Ok(())
 }

@@ -40,16 +40,12 @@ pub struct GpuContext {
 }
 
 impl GpuContext {
-    /// Opens the first adapter on Vulkan or GL, software ones included.
+    /// Opens the first adapter on Vulkan (lavapipe included), or on GL if
+    /// Vulkan has none (GL is only probed then: its EGL probe is noisy).
     pub fn headless() -> Result<Self, RenderError> {
-        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = wgpu::Backends::VULKAN | wgpu::Backends::GL;
-        let instance = wgpu::Instance::new(desc);
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            ..Default::default()
-        }))
-        .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
+        let adapter = Self::adapter_on(wgpu::Backends::VULKAN).or_else(|vk| {
+            Self::adapter_on(wgpu::Backends::GL).map_err(|gl| RenderError::NoAdapter(format!("Vulkan: {vk}; GL: {gl}")))
+        })?;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("quadplan"),
             required_features: wgpu::Features::empty(),
@@ -58,6 +54,17 @@ impl GpuContext {
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
         Ok(Self { adapter, device, queue })
+    }
+
+    fn adapter_on(backends: wgpu::Backends) -> Result<wgpu::Adapter, String> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backends;
+        let instance = wgpu::Instance::new(desc);
+        pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            ..Default::default()
+        }))
+        .map_err(|e| e.to_string())
     }
 
     /// Adapter name and backend, for logs and benchmark output.

@@ -35,8 +35,14 @@ pub struct FrameTiming {
 }
 
 impl OffscreenTarget {
-    /// Allocates a `width` x `height` target with MSAA if the adapter has it.
+    /// Allocates a `width` x `height` target with 4x MSAA if the adapter has it.
     pub fn new(ctx: &GpuContext, width: u32, height: u32) -> Result<Self, RenderError> {
+        Self::with_samples(ctx, width, height, 4)
+    }
+
+    /// As [`Self::new`] with at most `max_samples` MSAA samples (1 turns MSAA
+    /// off; lines stay anti-aliased by their shader's coverage fringe).
+    pub fn with_samples(ctx: &GpuContext, width: u32, height: u32, max_samples: u32) -> Result<Self, RenderError> {
         let max = MAX_SIDE_PX.min(ctx.device.limits().max_texture_dimension_2d);
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size {
@@ -45,7 +51,11 @@ impl OffscreenTarget {
                 reason: format!("each side must be 1..={max} px"),
             });
         }
-        let samples = ctx.msaa_samples(OFFSCREEN_FORMAT);
+        let samples = if max_samples >= 4 {
+            ctx.msaa_samples(OFFSCREEN_FORMAT)
+        } else {
+            1
+        };
         let size = wgpu::Extent3d {
             width,
             height,

@@ -1,0 +1,161 @@
+//! Rendering on the software adapter (lavapipe here and in CI): shader
+//! validation, pixels checked where the geometry projects, one golden image.
+
+use glam::Vec3;
+use image::{Rgba, RgbaImage};
+use quadplan::model::VehicleParams;
+use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem, plan};
+use quadplan::render::offscreen::OFFSCREEN_FORMAT;
+use quadplan::render::{GpuContext, OffscreenTarget, SceneRenderer};
+use quadplan::scene::compose::{path_frame, scene_frame};
+use quadplan::scene::{DrawData, OrbitCamera, map_extent};
+
+#[test]
+fn every_wgsl_file_validates_with_naga() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("wgsl") {
+            continue;
+        }
+        let src = std::fs::read_to_string(&path).unwrap();
+        let module = naga::front::wgsl::parse_str(&src)
+            .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&src)));
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+        for entry in ["vs_main", "fs_main"] {
+            assert!(
+                module.entry_points.iter().any(|e| e.name == entry),
+                "{}: no {entry}",
+                path.display()
+            );
+        }
+        count += 1;
+    }
+    assert!(count >= 2, "expected the sphere and line shaders, found {count}");
+}
+
+fn render(draw: &DrawData, camera: &OrbitCamera, w: u32, h: u32) -> RgbaImage {
+    let ctx = GpuContext::headless().expect("a software adapter (mesa-vulkan-drivers) must be installed");
+    let target = OffscreenTarget::new(&ctx, w, h).unwrap();
+    let mut renderer = SceneRenderer::new(&ctx.device, OFFSCREEN_FORMAT, target.samples());
+    target.render(&ctx, &mut renderer, draw, camera).unwrap().0
+}
+
+fn map1() -> (Map, f64) {
+    let v = VehicleParams::default();
+    (Map::builtin(1, v.uav_radius_m()).unwrap(), v.uav_radius_m())
+}
+
+fn near(img: &RgbaImage, x: f32, y: f32, r: i32, pred: impl Fn(&Rgba<u8>) -> bool) -> bool {
+    let (cx, cy) = (x.round() as i32, y.round() as i32);
+    (-r..=r).any(|dx| {
+        (-r..=r).any(|dy| {
+            let (px, py) = (cx + dx, cy + dy);
+            px >= 0
+                && py >= 0
+                && (px as u32) < img.width()
+                && (py as u32) < img.height()
+                && pred(img.get_pixel(px as u32, py as u32))
+        })
+    })
+}
+
+fn reddish(p: &Rgba<u8>) -> bool {
+    i32::from(p[0]) - i32::from(p[1]) > 25 && i32::from(p[0]) - i32::from(p[2]) > 25
+}
+
+fn bluish(p: &Rgba<u8>) -> bool {
+    i32::from(p[2]) - i32::from(p[0]) > 40
+}
+
+#[test]
+fn map1_path_pixels_are_where_the_geometry_projects() {
+    let (map, r_uav) = map1();
+    let v = VehicleParams::default();
+    let problem = PlanningProblem::new(map.clone(), &v, 1.0, ObjectiveWeights::default()).unwrap();
+    let out = plan(
+        &problem,
+        OptimizerConfig::new(Algorithm::Pso).seed(1).iterations(150),
+        None,
+    )
+    .unwrap();
+    let draw = path_frame(&map, r_uav, &out.summary, 1.0);
+    let (lo, hi) = map_extent(&map);
+    let cam = OrbitCamera::framing(lo, hi);
+    let (w, h) = (640, 360);
+    let img = render(&draw, &cam, w, h);
+
+    // Background in the corners.
+    for (x, y) in [(2, 2), (w - 3, 2), (2, h - 3), (w - 3, h - 3)] {
+        let p = img.get_pixel(x, y);
+        assert!(p[0] >= 244 && p[1] >= 244 && p[2] >= 246, "corner ({x},{y}) is {p:?}");
+    }
+    // Every obstacle shows its colour around its projected centre.
+    for (i, o) in map.obstacles.iter().enumerate() {
+        let (x, y) = cam.project_px(o.center_m.as_vec3(), w, h).unwrap();
+        assert!(
+            near(&img, x, y, 3, reddish),
+            "obstacle {} at ({x:.0},{y:.0}): {:?}",
+            i + 1,
+            img.get_pixel(x as u32, y as u32)
+        );
+    }
+    // The path is drawn where its samples project (those not inside an obstacle's disc).
+    let mut hits = 0;
+    let samples: Vec<Vec3> = out.summary.reference_m.iter().step_by(8).map(|p| p.as_vec3()).collect();
+    for p in &samples {
+        let (x, y) = cam.project_px(*p, w, h).unwrap();
+        if near(&img, x, y, 2, bluish) {
+            hits += 1;
+        }
+    }
+    assert!(
+        hits * 10 >= samples.len() * 8,
+        "path visible at {hits} of {} samples",
+        samples.len()
+    );
+    // And a point far from everything is background.
+    let (x, y) = cam
+        .project_px(Vec3::new(-30.0, 30.0, 25.0), w, h)
+        .unwrap_or((w as f32 - 5.0, 5.0));
+    if (0.0..w as f32).contains(&x) && (0.0..h as f32).contains(&y) {
+        assert!(!near(&img, x, y, 1, reddish));
+    }
+}
+
+/// Pixels whose largest channel difference exceeds `threshold`.
+fn differing(a: &RgbaImage, b: &RgbaImage, threshold: u8) -> usize {
+    a.pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > threshold))
+        .count()
+}
+
+#[test]
+fn map1_scene_matches_its_golden_image() {
+    let (map, r_uav) = map1();
+    let draw = scene_frame(&map, r_uav, 1.0).finish();
+    let (lo, hi) = map_extent(&map);
+    let cam = OrbitCamera::framing(lo, hi);
+    let img = render(&draw, &cam, 480, 320);
+    let again = render(&draw, &cam, 480, 320);
+    assert_eq!(img, again, "same inputs, same picture");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/map1_scene.png");
+    if std::env::var_os("QUADPLAN_UPDATE_SNAPSHOTS").is_some() || !path.exists() && std::env::var_os("CI").is_none() {
+        img.save(&path).unwrap();
+    }
+    let golden = image::open(&path)
+        .expect("golden image (regenerate with QUADPLAN_UPDATE_SNAPSHOTS=1)")
+        .to_rgba8();
+    assert_eq!(golden.dimensions(), img.dimensions());
+    let diff = differing(&golden, &img, 24);
+    let budget = (img.width() * img.height()) as usize / 200; // 0.5 %
+    assert!(
+        diff <= budget,
+        "{diff} pixels differ by more than 24 levels (budget {budget})"
+    );
+}
