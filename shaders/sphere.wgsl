@@ -12,6 +12,17 @@ struct Camera {
 
 @group(0) @binding(0) var<uniform> cam: Camera;
 
+// Shading is in linear colour. On a non-sRGB target (cam.fog.w = 1) the shader
+// encodes sRGB itself; sRGB targets encode on store.
+fn to_target(c: vec4<f32>) -> vec4<f32> {
+    if (cam.fog.w < 0.5) {
+        return c;
+    }
+    let lo = c.rgb * 12.92;
+    let hi = 1.055 * pow(max(c.rgb, vec3<f32>(0.0)), vec3<f32>(1.0 / 2.4)) - 0.055;
+    return vec4<f32>(select(hi, lo, c.rgb <= vec3<f32>(0.0031308)), c.a);
+}
+
 struct VertexIn {
     @location(0) unit_pos: vec3<f32>,
     @location(1) center_radius: vec4<f32>,
@@ -54,5 +65,5 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let f = clamp((d - cam.fog.x) / max(cam.fog.y - cam.fog.x, 1e-3), 0.0, 1.0) * cam.fog.z;
     rgb = mix(rgb, cam.background.rgb, f);
     let alpha = mix(in.color.a, min(1.0, in.color.a * 1.6), 1.0 - facing);
-    return vec4<f32>(rgb, alpha);
+    return to_target(vec4<f32>(rgb, alpha));
 }

@@ -1,3 +1,4 @@
+#![cfg(feature = "render")]
 //! `quadplan screenshot` end to end on the software adapter.
 
 use std::process::Command;

@@ -1,3 +1,4 @@
+#![cfg(feature = "render")]
 //! Rendering on the software adapter (lavapipe here and in CI): shader
 //! validation, pixels checked where the geometry projects, one golden image.
 
@@ -158,4 +159,32 @@ fn map1_scene_matches_its_golden_image() {
         diff <= budget,
         "{diff} pixels differ by more than 24 levels (budget {budget})"
     );
+}
+
+#[test]
+fn srgb_and_linear_targets_give_the_same_picture() {
+    let (map, r_uav) = map1();
+    let draw = scene_frame(&map, r_uav, 1.0).finish();
+    let (lo, hi) = map_extent(&map);
+    let cam = OrbitCamera::framing(lo, hi);
+    let ctx = GpuContext::headless().unwrap();
+    let mut images = Vec::new();
+    for format in [wgpu::TextureFormat::Rgba8UnormSrgb, wgpu::TextureFormat::Rgba8Unorm] {
+        let target = OffscreenTarget::with_format(&ctx, 320, 200, 1, format).unwrap();
+        let mut renderer = SceneRenderer::new(&ctx.device, target.format(), target.samples());
+        images.push(target.render(&ctx, &mut renderer, &draw, &cam).unwrap().0);
+    }
+    // Background identical; blending happens in another space on the linear
+    // target, so translucent edges may differ a little.
+    assert!(images[0].get_pixel(2, 2)[0].abs_diff(images[1].get_pixel(2, 2)[0]) <= 1);
+    let diff = differing(&images[0], &images[1], 24);
+    assert!(diff < 320 * 200 / 50, "{diff} pixels differ");
+}
+
+#[test]
+fn obstacles_are_numbered() {
+    let (map, r_uav) = map1();
+    let draw = scene_frame(&map, r_uav, 1.0).finish();
+    let texts: Vec<&str> = draw.labels.iter().map(|l| l.text.as_str()).collect();
+    assert_eq!(texts, ["1", "2", "3", "4", "5", "6", "7"]);
 }

@@ -23,6 +23,7 @@ pub struct OffscreenTarget {
     depth_view: wgpu::TextureView,
     readback: wgpu::Buffer,
     padded_row_bytes: u32,
+    format: wgpu::TextureFormat,
 }
 
 /// Time spent in each phase of one off-screen frame.
@@ -43,6 +44,18 @@ impl OffscreenTarget {
     /// As [`Self::new`] with at most `max_samples` MSAA samples (1 turns MSAA
     /// off; lines stay anti-aliased by their shader's coverage fringe).
     pub fn with_samples(ctx: &GpuContext, width: u32, height: u32, max_samples: u32) -> Result<Self, RenderError> {
+        Self::with_format(ctx, width, height, max_samples, OFFSCREEN_FORMAT)
+    }
+
+    /// As [`Self::with_samples`] into `format`, which must be `Rgba8UnormSrgb`
+    /// or `Rgba8Unorm` (the renderer encodes sRGB itself for the latter).
+    pub fn with_format(
+        ctx: &GpuContext,
+        width: u32,
+        height: u32,
+        max_samples: u32,
+        format: wgpu::TextureFormat,
+    ) -> Result<Self, RenderError> {
         let max = MAX_SIDE_PX.min(ctx.device.limits().max_texture_dimension_2d);
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size {
@@ -84,7 +97,7 @@ impl OffscreenTarget {
         });
         let resolve = texture(
             "colour",
-            OFFSCREEN_FORMAT,
+            format,
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         );
@@ -109,7 +122,13 @@ impl OffscreenTarget {
             depth_view,
             readback,
             padded_row_bytes,
+            format,
         })
+    }
+
+    /// Colour format of the image.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
     }
 
     /// MSAA samples in use.

@@ -10,6 +10,7 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::mesh::icosphere;
+use crate::scene::glyphs::label_segments;
 use crate::scene::{DrawData, LineSegment, OrbitCamera, SphereInstance};
 
 /// Depth format of every pass that uses this renderer.
@@ -84,6 +85,7 @@ pub struct SceneRenderer {
     segments: InstanceBuffer,
     faint_segments: InstanceBuffer,
     background: wgpu::Color,
+    encode_srgb: bool,
 }
 
 /// The WGSL sources, embedded.
@@ -256,6 +258,8 @@ impl SceneRenderer {
             segments: InstanceBuffer::new(device, "line segments"),
             faint_segments: InstanceBuffer::new(device, "translucent line segments"),
             background: wgpu::Color::WHITE,
+            // Shaders work in linear colour; a non-sRGB target gets the sRGB encoding from the shader.
+            encode_srgb: !color_format.is_srgb(),
         }
     }
 
@@ -283,21 +287,48 @@ impl SceneRenderer {
             eye: eye.extend(1.0).to_array(),
             light_dir: light.extend(0.0).to_array(),
             viewport: [w, h, 0.0, 0.0],
-            fog: [camera.distance_m * 0.6, camera.distance_m * 1.6, 0.35, 0.0],
+            fog: [
+                camera.distance_m * 0.6,
+                camera.distance_m * 1.6,
+                0.35,
+                if self.encode_srgb { 1.0 } else { 0.0 },
+            ],
             background: bg,
         };
         queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
         self.opaque.upload(device, queue, &draw.opaque_spheres);
-        self.segments.upload(device, queue, &draw.lines);
+        let forward = (camera.target_m - eye).normalize_or(glam::Vec3::X);
+        let right = forward.cross(glam::Vec3::Z).normalize_or(glam::Vec3::X);
+        let up = right.cross(forward);
+        if draw.labels.is_empty() {
+            self.segments.upload(device, queue, &draw.lines);
+        } else {
+            let mut lines = draw.lines.clone();
+            for label in &draw.labels {
+                lines.extend(label_segments(label, right, up));
+            }
+            self.segments.upload(device, queue, &lines);
+        }
         self.faint_segments.upload(device, queue, &draw.translucent_lines);
         let mut translucent = draw.translucent_spheres.clone();
         let d = |s: &SphereInstance| glam::Vec3::from_array(s.center_m).distance_squared(eye);
         translucent.sort_by(|a, b| d(b).total_cmp(&d(a)));
         self.translucent.upload(device, queue, &translucent);
+        // The clear colour is stored as given: encode it for a non-sRGB target.
+        let enc = |c: f32| {
+            let c = f64::from(c);
+            if !self.encode_srgb {
+                c
+            } else if c <= 0.0031308 {
+                c * 12.92
+            } else {
+                1.055 * c.powf(1.0 / 2.4) - 0.055
+            }
+        };
         self.background = wgpu::Color {
-            r: f64::from(bg[0]),
-            g: f64::from(bg[1]),
-            b: f64::from(bg[2]),
+            r: enc(bg[0]),
+            g: enc(bg[1]),
+            b: enc(bg[2]),
             a: f64::from(bg[3]),
         };
     }

@@ -36,6 +36,21 @@ pub struct LineSegment {
     pub color_b: [f32; 4],
 }
 
+/// A text label (digits) at a world point, turned to face the camera when drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Label {
+    /// Centre of the text (m, world).
+    pub anchor_m: [f32; 3],
+    /// The text; digits are drawn, other characters leave a gap.
+    pub text: String,
+    /// Glyph height (m).
+    pub height_m: f32,
+    /// Stroke width (physical pixels).
+    pub width_px: f32,
+    /// Linear RGBA.
+    pub color: [f32; 4],
+}
+
 /// Everything one frame draws.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct DrawData {
@@ -50,6 +65,8 @@ pub struct DrawData {
     pub translucent_lines: Vec<LineSegment>,
     /// Translucent spheres (obstacles, safety shells), drawn last, back to front.
     pub translucent_spheres: Vec<SphereInstance>,
+    /// Labels (obstacle numbers), drawn as opaque strokes facing the camera.
+    pub labels: Vec<Label>,
 }
 
 impl DrawData {

@@ -7,9 +7,10 @@ pub mod build;
 pub mod camera;
 pub mod compose;
 pub mod draw;
+pub mod glyphs;
 pub mod palette;
 
 pub use build::{MapStyle, SceneBuilder, map_extent};
 pub use camera::OrbitCamera;
 pub use compose::Stage;
-pub use draw::{DrawData, LineSegment, SphereInstance};
+pub use draw::{DrawData, Label, LineSegment, SphereInstance};
