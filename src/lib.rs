@@ -10,9 +10,14 @@
 //! - [`scene`]: the camera and plain draw data built from maps, plans and flights.
 //! - [`sim`]: the timed reference and the mission runner with its figures.
 //!
+//! Shells (behind features): `render` (wgpu renderer, off-screen PNGs) and
+//! `app` (the eframe window, built on `render`).
+//!
 //! Conventions: SI units, suffixed in names (`_m`, `_s`, `_rad`, `_n`);
 //! world frame Z up; body frame x forward, y left, z up.
 
+#[cfg(feature = "app")]
+pub mod app;
 pub mod control;
 pub mod error;
 pub mod model;

@@ -1,4 +1,4 @@
-//! The `quadplan` binary: headless commands (the window arrives with the app).
+//! The `quadplan` binary: the window (no command) and the headless commands.
 
 mod cli;
 

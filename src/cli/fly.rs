@@ -49,7 +49,9 @@ pub struct FlyArgs {
 }
 
 impl FlyArgs {
-    /// `fly` on map 1 with the paper's hybrid waypoints, printed as a table.
+    /// `fly` on map 1 with the paper's hybrid waypoints, printed as a table
+    /// (what a build without the window runs when given no command).
+    #[cfg(not(feature = "app"))]
     pub fn default_demo() -> Self {
         Self {
             map: PathBuf::from("maps/map1.toml"),

@@ -16,7 +16,8 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "quadplan", version, about)]
 pub struct Cli {
-    /// What to do; without a command, flies map 1 with the paper's hybrid waypoints.
+    /// What to do; without a command, opens the window on map 1 (or, in a build
+    /// without the `app` feature, flies map 1 with the paper's hybrid waypoints).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -35,6 +36,9 @@ pub enum Command {
     Screenshot(screenshot::ScreenshotArgs),
     /// Print benchmark figures (medians).
     Bench(bench::BenchArgs),
+    /// Open the interactive window on map 1 (the default without a command).
+    #[cfg(feature = "app")]
+    App,
 }
 
 /// Runs the parsed command line.
@@ -46,6 +50,11 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         #[cfg(feature = "render")]
         Some(Command::Screenshot(args)) => screenshot::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        #[cfg(feature = "app")]
+        Some(Command::App) | None => {
+            quadplan::app::run_native().map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
+        }
+        #[cfg(not(feature = "app"))]
         None => fly::run(&fly::FlyArgs::default_demo()),
     }
 }

@@ -72,6 +72,12 @@ pub fn scene_frame(map: &Map, uav_radius_m: f64, px_scale: f32) -> SceneBuilder 
 /// The swarm of `state` on `problem`'s map.
 pub fn swarm_frame(problem: &PlanningProblem, state: &State, px_scale: f32) -> DrawData {
     let mut b = scene_frame(problem.map(), problem.uav_radius_m(), px_scale);
+    add_swarm(&mut b, problem, state);
+    b.finish()
+}
+
+/// Adds every agent's path of `state`, leaders highlighted.
+pub fn add_swarm(b: &mut SceneBuilder, problem: &PlanningProblem, state: &State) {
     let agents: Vec<Vec<DVec3>> = state
         .population
         .positions
@@ -85,7 +91,6 @@ pub fn swarm_frame(problem: &PlanningProblem, state: &State, px_scale: f32) -> D
         .map(|x| coarse_path(&problem.waypoints(x)))
         .collect();
     b.swarm(&agents, &leaders);
-    b.finish()
 }
 
 /// The plan on its map.
@@ -109,6 +114,13 @@ pub fn flight_frame(
     // The plan as a faint guide, so the trail reads on top of it.
     let guide = super::palette::srgb(33, 102, 172, 0.35);
     b.polyline(&plan.reference_m, 2.0, guide);
+    add_flight(&mut b, vehicle, flight, t_s);
+    b.finish()
+}
+
+/// Adds the trail up to `t_s` coloured by tracking error, and the quadcopter
+/// at its pose then (with the payload while held).
+pub fn add_flight(b: &mut SceneBuilder, vehicle: &VehicleParams, flight: &FlightReport, t_s: f64) {
     let rows: Vec<_> = flight.telemetry.iter().take_while(|r| r.t_s <= t_s).collect();
     let points: Vec<DVec3> = rows.iter().map(|r| r.pos_m).collect();
     let errors: Vec<f64> = rows.iter().map(|r| r.pos_m.distance(r.ref_m)).collect();
@@ -119,5 +131,4 @@ pub fn flight_frame(
         let held = last.mass_kg > vehicle.mass_properties(false).mass_kg + 1e-9;
         b.quadcopter(vehicle, last.pos_m, attitude, held, QUAD_DRAW_SCALE);
     }
-    b.finish()
 }

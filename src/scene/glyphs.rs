@@ -15,7 +15,8 @@ fn digit_strokes(d: char) -> &'static [(f32, f32, f32, f32)] {
     const G: (f32, f32, f32, f32) = (0.0, 1.0, 1.0, 1.0);
     match d {
         '0' => &[A, B, C, D, E, F],
-        '1' => &[B, C],
+        // A one is a single centred stroke, so "1" labels sit on their anchor.
+        '1' => &[(0.5, 2.0, 0.5, 0.0)],
         '2' => &[A, B, G, E, D],
         '3' => &[A, B, G, C, D],
         '4' => &[F, G, B, C],
@@ -63,12 +64,12 @@ mod tests {
     fn digits_have_their_seven_segment_strokes() {
         let l = Label {
             anchor_m: [0.0; 3],
-            text: "18".into(),
+            text: "80".into(),
             height_m: 1.0,
             width_px: 2.0,
             color: [1.0; 4],
         };
-        assert_eq!(label_segments(&l, Vec3::X, Vec3::Z).len(), 2 + 7);
+        assert_eq!(label_segments(&l, Vec3::X, Vec3::Z).len(), 7 + 6);
         let segs = label_segments(&l, Vec3::X, Vec3::Z);
         // Centred on the anchor.
         let xs: Vec<f32> = segs.iter().flat_map(|s| [s.a_m[0], s.b_m[0]]).collect();
@@ -76,5 +77,9 @@ mod tests {
             .iter()
             .fold((f32::MAX, f32::MIN), |(lo, hi), x| (lo.min(*x), hi.max(*x)));
         assert!((lo + hi).abs() < 1e-5, "{lo} {hi}");
+        let one = Label { text: "1".into(), ..l };
+        let s = label_segments(&one, Vec3::X, Vec3::Z);
+        assert_eq!(s.len(), 1);
+        assert!(s[0].a_m[0].abs() < 1e-6 && s[0].b_m[0].abs() < 1e-6);
     }
 }

@@ -1,0 +1,125 @@
+//! What the 3D view shows this frame, as draw data: the map, every
+//! algorithm's plan, the live swarm of the one shown, its flight at the
+//! playback time, and the selection. Built fresh each frame from the session
+//! (draw data flows one way: session -> [`DrawData`] -> renderer).
+
+use glam::DVec3;
+
+use super::edit::Selection;
+use super::session::Session;
+use crate::optim::Algorithm;
+use crate::planning::PlanningProblem;
+use crate::scene::compose::{add_flight, add_swarm};
+use crate::scene::{DrawData, MapStyle, SceneBuilder, SphereInstance, palette};
+
+/// View toggles from the panel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewOptions {
+    /// Draw the UAV-radius shell around each obstacle.
+    pub safety_shell: bool,
+    /// Keep drawing the swarm after the run finished.
+    pub show_swarm: bool,
+    /// Draw the quadcopter and its trail (when a flight exists).
+    pub show_flight: bool,
+}
+
+impl Default for ViewOptions {
+    fn default() -> Self {
+        Self {
+            safety_shell: true,
+            show_swarm: false,
+            show_flight: true,
+        }
+    }
+}
+
+/// Scene colour of each algorithm's path (linear RGBA), matching the plots.
+pub fn algo_color(a: Algorithm) -> [f32; 4] {
+    let [r, g, b] = algo_rgb(a);
+    palette::srgb(r, g, b, 1.0)
+}
+
+/// sRGB colour of each algorithm (plots and scene).
+pub fn algo_rgb(a: Algorithm) -> [u8; 3] {
+    match a {
+        Algorithm::Pso => [31, 119, 180],
+        Algorithm::Gwo => [255, 127, 14],
+        Algorithm::Hho => [44, 160, 44],
+        Algorithm::HhoGwo => [214, 39, 40],
+    }
+}
+
+/// The frame for the view.
+pub fn view_frame(
+    session: &Session,
+    problem: Option<&PlanningProblem>,
+    t_s: f64,
+    selection: Option<Selection>,
+    opts: ViewOptions,
+    px_scale: f32,
+) -> DrawData {
+    let mut b = SceneBuilder::new(px_scale);
+    let style = MapStyle {
+        safety_shell: opts.safety_shell,
+        grid: true,
+    };
+    b.map(&session.map, session.vehicle.uav_radius_m(), style);
+    let several = session.results.len() > 1;
+    for (algo, r) in &session.results {
+        if *algo == session.shown {
+            continue;
+        }
+        if let Some(s) = &r.summary {
+            b.polyline(&s.reference_m, 2.5, algo_color(*algo));
+        }
+    }
+    if let Some(r) = session.results.get(&session.shown) {
+        let live = r.summary.is_none() || opts.show_swarm;
+        if let (true, Some(state), Some(problem)) = (live, &r.state, problem) {
+            add_swarm(&mut b, problem, state);
+        }
+        if let Some(s) = &r.summary {
+            match (&r.flight, opts.show_flight && t_s > 0.0) {
+                (Some(f), true) => {
+                    b.polyline(&s.reference_m, 2.0, palette::srgb(33, 102, 172, 0.35));
+                    if let Ok(v) = session.loaded_vehicle() {
+                        add_flight(&mut b, &v, f, t_s);
+                    }
+                }
+                _ => {
+                    let color = if several {
+                        algo_color(session.shown)
+                    } else {
+                        palette::path()
+                    };
+                    b.polyline(&s.reference_m, 4.0, color);
+                    for w in &s.waypoints_m {
+                        b.ball(*w, 0.14, palette::waypoint());
+                    }
+                }
+            }
+        }
+    }
+    let mut data = b.finish();
+    if let Some(sel) = selection {
+        highlight(&mut data, session, sel);
+    }
+    data
+}
+
+fn highlight(data: &mut DrawData, session: &Session, sel: Selection) {
+    let glow = palette::srgb(255, 200, 0, 0.35);
+    let (c, r): (DVec3, f64) = match sel {
+        Selection::Obstacle(i) => match session.map.obstacles.get(i) {
+            Some(o) => (o.center_m, o.radius_m + session.vehicle.uav_radius_m() + 0.1),
+            None => return,
+        },
+        Selection::Hold => (session.map.mission.hold_m, 0.6),
+        Selection::Release => (session.map.mission.release_m, 0.6),
+    };
+    data.translucent_spheres.push(SphereInstance {
+        center_m: c.as_vec3().to_array(),
+        radius_m: r as f32,
+        color: glow,
+    });
+}

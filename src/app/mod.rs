@@ -1,0 +1,414 @@
+//! The interactive app (eframe + egui on wgpu): a side panel with the map,
+//! algorithm and flight settings, the 3D view drawn by the scene renderer into
+//! a texture, and a bottom panel with convergence, tracking and metrics.
+//!
+//! A thin shell: [`session::Session`] owns the model and the background jobs;
+//! this module turns input into session calls and session state into draw
+//! data and widgets.
+
+pub mod edit;
+pub mod frame;
+mod panel;
+mod results;
+pub mod session;
+pub mod view3d;
+pub mod worker;
+
+use std::sync::Arc;
+
+use eframe::egui;
+
+use edit::{EditHistory, Selection, move_selection, selection_position};
+use frame::{ViewOptions, view_frame};
+use session::Session;
+use view3d::{Viewport3d, camera_input, drag_in_view_plane, pick_obstacle};
+
+use crate::planning::{Map, PlanningProblem};
+use crate::scene::{OrbitCamera, map_extent};
+
+/// Flight playback.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Playback {
+    /// Time shown (s).
+    pub t_s: f64,
+    /// Advancing with the clock.
+    pub playing: bool,
+    /// Simulated seconds per real second.
+    pub speed: f64,
+}
+
+/// Which tab of the bottom panel is open.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BottomTab {
+    /// Best cost per iteration.
+    Convergence,
+    /// Tracking over time.
+    Tracking,
+    /// Metrics table with the paper's figures.
+    Metrics,
+}
+
+struct DragEdit {
+    sel: Selection,
+    before: Map,
+}
+
+/// The app.
+pub struct QuadplanApp {
+    /// Model and jobs.
+    pub session: Session,
+    /// The 3D view's camera.
+    pub camera: OrbitCamera,
+    /// Keep the quadcopter in the middle of the view.
+    pub follow: bool,
+    /// Selected obstacle or mission point.
+    pub selection: Option<Selection>,
+    /// Flight playback.
+    pub playback: Playback,
+    /// View toggles.
+    pub view_options: ViewOptions,
+    /// Open bottom tab.
+    pub bottom_tab: BottomTab,
+    /// The 3D view's rectangle last frame (points), for tests and picking.
+    pub view_rect: Option<egui::Rect>,
+    view: Option<Viewport3d>,
+    render_error: Option<String>,
+    drag: Option<DragEdit>,
+    problem: Option<PlanningProblem>,
+    file_path: String,
+    file_message: Option<String>,
+    overwrite_pending: Option<std::path::PathBuf>,
+    pending_panel_edit: Option<Map>,
+}
+
+impl QuadplanApp {
+    /// Builds the app on eframe's wgpu device, showing map 1.
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let ctx = cc.egui_ctx.clone();
+        let repaint: Arc<dyn Fn() + Send + Sync> = Arc::new(move || ctx.request_repaint());
+        let vehicle = crate::model::VehicleParams::default();
+        // The built-in maps are embedded and checked by the tests.
+        let map = Map::builtin(1, vehicle.uav_radius_m()).expect("built-in map 1 is valid");
+        let (view, render_error) = match cc.wgpu_render_state.as_ref() {
+            Some(rs) => (Some(Viewport3d::new(rs)), None),
+            None => (
+                None,
+                Some("no wgpu render state: the 3D view is unavailable".to_string()),
+            ),
+        };
+        let camera = default_camera(&map);
+        Self {
+            session: Session::new(map, "map1 (built-in)", repaint),
+            camera,
+            follow: false,
+            selection: None,
+            playback: Playback {
+                t_s: 0.0,
+                playing: false,
+                speed: 4.0,
+            },
+            view_options: ViewOptions::default(),
+            bottom_tab: BottomTab::Convergence,
+            view_rect: None,
+            view,
+            render_error,
+            drag: None,
+            problem: None,
+            file_path: "maps/my_map.toml".into(),
+            file_message: None,
+            overwrite_pending: None,
+            pending_panel_edit: None,
+        }
+    }
+
+    /// Starts planning (a cold start) with the current settings.
+    pub fn plan(&mut self) {
+        self.session.plan(false);
+        self.problem = self.session.problem().ok();
+        self.playback.t_s = 0.0;
+        self.playback.playing = false;
+    }
+
+    /// Replaces the map (chosen or loaded) and reframes the camera.
+    pub fn set_map(&mut self, map: Map, label: impl Into<String>) {
+        self.camera = default_camera(&map);
+        self.session.set_map(map, label);
+        self.selection = None;
+        self.drag = None;
+        self.problem = None;
+        self.playback.t_s = 0.0;
+        self.playback.playing = false;
+    }
+
+    /// True when nothing is running (no planning, no flight simulation).
+    pub fn is_idle(&self) -> bool {
+        !self.session.is_planning() && !self.session.is_flying()
+    }
+
+    /// Undo and redo stacks (for the panel).
+    fn history(&self) -> &EditHistory {
+        &self.session.history
+    }
+
+    fn flight_duration_s(&self) -> f64 {
+        self.session
+            .results
+            .get(&self.session.shown)
+            .and_then(|r| r.flight.as_ref())
+            .and_then(|f| f.telemetry.last())
+            .map_or(0.0, |r| r.t_s)
+    }
+
+    fn advance(&mut self, ctx: &egui::Context) {
+        let had_problem = self.problem.is_some();
+        let flown = self.session.poll();
+        if self.session.is_planning() && !had_problem {
+            self.problem = self.session.problem().ok();
+        }
+        // A warm replan after an edit: the swarm is decoded on the edited map.
+        if self.session.is_planning()
+            && let Some(p) = &self.problem
+            && p.map() != &self.session.map
+            && self.drag.is_none()
+        {
+            self.problem = self.session.problem().ok();
+        }
+        if flown.contains(&self.session.shown) {
+            self.playback.t_s = 0.0;
+            self.playback.playing = true;
+        }
+        if self.playback.playing {
+            let dt = f64::from(ctx.input(|i| i.stable_dt).min(0.1));
+            let end = self.flight_duration_s();
+            self.playback.t_s = (self.playback.t_s + dt * self.playback.speed).min(end);
+            if self.playback.t_s >= end {
+                self.playback.playing = false;
+            }
+            ctx.request_repaint();
+        }
+        if self.follow
+            && let Some(p) = self.quad_position()
+        {
+            self.camera.target_m = p.as_vec3();
+        }
+    }
+
+    fn quad_position(&self) -> Option<glam::DVec3> {
+        let f = self.session.results.get(&self.session.shown)?.flight.as_ref()?;
+        f.telemetry
+            .iter()
+            .take_while(|r| r.t_s <= self.playback.t_s)
+            .last()
+            .map(|r| r.pos_m)
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (undo, redo, delete) = ctx.input_mut(|i| {
+            let redo = i.consume_key(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z)
+                || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
+            let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
+            let delete = i.consume_key(egui::Modifiers::NONE, egui::Key::Delete);
+            (undo, redo, delete)
+        });
+        if undo {
+            self.session.undo();
+        }
+        if redo {
+            self.session.redo();
+        }
+        if delete {
+            self.delete_selected();
+        }
+    }
+
+    fn delete_selected(&mut self) {
+        if let Some(Selection::Obstacle(i)) = self.selection
+            && i < self.session.map.obstacles.len()
+        {
+            let before = self.session.map.clone();
+            self.session.map.obstacles.remove(i);
+            self.selection = None;
+            self.session.commit_edit(before);
+        }
+    }
+
+    fn view_ui(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        self.view_rect = Some(rect);
+        let ppp = ui.ctx().pixels_per_point();
+        let size = [
+            (rect.width() * ppp).round() as u32,
+            (rect.height() * ppp).round() as u32,
+        ];
+        self.view_input(ui, &response, rect, ppp, size);
+        let mut draw = view_frame(
+            &self.session,
+            self.problem.as_ref(),
+            self.playback.t_s,
+            self.selection,
+            self.view_options,
+            ppp,
+        );
+        draw.sort_translucent(self.camera.eye_m());
+        let texture = self.view.as_mut().and_then(|v| v.render(&draw, &self.camera, size));
+        match texture {
+            Some(id) => {
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                ui.painter().image(id, rect, uv, egui::Color32::WHITE);
+            }
+            None => {
+                let msg = self.render_error.as_deref().unwrap_or("");
+                ui.painter().text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    msg,
+                    egui::FontId::proportional(14.0),
+                    ui.visuals().text_color(),
+                );
+            }
+        }
+        self.view_overlay(ui, rect);
+    }
+
+    fn view_overlay(&self, ui: &egui::Ui, rect: egui::Rect) {
+        let mut lines = vec![self.session.status.clone()];
+        if let Some(p) = &self.session.map_problem {
+            lines.push(format!("Invalid map: {p}"));
+        }
+        if let Some(r) = self.session.results.get(&self.session.shown)
+            && let Some(s) = &r.state
+        {
+            lines.push(format!(
+                "{} [{}] iteration {}  evaluations {}/{}  best J {:.3}",
+                self.session.shown, s.phase, s.iteration, s.evaluations, s.budget, s.best_fitness
+            ));
+        }
+        let color = if self.session.map_problem.is_some() {
+            egui::Color32::from_rgb(200, 30, 30)
+        } else {
+            egui::Color32::from_gray(40)
+        };
+        ui.painter().text(
+            rect.left_top() + egui::vec2(8.0, 6.0),
+            egui::Align2::LEFT_TOP,
+            lines.join("\n"),
+            egui::FontId::proportional(13.0),
+            color,
+        );
+    }
+
+    fn view_input(&mut self, ui: &egui::Ui, response: &egui::Response, rect: egui::Rect, ppp: f32, size: [u32; 2]) {
+        let to_px = |p: egui::Pos2| ((p.x - rect.min.x) * ppp, (p.y - rect.min.y) * ppp);
+        let shift = ui.input(|i| i.modifiers.shift);
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && !shift
+            && let Some(origin) = ui.input(|i| i.pointer.press_origin())
+        {
+            let (x, y) = to_px(origin);
+            if let Some(sel) = self.pick(x, y, size) {
+                self.selection = Some(sel);
+                self.drag = Some(DragEdit {
+                    sel,
+                    before: self.session.map.clone(),
+                });
+            }
+        }
+        match &self.drag {
+            Some(d) if response.dragged_by(egui::PointerButton::Primary) => {
+                let sel = d.sel;
+                if let Some(p) = selection_position(&self.session.map, sel) {
+                    let delta = response.drag_delta() * ppp;
+                    let moved = drag_in_view_plane(&self.camera, p, delta, size[1]);
+                    move_selection(&mut self.session.map, sel, moved);
+                }
+            }
+            Some(_) => {}
+            None => {
+                if camera_input(ui, response, &mut self.camera, true) {
+                    self.follow &= !response.dragged_by(egui::PointerButton::Secondary);
+                }
+            }
+        }
+        if response.drag_stopped()
+            && let Some(d) = self.drag.take()
+        {
+            self.session.commit_edit(d.before);
+        }
+        if response.clicked()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let (x, y) = to_px(p);
+            self.selection = self.pick(x, y, size);
+        }
+        if response.double_clicked() {
+            self.camera = default_camera(&self.session.map);
+        }
+    }
+
+    /// What is under pixel (x, y): the hold or release marker (within 14 px) or an obstacle.
+    fn pick(&self, x: f32, y: f32, size: [u32; 2]) -> Option<Selection> {
+        let m = &self.session.map.mission;
+        let near = |p: glam::DVec3| {
+            self.camera
+                .project_px(p.as_vec3(), size[0], size[1])
+                .map(|(px, py)| ((px - x).powi(2) + (py - y).powi(2)).sqrt())
+                .unwrap_or(f32::INFINITY)
+        };
+        let marks = [
+            (Selection::Hold, near(m.hold_m)),
+            (Selection::Release, near(m.release_m)),
+        ];
+        if let Some((sel, _)) = marks
+            .into_iter()
+            .filter(|(_, d)| *d < 14.0)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+        {
+            return Some(sel);
+        }
+        pick_obstacle(&self.session.map, &self.camera, x, y, size[0], size[1]).map(Selection::Obstacle)
+    }
+}
+
+/// The default framing of a map.
+pub fn default_camera(map: &Map) -> OrbitCamera {
+    let (lo, hi) = map_extent(map);
+    OrbitCamera::framing(lo, hi)
+}
+
+impl eframe::App for QuadplanApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.advance(&ctx);
+        self.shortcuts(&ctx);
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+            });
+        egui::Panel::bottom("results")
+            .resizable(true)
+            .default_size(260.0)
+            .show(ui, |ui| self.results_panel(ui));
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| self.view_ui(ui));
+    }
+}
+
+/// Opens the window on map 1 (`cargo run --release`).
+pub fn run_native() -> eframe::Result {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("quadplan")
+            .with_inner_size([1400.0, 900.0])
+            .with_min_inner_size([640.0, 480.0]),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native("quadplan", options, Box::new(|cc| Ok(Box::new(QuadplanApp::new(cc)))))
+}

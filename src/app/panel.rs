@@ -1,0 +1,347 @@
+//! The side panel: map (built-ins, open, save, obstacle editing, undo),
+//! algorithm and planning controls, flight settings and playback, camera.
+
+use std::path::PathBuf;
+
+use eframe::egui;
+
+use super::edit::{Selection, add_obstacle};
+use super::session::AlgoChoice;
+use super::{QuadplanApp, default_camera};
+use crate::optim::Algorithm;
+use crate::planning::Map;
+use crate::planning::map::BUILTIN_MAPS;
+
+impl QuadplanApp {
+    pub(super) fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("quadplan");
+        ui.label(egui::RichText::new(&self.session.map.name).weak());
+        egui::CollapsingHeader::new("Map")
+            .default_open(true)
+            .show(ui, |ui| self.map_section(ui));
+        egui::CollapsingHeader::new("Obstacles")
+            .default_open(true)
+            .show(ui, |ui| self.obstacle_section(ui));
+        egui::CollapsingHeader::new("Algorithm")
+            .default_open(true)
+            .show(ui, |ui| self.algorithm_section(ui));
+        egui::CollapsingHeader::new("Flight")
+            .default_open(true)
+            .show(ui, |ui| self.flight_section(ui));
+        egui::CollapsingHeader::new("View")
+            .default_open(true)
+            .show(ui, |ui| self.view_section(ui));
+    }
+
+    fn map_section(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for (i, (name, text)) in BUILTIN_MAPS.iter().enumerate() {
+                if ui.button(format!("Map {}", i + 1)).on_hover_text(*name).clicked() {
+                    match Map::from_toml(text, self.session.vehicle.uav_radius_m()) {
+                        Ok(m) => self.set_map(m, format!("{name} (built-in)")),
+                        Err(e) => self.file_message = Some(e.to_string()),
+                    }
+                }
+            }
+        });
+        ui.label(format!("Showing: {}", self.session.map_label));
+        ui.horizontal(|ui| {
+            let label = ui.label("File");
+            ui.text_edit_singleline(&mut self.file_path)
+                .labelled_by(label.id)
+                .on_hover_text("Map file to open or save (TOML, see maps/README.md)");
+        });
+        ui.horizontal(|ui| {
+            if ui.button("Open").clicked() {
+                self.open_file();
+            }
+            if ui.button("Save").clicked() {
+                self.save_file(false);
+            }
+        });
+        if let Some(path) = self.overwrite_pending.clone() {
+            ui.colored_label(
+                egui::Color32::from_rgb(180, 90, 0),
+                format!("{} exists. Overwrite it?", path.display()),
+            );
+            ui.horizontal(|ui| {
+                if ui.button("Overwrite").clicked() {
+                    self.save_file(true);
+                }
+                if ui.button("Cancel").clicked() {
+                    self.overwrite_pending = None;
+                }
+            });
+        }
+        if let Some(m) = &self.file_message {
+            ui.label(egui::RichText::new(m).small());
+        }
+    }
+
+    fn open_file(&mut self) {
+        let path = PathBuf::from(self.file_path.trim());
+        match Map::load(&path, self.session.vehicle.uav_radius_m()) {
+            Ok(m) => {
+                self.file_message = Some(format!("Opened {}", path.display()));
+                self.set_map(m, path.display().to_string());
+            }
+            // The map on screen stays as it was.
+            Err(e) => self.file_message = Some(format!("Cannot open: {e}")),
+        }
+    }
+
+    fn save_file(&mut self, overwrite: bool) {
+        let path = PathBuf::from(self.file_path.trim());
+        if path.as_os_str().is_empty() {
+            self.file_message = Some("Cannot save: type a file name first".into());
+            return;
+        }
+        if path.exists() && !overwrite {
+            self.overwrite_pending = Some(path);
+            return;
+        }
+        self.overwrite_pending = None;
+        let text = match self.session.map.to_toml() {
+            Ok(t) => t,
+            Err(e) => {
+                self.file_message = Some(format!("Cannot save: {e}"));
+                return;
+            }
+        };
+        // Written next to the target, then renamed: a failed write leaves no half file.
+        let tmp = path.with_extension("toml.tmp");
+        let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, &path));
+        self.file_message = Some(match result {
+            Ok(()) => format!("Saved {}", path.display()),
+            Err(e) => {
+                let _ = std::fs::remove_file(&tmp);
+                format!("Cannot save {}: {e}", path.display())
+            }
+        });
+    }
+
+    fn obstacle_section(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(self.history().can_undo(), egui::Button::new("Undo"))
+                .clicked()
+            {
+                self.session.undo();
+            }
+            if ui
+                .add_enabled(self.history().can_redo(), egui::Button::new("Redo"))
+                .clicked()
+            {
+                self.session.redo();
+            }
+            if ui.button("Add obstacle").clicked() {
+                let before = self.session.map.clone();
+                let i = add_obstacle(&mut self.session.map);
+                self.selection = Some(Selection::Obstacle(i));
+                self.session.commit_edit(before);
+            }
+        });
+        ui.label(
+            egui::RichText::new("Click an obstacle, hold or release marker in the view; drag it to move.").small(),
+        );
+        let before = self.session.map.clone();
+        let mut changed = false;
+        let mut released = false;
+        match self.selection {
+            Some(Selection::Obstacle(i)) if i < self.session.map.obstacles.len() => {
+                ui.label(format!("Obstacle {}", i + 1));
+                let o = &mut self.session.map.obstacles[i];
+                let mut c = o.center_m.to_array();
+                let mut r = o.radius_m;
+                ui.horizontal(|ui| {
+                    for (v, axis) in c.iter_mut().zip(["x", "y", "z"]) {
+                        let resp = ui.add(
+                            egui::DragValue::new(v)
+                                .speed(0.05)
+                                .prefix(format!("{axis} "))
+                                .suffix(" m"),
+                        );
+                        changed |= resp.changed();
+                        released |= edit_finished(&resp);
+                    }
+                });
+                let resp = ui.add(egui::Slider::new(&mut r, 0.1..=6.0).text("radius (m)"));
+                changed |= resp.changed();
+                released |= edit_finished(&resp);
+                o.center_m = glam::DVec3::from_array(c);
+                o.radius_m = r;
+                if ui.button("Delete obstacle").clicked() {
+                    self.delete_selected();
+                    return;
+                }
+            }
+            Some(sel @ (Selection::Hold | Selection::Release)) => {
+                let m = &mut self.session.map.mission;
+                let (name, p) = match sel {
+                    Selection::Hold => ("Hold (waypoint 5)", &mut m.hold_m),
+                    _ => ("Release (waypoint 9)", &mut m.release_m),
+                };
+                ui.label(name);
+                let mut c = p.to_array();
+                ui.horizontal(|ui| {
+                    for (v, axis) in c.iter_mut().zip(["x", "y", "z"]) {
+                        let resp = ui.add(
+                            egui::DragValue::new(v)
+                                .speed(0.05)
+                                .prefix(format!("{axis} "))
+                                .suffix(" m"),
+                        );
+                        changed |= resp.changed();
+                        released |= edit_finished(&resp);
+                    }
+                });
+                *p = glam::DVec3::from_array(c);
+            }
+            _ => {
+                ui.label(format!(
+                    "{} obstacles; none selected.",
+                    self.session.map.obstacles.len()
+                ));
+            }
+        }
+        if changed {
+            self.pending_panel_edit.get_or_insert(before);
+        }
+        if released && let Some(b) = self.pending_panel_edit.take() {
+            self.session.commit_edit(b);
+        }
+    }
+
+    fn algorithm_section(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.session.settings;
+        egui::ComboBox::from_label("optimiser")
+            .selected_text(match s.algo {
+                AlgoChoice::One(a) => algo_label(a),
+                AlgoChoice::All => "All four",
+            })
+            .show_ui(ui, |ui| {
+                for a in Algorithm::ALL {
+                    ui.selectable_value(&mut s.algo, AlgoChoice::One(a), algo_label(a));
+                }
+                ui.selectable_value(&mut s.algo, AlgoChoice::All, "All four");
+            });
+        ui.add(egui::Slider::new(&mut s.agents, 2..=200).text("agents"));
+        ui.add(
+            egui::Slider::new(&mut s.iterations, 1..=2000)
+                .logarithmic(true)
+                .text("iterations"),
+        );
+        ui.horizontal(|ui| {
+            let label = ui.label("seed");
+            ui.add(egui::DragValue::new(&mut s.seed)).labelled_by(label.id);
+        });
+        ui.add(egui::Slider::new(&mut s.pace_ms, 0..=50).text("pace (ms/iteration)"))
+            .on_hover_text("Pause after each iteration so the swarm can be watched; 0 = full speed.");
+        ui.horizontal(|ui| {
+            let can_plan = self.session.map_problem.is_none();
+            if ui.add_enabled(can_plan, egui::Button::new("Plan")).clicked() {
+                self.plan();
+            }
+            let planning = self.session.is_planning();
+            let paused = self.session.is_paused();
+            if ui
+                .add_enabled(planning, egui::Button::new(if paused { "Resume" } else { "Pause" }))
+                .clicked()
+            {
+                self.session.set_paused(!paused);
+            }
+            if ui.add_enabled(planning, egui::Button::new("Step")).clicked() {
+                self.session.step();
+            }
+            if ui.button("Reset").clicked() {
+                self.session.reset();
+                self.playback.t_s = 0.0;
+                self.playback.playing = false;
+            }
+        });
+        if self.session.results.len() > 1 {
+            ui.horizontal(|ui| {
+                ui.label("show");
+                let algos: Vec<Algorithm> = self.session.results.keys().copied().collect();
+                for a in algos {
+                    ui.selectable_value(&mut self.session.shown, a, a.name());
+                }
+            });
+        }
+        for r in self.session.results.values() {
+            if let Some(e) = &r.error {
+                ui.colored_label(egui::Color32::from_rgb(200, 30, 30), e);
+            }
+        }
+    }
+
+    fn flight_section(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.session.settings;
+        let mut refly = false;
+        let r = ui.add(egui::Slider::new(&mut s.payload_kg, 0.0..=2.0).text("payload (kg)"));
+        refly |= edit_finished(&r);
+        let r = ui.add(egui::Slider::new(&mut s.cruise_speed_m_s, 0.3..=3.0).text("cruise speed (m/s)"));
+        refly |= edit_finished(&r);
+        if refly {
+            self.session.refly_all();
+        }
+        let end = self.flight_duration_s();
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(!self.session.results.is_empty(), egui::Button::new("Fly"))
+                .clicked()
+            {
+                self.session.fly(self.session.shown);
+            }
+            let label = if self.playback.playing { "Pause" } else { "Play" };
+            if ui.add_enabled(end > 0.0, egui::Button::new(label)).clicked() {
+                if !self.playback.playing && self.playback.t_s >= end {
+                    self.playback.t_s = 0.0;
+                }
+                self.playback.playing = !self.playback.playing;
+            }
+        });
+        ui.add(
+            egui::Slider::new(&mut self.playback.speed, 0.25..=16.0)
+                .logarithmic(true)
+                .text("speed (x)"),
+        );
+        ui.add_enabled(
+            end > 0.0,
+            egui::Slider::new(&mut self.playback.t_s, 0.0..=end.max(1e-3))
+                .fixed_decimals(1)
+                .text("time (s)"),
+        );
+        if self.session.is_flying() {
+            ui.label("Simulating the flight...");
+        }
+    }
+
+    fn view_section(&mut self, ui: &mut egui::Ui) {
+        ui.checkbox(&mut self.view_options.safety_shell, "UAV-radius safety shells");
+        ui.checkbox(&mut self.view_options.show_swarm, "Keep the swarm after planning");
+        ui.checkbox(&mut self.view_options.show_flight, "Quadcopter and trail");
+        ui.checkbox(&mut self.follow, "Follow the quadcopter");
+        if ui.button("Reset view").clicked() {
+            self.camera = default_camera(&self.session.map);
+            self.follow = false;
+        }
+        ui.label(egui::RichText::new("Drag: orbit. Right/Shift drag: pan. Wheel: zoom. Double-click: reset.").small());
+    }
+}
+
+/// True when a widget's edit is complete: a drag ended, typing ended, or a
+/// click or key changed it outright.
+fn edit_finished(resp: &egui::Response) -> bool {
+    resp.drag_stopped() || resp.lost_focus() || (resp.changed() && !resp.dragged() && !resp.has_focus())
+}
+
+/// Display name of an algorithm.
+pub fn algo_label(a: Algorithm) -> &'static str {
+    match a {
+        Algorithm::Pso => "PSO",
+        Algorithm::Gwo => "GWO",
+        Algorithm::Hho => "HHO",
+        Algorithm::HhoGwo => "HHO-GWO (hybrid)",
+    }
+}

@@ -1,0 +1,204 @@
+//! The bottom panel: convergence of every algorithm run on this map (log
+//! axis), tracking over time with hold and release marked, and the metrics
+//! table with the paper's figures beside ours.
+
+use eframe::egui;
+use egui_plot::{HoverPosition, Legend, Line, Plot, PlotPoints, VLine};
+
+use super::frame::algo_rgb;
+use super::panel::algo_label;
+use super::{BottomTab, QuadplanApp};
+use crate::optim::Algorithm;
+use crate::sim::{FlightReport, TelemetryRow};
+
+fn color(a: Algorithm) -> egui::Color32 {
+    let [r, g, b] = algo_rgb(a);
+    egui::Color32::from_rgb(r, g, b)
+}
+
+impl QuadplanApp {
+    pub(super) fn results_panel(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.bottom_tab, BottomTab::Convergence, "Convergence");
+            ui.selectable_value(&mut self.bottom_tab, BottomTab::Tracking, "Tracking");
+            ui.selectable_value(&mut self.bottom_tab, BottomTab::Metrics, "Metrics");
+        });
+        ui.separator();
+        match self.bottom_tab {
+            BottomTab::Convergence => self.convergence_plot(ui),
+            BottomTab::Tracking => self.tracking_plots(ui),
+            BottomTab::Metrics => {
+                egui::ScrollArea::both().show(ui, |ui| self.metrics_table(ui));
+            }
+        }
+    }
+
+    fn convergence_plot(&self, ui: &mut egui::Ui) {
+        Plot::new("convergence")
+            .legend(Legend::default())
+            .x_axis_label("evaluations")
+            .y_axis_label("best cost J (log)")
+            .y_axis_formatter(|mark, _| format!("{:.3}", 10f64.powf(mark.value)))
+            .label_formatter(|hover| match hover {
+                HoverPosition::NearDataPoint {
+                    plot_name, position, ..
+                } => Some(format!(
+                    "{plot_name}\n{:.0} evaluations\nJ = {:.4}",
+                    position.x,
+                    10f64.powf(position.y)
+                )),
+                HoverPosition::Elsewhere { .. } => None,
+            })
+            .show(ui, |plot| {
+                for (algo, r) in &self.session.results {
+                    let Some(s) = &r.state else { continue };
+                    let pts: PlotPoints = s
+                        .history
+                        .iter()
+                        .filter(|h| h.best_fitness.is_finite() && h.best_fitness > 0.0)
+                        .map(|h| [h.evaluations as f64, h.best_fitness.log10()])
+                        .collect();
+                    plot.line(Line::new(algo_label(*algo), pts).color(color(*algo)).width(2.0));
+                }
+            });
+    }
+
+    fn tracking_plots(&self, ui: &mut egui::Ui) {
+        let Some(f) = self
+            .session
+            .results
+            .get(&self.session.shown)
+            .and_then(|r| r.flight.as_ref())
+        else {
+            ui.label("No flight yet: plan first (the flight is simulated when planning ends).");
+            return;
+        };
+        let t_now = self.playback.t_s;
+        let plots: [(&str, &str, &[&str], Series); 5] = [
+            ("position error", "m", &["error"], &|r| vec![r.pos_m.distance(r.ref_m)]),
+            ("altitude", "m", &["flown", "reference"], &|r| {
+                vec![r.pos_m.z, r.ref_m.z]
+            }),
+            ("mass", "kg", &["mass"], &|r| vec![r.mass_kg]),
+            (
+                "motor speeds",
+                "rad/s",
+                &["motor 1", "motor 2", "motor 3", "motor 4"],
+                &|r| r.motor_rad_s.to_vec(),
+            ),
+            ("cumulative energy", "kJ", &["energy"], &|r| vec![r.energy_j / 1e3]),
+        ];
+        let width = (ui.available_width() / plots.len() as f32 - 8.0).max(120.0);
+        let height = (ui.available_height() - 4.0).max(80.0);
+        let link = egui::Id::unique("tracking-time");
+        ui.horizontal(|ui| {
+            for (name, unit, labels, series) in plots {
+                ui.vertical(|ui| {
+                    ui.label(format!("{name} ({unit})"));
+                    Plot::new(name)
+                        .width(width)
+                        .height(height - 20.0)
+                        .link_axis(link, [true, false])
+                        .link_cursor(link, [true, false])
+                        .show_axes([true, true])
+                        .show(ui, |plot| {
+                            for (pts, label) in split_series(f, series).into_iter().zip(labels) {
+                                plot.line(Line::new(*label, PlotPoints::from(pts)).width(1.5));
+                            }
+                            plot.vline(VLine::new("hold", f.hold_time_s).color(egui::Color32::from_rgb(0, 140, 70)));
+                            plot.vline(
+                                VLine::new("release", f.release_time_s).color(egui::Color32::from_rgb(200, 60, 0)),
+                            );
+                            plot.vline(VLine::new("now", t_now).color(egui::Color32::GRAY));
+                        });
+                });
+            }
+        });
+    }
+
+    fn metrics_table(&self, ui: &mut egui::Ui) {
+        if self.session.results.is_empty() {
+            ui.label("No results yet: press Plan.");
+            return;
+        }
+        let paper_note = "ours (paper)";
+        egui::Grid::new("metrics")
+            .striped(true)
+            .spacing([14.0, 4.0])
+            .show(ui, |ui| {
+                for h in [
+                    "algorithm",
+                    "length (m)",
+                    "min clearance (m)",
+                    "collision-free",
+                    "evaluations",
+                    "plan time (ms)",
+                    "mean error (m)",
+                    "RMSE (m)",
+                    "mission time (s)",
+                    "energy (kJ)",
+                    "efficiency (%)",
+                ] {
+                    ui.strong(h);
+                }
+                ui.end_row();
+                for (algo, r) in &self.session.results {
+                    let paper = self.session.map.paper_result(algo.name());
+                    ui.colored_label(color(*algo), algo_label(*algo));
+                    let pair = |ours: Option<f64>, theirs: Option<f64>, digits: usize| match (ours, theirs) {
+                        (Some(o), Some(t)) => format!("{o:.digits$} ({t:.digits$})"),
+                        (Some(o), None) => format!("{o:.digits$}"),
+                        (None, Some(t)) => format!("- ({t:.digits$})"),
+                        (None, None) => "-".into(),
+                    };
+                    let s = r.summary.as_ref();
+                    let fl: Option<&FlightReport> = r.flight.as_ref();
+                    ui.label(pair(s.map(|s| s.length_m), paper.map(|p| p.path_length_m), 2));
+                    ui.label(pair(s.map(|s| s.min_clearance_m), None, 3));
+                    ui.label(match s {
+                        Some(s) if s.collision_free => "yes",
+                        Some(_) => "NO",
+                        None => "-",
+                    });
+                    ui.label(
+                        r.state
+                            .as_ref()
+                            .map_or("-".into(), |st| format!("{}/{}", st.evaluations, st.budget)),
+                    );
+                    ui.label(r.plan_ms.map_or("-".into(), |ms| format!("{ms:.0}")));
+                    ui.label(pair(fl.map(|f| f.mean_error_m), paper.map(|p| p.rmse_m), 3));
+                    ui.label(pair(fl.map(|f| f.rmse_m), None, 3));
+                    ui.label(pair(fl.map(|f| f.mission_time_s), paper.map(|p| p.mission_time_s), 1));
+                    ui.label(pair(fl.map(|f| f.energy_j / 1e3), None, 2));
+                    ui.label(pair(
+                        fl.map(|f| f.energy_efficiency_pct),
+                        paper.map(|p| p.energy_efficiency_pct),
+                        2,
+                    ));
+                    ui.end_row();
+                }
+            });
+        ui.label(
+            egui::RichText::new(format!(
+                "Cells read {paper_note}. The paper's \"RMSE\" is Eq. 52 as printed, a mean error; its waypoints cut into obstacles (NOTES.md)."
+            ))
+            .small(),
+        );
+    }
+}
+
+type Series<'a> = &'a dyn Fn(&TelemetryRow) -> Vec<f64>;
+
+/// One point list per component of `series` over the flight.
+fn split_series(f: &FlightReport, series: Series<'_>) -> Vec<Vec<[f64; 2]>> {
+    let mut out: Vec<Vec<[f64; 2]>> = Vec::new();
+    for r in &f.telemetry {
+        for (k, v) in series(r).into_iter().enumerate() {
+            if out.len() <= k {
+                out.push(Vec::with_capacity(f.telemetry.len()));
+            }
+            out[k].push([r.t_s, v]);
+        }
+    }
+    out
+}

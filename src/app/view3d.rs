@@ -1,0 +1,181 @@
+//! The 3D view inside egui: the scene renderer draws into a texture of the
+//! view's size (Rgba8Unorm, as egui's native textures must be), shown as an
+//! image; mouse input drives the orbit camera and obstacle picking.
+
+use eframe::egui;
+use eframe::egui_wgpu::{RenderState, wgpu};
+use glam::{DVec3, Vec3};
+use parry3d_f64::query::{Ray, RayCast};
+use parry3d_f64::shape::Ball;
+
+use crate::planning::Map;
+use crate::render::renderer::{DEPTH_FORMAT, SceneRenderer};
+use crate::scene::{DrawData, OrbitCamera};
+
+/// Colour format of the view texture (egui requires Rgba8Unorm; the shaders encode sRGB).
+const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+struct Targets {
+    size: [u32; 2],
+    color: wgpu::TextureView,
+    msaa: Option<wgpu::TextureView>,
+    depth: wgpu::TextureView,
+}
+
+/// Renderer, targets and the egui texture id of the 3D view.
+pub struct Viewport3d {
+    rs: RenderState,
+    renderer: SceneRenderer,
+    samples: u32,
+    targets: Option<Targets>,
+    texture_id: Option<egui::TextureId>,
+}
+
+impl Viewport3d {
+    /// Builds the renderer on eframe's device.
+    pub fn new(rs: &RenderState) -> Self {
+        let flags = rs.adapter.get_texture_format_features(VIEW_FORMAT).flags;
+        let samples = if flags.sample_count_supported(4) { 4 } else { 1 };
+        Self {
+            rs: rs.clone(),
+            renderer: SceneRenderer::new(&rs.device, VIEW_FORMAT, samples),
+            samples,
+            targets: None,
+            texture_id: None,
+        }
+    }
+
+    fn ensure_targets(&mut self, size: [u32; 2]) {
+        let rs = self.rs.clone();
+        if self.targets.as_ref().is_some_and(|t| t.size == size) {
+            return;
+        }
+        let extent = wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        };
+        let make = |format, samples, usage| {
+            rs.device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("3d view"),
+                    size: extent,
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let color = make(
+            VIEW_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let msaa = (self.samples > 1).then(|| make(VIEW_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT));
+        let depth = make(DEPTH_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let mut egui_renderer = rs.renderer.write();
+        match self.texture_id {
+            Some(id) => {
+                egui_renderer.update_egui_texture_from_wgpu_texture(&rs.device, &color, wgpu::FilterMode::Linear, id)
+            }
+            None => {
+                self.texture_id =
+                    Some(egui_renderer.register_native_texture(&rs.device, &color, wgpu::FilterMode::Linear))
+            }
+        }
+        self.targets = Some(Targets {
+            size,
+            color,
+            msaa,
+            depth,
+        });
+    }
+
+    /// Draws `draw` for `camera` into a `size` texture and returns its egui id.
+    /// A zero-sized view (minimised window) draws nothing.
+    pub fn render(&mut self, draw: &DrawData, camera: &OrbitCamera, size: [u32; 2]) -> Option<egui::TextureId> {
+        if size[0] == 0 || size[1] == 0 {
+            return None;
+        }
+        let rs = self.rs.clone();
+        let max = rs.device.limits().max_texture_dimension_2d;
+        let size = [size[0].min(max), size[1].min(max)];
+        self.ensure_targets(size);
+        let t = self.targets.as_ref()?;
+        self.renderer
+            .prepare(&rs.device, &rs.queue, draw, camera, size[0], size[1]);
+        let mut encoder = rs.device.create_command_encoder(&Default::default());
+        let (view, resolve) = match &t.msaa {
+            Some(m) => (m, Some(&t.color)),
+            None => (&t.color, None),
+        };
+        crate::render::offscreen::draw_into(&mut encoder, &self.renderer, view, resolve, &t.depth);
+        rs.queue.submit([encoder.finish()]);
+        self.texture_id
+    }
+}
+
+/// Orbit (left drag), pan (right or middle drag, or shift + left drag) and
+/// zoom (wheel) from the view's response. Returns true when the camera moved.
+pub fn camera_input(ui: &egui::Ui, response: &egui::Response, camera: &mut OrbitCamera, orbiting: bool) -> bool {
+    let mut moved = false;
+    let delta = response.drag_delta();
+    let shift = ui.input(|i| i.modifiers.shift);
+    if orbiting && response.dragged_by(egui::PointerButton::Primary) && !shift {
+        camera.yaw_rad -= delta.x * 0.008;
+        camera.pitch_rad = (camera.pitch_rad + delta.y * 0.008).clamp(-1.5, OrbitCamera::MAX_PITCH_RAD);
+        moved |= delta != egui::Vec2::ZERO;
+    }
+    let panning = response.dragged_by(egui::PointerButton::Secondary)
+        || response.dragged_by(egui::PointerButton::Middle)
+        || (response.dragged_by(egui::PointerButton::Primary) && shift);
+    if panning && delta != egui::Vec2::ZERO {
+        let (right, up) = camera_axes(camera);
+        let scale = camera.distance_m * 0.0015;
+        camera.target_m += (-right * delta.x + up * delta.y) * scale;
+        moved = true;
+    }
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            camera.distance_m = (camera.distance_m * (1.0 - scroll * 0.002)).clamp(1.0, 500.0);
+            moved = true;
+        }
+    }
+    moved
+}
+
+/// The camera's right and up unit vectors in the world.
+pub fn camera_axes(camera: &OrbitCamera) -> (Vec3, Vec3) {
+    let forward = (camera.target_m - camera.eye_m()).normalize_or(Vec3::X);
+    let right = forward.cross(Vec3::Z).normalize_or(Vec3::X);
+    (right, right.cross(forward))
+}
+
+/// The obstacle under pixel (`x`, `y`) of a `w` x `h` view: the nearest hit of
+/// the view ray with the obstacle balls (parry3d ray casts).
+pub fn pick_obstacle(map: &Map, camera: &OrbitCamera, x: f32, y: f32, w: u32, h: u32) -> Option<usize> {
+    let (origin, dir) = camera.ray_through_px(x, y, w, h);
+    let ray = Ray::new(origin.as_dvec3(), dir.as_dvec3());
+    map.obstacles
+        .iter()
+        .enumerate()
+        .filter_map(|(i, o)| {
+            let ball = Ball::new(o.radius_m);
+            let local = Ray::new(ray.origin - o.center_m, ray.dir);
+            ball.cast_local_ray(&local, 1e4, true).map(|toi| (i, toi))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
+}
+
+/// Moves a point in the view plane by a drag of `delta` pixels in a view of height `h`.
+pub fn drag_in_view_plane(camera: &OrbitCamera, point: DVec3, delta: egui::Vec2, h: u32) -> DVec3 {
+    let (right, up) = camera_axes(camera);
+    let depth = (point.as_vec3() - camera.eye_m()).length();
+    let metres_per_px = 2.0 * depth * (0.5 * camera.fov_y_rad).tan() / h.max(1) as f32;
+    point + ((right * delta.x - up * delta.y) * metres_per_px).as_dvec3()
+}

@@ -1,0 +1,265 @@
+//! The interactive app under egui_kittest on the software adapter (lavapipe):
+//! it starts on map 1, Plan with the hybrid ends in a collision-free path
+//! shown in the table, dragging an obstacle onto the path replans around it,
+//! and the whole window matches a snapshot.
+#![cfg(feature = "app")]
+
+use std::time::{Duration, Instant};
+
+use eframe::egui;
+use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use glam::DVec3;
+
+use quadplan::app::QuadplanApp;
+use quadplan::app::edit::Selection;
+use quadplan::app::view3d::pick_obstacle;
+use quadplan::optim::Algorithm;
+use quadplan::planning::collision::min_clearance_m;
+
+fn harness() -> Harness<'static, QuadplanApp> {
+    Harness::builder()
+        .with_size(Vec2::new(1280.0, 800.0))
+        .wgpu()
+        .build_eframe(|cc| {
+            let mut app = QuadplanApp::new(cc);
+            // A shorter run than the default, at full speed: the test is about the app, not the optimiser.
+            app.session.settings.iterations = 150;
+            app.session.settings.pace_ms = 0;
+            app
+        })
+}
+
+/// Steps frames until nothing runs (planning and flight done), or fails after `limit`.
+fn run_until_idle(h: &mut Harness<'_, QuadplanApp>, limit: Duration) {
+    let t0 = Instant::now();
+    loop {
+        h.step();
+        if h.state().is_idle() {
+            h.step();
+            return;
+        }
+        assert!(
+            t0.elapsed() < limit,
+            "app still busy after {limit:?}: {}",
+            h.state().session.status
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn press_plan(h: &mut Harness<'_, QuadplanApp>) {
+    h.get_by_label("Plan").click();
+    h.step();
+    assert!(h.state().session.is_planning() || !h.state().session.results.is_empty());
+}
+
+/// Pixels of `img` within `tol` of `rgb` inside `rect` (points, scaled by ppp).
+fn count_near(img: &image::RgbaImage, rect: egui::Rect, ppp: f32, rgb: [u8; 3], tol: i32) -> usize {
+    let (x0, y0) = ((rect.min.x * ppp) as u32, (rect.min.y * ppp) as u32);
+    let (x1, y1) = (
+        ((rect.max.x * ppp) as u32).min(img.width()),
+        ((rect.max.y * ppp) as u32).min(img.height()),
+    );
+    let mut n = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y).0;
+            if (0..3).all(|c| (p[c] as i32 - rgb[c] as i32).abs() <= tol) {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn starts_on_map1_with_the_scene_and_the_panel() {
+    let mut h = harness();
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.session.map.name, "Map 1");
+    assert_eq!(app.session.map.obstacles.len(), 7);
+    for label in ["Plan", "Map 1", "Map 2", "Map 3", "Open", "Save", "Fly", "Reset view"] {
+        assert!(
+            h.query_all_by_label(label).next().is_some(),
+            "no {label:?} in the panel"
+        );
+    }
+    let rect = h.state().view_rect.expect("the 3D view was laid out");
+    assert!(rect.width() > 600.0 && rect.height() > 300.0, "view {rect:?}");
+    let img = h.render().expect("render");
+    // The renderer's background and the obstacles' translucent red both show in the view.
+    let background = count_near(&img, rect, 1.0, [242, 244, 247], 6);
+    assert!(background > 10_000, "background pixels {background}");
+    let reddish = img
+        .enumerate_pixels()
+        .filter(|(x, y, p)| {
+            rect.contains(Pos2::new(*x as f32, *y as f32)) && p.0[0] > 150 && p.0[1] < 140 && p.0[2] < 140
+        })
+        .count();
+    assert!(reddish > 2_000, "obstacle pixels {reddish}");
+}
+
+#[test]
+fn plan_with_the_hybrid_ends_collision_free_in_the_table() {
+    let mut h = harness();
+    h.run_steps(2);
+    press_plan(&mut h);
+    run_until_idle(&mut h, Duration::from_secs(240));
+    let r = h.state().session.results[&Algorithm::HhoGwo].clone();
+    let s = r.summary.as_ref().expect("a plan");
+    assert!(s.collision_free, "clearance {}", s.min_clearance_m);
+    assert!(r.flight.is_some(), "the flight was simulated");
+    h.get_by_label("Metrics").click();
+    h.run_steps(2);
+    h.get_by_label("HHO-GWO (hybrid)");
+    h.get_by_label("yes");
+    assert!(h.query_by_label("NO").is_none());
+    let length = format!("{:.2} (", s.length_m);
+    assert!(
+        h.query_by_label_contains(&length).is_some(),
+        "the planned length {length} is in the table"
+    );
+}
+
+/// A camera looking at the midpoint of `a` and `b` from a direction
+/// perpendicular to a -> b, so both are at the same depth.
+fn camera_seeing_both(a: DVec3, b: DVec3) -> quadplan::scene::OrbitCamera {
+    let u = b - a;
+    let pitch = 0.35f64;
+    let (r, phi) = (u.x.hypot(u.y), u.y.atan2(u.x));
+    let c = (-pitch.tan() * u.z / r.max(1e-9)).clamp(-1.0, 1.0);
+    let yaw = phi + c.acos();
+    quadplan::scene::OrbitCamera {
+        target_m: (0.5 * (a + b)).as_vec3(),
+        yaw_rad: yaw as f32,
+        pitch_rad: pitch as f32,
+        distance_m: (3.0 * u.length() + 12.0) as f32,
+        fov_y_rad: 40f32.to_radians(),
+    }
+}
+
+#[test]
+fn dragging_an_obstacle_onto_the_path_replans_around_it() {
+    let mut h = harness();
+    h.run_steps(2);
+    press_plan(&mut h);
+    run_until_idle(&mut h, Duration::from_secs(240));
+    let old_plan = h.state().session.results[&Algorithm::HhoGwo]
+        .summary
+        .clone()
+        .expect("first plan");
+    let map = h.state().session.map.clone();
+    let uav = h.state().session.vehicle.uav_radius_m();
+    // A path point far from the mission points and from the other obstacles.
+    let m = &map.mission;
+    let target = old_plan
+        .reference_m
+        .iter()
+        .copied()
+        .max_by(|a, b| {
+            let score = |p: &DVec3| {
+                [m.start_m, m.hold_m, m.release_m]
+                    .iter()
+                    .map(|q| p.distance(*q))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            score(a).total_cmp(&score(b))
+        })
+        .unwrap();
+    let rect = h.state().view_rect.unwrap();
+    let ppp = 1.0;
+    let (w, hgt) = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
+    // An obstacle that the pick ray at its own centre hits first.
+    let (k, camera) = (0..map.obstacles.len())
+        .find_map(|k| {
+            let cam = camera_seeing_both(map.obstacles[k].center_m, target);
+            let (x, y) = cam.project_px(map.obstacles[k].center_m.as_vec3(), w, hgt)?;
+            (pick_obstacle(&map, &cam, x, y, w, hgt) == Some(k)).then_some((k, cam))
+        })
+        .expect("an obstacle visible at its centre");
+    h.state_mut().camera = camera;
+    h.run_steps(2);
+    let to_screen = |p: DVec3| {
+        let (x, y) = camera.project_px(p.as_vec3(), w, hgt).unwrap();
+        rect.min + egui::vec2(x / ppp, y / ppp)
+    };
+    let from = to_screen(map.obstacles[k].center_m);
+    let to = to_screen(target);
+    h.event(Event::PointerMoved(from));
+    h.step();
+    h.event(Event::PointerButton {
+        pos: from,
+        button: PointerButton::Primary,
+        pressed: true,
+        modifiers: Modifiers::NONE,
+    });
+    h.step();
+    for i in 1..=20 {
+        let p = from + (to - from) * (i as f32 / 20.0);
+        h.event(Event::PointerMoved(p));
+        h.step();
+    }
+    h.event(Event::PointerButton {
+        pos: to,
+        button: PointerButton::Primary,
+        pressed: false,
+        modifiers: Modifiers::NONE,
+    });
+    h.step();
+    assert_eq!(h.state().selection, Some(Selection::Obstacle(k)));
+    let moved = h.state().session.map.obstacles[k];
+    assert!(
+        moved.center_m.distance(target) < 0.5,
+        "obstacle {} dragged to {:?}, aimed at {target:?}",
+        k + 1,
+        moved.center_m
+    );
+    // The old plan now runs through the moved obstacle...
+    assert!(min_clearance_m(&old_plan.reference_m, &[moved], uav) < 0.0);
+    assert!(h.state().session.is_planning(), "a replan started on release");
+    run_until_idle(&mut h, Duration::from_secs(240));
+    // ...and the new one goes around it, and around every other obstacle.
+    let new_plan = h.state().session.results[&Algorithm::HhoGwo]
+        .summary
+        .clone()
+        .expect("replanned");
+    let edited = &h.state().session.map;
+    assert!(new_plan.collision_free, "clearance {}", new_plan.min_clearance_m);
+    assert!(min_clearance_m(&new_plan.reference_m, &edited.obstacles, uav) >= 0.0);
+    assert!(h.state().session.history.can_undo());
+}
+
+#[test]
+fn an_edit_that_swallows_the_hold_point_stops_planning_and_keeps_the_map() {
+    let mut h = harness();
+    h.run_steps(2);
+    let before = h.state().session.map.clone();
+    {
+        let app = h.state_mut();
+        let hold = app.session.map.mission.hold_m;
+        let edited_from = app.session.map.clone();
+        app.session.map.obstacles[0].center_m = hold + DVec3::new(0.0, 0.0, 0.5);
+        app.session.commit_edit(edited_from);
+    }
+    h.run_steps(2);
+    let app = h.state();
+    let problem = app.session.map_problem.as_deref().expect("the edit is flagged");
+    assert!(problem.contains("hold"), "{problem}");
+    assert!(!app.session.is_planning());
+    assert_eq!(app.session.map.obstacles.len(), before.obstacles.len());
+    // Plan is refused while the map is invalid; Undo brings the map back.
+    h.state_mut().session.undo();
+    h.run_steps(2);
+    assert!(h.state().session.map_problem.is_none());
+    assert_eq!(h.state().session.map, before);
+}
+
+#[test]
+fn whole_window_snapshot() {
+    let mut h = harness();
+    h.run_steps(3);
+    h.snapshot("app_map1_window");
+}
