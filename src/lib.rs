@@ -9,6 +9,7 @@
 //! - [`planning`]: maps, the reference curve, exact clearance (parry3d).
 //! - [`scene`]: the camera and plain draw data built from maps, plans and flights.
 //! - [`sim`]: the timed reference and the mission runner with its figures.
+//! - [`stats`]: summaries and the Wilcoxon signed-rank test across seeds.
 //!
 //! Shells (behind features): `render` (wgpu renderer, off-screen PNGs) and
 //! `app` (the eframe window, built on `render`).
@@ -27,5 +28,6 @@ pub mod planning;
 pub mod render;
 pub mod scene;
 pub mod sim;
+pub mod stats;
 
 pub use error::{Error, Result};

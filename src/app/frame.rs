@@ -7,7 +7,6 @@ use glam::DVec3;
 
 use super::edit::Selection;
 use super::session::Session;
-use crate::optim::Algorithm;
 use crate::planning::PlanningProblem;
 use crate::scene::compose::{add_flight, add_swarm};
 use crate::scene::{DrawData, MapStyle, SceneBuilder, SphereInstance, palette};
@@ -33,22 +32,6 @@ impl Default for ViewOptions {
     }
 }
 
-/// Scene colour of each algorithm's path (linear RGBA), matching the plots.
-pub fn algo_color(a: Algorithm) -> [f32; 4] {
-    let [r, g, b] = algo_rgb(a);
-    palette::srgb(r, g, b, 1.0)
-}
-
-/// sRGB colour of each algorithm (plots and scene).
-pub fn algo_rgb(a: Algorithm) -> [u8; 3] {
-    match a {
-        Algorithm::Pso => [31, 119, 180],
-        Algorithm::Gwo => [255, 127, 14],
-        Algorithm::Hho => [44, 160, 44],
-        Algorithm::HhoGwo => [214, 39, 40],
-    }
-}
-
 /// The frame for the view.
 pub fn view_frame(
     session: &Session,
@@ -70,7 +53,7 @@ pub fn view_frame(
             continue;
         }
         if let Some(s) = &r.summary {
-            b.polyline(&s.reference_m, 2.5, algo_color(*algo));
+            b.polyline(&s.reference_m, 2.5, palette::algorithm(*algo));
         }
     }
     if let Some(r) = session.results.get(&session.shown) {
@@ -88,7 +71,7 @@ pub fn view_frame(
                 }
                 _ => {
                     let color = if several {
-                        algo_color(session.shown)
+                        palette::algorithm(session.shown)
                     } else {
                         palette::path()
                     };

@@ -6,6 +6,7 @@
 //! this module turns input into session calls and session state into draw
 //! data and widgets.
 
+pub mod bench;
 pub mod edit;
 pub mod frame;
 mod panel;
@@ -79,6 +80,8 @@ pub struct QuadplanApp {
     file_message: Option<String>,
     overwrite_pending: Option<std::path::PathBuf>,
     pending_panel_edit: Option<Map>,
+    bench: Option<bench::FrameBench>,
+    adapter: String,
 }
 
 impl QuadplanApp {
@@ -118,6 +121,11 @@ impl QuadplanApp {
             file_message: None,
             overwrite_pending: None,
             pending_panel_edit: None,
+            bench: None,
+            adapter: cc.wgpu_render_state.as_ref().map_or("none".into(), |rs| {
+                let i = rs.adapter.get_info();
+                format!("{} ({:?})", i.name, i.backend)
+            }),
         }
     }
 
@@ -380,8 +388,12 @@ pub fn default_camera(map: &Map) -> OrbitCamera {
 }
 
 impl eframe::App for QuadplanApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        let t0 = std::time::Instant::now();
+        if self.bench.is_some() {
+            self.bench_frame(&ctx, frame.info().cpu_usage);
+        }
         self.advance(&ctx);
         self.shortcuts(&ctx);
         egui::Panel::left("controls")
@@ -397,18 +409,80 @@ impl eframe::App for QuadplanApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.view_ui(ui));
+        if let Some(b) = &mut self.bench {
+            b.ui_call(t0.elapsed().as_secs_f64() * 1e3);
+            if b.done() && !b.reported {
+                b.reported = true;
+                println!("{}", b.report(ctx.content_rect().size(), &self.adapter));
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+    }
+}
+
+impl QuadplanApp {
+    /// Turns on the frame-time benchmark: Plan is pressed on the first frame
+    /// and `frames` playback frames are recorded before the window closes.
+    pub fn with_frame_bench(mut self, frames: usize) -> Self {
+        self.bench = Some(bench::FrameBench::new(frames));
+        self
+    }
+
+    fn bench_frame(&mut self, ctx: &egui::Context, cpu_s: Option<f32>) {
+        let phase = if self.session.is_planning() {
+            bench::Phase::Planning
+        } else if self.playback.playing {
+            bench::Phase::Flying
+        } else {
+            bench::Phase::Other
+        };
+        if let Some(b) = &mut self.bench {
+            b.frame(phase, cpu_s);
+        }
+        if self.session.results.is_empty() && !self.session.is_planning() {
+            self.plan();
+        }
+        ctx.request_repaint();
+    }
+}
+
+/// How to open the window.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowOptions {
+    /// Inner size (points).
+    pub size: [f32; 2],
+    /// Run the frame-time benchmark for this many playback frames, print, and close.
+    pub bench_frames: Option<usize>,
+}
+
+impl Default for WindowOptions {
+    fn default() -> Self {
+        Self {
+            size: [1400.0, 900.0],
+            bench_frames: None,
+        }
     }
 }
 
 /// Opens the window on map 1 (`cargo run --release`).
-pub fn run_native() -> eframe::Result {
+pub fn run_native(opts: WindowOptions) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("quadplan")
-            .with_inner_size([1400.0, 900.0])
+            .with_inner_size(opts.size)
             .with_min_inner_size([640.0, 480.0]),
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
-    eframe::run_native("quadplan", options, Box::new(|cc| Ok(Box::new(QuadplanApp::new(cc)))))
+    eframe::run_native(
+        "quadplan",
+        options,
+        Box::new(move |cc| {
+            let app = QuadplanApp::new(cc);
+            Ok(Box::new(match opts.bench_frames {
+                Some(n) => app.with_frame_bench(n),
+                None => app,
+            }))
+        }),
+    )
 }

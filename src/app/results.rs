@@ -5,14 +5,13 @@
 use eframe::egui;
 use egui_plot::{HoverPosition, Legend, Line, Plot, PlotPoints, VLine};
 
-use super::frame::algo_rgb;
 use super::panel::algo_label;
 use super::{BottomTab, QuadplanApp};
 use crate::optim::Algorithm;
 use crate::sim::{FlightReport, TelemetryRow};
 
 fn color(a: Algorithm) -> egui::Color32 {
-    let [r, g, b] = algo_rgb(a);
+    let [r, g, b] = crate::scene::palette::algorithm_rgb(a);
     egui::Color32::from_rgb(r, g, b)
 }
 

@@ -35,7 +35,14 @@ impl Viewport3d {
     /// Builds the renderer on eframe's device.
     pub fn new(rs: &RenderState) -> Self {
         let flags = rs.adapter.get_texture_format_features(VIEW_FORMAT).flags;
-        let samples = if flags.sample_count_supported(4) { 4 } else { 1 };
+        // 4x MSAA on a GPU; on a software rasteriser (llvmpipe, lavapipe) it
+        // costs more than the frame is worth, and lines are anti-aliased in the shader anyway.
+        let software = rs.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        let samples = if flags.sample_count_supported(4) && !software {
+            4
+        } else {
+            1
+        };
         Self {
             rs: rs.clone(),
             renderer: SceneRenderer::new(&rs.device, VIEW_FORMAT, samples),

@@ -1,4 +1,4 @@
-//! Headless commands: `fly`, `plan`, `reproduce` and `bench`.
+//! Commands: `fly`, `plan`, `reproduce`, `screenshot`, `report`, `bench` and `app`.
 //!
 //! The binary edge: parses arguments with clap, loads files, calls the pure
 //! core, prints JSON or a table. Errors are `anyhow` with the file or field named.
@@ -6,6 +6,8 @@
 pub mod bench;
 pub mod fly;
 pub mod plan;
+#[cfg(feature = "report")]
+pub mod report;
 pub mod reproduce;
 #[cfg(feature = "render")]
 pub mod screenshot;
@@ -36,9 +38,12 @@ pub enum Command {
     Screenshot(screenshot::ScreenshotArgs),
     /// Print benchmark figures (medians).
     Bench(bench::BenchArgs),
+    /// Plan and fly every map x algorithm x seed and write tables, statistics, plots and renders.
+    #[cfg(feature = "report")]
+    Report(report::ReportArgs),
     /// Open the interactive window on map 1 (the default without a command).
     #[cfg(feature = "app")]
-    App,
+    App(AppArgs),
 }
 
 /// Runs the parsed command line.
@@ -50,11 +55,39 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         #[cfg(feature = "render")]
         Some(Command::Screenshot(args)) => screenshot::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        #[cfg(feature = "report")]
+        Some(Command::Report(args)) => report::run(&args),
         #[cfg(feature = "app")]
-        Some(Command::App) | None => {
-            quadplan::app::run_native().map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
-        }
+        Some(Command::App(args)) => open_window(&args),
+        #[cfg(feature = "app")]
+        None => open_window(&AppArgs {
+            size: "1400x900".into(),
+            bench_frames: None,
+        }),
         #[cfg(not(feature = "app"))]
         None => fly::run(&fly::FlyArgs::default_demo()),
     }
+}
+
+/// Arguments of `app`.
+#[cfg(feature = "app")]
+#[derive(Debug, Clone, clap::Args)]
+pub struct AppArgs {
+    /// Window size in points, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1400x900")]
+    pub size: String,
+    /// Frame-time benchmark: press Plan, record this many flight-playback
+    /// frames, print medians and 95th percentiles, and close.
+    #[arg(long)]
+    pub bench_frames: Option<usize>,
+}
+
+#[cfg(feature = "app")]
+fn open_window(args: &AppArgs) -> anyhow::Result<()> {
+    let (w, h) = screenshot::parse_size(&args.size)?;
+    quadplan::app::run_native(quadplan::app::WindowOptions {
+        size: [w as f32, h as f32],
+        bench_frames: args.bench_frames,
+    })
+    .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
 }

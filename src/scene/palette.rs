@@ -72,3 +72,20 @@ pub fn error_color(error_m: f64, max_m: f64) -> [f32; 4] {
     let f = x - i as f32;
     std::array::from_fn(|k| stops[i][k] * (1.0 - f) + stops[i + 1][k] * f)
 }
+
+/// sRGB colour of each optimiser, shared by the scene, the app's plots and the report.
+pub fn algorithm_rgb(a: crate::optim::Algorithm) -> [u8; 3] {
+    use crate::optim::Algorithm;
+    match a {
+        Algorithm::Pso => [31, 119, 180],
+        Algorithm::Gwo => [255, 127, 14],
+        Algorithm::Hho => [44, 160, 44],
+        Algorithm::HhoGwo => [214, 39, 40],
+    }
+}
+
+/// Linear RGBA of each optimiser's path in the scene.
+pub fn algorithm(a: crate::optim::Algorithm) -> [f32; 4] {
+    let [r, g, b] = algorithm_rgb(a);
+    srgb(r, g, b, 1.0)
+}

@@ -1,0 +1,130 @@
+//! Responsiveness benchmark of the real window (`quadplan app --bench-frames N`):
+//! presses Plan, repaints continuously, and records every frame's interval and
+//! eframe's CPU time (UI, 3D view and egui painting, vsync wait excluded)
+//! while the optimiser runs and while the flight plays back. Prints medians
+//! and 95th percentiles, then closes the window.
+
+use std::time::Instant;
+
+use eframe::egui;
+
+/// Frame samples (ms) by phase.
+#[derive(Debug)]
+pub struct FrameBench {
+    /// Flight-playback frames to record before closing.
+    pub frames: usize,
+    started: Instant,
+    last: Option<Instant>,
+    planning_interval: Vec<f64>,
+    planning_cpu: Vec<f64>,
+    flying_interval: Vec<f64>,
+    flying_cpu: Vec<f64>,
+    /// Longest `ui()` call seen (ms): the UI thread never waits for a job.
+    pub max_ui_ms: f64,
+    /// The figures were printed.
+    pub reported: bool,
+}
+
+/// Median and 95th percentile of `v` (ms), or `None` when empty.
+pub fn median_p95(v: &[f64]) -> Option<(f64, f64)> {
+    if v.is_empty() {
+        return None;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let at = |q: f64| s[((s.len() - 1) as f64 * q).round() as usize];
+    Some((at(0.5), at(0.95)))
+}
+
+/// What the app is doing this frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// An optimiser runs.
+    Planning,
+    /// The flight plays back.
+    Flying,
+    /// Neither (not recorded).
+    Other,
+}
+
+impl FrameBench {
+    /// Records `frames` playback frames (and every planning frame before them).
+    pub fn new(frames: usize) -> Self {
+        Self {
+            frames: frames.max(1),
+            started: Instant::now(),
+            last: None,
+            planning_interval: Vec::new(),
+            planning_cpu: Vec::new(),
+            flying_interval: Vec::new(),
+            flying_cpu: Vec::new(),
+            max_ui_ms: 0.0,
+            reported: false,
+        }
+    }
+
+    /// Called at the start of each frame; `cpu_s` is eframe's CPU time of the previous frame.
+    pub fn frame(&mut self, phase: Phase, cpu_s: Option<f32>) {
+        let now = Instant::now();
+        if let Some(last) = self.last {
+            let interval = (now - last).as_secs_f64() * 1e3;
+            let cpu = cpu_s.map(|c| f64::from(c) * 1e3);
+            let (i, c) = match phase {
+                Phase::Planning => (&mut self.planning_interval, &mut self.planning_cpu),
+                Phase::Flying => (&mut self.flying_interval, &mut self.flying_cpu),
+                Phase::Other => {
+                    self.last = Some(now);
+                    return;
+                }
+            };
+            i.push(interval);
+            c.extend(cpu);
+        }
+        self.last = Some(now);
+    }
+
+    /// Notes the duration of one `ui()` call (ms).
+    pub fn ui_call(&mut self, ms: f64) {
+        self.max_ui_ms = self.max_ui_ms.max(ms);
+    }
+
+    /// True when enough playback frames were recorded, or after two minutes.
+    pub fn done(&self) -> bool {
+        self.flying_interval.len() >= self.frames || self.started.elapsed().as_secs() > 120
+    }
+
+    /// The figures, one line per phase.
+    pub fn report(&self, size: egui::Vec2, adapter: &str) -> String {
+        let mut out = format!("window {:.0}x{:.0} points, adapter {adapter}\n", size.x, size.y);
+        for (name, i, c) in [
+            ("planning", &self.planning_interval, &self.planning_cpu),
+            ("flying", &self.flying_interval, &self.flying_cpu),
+        ] {
+            match (median_p95(i), median_p95(c)) {
+                (Some((im, ip)), Some((cm, cp))) => {
+                    out += &format!(
+                        "{name:>9}: {} frames, frame interval median {im:.1} ms, p95 {ip:.1} ms; \
+                     CPU per frame median {cm:.1} ms, p95 {cp:.1} ms\n",
+                        i.len()
+                    )
+                }
+                _ => out += &format!("{name:>9}: no frames recorded\n"),
+            }
+        }
+        out += &format!("longest ui() call: {:.1} ms\n", self.max_ui_ms);
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_and_p95_of_known_samples() {
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        let (m, p) = median_p95(&v).unwrap();
+        assert!((m - 50.0).abs() <= 1.0 && (p - 95.0).abs() <= 1.0, "{m} {p}");
+        assert!(median_p95(&[]).is_none());
+    }
+}

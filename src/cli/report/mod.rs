@@ -1,0 +1,538 @@
+//! `quadplan report`: every map x algorithm x seed planned and flown, then
+//! the paper's tables regenerated with spread across seeds, Wilcoxon tests
+//! against the hybrid, plots, 3D renders, and every run as JSON and CSV.
+//!
+//! Same seeds -> the same report: wall-clock times are left out of every file.
+
+mod doc;
+mod plots;
+mod renders;
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use glam::DVec3;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use quadplan::model::VehicleParams;
+use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::planning::{PlanningProblem, planner};
+use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
+use quadplan::stats::{mean_std, median, wilcoxon_signed_rank};
+
+use doc::Doc;
+
+/// Arguments of `report`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReportArgs {
+    /// Seeds 1..=N for every map and algorithm.
+    #[arg(long, default_value_t = 10)]
+    pub runs: u64,
+    /// Output folder (created; files in it are replaced).
+    #[arg(long, default_value = "report")]
+    pub out: PathBuf,
+    /// Population size.
+    #[arg(long, default_value_t = 30)]
+    pub agents: usize,
+    /// Iterations.
+    #[arg(long, default_value_t = 500)]
+    pub iters: usize,
+    /// Map files (default: the paper's three maps).
+    #[arg(long, num_args = 1..)]
+    pub maps: Vec<PathBuf>,
+}
+
+/// One planned and flown run, as written to results.json and results.csv.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RunResult {
+    /// Map label.
+    pub map: String,
+    /// Algorithm.
+    pub algo: String,
+    /// Seed (optimiser and sensor noise).
+    pub seed: u64,
+    /// Objective evaluations used.
+    pub evaluations: usize,
+    /// Planned length, waypoint 1 to 9 (m).
+    pub path_length_m: f64,
+    /// Objective value J.
+    pub cost: f64,
+    /// Exact clearance of the plan (m).
+    pub min_clearance_m: f64,
+    /// Plan and flight both clear of every obstacle.
+    pub success: bool,
+    /// Mean tracking error, Eq. 52 (m).
+    pub mean_error_m: f64,
+    /// RMS tracking error (m).
+    pub rmse_m: f64,
+    /// Largest tracking error (m).
+    pub max_error_m: f64,
+    /// Flown path incl. climb (m).
+    pub total_path_m: f64,
+    /// Mission time (s).
+    pub mission_time_s: f64,
+    /// Energy (J).
+    pub energy_j: f64,
+    /// Eq. 53 (%).
+    pub energy_efficiency_pct: f64,
+    /// The nine waypoints (m).
+    pub waypoints_m: Vec<DVec3>,
+    /// Best cost after each iteration: (evaluations, best J).
+    pub convergence: Vec<(usize, f64)>,
+}
+
+/// A Wilcoxon comparison of one algorithm against the hybrid on one map.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Comparison {
+    /// Map label.
+    pub map: String,
+    /// The algorithm compared with the hybrid.
+    pub algo: String,
+    /// `path_length_m` or `cost`.
+    pub metric: String,
+    /// Median of (algo - hybrid) over seeds.
+    pub median_difference: f64,
+    /// The test.
+    pub test: quadplan::stats::Wilcoxon,
+    /// Plain words.
+    pub verdict: String,
+}
+
+/// What results.json holds.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ReportData {
+    /// Seeds per map x algorithm.
+    pub runs: u64,
+    /// Population size.
+    pub agents: usize,
+    /// Iterations (budget agents x (iterations + 1)).
+    pub iterations: usize,
+    /// Every run.
+    pub results: Vec<RunResult>,
+    /// Every test against the hybrid.
+    pub comparisons: Vec<Comparison>,
+}
+
+fn run_one(
+    label: &str,
+    problem: &PlanningProblem,
+    vehicle: &VehicleParams,
+    algo: Algorithm,
+    seed: u64,
+    args: &ReportArgs,
+) -> Result<(RunResult, FlightReport)> {
+    let mut config = OptimizerConfig::new(algo)
+        .agents(args.agents)
+        .iterations(args.iters)
+        .seed(seed);
+    config.parallel = false;
+    let out = planner::plan(problem, config, None)?;
+    let s = &out.summary;
+    let flight = fly_mission(
+        vehicle,
+        problem.map(),
+        &s.waypoints_m,
+        &FlightConfig {
+            seed,
+            ..FlightConfig::default()
+        },
+    )?;
+    let r = RunResult {
+        map: label.to_string(),
+        algo: algo.name().to_string(),
+        seed,
+        evaluations: out.state.evaluations,
+        path_length_m: s.length_m,
+        cost: s.terms.cost,
+        min_clearance_m: s.min_clearance_m,
+        success: s.collision_free && !flight.collided,
+        mean_error_m: flight.mean_error_m,
+        rmse_m: flight.rmse_m,
+        max_error_m: flight.max_error_m,
+        total_path_m: flight.total_path_m,
+        mission_time_s: flight.mission_time_s,
+        energy_j: flight.energy_j,
+        energy_efficiency_pct: flight.energy_efficiency_pct,
+        waypoints_m: s.waypoints_m.to_vec(),
+        convergence: out
+            .state
+            .history
+            .iter()
+            .map(|h| (h.evaluations, h.best_fitness))
+            .collect(),
+    };
+    Ok((r, flight))
+}
+
+/// The results of `algo` on `map`, in seed order.
+pub fn group<'a>(results: &'a [RunResult], map: &str, algo: &str) -> Vec<&'a RunResult> {
+    let mut g: Vec<&RunResult> = results.iter().filter(|r| r.map == map && r.algo == algo).collect();
+    g.sort_by_key(|r| r.seed);
+    g
+}
+
+/// The best run: the shortest successful one (or the shortest, if none succeeded).
+pub fn best<'a>(g: &[&'a RunResult]) -> Option<&'a RunResult> {
+    let pick = |ok: bool| {
+        g.iter()
+            .filter(|r| !ok || r.success)
+            .min_by(|a, b| a.path_length_m.total_cmp(&b.path_length_m))
+            .copied()
+    };
+    pick(true).or_else(|| pick(false))
+}
+
+/// Wilcoxon signed-rank tests of each algorithm against the hybrid, paired by seed.
+pub fn comparisons(results: &[RunResult], maps: &[String]) -> Vec<Comparison> {
+    let hybrid = Algorithm::HhoGwo.name();
+    let mut out = Vec::new();
+    for map in maps {
+        let h = group(results, map, hybrid);
+        for algo in Algorithm::ALL.iter().filter(|a| a.name() != hybrid) {
+            let g = group(results, map, algo.name());
+            if g.len() != h.len() || g.is_empty() {
+                continue;
+            }
+            for metric in ["path_length_m", "cost"] {
+                let value = |r: &RunResult| if metric == "cost" { r.cost } else { r.path_length_m };
+                let a: Vec<f64> = g.iter().map(|r| value(r)).collect();
+                let b: Vec<f64> = h.iter().map(|r| value(r)).collect();
+                let Some(test) = wilcoxon_signed_rank(&a, &b) else {
+                    continue;
+                };
+                let diffs: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+                let md = median(&diffs);
+                let what = if metric == "cost" { "cost" } else { "planned length" };
+                let verdict = if test.p_value < 0.05 {
+                    format!(
+                        "{} is {} than the hybrid on {what} (p = {:.4}, median difference {md:+.3})",
+                        algo.name(),
+                        if md < 0.0 { "better (lower)" } else { "worse (higher)" },
+                        test.p_value
+                    )
+                } else {
+                    format!(
+                        "no significant difference between {} and the hybrid on {what} (p = {:.4})",
+                        algo.name(),
+                        test.p_value
+                    )
+                };
+                out.push(Comparison {
+                    map: map.clone(),
+                    algo: algo.name().to_string(),
+                    metric: metric.to_string(),
+                    median_difference: md,
+                    test,
+                    verdict,
+                });
+            }
+        }
+    }
+    out
+}
+
+fn pm(v: &[f64], digits: usize) -> String {
+    let (m, s) = mean_std(v);
+    format!("{m:.digits$} ± {s:.digits$}")
+}
+
+/// Runs `report`.
+pub fn run(args: &ReportArgs) -> Result<()> {
+    anyhow::ensure!(args.runs >= 1, "--runs must be at least 1");
+    OptimizerConfig::new(Algorithm::Pso)
+        .agents(args.agents)
+        .iterations(args.iters)
+        .validate()?;
+    let vehicle = VehicleParams::default();
+    let maps = super::reproduce::problems(&args.maps, &vehicle)?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let jobs: Vec<(usize, Algorithm, u64)> = (0..maps.len())
+        .flat_map(|m| {
+            Algorithm::ALL
+                .into_iter()
+                .flat_map(move |a| (1..=args.runs).map(move |s| (m, a, s)))
+        })
+        .collect();
+    let bar = ProgressBar::new(jobs.len() as u64 + 1);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message("runs");
+    let results: Vec<RunResult> = jobs
+        .par_iter()
+        .map(|&(m, algo, seed)| {
+            let r = run_one(&maps[m].0, &maps[m].1, &vehicle, algo, seed, args).map(|(r, _)| r);
+            bar.inc(1);
+            r
+        })
+        .collect::<Result<_>>()?;
+    bar.set_message("plots and renders");
+    let labels: Vec<String> = maps.iter().map(|(l, _)| l.clone()).collect();
+    let comparisons = comparisons(&results, &labels);
+    let data = ReportData {
+        runs: args.runs,
+        agents: args.agents,
+        iterations: args.iters,
+        results,
+        comparisons,
+    };
+    write_atomic(&args.out.join("results.json"), &serde_json::to_string_pretty(&data)?)?;
+    write_atomic(&args.out.join("results.csv"), &csv(&data.results))?;
+    let mut doc = Doc::default();
+    write_tables(&mut doc, &data, &maps);
+    let images = make_images(args, &data, &maps, &vehicle)?;
+    doc.heading(2, "Figures");
+    for (file, caption) in &images {
+        doc.image(file, caption);
+    }
+    write_atomic(&args.out.join("index.md"), doc.markdown())?;
+    write_atomic(&args.out.join("index.html"), &doc.html_page("quadplan report"))?;
+    bar.inc(1);
+    bar.finish_and_clear();
+    eprintln!(
+        "wrote {} (index.md, index.html, results.json, results.csv, {} PNGs)",
+        args.out.display(),
+        images.len()
+    );
+    Ok(())
+}
+
+fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn csv(results: &[RunResult]) -> String {
+    let mut s = String::from(
+        "map,algo,seed,evaluations,path_length_m,cost,min_clearance_m,success,mean_error_m,rmse_m,max_error_m,total_path_m,mission_time_s,energy_j,energy_efficiency_pct\n",
+    );
+    for r in results {
+        s += &format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            r.map,
+            r.algo,
+            r.seed,
+            r.evaluations,
+            r.path_length_m,
+            r.cost,
+            r.min_clearance_m,
+            r.success,
+            r.mean_error_m,
+            r.rmse_m,
+            r.max_error_m,
+            r.total_path_m,
+            r.mission_time_s,
+            r.energy_j,
+            r.energy_efficiency_pct
+        );
+    }
+    s
+}
+
+fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProblem)]) {
+    doc.heading(1, "quadplan report");
+    doc.para(&format!(
+        "{} seeds per map and algorithm; {} agents x {} iterations, so every algorithm gets {} objective evaluations. \
+         Success = the plan's exact clearance and the flight's clearance are both >= 0 with the UAV radius. \
+         Paper figures (single runs) in brackets, with our difference.",
+        data.runs,
+        data.agents,
+        data.iterations,
+        data.agents * (data.iterations + 1)
+    ));
+    doc.heading(2, "Summary (Tables 2-5, with spread across seeds)");
+    let mut rows = Vec::new();
+    for (label, problem) in maps {
+        for a in Algorithm::ALL {
+            let g = group(&data.results, label, a.name());
+            if g.is_empty() {
+                continue;
+            }
+            let col = |f: fn(&RunResult) -> f64| g.iter().map(|r| f(r)).collect::<Vec<_>>();
+            let paper = problem.map().paper_result(a.name());
+            let with_paper = |ours: f64, theirs: Option<f64>, d: usize| match theirs {
+                Some(t) => format!("{ours:.d$} [{t:.d$}, {:+.d$}]", ours - t),
+                None => format!("{ours:.d$}"),
+            };
+            let lengths = col(|r| r.path_length_m);
+            let ok = g.iter().filter(|r| r.success).count();
+            rows.push(vec![
+                label.clone(),
+                a.name().to_string(),
+                format!("{ok}/{}", g.len()),
+                g[0].evaluations.to_string(),
+                pm(&lengths, 2),
+                with_paper(median(&lengths), paper.map(|p| p.path_length_m), 2),
+                pm(&col(|r| r.cost), 2),
+                with_paper(mean_std(&col(|r| r.mean_error_m)).0, paper.map(|p| p.rmse_m), 3),
+                pm(&col(|r| r.rmse_m), 3),
+                with_paper(
+                    mean_std(&col(|r| r.mission_time_s)).0,
+                    paper.map(|p| p.mission_time_s),
+                    1,
+                ),
+                with_paper(mean_std(&col(|r| r.total_path_m)).0, paper.map(|p| p.total_path_m), 2),
+                with_paper(
+                    mean_std(&col(|r| r.energy_efficiency_pct)).0,
+                    paper.map(|p| p.energy_efficiency_pct),
+                    2,
+                ),
+            ]);
+        }
+    }
+    doc.table(
+        &[
+            "map",
+            "algo",
+            "success",
+            "evaluations",
+            "length m (mean ± std)",
+            "median length m [paper, diff]",
+            "cost J (mean ± std)",
+            "mean error m [paper 'RMSE']",
+            "RMSE m (mean ± std)",
+            "mission time s [paper]",
+            "flown path m [paper]",
+            "efficiency % [paper]",
+        ],
+        &rows,
+    );
+    doc.para(
+        "The paper's 'RMSE' is Eq. 52 as printed, a mean Euclidean error, so it is set beside our mean error; \
+         our true RMSE is its own column. The paper's own waypoints cut into its obstacles (see NOTES.md), \
+         so shorter paper lengths are not feasible paths.",
+    );
+    doc.heading(2, "Wilcoxon signed-rank tests against the hybrid (paired by seed)");
+    if data.runs < 6 {
+        doc.para(&format!(
+            "With {} seeds the smallest two-sided p-value the exact test can give is {:.3}, so no difference \
+             can reach p < 0.05: run more seeds (10 or more) before drawing conclusions.",
+            data.runs,
+            2.0 / 2f64.powi(data.runs as i32)
+        ));
+    }
+    let rows: Vec<Vec<String>> = data
+        .comparisons
+        .iter()
+        .map(|c| {
+            vec![
+                c.map.clone(),
+                c.algo.clone(),
+                c.metric.clone(),
+                format!("{:+.4}", c.median_difference),
+                format!("{} / {}", c.test.w_plus, c.test.w_minus),
+                format!("{:.4}", c.test.p_value),
+                if c.test.exact { "exact" } else { "normal" }.to_string(),
+                c.verdict.clone(),
+            ]
+        })
+        .collect();
+    doc.table(
+        &[
+            "map",
+            "algo",
+            "metric",
+            "median diff (algo - hybrid)",
+            "W+ / W-",
+            "p",
+            "p method",
+            "verdict",
+        ],
+        &rows,
+    );
+    for (label, problem) in maps {
+        doc.heading(2, &format!("Best waypoints on {label} ({})", problem.map().name));
+        let bests: Vec<(Algorithm, &RunResult)> = Algorithm::ALL
+            .into_iter()
+            .filter_map(|a| best(&group(&data.results, label, a.name())).map(|r| (a, r)))
+            .collect();
+        let mut header = vec!["waypoint".to_string()];
+        for (a, r) in &bests {
+            header.push(format!("{} (seed {}, {:.2} m)", a.name(), r.seed, r.path_length_m));
+        }
+        let rows: Vec<Vec<String>> = (0..9)
+            .map(|i| {
+                let mut row = vec![(i + 1).to_string()];
+                for (_, r) in &bests {
+                    let w = r.waypoints_m[i];
+                    row.push(format!("({:.2}, {:.2}, {:.2})", w.x, w.y, w.z));
+                }
+                row
+            })
+            .collect();
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        doc.table(&header, &rows);
+    }
+}
+
+fn make_images(
+    args: &ReportArgs,
+    data: &ReportData,
+    maps: &[(String, PlanningProblem)],
+    vehicle: &VehicleParams,
+) -> Result<Vec<(String, String)>> {
+    let mut images = Vec::new();
+    for (label, _) in maps {
+        let file = format!("convergence_{label}.png");
+        plots::convergence(&args.out.join(&file), data, label)?;
+        images.push((file, format!("Convergence on {label}: median best cost per evaluation across seeds, band = inter-quartile range (log axis)")));
+    }
+    let labels: Vec<String> = maps.iter().map(|(l, _)| l.clone()).collect();
+    plots::boxes(
+        &args.out.join("box_path_length.png"),
+        data,
+        &labels,
+        "planned length (m)",
+        |r| r.path_length_m,
+    )?;
+    images.push((
+        "box_path_length.png".into(),
+        "Planned path length per algorithm and map, across seeds".into(),
+    ));
+    plots::boxes(
+        &args.out.join("box_tracking_error.png"),
+        data,
+        &labels,
+        "mean tracking error (m)",
+        |r| r.mean_error_m,
+    )?;
+    images.push((
+        "box_tracking_error.png".into(),
+        "Mean tracking error per algorithm and map, across seeds".into(),
+    ));
+    // The best hybrid flight on the first map, flown again for its telemetry (deterministic).
+    let (label, problem) = &maps[0];
+    let hybrid = Algorithm::HhoGwo.name();
+    if let Some(b) = best(&group(&data.results, label, hybrid)) {
+        let waypoints: Vec<DVec3> = b.waypoints_m.clone();
+        let flight = fly_mission(
+            vehicle,
+            problem.map(),
+            &waypoints,
+            &FlightConfig {
+                seed: b.seed,
+                ..FlightConfig::default()
+            },
+        )?;
+        plots::tracking(&args.out.join("tracking_error.png"), &flight)?;
+        images.push((
+            "tracking_error.png".into(),
+            format!(
+                "Tracking error over time, best hybrid flight on {label} (seed {}); hold and release marked",
+                b.seed
+            ),
+        ));
+        plots::mass_energy(&args.out.join("mass_energy.png"), &flight)?;
+        images.push((
+            "mass_energy.png".into(),
+            format!("Mass and cumulative energy over time, the same flight on {label}"),
+        ));
+    }
+    images.extend(renders::render_all(args, data, maps, vehicle)?);
+    Ok(images)
+}

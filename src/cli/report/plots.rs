@@ -1,0 +1,329 @@
+//! The report's charts, drawn with plotters into an RGB buffer and saved as
+//! PNG: convergence (median and inter-quartile band, log axis), box plots per
+//! algorithm and map, tracking error over time, mass and cumulative energy.
+
+use std::path::Path;
+use std::sync::Once;
+
+use anyhow::{Result, anyhow};
+use plotters::prelude::*;
+
+use quadplan::optim::Algorithm;
+use quadplan::scene::palette::algorithm_rgb;
+use quadplan::sim::FlightReport;
+use quadplan::stats::quantile;
+
+use super::{ReportData, RunResult, group};
+
+const W: u32 = 1200;
+const H: u32 = 700;
+const FONT: &str = "sans-serif";
+
+fn color(a: Algorithm) -> RGBColor {
+    let [r, g, b] = algorithm_rgb(a);
+    RGBColor(r, g, b)
+}
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // egui's embedded Ubuntu Light: no system fonts needed.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);
+    });
+}
+
+/// Draws with `draw` on a white W x H canvas and saves the PNG.
+fn save(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<()>,
+) -> Result<()> {
+    register_font();
+    let mut buf = vec![0u8; (size.0 * size.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
+        draw(&root)?;
+        root.present().map_err(|e| anyhow!("{e}"))?;
+    }
+    let img = image::RgbImage::from_raw(size.0, size.1, buf).ok_or_else(|| anyhow!("bad plot buffer"))?;
+    let tmp = path.with_extension("png.tmp");
+    img.save_with_format(&tmp, image::ImageFormat::Png)?;
+    std::fs::rename(&tmp, path)?;
+    Ok(())
+}
+
+fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow!("plot: {e}")
+}
+
+/// Best cost at `evals` in a history of (evaluations, best): the last record at or before it.
+fn best_at(history: &[(usize, f64)], evals: usize) -> f64 {
+    history
+        .iter()
+        .take_while(|(e, _)| *e <= evals)
+        .last()
+        .or(history.first())
+        .map_or(f64::NAN, |h| h.1)
+}
+
+/// Median and inter-quartile band of best cost per evaluation, per algorithm, on one map.
+pub fn convergence(path: &Path, data: &ReportData, map: &str) -> Result<()> {
+    let budget = data.agents * (data.iterations + 1);
+    let grid: Vec<usize> = (0..=200)
+        .map(|k| data.agents + (budget - data.agents) * k / 200)
+        .collect();
+    let mut curves = Vec::new();
+    let (mut lo, mut hi) = (f64::INFINITY, 0f64);
+    for a in Algorithm::ALL {
+        let g = group(&data.results, map, a.name());
+        if g.is_empty() {
+            continue;
+        }
+        let rows: Vec<(f64, f64, f64, f64)> = grid
+            .iter()
+            .map(|&e| {
+                let v: Vec<f64> = g.iter().map(|r| best_at(&r.convergence, e)).collect();
+                (e as f64, quantile(&v, 0.25), quantile(&v, 0.5), quantile(&v, 0.75))
+            })
+            .collect();
+        for r in &rows {
+            lo = lo.min(r.1);
+            hi = hi.max(r.3);
+        }
+        curves.push((a, rows));
+    }
+    let lo = (lo * 0.95).max(1e-9);
+    let hi = (hi * 1.05).max(lo * 1.01);
+    save(path, (W, H), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(format!("Convergence on {map} ({} seeds)", data.runs), (FONT, 28))
+            .margin(16)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0f64..budget as f64, (lo..hi).log_scale())
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("objective evaluations")
+            .y_desc("best cost J (log)")
+            .label_style((FONT, 18))
+            .axis_desc_style((FONT, 20))
+            .draw()
+            .map_err(err)?;
+        for (a, rows) in &curves {
+            let c = color(*a);
+            let mut band: Vec<(f64, f64)> = rows.iter().map(|r| (r.0, r.3)).collect();
+            band.extend(rows.iter().rev().map(|r| (r.0, r.1)));
+            chart
+                .draw_series(std::iter::once(Polygon::new(band, c.mix(0.18))))
+                .map_err(err)?;
+            chart
+                .draw_series(LineSeries::new(rows.iter().map(|r| (r.0, r.2)), c.stroke_width(3)))
+                .map_err(err)?
+                .label(a.name())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3)));
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FONT, 20))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    })
+}
+
+/// Box plots of `value` per algorithm, one panel per map.
+pub fn boxes(path: &Path, data: &ReportData, maps: &[String], what: &str, value: fn(&RunResult) -> f64) -> Result<()> {
+    let names: Vec<&str> = Algorithm::ALL.iter().map(|a| a.name()).collect();
+    save(path, (W, H), |root| {
+        let panels = root.split_evenly((1, maps.len().max(1)));
+        for (panel, map) in panels.iter().zip(maps) {
+            let mut all = Vec::new();
+            let mut stats = Vec::new();
+            for a in Algorithm::ALL {
+                let v: Vec<f64> = group(&data.results, map, a.name()).iter().map(|r| value(r)).collect();
+                if v.is_empty() {
+                    continue;
+                }
+                all.extend(v.iter().copied());
+                stats.push((a, Quartiles::new(&v)));
+            }
+            if all.is_empty() {
+                continue;
+            }
+            let lo = all.iter().copied().fold(f64::INFINITY, f64::min) as f32;
+            let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max) as f32;
+            let pad = ((hi - lo) * 0.08).max(1e-3);
+            let mut chart = ChartBuilder::on(panel)
+                .caption(map, (FONT, 24))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .build_cartesian_2d(names[..].into_segmented(), (lo - pad)..(hi + pad))
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .x_label_formatter(&|v| match v {
+                    SegmentValue::CenterOf(s) | SegmentValue::Exact(s) => s.to_string(),
+                    SegmentValue::Last => String::new(),
+                })
+                .y_desc(what)
+                .label_style((FONT, 16))
+                .axis_desc_style((FONT, 18))
+                .draw()
+                .map_err(err)?;
+            for (a, q) in &stats {
+                let name = names
+                    .iter()
+                    .find(|n| **n == a.name())
+                    .expect("every algorithm is named");
+                chart
+                    .draw_series(std::iter::once(
+                        Boxplot::new_vertical(SegmentValue::CenterOf(name), q)
+                            .width(28)
+                            .whisker_width(0.6)
+                            .style(color(*a).stroke_width(2)),
+                    ))
+                    .map_err(err)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+fn hold_release(
+    chart: &mut ChartContext<
+        '_,
+        BitMapBackend<'_>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    f: &FlightReport,
+    y: (f64, f64),
+) -> Result<()> {
+    for (t, name, c) in [
+        (f.hold_time_s, "hold (pick-up)", RGBColor(0, 140, 70)),
+        (f.release_time_s, "release", RGBColor(200, 60, 0)),
+    ] {
+        chart
+            .draw_series(LineSeries::new([(t, y.0), (t, y.1)], c.stroke_width(2)))
+            .map_err(err)?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2)));
+    }
+    Ok(())
+}
+
+/// Tracking error over time of one flight, hold and release marked.
+pub fn tracking(path: &Path, f: &FlightReport) -> Result<()> {
+    let pts: Vec<(f64, f64)> = f.telemetry.iter().map(|r| (r.t_s, r.pos_m.distance(r.ref_m))).collect();
+    let t_end = pts.last().map_or(1.0, |p| p.0);
+    let e_max = pts.iter().map(|p| p.1).fold(0.0, f64::max).max(1e-3) * 1.1;
+    save(path, (W, H), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption("Tracking error over time", (FONT, 28))
+            .margin(16)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0f64..t_end, 0f64..e_max)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("time (s)")
+            .y_desc("position error (m)")
+            .label_style((FONT, 18))
+            .axis_desc_style((FONT, 20))
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                pts.iter().copied(),
+                RGBColor(33, 102, 172).stroke_width(2),
+            ))
+            .map_err(err)?
+            .label("|p - p_ref|")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], RGBColor(33, 102, 172).stroke_width(2)));
+        hold_release(&mut chart, f, (0.0, e_max))?;
+        chart
+            .configure_series_labels()
+            .label_font((FONT, 20))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    })
+}
+
+/// One panel of a stacked chart: area, title, axis label, value, legend corner.
+type Panel<'a, 'b> = (
+    &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    &'static str,
+    &'static str,
+    fn(&quadplan::sim::TelemetryRow) -> f64,
+    SeriesLabelPosition,
+);
+
+/// Mass (top) and cumulative energy (bottom) over time of one flight.
+pub fn mass_energy(path: &Path, f: &FlightReport) -> Result<()> {
+    let t_end = f.telemetry.last().map_or(1.0, |r| r.t_s);
+    save(path, (W, H), |root| {
+        let (top, bottom) = root.split_vertically(H / 2);
+        let series: [Panel<'_, '_>; 2] = [
+            (
+                &top,
+                "Mass",
+                "mass (kg)",
+                |r| r.mass_kg,
+                SeriesLabelPosition::MiddleLeft,
+            ),
+            (
+                &bottom,
+                "Cumulative energy",
+                "energy (kJ)",
+                |r| r.energy_j / 1e3,
+                SeriesLabelPosition::LowerRight,
+            ),
+        ];
+        for (area, title, desc, v, legend_at) in series {
+            let pts: Vec<(f64, f64)> = f.telemetry.iter().map(|r| (r.t_s, v(r))).collect();
+            let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+            let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+            let pad = ((hi - lo) * 0.1).max(0.1);
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, (FONT, 24))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(80)
+                .build_cartesian_2d(0f64..t_end, (lo - pad)..(hi + pad))
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc("time (s)")
+                .y_desc(desc)
+                .label_style((FONT, 16))
+                .axis_desc_style((FONT, 18))
+                .draw()
+                .map_err(err)?;
+            chart
+                .draw_series(LineSeries::new(
+                    pts.iter().copied(),
+                    RGBColor(33, 102, 172).stroke_width(2),
+                ))
+                .map_err(err)?;
+            hold_release(&mut chart, f, (lo - pad, hi + pad))?;
+            chart
+                .configure_series_labels()
+                .position(legend_at)
+                .label_font((FONT, 16))
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .draw()
+                .map_err(err)?;
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,203 @@
+//! Statistics for comparing algorithms across seeds: summary figures and the
+//! Wilcoxon signed-rank test for paired samples (same seed, same start
+//! population, two algorithms).
+//!
+//! The test is two-sided. Zero differences are dropped (Wilcoxon's original
+//! treatment); tied absolute differences get average ranks. With no ties and
+//! at most [`EXACT_MAX_N`] pairs the p-value is exact (the null distribution
+//! of W+ counted by dynamic programming); otherwise the normal approximation
+//! with tie correction and continuity correction is used.
+
+use serde::{Deserialize, Serialize};
+
+/// Largest sample for the exact null distribution.
+pub const EXACT_MAX_N: usize = 50;
+
+/// Result of a Wilcoxon signed-rank test.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Wilcoxon {
+    /// Pairs with a non-zero difference.
+    pub n: usize,
+    /// Sum of the ranks of the positive differences (a - b > 0).
+    pub w_plus: f64,
+    /// Sum of the ranks of the negative differences.
+    pub w_minus: f64,
+    /// Two-sided p-value (1 when every difference is zero).
+    pub p_value: f64,
+    /// True when the p-value is exact, false for the normal approximation.
+    pub exact: bool,
+}
+
+/// Wilcoxon signed-rank test of paired samples `a` and `b` (same length).
+/// Returns `None` when the lengths differ or a value is not finite.
+pub fn wilcoxon_signed_rank(a: &[f64], b: &[f64]) -> Option<Wilcoxon> {
+    if a.len() != b.len() || a.iter().chain(b).any(|v| !v.is_finite()) {
+        return None;
+    }
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).filter(|d| *d != 0.0).collect();
+    let n = d.len();
+    if n == 0 {
+        return Some(Wilcoxon {
+            n: 0,
+            w_plus: 0.0,
+            w_minus: 0.0,
+            p_value: 1.0,
+            exact: true,
+        });
+    }
+    let mut idx: Vec<usize> = (0..n).collect();
+    idx.sort_by(|&i, &j| d[i].abs().total_cmp(&d[j].abs()));
+    let mut ranks = vec![0.0; n];
+    let mut ties = false;
+    let mut tie_term = 0.0;
+    let mut k = 0;
+    while k < n {
+        let mut m = k;
+        while m + 1 < n && d[idx[m + 1]].abs() == d[idx[k]].abs() {
+            m += 1;
+        }
+        let t = (m - k + 1) as f64;
+        if m > k {
+            ties = true;
+            tie_term += t * t * t - t;
+        }
+        let avg = 0.5 * ((k + 1) + (m + 1)) as f64;
+        for &i in &idx[k..=m] {
+            ranks[i] = avg;
+        }
+        k = m + 1;
+    }
+    // `+ 0.0` turns the empty sum's -0 into 0.
+    let w_plus: f64 = (0..n).filter(|&i| d[i] > 0.0).map(|i| ranks[i]).sum::<f64>() + 0.0;
+    let total = (n * (n + 1)) as f64 / 2.0;
+    let w_minus = total - w_plus;
+    let (p_value, exact) = if !ties && n <= EXACT_MAX_N {
+        (exact_two_sided(n, w_plus.min(w_minus).round() as usize), true)
+    } else {
+        let mean = total / 2.0;
+        let var = (n * (n + 1) * (2 * n + 1)) as f64 / 24.0 - tie_term / 48.0;
+        let z = ((w_plus - mean).abs() - 0.5).max(0.0) / var.sqrt();
+        ((2.0 * normal_sf(z)).min(1.0), false)
+    };
+    Some(Wilcoxon {
+        n,
+        w_plus,
+        w_minus,
+        p_value,
+        exact,
+    })
+}
+
+/// P(W <= w) * 2 under the null, capped at 1, for n pairs without ties.
+fn exact_two_sided(n: usize, w: usize) -> f64 {
+    let max = n * (n + 1) / 2;
+    // counts[s] = number of sign assignments with W+ = s.
+    let mut counts = vec![0f64; max + 1];
+    counts[0] = 1.0;
+    for r in 1..=n {
+        for s in (r..=max).rev() {
+            counts[s] += counts[s - r];
+        }
+    }
+    let total = 2f64.powi(n as i32);
+    let tail: f64 = counts[..=w.min(max)].iter().sum();
+    (2.0 * tail / total).min(1.0)
+}
+
+/// Upper tail of the standard normal, 1 - Phi(z) (Abramowitz-Stegun 7.1.26 erfc, |error| < 1.5e-7).
+pub fn normal_sf(z: f64) -> f64 {
+    0.5 * erfc(z / std::f64::consts::SQRT_2)
+}
+
+fn erfc(x: f64) -> f64 {
+    let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
+    let poly =
+        t * (0.254_829_592 + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+    let r = poly * (-x * x).exp();
+    if x >= 0.0 { r } else { 2.0 - r }
+}
+
+/// Mean and sample standard deviation (0 for one value; NaN for none).
+pub fn mean_std(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let var = if v.len() > 1 {
+        v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    (mean, var.sqrt())
+}
+
+/// The `q` quantile (0..1) by linear interpolation between order statistics; NaN when empty.
+pub fn quantile(v: &[f64], q: f64) -> f64 {
+    let mut s: Vec<f64> = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    if s.is_empty() {
+        return f64::NAN;
+    }
+    let pos = q.clamp(0.0, 1.0) * (s.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    s[lo] + (s[hi] - s[lo]) * (pos - lo as f64)
+}
+
+/// The median (mean of the middle two for an even count).
+pub fn median(v: &[f64]) -> f64 {
+    quantile(v, 0.5)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_p_matches_tables() {
+        // n = 10, all differences positive: W- = 0, p = 2 / 1024.
+        let a: Vec<f64> = (1..=10).map(f64::from).collect();
+        let b = vec![0.0; 10];
+        let w = wilcoxon_signed_rank(&a, &b).unwrap();
+        assert!(w.exact);
+        assert_eq!(w.w_plus, 55.0);
+        assert!((w.p_value - 2.0 / 1024.0).abs() < 1e-12, "{}", w.p_value);
+        // n = 10, critical value W = 8 at two-sided alpha 0.05 (standard tables: p(W<=8) = 0.0244 one-sided).
+        let p8 = exact_two_sided(10, 8);
+        assert!((p8 - 0.048_828).abs() < 1e-5, "{p8}");
+        let p9 = exact_two_sided(10, 9);
+        assert!(p9 > 0.05, "{p9}");
+    }
+
+    #[test]
+    fn symmetric_differences_give_p_one() {
+        let a = [1.0, -2.0, -3.0, 4.0];
+        let b = [0.0; 4];
+        let w = wilcoxon_signed_rank(&a, &b).unwrap();
+        assert_eq!(w.w_plus, w.w_minus);
+        assert!((w.p_value - 1.0).abs() < 1e-12);
+        let same = wilcoxon_signed_rank(&b, &b).unwrap();
+        assert_eq!((same.n, same.p_value), (0, 1.0));
+    }
+
+    #[test]
+    fn normal_approximation_with_ties() {
+        // 30 pairs with tied magnitudes: normal approximation, strongly significant.
+        let a: Vec<f64> = (0..30).map(|i| 1.0 + (i % 5) as f64).collect();
+        let b = vec![0.0; 30];
+        let w = wilcoxon_signed_rank(&a, &b).unwrap();
+        assert!(!w.exact);
+        assert!(w.p_value < 1e-5, "{}", w.p_value);
+        assert!((normal_sf(1.959_964) - 0.025).abs() < 1e-6);
+        assert!(wilcoxon_signed_rank(&[1.0], &[f64::NAN]).is_none());
+        assert!(wilcoxon_signed_rank(&[1.0], &[]).is_none());
+    }
+
+    #[test]
+    fn quantiles_interpolate() {
+        let v = [4.0, 1.0, 3.0, 2.0];
+        assert_eq!(median(&v), 2.5);
+        assert_eq!(quantile(&v, 0.0), 1.0);
+        assert_eq!(quantile(&v, 1.0), 4.0);
+        assert!((quantile(&v, 0.25) - 1.75).abs() < 1e-12);
+        let (m, s) = mean_std(&v);
+        assert!((m - 2.5).abs() < 1e-12 && (s - 1.290_994).abs() < 1e-6);
+    }
+}

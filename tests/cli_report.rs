@@ -1,0 +1,138 @@
+//! `quadplan report`: the files it writes, at least 8 real PNGs, statistics
+//! that match a recomputation from results.json, and the same report for the
+//! same seeds.
+#![cfg(feature = "report")]
+
+use std::path::Path;
+use std::process::Command;
+
+use quadplan::stats::wilcoxon_signed_rank;
+use serde_json::Value;
+
+fn report(out: &Path) {
+    let status = Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(["report", "--runs", "3", "--agents", "10", "--iters", "20", "--out"])
+        .arg(out)
+        .output()
+        .expect("run quadplan");
+    assert!(
+        status.status.success(),
+        "report failed: {}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("quadplan-report-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn report_writes_tables_plots_and_consistent_statistics() {
+    let out = tmp("a");
+    report(&out);
+    for f in ["index.md", "index.html", "results.json", "results.csv"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let pngs: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "png"))
+        .collect();
+    assert!(pngs.len() >= 8, "{} PNGs", pngs.len());
+    for p in &pngs {
+        let img = image::open(p.path()).expect("a readable PNG");
+        assert!(img.width() >= 800 && img.height() >= 600, "{:?}", p.path());
+        // Not blank: a plot or render has many colours.
+        let rgb = img.to_rgb8();
+        let mut colours: Vec<[u8; 3]> = rgb.pixels().map(|p| p.0).collect();
+        colours.sort();
+        colours.dedup();
+        assert!(colours.len() > 50, "{:?} has {} colours", p.path(), colours.len());
+    }
+    let md = std::fs::read_to_string(out.join("index.md")).unwrap();
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    for png in &pngs {
+        let name = png.file_name().into_string().unwrap();
+        assert!(md.contains(&name) && html.contains(&name), "{name} not embedded");
+    }
+    assert!(md.contains("Wilcoxon") && md.contains("Best waypoints on map3"));
+
+    let data: Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let results = data["results"].as_array().unwrap();
+    assert_eq!(results.len(), 3 * 4 * 3, "maps x algorithms x seeds");
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + results.len());
+    // Recompute every test from the per-run figures.
+    let column = |map: &str, algo: &str, metric: &str| -> Vec<f64> {
+        let mut rows: Vec<&Value> = results
+            .iter()
+            .filter(|r| r["map"] == map && r["algo"] == algo)
+            .collect();
+        rows.sort_by_key(|r| r["seed"].as_u64());
+        rows.iter().map(|r| r[metric].as_f64().unwrap()).collect()
+    };
+    let comparisons = data["comparisons"].as_array().unwrap();
+    assert_eq!(
+        comparisons.len(),
+        3 * 3 * 2,
+        "maps x (algorithms but the hybrid) x metrics"
+    );
+    for c in comparisons {
+        let (map, algo, metric) = (
+            c["map"].as_str().unwrap(),
+            c["algo"].as_str().unwrap(),
+            c["metric"].as_str().unwrap(),
+        );
+        let w = wilcoxon_signed_rank(&column(map, algo, metric), &column(map, "hho-gwo", metric)).unwrap();
+        let p = c["test"]["p_value"].as_f64().unwrap();
+        assert!(
+            (w.p_value - p).abs() < 1e-12,
+            "{map} {algo} {metric}: {p} vs {}",
+            w.p_value
+        );
+        assert_eq!(w.w_plus, c["test"]["w_plus"].as_f64().unwrap());
+        assert!(md.contains(&format!("{:.4}", p)));
+    }
+    // The tracking summary in the table is the mean over seeds of results.json.
+    let errs = column("map1", "hho-gwo", "mean_error_m");
+    let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+    assert!(md.contains(&format!("{mean:.3}")), "mean error {mean:.3} in index.md");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn same_seeds_give_the_same_report() {
+    let (a, b) = (tmp("b"), tmp("c"));
+    report(&a);
+    report(&b);
+    for f in ["results.json", "results.csv", "index.md"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs between two runs"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn bad_arguments_are_refused_with_a_message() {
+    let out = tmp("d");
+    let o = Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(["report", "--runs", "0", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--runs"));
+    let o = Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(["report", "--runs", "2", "--agents", "0", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("agents"));
+}
