@@ -4,7 +4,7 @@
 //! while the optimiser runs and while the flight plays back. Prints medians
 //! and 95th percentiles, then closes the window.
 
-use std::time::Instant;
+use web_time::Instant;
 
 use eframe::egui;
 

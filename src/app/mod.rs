@@ -13,6 +13,12 @@ mod panel;
 mod results;
 pub mod session;
 pub mod view3d;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod worker;
+#[cfg(target_arch = "wasm32")]
+#[path = "worker_web.rs"]
 pub mod worker;
 
 use std::sync::Arc;
@@ -76,17 +82,35 @@ pub struct QuadplanApp {
     render_error: Option<String>,
     drag: Option<DragEdit>,
     problem: Option<PlanningProblem>,
+    #[cfg(not(target_arch = "wasm32"))]
     file_path: String,
     file_message: Option<String>,
+    #[cfg(not(target_arch = "wasm32"))]
     overwrite_pending: Option<std::path::PathBuf>,
     pending_panel_edit: Option<Map>,
     bench: Option<bench::FrameBench>,
     adapter: String,
+    /// Press Plan on the first frame (`app --autoplan`, or `?autoplan` on the web).
+    pub autoplan: bool,
+    published: String,
+    #[cfg(target_arch = "wasm32")]
+    picked: web::PickedFile,
 }
 
 impl QuadplanApp {
-    /// Builds the app on eframe's wgpu device, showing map 1.
+    /// Builds the app on eframe's wgpu device, showing map 1. On the web, the
+    /// page's query may hold `autoplan` (press Plan at once) and `pace=MS`.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        #[allow(unused_mut)]
+        let mut app = Self::build(cc);
+        #[cfg(target_arch = "wasm32")]
+        if let Some(pace) = web::query_value("pace").and_then(|v| v.parse().ok()) {
+            app.session.settings.pace_ms = pace;
+        }
+        app
+    }
+
+    fn build(cc: &eframe::CreationContext<'_>) -> Self {
         let ctx = cc.egui_ctx.clone();
         let repaint: Arc<dyn Fn() + Send + Sync> = Arc::new(move || ctx.request_repaint());
         let vehicle = crate::model::VehicleParams::default();
@@ -117,8 +141,10 @@ impl QuadplanApp {
             render_error,
             drag: None,
             problem: None,
+            #[cfg(not(target_arch = "wasm32"))]
             file_path: "maps/my_map.toml".into(),
             file_message: None,
+            #[cfg(not(target_arch = "wasm32"))]
             overwrite_pending: None,
             pending_panel_edit: None,
             bench: None,
@@ -126,6 +152,13 @@ impl QuadplanApp {
                 let i = rs.adapter.get_info();
                 format!("{} ({:?})", i.name, i.backend)
             }),
+            #[cfg(target_arch = "wasm32")]
+            autoplan: web::query_has("autoplan"),
+            #[cfg(not(target_arch = "wasm32"))]
+            autoplan: false,
+            published: String::new(),
+            #[cfg(target_arch = "wasm32")]
+            picked: Default::default(),
         }
     }
 
@@ -167,7 +200,45 @@ impl QuadplanApp {
             .map_or(0.0, |r| r.t_s)
     }
 
+    /// One line describing the shown plan as JSON (the web build writes it to
+    /// `#quadplan_status`, where the browser test reads it).
+    pub fn status_json(&self) -> String {
+        let r = self.session.results.get(&self.session.shown);
+        let plan = r.and_then(|r| r.summary.as_ref());
+        serde_json::json!({
+            "status": self.session.status,
+            "map": self.session.map.name,
+            "algo": self.session.shown.name(),
+            "seed": self.session.settings.seed,
+            "planning": self.session.is_planning(),
+            "collision_free": plan.map(|p| p.collision_free),
+            "length_m": plan.map(|p| p.length_m),
+            "min_clearance_m": plan.map(|p| p.min_clearance_m),
+            "waypoints_m": plan.map(|p| p.waypoints_m.to_vec()),
+            "flown": r.is_some_and(|r| r.flight.is_some()),
+        })
+        .to_string()
+    }
+
+    fn publish_status(&mut self) {
+        let s = self.status_json();
+        if s != self.published {
+            #[cfg(target_arch = "wasm32")]
+            {
+                web::set_status(&s);
+                log::info!("quadplan status: {s}");
+            }
+            self.published = s;
+        }
+    }
+
     fn advance(&mut self, ctx: &egui::Context) {
+        if self.autoplan && self.session.results.is_empty() && !self.session.is_planning() {
+            self.autoplan = false;
+            self.plan();
+        }
+        #[cfg(target_arch = "wasm32")]
+        self.take_picked_file();
         let had_problem = self.problem.is_some();
         let flown = self.session.poll();
         if self.session.is_planning() && !had_problem {
@@ -180,6 +251,10 @@ impl QuadplanApp {
             && self.drag.is_none()
         {
             self.problem = self.session.problem().ok();
+        }
+        // Native jobs wake the UI from their threads; the web's are stepped by repainting.
+        if self.session.is_planning() || self.session.is_flying() {
+            ctx.request_repaint();
         }
         if flown.contains(&self.session.shown) {
             self.playback.t_s = 0.0;
@@ -194,6 +269,7 @@ impl QuadplanApp {
             }
             ctx.request_repaint();
         }
+        self.publish_status();
         if self.follow
             && let Some(p) = self.quad_position()
         {
@@ -390,7 +466,7 @@ pub fn default_camera(map: &Map) -> OrbitCamera {
 impl eframe::App for QuadplanApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
-        let t0 = std::time::Instant::now();
+        let t0 = web_time::Instant::now();
         if self.bench.is_some() {
             self.bench_frame(&ctx, frame.info().cpu_usage);
         }
@@ -447,24 +523,30 @@ impl QuadplanApp {
 }
 
 /// How to open the window.
+#[cfg(not(target_arch = "wasm32"))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WindowOptions {
     /// Inner size (points).
     pub size: [f32; 2],
+    /// Press Plan on the first frame.
+    pub autoplan: bool,
     /// Run the frame-time benchmark for this many playback frames, print, and close.
     pub bench_frames: Option<usize>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl Default for WindowOptions {
     fn default() -> Self {
         Self {
             size: [1400.0, 900.0],
+            autoplan: false,
             bench_frames: None,
         }
     }
 }
 
 /// Opens the window on map 1 (`cargo run --release`).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_native(opts: WindowOptions) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -478,7 +560,8 @@ pub fn run_native(opts: WindowOptions) -> eframe::Result {
         "quadplan",
         options,
         Box::new(move |cc| {
-            let app = QuadplanApp::new(cc);
+            let mut app = QuadplanApp::new(cc);
+            app.autoplan = opts.autoplan;
             Ok(Box::new(match opts.bench_frames {
                 Some(n) => app.with_frame_bench(n),
                 None => app,

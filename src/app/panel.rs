@@ -1,6 +1,7 @@
 //! The side panel: map (built-ins, open, save, obstacle editing, undo),
 //! algorithm and planning controls, flight settings and playback, camera.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::path::PathBuf;
 
 use eframe::egui;
@@ -45,6 +46,24 @@ impl QuadplanApp {
             }
         });
         ui.label(format!("Showing: {}", self.session.map_label));
+        #[cfg(not(target_arch = "wasm32"))]
+        self.file_row(ui);
+        #[cfg(target_arch = "wasm32")]
+        ui.horizontal(|ui| {
+            if ui.button("Open file...").clicked() {
+                super::web::pick_file(self.picked.clone());
+            }
+            if ui.button("Download map").clicked() {
+                self.download_map();
+            }
+        });
+        if let Some(m) = &self.file_message {
+            ui.label(egui::RichText::new(m).small());
+        }
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn file_row(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             let label = ui.label("File");
             ui.text_edit_singleline(&mut self.file_path)
@@ -73,11 +92,40 @@ impl QuadplanApp {
                 }
             });
         }
-        if let Some(m) = &self.file_message {
-            ui.label(egui::RichText::new(m).small());
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn download_map(&mut self) {
+        let name = format!("{}.toml", self.session.map.name.to_lowercase().replace(' ', "_"));
+        self.file_message = Some(match self.session.map.to_toml() {
+            Ok(text) => match super::web::download(&name, &text) {
+                Ok(()) => format!("Downloaded {name}"),
+                Err(e) => e,
+            },
+            Err(e) => format!("Cannot save: {e}"),
+        });
+    }
+
+    /// A file chosen in the browser's picker: load it (the map on screen stays if it is bad).
+    #[cfg(target_arch = "wasm32")]
+    pub(super) fn take_picked_file(&mut self) {
+        let Some(picked) = self.picked.borrow_mut().take() else {
+            return;
+        };
+        match picked.and_then(|(name, text)| {
+            Map::from_toml(&text, self.session.vehicle.uav_radius_m())
+                .map(|m| (name.clone(), m))
+                .map_err(|e| format!("Cannot open {name}: {e}"))
+        }) {
+            Ok((name, m)) => {
+                self.file_message = Some(format!("Opened {name}"));
+                self.set_map(m, name);
+            }
+            Err(e) => self.file_message = Some(e),
         }
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn open_file(&mut self) {
         let path = PathBuf::from(self.file_path.trim());
         match Map::load(&path, self.session.vehicle.uav_radius_m()) {
@@ -90,6 +138,7 @@ impl QuadplanApp {
         }
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn save_file(&mut self, overwrite: bool) {
         let path = PathBuf::from(self.file_path.trim());
         if path.as_os_str().is_empty() {

@@ -344,7 +344,7 @@ impl Session {
     pub fn poll(&mut self) -> Vec<Algorithm> {
         let mut finished_plans = Vec::new();
         let mut failed = Vec::new();
-        for job in &self.plan_jobs {
+        for job in &mut self.plan_jobs {
             for msg in job.poll() {
                 let r = self.results.entry(job.algo).or_default();
                 match msg {
@@ -372,7 +372,7 @@ impl Session {
             self.fly(*a);
         }
         let mut flown = Vec::new();
-        self.flight_jobs.retain(|job| match job.poll() {
+        self.flight_jobs.retain_mut(|job| match job.poll() {
             Some(result) => {
                 let r = self.results.entry(job.algo).or_default();
                 match result {

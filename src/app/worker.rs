@@ -64,7 +64,7 @@ impl PlanJob {
     }
 
     /// Messages received since the last call.
-    pub fn poll(&self) -> Vec<PlanMsg> {
+    pub fn poll(&mut self) -> Vec<PlanMsg> {
         self.rx.try_iter().collect()
     }
 
@@ -184,7 +184,7 @@ impl FlightJob {
     }
 
     /// The result, once there.
-    pub fn poll(&self) -> Option<Result<FlightReport, String>> {
+    pub fn poll(&mut self) -> Option<Result<FlightReport, String>> {
         self.rx.try_recv().ok()
     }
 }

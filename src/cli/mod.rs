@@ -62,6 +62,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         #[cfg(feature = "app")]
         None => open_window(&AppArgs {
             size: "1400x900".into(),
+            autoplan: false,
             bench_frames: None,
         }),
         #[cfg(not(feature = "app"))]
@@ -76,6 +77,9 @@ pub struct AppArgs {
     /// Window size in points, WIDTHxHEIGHT.
     #[arg(long, default_value = "1400x900")]
     pub size: String,
+    /// Press Plan as soon as the window opens.
+    #[arg(long)]
+    pub autoplan: bool,
     /// Frame-time benchmark: press Plan, record this many flight-playback
     /// frames, print medians and 95th percentiles, and close.
     #[arg(long)]
@@ -87,6 +91,7 @@ fn open_window(args: &AppArgs) -> anyhow::Result<()> {
     let (w, h) = screenshot::parse_size(&args.size)?;
     quadplan::app::run_native(quadplan::app::WindowOptions {
         size: [w as f32, h as f32],
+        autoplan: args.autoplan,
         bench_frames: args.bench_frames,
     })
     .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))

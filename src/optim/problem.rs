@@ -90,9 +90,29 @@ impl SearchSpace {
     }
 }
 
+/// How an evaluator holds its objective: borrowed for the length of a call,
+/// or shared, so that a run can outlive the frame that started it (the web
+/// app steps a run a few iterations per frame).
+pub enum ObjectiveRef<'a, O: ?Sized> {
+    /// Borrowed.
+    Borrowed(&'a O),
+    /// Shared ownership.
+    Shared(std::sync::Arc<O>),
+}
+
+impl<O: ?Sized> std::ops::Deref for ObjectiveRef<'_, O> {
+    type Target = O;
+    fn deref(&self) -> &O {
+        match self {
+            ObjectiveRef::Borrowed(o) => o,
+            ObjectiveRef::Shared(o) => o,
+        }
+    }
+}
+
 /// Counts and caps objective evaluations.
 pub struct Evaluator<'a, O: ?Sized> {
-    objective: &'a O,
+    objective: ObjectiveRef<'a, O>,
     budget: usize,
     used: usize,
     parallel: bool,
@@ -101,6 +121,11 @@ pub struct Evaluator<'a, O: ?Sized> {
 impl<'a, O: Objective + ?Sized> Evaluator<'a, O> {
     /// An evaluator that allows `budget` evaluations.
     pub fn new(objective: &'a O, budget: usize, parallel: bool) -> Self {
+        Self::with_ref(ObjectiveRef::Borrowed(objective), budget, parallel)
+    }
+
+    /// An evaluator on a borrowed or shared objective.
+    pub fn with_ref(objective: ObjectiveRef<'a, O>, budget: usize, parallel: bool) -> Self {
         Self {
             objective,
             budget,
@@ -123,8 +148,9 @@ impl<'a, O: Objective + ?Sized> Evaluator<'a, O> {
     pub fn batch(&mut self, xs: &[Vec<f64>]) -> Vec<f64> {
         let n = xs.len().min(self.remaining());
         self.used += n;
+        let objective: &O = &self.objective;
         let eval = |x: &Vec<f64>| {
-            let f = self.objective.evaluate(x);
+            let f = objective.evaluate(x);
             if f.is_nan() { f64::INFINITY } else { f }
         };
         if self.parallel && n > 1 {

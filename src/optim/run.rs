@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use super::best::Best;
 use super::gwo::Gwo;
 use super::hho::Hho;
-use super::problem::{Evaluator, Objective, SearchSpace};
+use super::problem::{Evaluator, Objective, ObjectiveRef, SearchSpace};
 use super::pso::{Pso, PsoParams};
 use super::state::{IterationRecord, Population, State};
 use crate::error::{Error, Result};
@@ -190,6 +190,16 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         config: OptimizerConfig,
         initial: Option<&[Vec<f64>]>,
     ) -> Result<Self> {
+        Self::with_ref(ObjectiveRef::Borrowed(objective), space, config, initial)
+    }
+
+    /// Like [`Run::new`], with the objective borrowed or shared ([`ObjectiveRef`]).
+    pub fn with_ref(
+        objective: ObjectiveRef<'a, O>,
+        space: SearchSpace,
+        config: OptimizerConfig,
+        initial: Option<&[Vec<f64>]>,
+    ) -> Result<Self> {
         config.validate()?;
         let dim = space.dim();
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
@@ -208,7 +218,7 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         while positions.len() < config.agents {
             positions.push(space.sample(&mut rng));
         }
-        let mut eval = Evaluator::new(objective, config.budget(), config.parallel);
+        let mut eval = Evaluator::with_ref(objective, config.budget(), config.parallel);
         let fitness = eval.batch(&positions);
         let population = Population { positions, fitness };
         let mut best = Best::none(dim);

@@ -2,6 +2,7 @@
 
 use super::objective::{PlanSummary, PlanningProblem};
 use crate::error::Result;
+use crate::optim::problem::ObjectiveRef;
 use crate::optim::{OptimizerConfig, Run, State};
 
 /// A finished plan: the checked result and the optimiser's final state.
@@ -31,15 +32,31 @@ pub fn start<'a>(
     config: OptimizerConfig,
     initial: Option<&[Vec<f64>]>,
 ) -> Result<Run<'a, PlanningProblem>> {
-    let default_start;
-    let initial = match initial {
-        Some(i) => i,
-        None => {
-            default_start = straight_line_population(problem, config.agents, config.seed);
-            &default_start
-        }
-    };
-    Run::new(problem, problem.space(), config, Some(initial))
+    let initial = initial_or_default(problem, &config, initial);
+    Run::new(problem, problem.space(), config, Some(&initial))
+}
+
+/// Like [`start`], on a shared problem: the run owns its share and can be
+/// kept across frames (the web app steps it a few iterations per frame).
+pub fn start_shared(
+    problem: std::sync::Arc<PlanningProblem>,
+    config: OptimizerConfig,
+    initial: Option<&[Vec<f64>]>,
+) -> Result<Run<'static, PlanningProblem>> {
+    let initial = initial_or_default(&problem, &config, initial);
+    let space = problem.space();
+    Run::with_ref(ObjectiveRef::Shared(problem), space, config, Some(&initial))
+}
+
+fn initial_or_default(
+    problem: &PlanningProblem,
+    config: &OptimizerConfig,
+    initial: Option<&[Vec<f64>]>,
+) -> Vec<Vec<f64>> {
+    match initial {
+        Some(i) => i.to_vec(),
+        None => straight_line_population(problem, config.agents, config.seed),
+    }
 }
 
 /// A starting population for path planning: every agent starts on the

@@ -1,0 +1,128 @@
+//! The browser build: starts the app on the page's canvas, and gives it the
+//! browser's file picker (open a map) and downloads (save a map).
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+use super::QuadplanApp;
+
+/// A file the user picked: (name, text), or why it could not be read.
+pub type PickedFile = Rc<RefCell<Option<Result<(String, String), String>>>>;
+
+/// Starts the app on the canvas with id `quadplan_canvas`.
+pub fn start() {
+    eframe::WebLogger::init(log::LevelFilter::Info).ok();
+    wasm_bindgen_futures::spawn_local(async {
+        let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+            log::error!("quadplan: no document");
+            return;
+        };
+        let Some(canvas) = document
+            .get_element_by_id("quadplan_canvas")
+            .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+        else {
+            log::error!("quadplan: no <canvas id=\"quadplan_canvas\"> in the page");
+            return;
+        };
+        let mut options = eframe::WebOptions::default();
+        // `?webgl` forces WebGL2 (headless Chromium's WebGPU shows a blank canvas).
+        if query_has("webgl")
+            && let eframe::egui_wgpu::WgpuSetup::CreateNew(setup) = &mut options.wgpu_options.wgpu_setup
+        {
+            setup.instance_descriptor.backends = eframe::wgpu::Backends::GL;
+        }
+        let result = eframe::WebRunner::new()
+            .start(canvas, options, Box::new(|cc| Ok(Box::new(QuadplanApp::new(cc)))))
+            .await;
+        if let Err(e) = result {
+            log::error!("quadplan: the app failed to start: {e:?}");
+            set_status(&format!("failed to start: {e:?}"));
+        }
+    });
+}
+
+/// Writes `text` into the page's `#quadplan_status` element (read by the browser test).
+pub fn set_status(text: &str) {
+    if let Some(el) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id("quadplan_status"))
+    {
+        el.set_text_content(Some(text));
+    }
+}
+
+/// The page's query string has `key` (e.g. `?autoplan`).
+pub fn query_has(key: &str) -> bool {
+    query_pairs().iter().any(|(k, _)| k == key)
+}
+
+/// The value of `key=value` in the page's query string.
+pub fn query_value(key: &str) -> Option<String> {
+    query_pairs().into_iter().find(|(k, _)| k == key).map(|(_, v)| v)
+}
+
+fn query_pairs() -> Vec<(String, String)> {
+    let q = web_sys::window()
+        .and_then(|w| w.location().search().ok())
+        .unwrap_or_default();
+    q.trim_start_matches('?')
+        .split('&')
+        .filter(|kv| !kv.is_empty())
+        .map(|kv| {
+            let mut it = kv.splitn(2, '=');
+            (it.next().unwrap_or("").to_string(), it.next().unwrap_or("").to_string())
+        })
+        .collect()
+}
+
+/// Opens the browser's file picker; the chosen file's text lands in `slot`.
+pub fn pick_file(slot: PickedFile) {
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    let Ok(input) = document
+        .create_element("input")
+        .map(|e| e.unchecked_into::<web_sys::HtmlInputElement>())
+    else {
+        return;
+    };
+    input.set_type("file");
+    input.set_accept(".toml,text/plain");
+    let picked = input.clone();
+    let on_change = Closure::once(move || {
+        let Some(file) = picked.files().and_then(|f| f.get(0)) else {
+            return;
+        };
+        let name = file.name();
+        wasm_bindgen_futures::spawn_local(async move {
+            let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+            *slot.borrow_mut() = Some(match text.ok().and_then(|t| t.as_string()) {
+                Some(t) => Ok((name, t)),
+                None => Err(format!("cannot read {name}")),
+            });
+        });
+    });
+    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+    on_change.forget();
+    input.click();
+}
+
+/// Offers `text` as a download named `name`.
+pub fn download(name: &str, text: &str) -> Result<(), String> {
+    let err = |e: JsValue| format!("download failed: {e:?}");
+    let document = web_sys::window().and_then(|w| w.document()).ok_or("no document")?;
+    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type("application/toml");
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts).map_err(err)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
+    let a: web_sys::HtmlAnchorElement = document.create_element("a").map_err(err)?.unchecked_into();
+    a.set_href(&url);
+    a.set_download(name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url).map_err(err)?;
+    Ok(())
+}
