@@ -22,15 +22,24 @@ rm -rf web/dist.tmp
 mkdir -p web/dist.tmp
 wasm-bindgen target/wasm32-unknown-unknown/release/quadplan.wasm \
   --out-dir web/dist.tmp --out-name quadplan --target web --no-typescript
-if command -v wasm-opt >/dev/null; then
-  wasm-opt -Os web/dist.tmp/quadplan_bg.wasm -o web/dist.tmp/quadplan_bg.opt.wasm
+# wasm-opt shrinks the module by about a sixth; versions before 116 (Debian
+# bookworm ships 108) mis-handle reference types and break it, so they are skipped.
+opt="no wasm-opt"
+opt_version=$(wasm-opt --version 2>/dev/null | awk '{print $3}' || true)
+if [[ -n "$opt_version" && "$opt_version" -ge 116 ]]; then
+  wasm-opt -Os --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+    --enable-mutable-globals --enable-reference-types \
+    web/dist.tmp/quadplan_bg.wasm -o web/dist.tmp/quadplan_bg.opt.wasm
   mv web/dist.tmp/quadplan_bg.opt.wasm web/dist.tmp/quadplan_bg.wasm
+  opt="after wasm-opt $opt_version -Os"
+elif [[ -n "$opt_version" ]]; then
+  opt="wasm-opt $opt_version is too old (< 116), not used"
 fi
 cp web/index.html web/dist.tmp/
 rm -rf web/dist
 mv web/dist.tmp web/dist
 size=$(stat -c %s web/dist/quadplan_bg.wasm)
-echo "web/dist: quadplan_bg.wasm $((size / 1024)) KiB ($(command -v wasm-opt >/dev/null && echo 'after wasm-opt -Os' || echo 'no wasm-opt'))"
+echo "web/dist: quadplan_bg.wasm $((size / 1024)) KiB ($opt)"
 
 if [[ "${1:-}" == "--serve" ]]; then
   echo "serving http://127.0.0.1:8080" >&2
