@@ -5,7 +5,8 @@
 #   bash tests/window_screenshot.sh [BINARY] [OUT.png] [WAIT_S]
 #
 # BINARY defaults to target/release/quadplan (built first when missing), OUT
-# to assets/screenshot-window.png. Needs: xvfb, xauth, imagemagick,
+# to assets/screenshot-window.png; QUADPLAN_APP_ARGS adds arguments (e.g.
+# "app --autoplan" to show a plan being flown). Needs: xvfb, xauth, imagemagick,
 # mesa-vulkan-drivers. Fails when the window does not come up, when the app
 # exits early, or when the screenshot is blank.
 set -euo pipefail
@@ -19,7 +20,7 @@ tmp="$out.tmp.png"
 rm -f "$tmp"
 # The app runs in the background of one Xvfb session; the screenshot is taken there too.
 xvfb-run -a -s "-screen 0 1400x900x24" bash -c "
-  '$bin' > '$log' 2>&1 &
+  '$bin' ${QUADPLAN_APP_ARGS:-} > '$log' 2>&1 &
   pid=\$!
   sleep $wait_s
   if ! kill -0 \$pid 2>/dev/null; then echo 'the app exited early:' >&2; cat '$log' >&2; exit 1; fi
