@@ -261,5 +261,11 @@ fn an_edit_that_swallows_the_hold_point_stops_planning_and_keeps_the_map() {
 fn whole_window_snapshot() {
     let mut h = harness();
     h.run_steps(3);
-    h.snapshot("app_map1_window");
+    // Default per-pixel threshold; lavapipe's rasteriser can flip a few
+    // anti-aliased edge pixels of the 3D view between runs (8 seen), so a
+    // small budget of differing pixels out of 1 024 000 is allowed.
+    h.snapshot_options(
+        "app_map1_window",
+        &egui_kittest::SnapshotOptions::new().max_failed_pixels(200),
+    );
 }
