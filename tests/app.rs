@@ -258,6 +258,29 @@ fn an_edit_that_swallows_the_hold_point_stops_planning_and_keeps_the_map() {
 }
 
 #[test]
+fn the_view_renders_at_physical_resolution_on_hidpi() {
+    let mut h = Harness::builder()
+        .with_size(Vec2::new(900.0, 600.0))
+        .with_pixels_per_point(2.0)
+        .wgpu()
+        .build_eframe(|cc| QuadplanApp::new(cc));
+    h.run_steps(3);
+    let rect = h.state().view_rect.expect("laid out");
+    let [w, hgt] = h.state().view_texture_size().expect("drawn");
+    assert_eq!(
+        (w, hgt),
+        (
+            (rect.width() * 2.0).round() as u32,
+            (rect.height() * 2.0).round() as u32
+        )
+    );
+    let img = h.render().expect("render");
+    assert_eq!(img.width(), 1800);
+    let background = count_near(&img, rect, 2.0, [242, 244, 247], 6);
+    assert!(background > 40_000, "background pixels {background}");
+}
+
+#[test]
 fn whole_window_snapshot() {
     let mut h = harness();
     h.run_steps(3);

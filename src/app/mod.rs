@@ -181,6 +181,11 @@ impl QuadplanApp {
         self.playback.playing = false;
     }
 
+    /// Physical size of the 3D view's texture (rect x pixels per point), once drawn.
+    pub fn view_texture_size(&self) -> Option<[u32; 2]> {
+        self.view.as_ref().and_then(Viewport3d::texture_size)
+    }
+
     /// True when nothing is running (no planning, no flight simulation).
     pub fn is_idle(&self) -> bool {
         !self.session.is_planning() && !self.session.is_flying()

@@ -101,6 +101,11 @@ impl Viewport3d {
         });
     }
 
+    /// Size of the view texture in physical pixels, once drawn.
+    pub fn texture_size(&self) -> Option<[u32; 2]> {
+        self.targets.as_ref().map(|t| t.size)
+    }
+
     /// Draws `draw` for `camera` into a `size` texture and returns its egui id.
     /// A zero-sized view (minimised window) draws nothing.
     pub fn render(&mut self, draw: &DrawData, camera: &OrbitCamera, size: [u32; 2]) -> Option<egui::TextureId> {

@@ -70,7 +70,7 @@ impl Doc {
              body{{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}}\
              table{{border-collapse:collapse;margin:1em 0;font-size:14px}}\
              td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}}\
-             th{{background:#f0f0f0}} img{{max-width:100%}} figure{{margin:1em 0}}\
+             th{{background:#f0f0f0}} td:first-child,td:last-child{{text-align:left}} img{{max-width:100%}} figure{{margin:1em 0}}\
              figcaption{{color:#555;font-size:14px}}</style></head><body>\n{}</body></html>\n",
             esc(title),
             self.html
