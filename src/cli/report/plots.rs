@@ -249,6 +249,7 @@ pub fn tracking(path: &Path, f: &FlightReport) -> Result<()> {
         hold_release(&mut chart, f, (0.0, e_max))?;
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
             .label_font((FONT, 20))
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
