@@ -75,6 +75,7 @@ pub struct SceneRenderer {
     sphere_translucent: wgpu::RenderPipeline,
     lines: wgpu::RenderPipeline,
     lines_translucent: wgpu::RenderPipeline,
+    labels: wgpu::RenderPipeline,
     mesh_vertices: wgpu::Buffer,
     mesh_indices: wgpu::Buffer,
     mesh_index_count: u32,
@@ -84,6 +85,7 @@ pub struct SceneRenderer {
     translucent: InstanceBuffer,
     segments: InstanceBuffer,
     faint_segments: InstanceBuffer,
+    label_segments: InstanceBuffer,
     background: wgpu::Color,
     encode_srgb: bool,
 }
@@ -193,7 +195,7 @@ impl SceneRenderer {
         // The icosphere is wound clockwise seen from outside in this frame, so front faces are Cw.
         let sphere_opaque = sphere_pipeline("spheres (opaque)", true, Some(wgpu::Face::Back));
         let sphere_translucent = sphere_pipeline("spheres (translucent)", false, Some(wgpu::Face::Back));
-        let line_pipeline = |label: &str, depth_write: bool| {
+        let line_pipeline = |label: &str, depth_write: bool, depth_compare: wgpu::CompareFunction| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(label),
             layout: Some(&layout),
@@ -211,7 +213,7 @@ impl SceneRenderer {
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(depth_write),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                depth_compare: Some(depth_compare),
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
@@ -230,8 +232,10 @@ impl SceneRenderer {
             cache: None,
         })
         };
-        let lines = line_pipeline("lines (opaque)", true);
-        let lines_translucent = line_pipeline("lines (translucent)", false);
+        let lines = line_pipeline("lines (opaque)", true, wgpu::CompareFunction::LessEqual);
+        let lines_translucent = line_pipeline("lines (translucent)", false, wgpu::CompareFunction::LessEqual);
+        // Labels are drawn last and on top, so a number behind a translucent obstacle stays readable.
+        let labels = line_pipeline("labels (on top)", false, wgpu::CompareFunction::Always);
         let (verts, indices) = icosphere(3);
         let mesh_vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("icosphere vertices"),
@@ -248,6 +252,7 @@ impl SceneRenderer {
             sphere_translucent,
             lines,
             lines_translucent,
+            labels,
             mesh_vertices,
             mesh_indices,
             mesh_index_count: indices.len() as u32,
@@ -257,6 +262,7 @@ impl SceneRenderer {
             translucent: InstanceBuffer::new(device, "translucent spheres"),
             segments: InstanceBuffer::new(device, "line segments"),
             faint_segments: InstanceBuffer::new(device, "translucent line segments"),
+            label_segments: InstanceBuffer::new(device, "label segments"),
             background: wgpu::Color::WHITE,
             // Shaders work in linear colour; a non-sRGB target gets the sRGB encoding from the shader.
             encode_srgb: !color_format.is_srgb(),
@@ -300,15 +306,13 @@ impl SceneRenderer {
         let forward = (camera.target_m - eye).normalize_or(glam::Vec3::X);
         let right = forward.cross(glam::Vec3::Z).normalize_or(glam::Vec3::X);
         let up = right.cross(forward);
-        if draw.labels.is_empty() {
-            self.segments.upload(device, queue, &draw.lines);
-        } else {
-            let mut lines = draw.lines.clone();
-            for label in &draw.labels {
-                lines.extend(label_segments(label, right, up));
-            }
-            self.segments.upload(device, queue, &lines);
-        }
+        self.segments.upload(device, queue, &draw.lines);
+        let labels: Vec<LineSegment> = draw
+            .labels
+            .iter()
+            .flat_map(|label| label_segments(label, right, up))
+            .collect();
+        self.label_segments.upload(device, queue, &labels);
         self.faint_segments.upload(device, queue, &draw.translucent_lines);
         let mut translucent = draw.translucent_spheres.clone();
         let d = |s: &SphereInstance| glam::Vec3::from_array(s.center_m).distance_squared(eye);
@@ -359,6 +363,11 @@ impl SceneRenderer {
             pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
             pass.set_vertex_buffer(1, self.translucent.buffer.slice(..));
             pass.draw_indexed(0..self.mesh_index_count, 0, 0..self.translucent.count);
+        }
+        if self.label_segments.count > 0 {
+            pass.set_pipeline(&self.labels);
+            pass.set_vertex_buffer(0, self.label_segments.buffer.slice(..));
+            pass.draw(0..6, 0..self.label_segments.count);
         }
     }
 }
