@@ -200,25 +200,10 @@ impl QuadplanApp {
             Some(Selection::Obstacle(i)) if i < self.session.map.obstacles.len() => {
                 ui.label(format!("Obstacle {}", i + 1));
                 let o = &mut self.session.map.obstacles[i];
-                let mut c = o.center_m.to_array();
-                let mut r = o.radius_m;
-                ui.horizontal(|ui| {
-                    for (v, axis) in c.iter_mut().zip(["x", "y", "z"]) {
-                        let resp = ui.add(
-                            egui::DragValue::new(v)
-                                .speed(0.05)
-                                .prefix(format!("{axis} "))
-                                .suffix(" m"),
-                        );
-                        changed |= resp.changed();
-                        released |= edit_finished(&resp);
-                    }
-                });
-                let resp = ui.add(egui::Slider::new(&mut r, 0.1..=6.0).text("radius (m)"));
+                xyz_row(ui, &mut o.center_m, &mut changed, &mut released);
+                let resp = ui.add(egui::Slider::new(&mut o.radius_m, 0.1..=6.0).text("radius (m)"));
                 changed |= resp.changed();
                 released |= edit_finished(&resp);
-                o.center_m = glam::DVec3::from_array(c);
-                o.radius_m = r;
                 if ui.button("Delete obstacle").clicked() {
                     self.delete_selected();
                     return;
@@ -231,20 +216,7 @@ impl QuadplanApp {
                     _ => ("Release (waypoint 9)", &mut m.release_m),
                 };
                 ui.label(name);
-                let mut c = p.to_array();
-                ui.horizontal(|ui| {
-                    for (v, axis) in c.iter_mut().zip(["x", "y", "z"]) {
-                        let resp = ui.add(
-                            egui::DragValue::new(v)
-                                .speed(0.05)
-                                .prefix(format!("{axis} "))
-                                .suffix(" m"),
-                        );
-                        changed |= resp.changed();
-                        released |= edit_finished(&resp);
-                    }
-                });
-                *p = glam::DVec3::from_array(c);
+                xyz_row(ui, p, &mut changed, &mut released);
             }
             _ => {
                 ui.label(format!(
@@ -377,6 +349,25 @@ impl QuadplanApp {
         }
         ui.label(egui::RichText::new("Drag: orbit. Right/Shift drag: pan. Wheel: zoom. Double-click: reset.").small());
     }
+}
+
+/// Three drag values (x, y, z in metres) editing `p`; sets `changed` when a
+/// value moved and `released` when an edit is complete.
+fn xyz_row(ui: &mut egui::Ui, p: &mut glam::DVec3, changed: &mut bool, released: &mut bool) {
+    let mut c = p.to_array();
+    ui.horizontal(|ui| {
+        for (v, axis) in c.iter_mut().zip(["x", "y", "z"]) {
+            let resp = ui.add(
+                egui::DragValue::new(v)
+                    .speed(0.05)
+                    .prefix(format!("{axis} "))
+                    .suffix(" m"),
+            );
+            *changed |= resp.changed();
+            *released |= edit_finished(&resp);
+        }
+    });
+    *p = glam::DVec3::from_array(c);
 }
 
 /// True when a widget's edit is complete: a drag ended, typing ended, or a

@@ -10,8 +10,9 @@ use serde::Serialize;
 
 use quadplan::model::VehicleParams;
 use quadplan::optim::Algorithm;
+use quadplan::planning::PlanOutcome;
 use quadplan::planning::{Map, PlanningProblem};
-use quadplan::sim::{FlightConfig, fly_mission};
+use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
 
 use super::fly::{load_map, write_json};
 use super::plan::{parse_algorithm, problem_for, timed_plan};
@@ -118,7 +119,45 @@ pub struct Row {
 
 pub use quadplan::stats::{mean_std, median};
 
-/// Plans and flies one seed; the plan runs on one thread (runs are parallel).
+/// Flies `waypoints_m` on the problem's map with sensor-noise seed `seed`.
+pub fn fly_seeded(
+    problem: &PlanningProblem,
+    vehicle: &VehicleParams,
+    waypoints_m: &[glam::DVec3],
+    seed: u64,
+) -> Result<FlightReport> {
+    Ok(fly_mission(
+        vehicle,
+        problem.map(),
+        waypoints_m,
+        &FlightConfig {
+            seed,
+            ..FlightConfig::default()
+        },
+    )?)
+}
+
+/// Plans `algo` with `seed` on one thread (runs are parallel across seeds) and
+/// flies the plan with the same seed; returns the plan, its wall time (ms) and the flight.
+pub fn plan_and_fly(
+    problem: &PlanningProblem,
+    vehicle: &VehicleParams,
+    algo: Algorithm,
+    seed: u64,
+    agents: usize,
+    iters: usize,
+) -> Result<(PlanOutcome, f64, FlightReport)> {
+    let mut config = quadplan::optim::OptimizerConfig::new(algo)
+        .agents(agents)
+        .iterations(iters)
+        .seed(seed);
+    config.parallel = false;
+    let (out, plan_ms) = timed_plan(problem, config)?;
+    let flight = fly_seeded(problem, vehicle, &out.summary.waypoints_m, seed)?;
+    Ok((out, plan_ms, flight))
+}
+
+/// Plans and flies one seed.
 pub fn one_run(
     label: &str,
     problem: &PlanningProblem,
@@ -128,22 +167,8 @@ pub fn one_run(
     agents: usize,
     iters: usize,
 ) -> Result<RunRecord> {
-    let mut config = quadplan::optim::OptimizerConfig::new(algo)
-        .agents(agents)
-        .iterations(iters)
-        .seed(seed);
-    config.parallel = false;
-    let (out, plan_ms) = timed_plan(problem, config)?;
+    let (out, plan_ms, flight) = plan_and_fly(problem, vehicle, algo, seed, agents, iters)?;
     let s = &out.summary;
-    let flight = fly_mission(
-        vehicle,
-        problem.map(),
-        &s.waypoints_m,
-        &FlightConfig {
-            seed,
-            ..FlightConfig::default()
-        },
-    )?;
     Ok(RunRecord {
         map: label.to_string(),
         algo: algo.name().to_string(),

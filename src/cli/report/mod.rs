@@ -18,10 +18,10 @@ use serde::{Deserialize, Serialize};
 
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
-use quadplan::planning::{PlanningProblem, planner};
-use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
+use quadplan::planning::PlanningProblem;
 use quadplan::stats::{mean_std, median, wilcoxon_signed_rank};
 
+use super::reproduce::{fly_seeded, plan_and_fly};
 use doc::Doc;
 
 /// Arguments of `report`.
@@ -122,24 +122,11 @@ fn run_one(
     algo: Algorithm,
     seed: u64,
     args: &ReportArgs,
-) -> Result<(RunResult, FlightReport)> {
-    let mut config = OptimizerConfig::new(algo)
-        .agents(args.agents)
-        .iterations(args.iters)
-        .seed(seed);
-    config.parallel = false;
-    let out = planner::plan(problem, config, None)?;
+) -> Result<RunResult> {
+    // The wall time is dropped: the report holds no clock readings.
+    let (out, _, flight) = plan_and_fly(problem, vehicle, algo, seed, args.agents, args.iters)?;
     let s = &out.summary;
-    let flight = fly_mission(
-        vehicle,
-        problem.map(),
-        &s.waypoints_m,
-        &FlightConfig {
-            seed,
-            ..FlightConfig::default()
-        },
-    )?;
-    let r = RunResult {
+    Ok(RunResult {
         map: label.to_string(),
         algo: algo.name().to_string(),
         seed,
@@ -162,8 +149,7 @@ fn run_one(
             .iter()
             .map(|h| (h.evaluations, h.best_fitness))
             .collect(),
-    };
-    Ok((r, flight))
+    })
 }
 
 /// The results of `algo` on `map`, in seed order.
@@ -264,7 +250,7 @@ pub fn run(args: &ReportArgs) -> Result<()> {
     let results: Vec<RunResult> = jobs
         .par_iter()
         .map(|&(m, algo, seed)| {
-            let r = run_one(&maps[m].0, &maps[m].1, &vehicle, algo, seed, args).map(|(r, _)| r);
+            let r = run_one(&maps[m].0, &maps[m].1, &vehicle, algo, seed, args);
             bar.inc(1);
             r
         })
@@ -509,16 +495,7 @@ fn make_images(
     let (label, problem) = &maps[0];
     let hybrid = Algorithm::HhoGwo.name();
     if let Some(b) = best(&group(&data.results, label, hybrid)) {
-        let waypoints: Vec<DVec3> = b.waypoints_m.clone();
-        let flight = fly_mission(
-            vehicle,
-            problem.map(),
-            &waypoints,
-            &FlightConfig {
-                seed: b.seed,
-                ..FlightConfig::default()
-            },
-        )?;
+        let flight = fly_seeded(problem, vehicle, &b.waypoints_m, b.seed)?;
         plots::tracking(&args.out.join("tracking_error.png"), &flight)?;
         images.push((
             "tracking_error.png".into(),
