@@ -281,6 +281,20 @@ fn the_view_renders_at_physical_resolution_on_hidpi() {
 }
 
 #[test]
+fn selecting_an_obstacle_keeps_a_radius_outside_the_slider_range() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().session.map.obstacles[0].radius_m = 0.05;
+    h.state_mut().selection = Some(Selection::Obstacle(0));
+    h.run_steps(3);
+    assert_eq!(h.state().session.map.obstacles[0].radius_m, 0.05);
+    assert!(
+        !h.state().session.history.can_undo(),
+        "showing the panel is not an edit"
+    );
+}
+
+#[test]
 fn whole_window_snapshot() {
     let mut h = harness();
     h.run_steps(3);

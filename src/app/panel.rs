@@ -201,7 +201,12 @@ impl QuadplanApp {
                 ui.label(format!("Obstacle {}", i + 1));
                 let o = &mut self.session.map.obstacles[i];
                 xyz_row(ui, &mut o.center_m, &mut changed, &mut released);
-                let resp = ui.add(egui::Slider::new(&mut o.radius_m, 0.1..=6.0).text("radius (m)"));
+                // `Edits`: a radius outside the slider's range (from a map file) is kept, not clamped.
+                let resp = ui.add(
+                    egui::Slider::new(&mut o.radius_m, 0.1..=6.0)
+                        .clamping(egui::SliderClamping::Edits)
+                        .text("radius (m)"),
+                );
                 changed |= resp.changed();
                 released |= edit_finished(&resp);
                 if ui.button("Delete obstacle").clicked() {
