@@ -10,6 +10,7 @@ pub mod bench;
 pub mod edit;
 pub mod frame;
 mod panel;
+pub mod plan_msg;
 mod results;
 pub mod session;
 pub mod view3d;
@@ -30,7 +31,7 @@ use frame::{ViewOptions, view_frame};
 use session::Session;
 use view3d::{Viewport3d, camera_input, drag_in_view_plane, pick_obstacle};
 
-use crate::planning::{Map, PlanningProblem};
+use crate::planning::Map;
 use crate::scene::{OrbitCamera, map_extent};
 
 /// Flight playback.
@@ -81,7 +82,6 @@ pub struct QuadplanApp {
     view: Option<Viewport3d>,
     render_error: Option<String>,
     drag: Option<DragEdit>,
-    problem: Option<PlanningProblem>,
     #[cfg(not(target_arch = "wasm32"))]
     file_path: String,
     file_message: Option<String>,
@@ -92,6 +92,7 @@ pub struct QuadplanApp {
     adapter: String,
     /// Press Plan on the first frame (`app --autoplan`, or `?autoplan` on the web).
     pub autoplan: bool,
+    #[cfg(target_arch = "wasm32")]
     published: String,
     #[cfg(target_arch = "wasm32")]
     picked: web::PickedFile,
@@ -140,7 +141,6 @@ impl QuadplanApp {
             view,
             render_error,
             drag: None,
-            problem: None,
             #[cfg(not(target_arch = "wasm32"))]
             file_path: "maps/my_map.toml".into(),
             file_message: None,
@@ -156,6 +156,7 @@ impl QuadplanApp {
             autoplan: web::query_has("autoplan"),
             #[cfg(not(target_arch = "wasm32"))]
             autoplan: false,
+            #[cfg(target_arch = "wasm32")]
             published: String::new(),
             #[cfg(target_arch = "wasm32")]
             picked: Default::default(),
@@ -165,7 +166,6 @@ impl QuadplanApp {
     /// Starts planning (a cold start) with the current settings.
     pub fn plan(&mut self) {
         self.session.plan(false);
-        self.problem = self.session.problem().ok();
         self.playback.t_s = 0.0;
         self.playback.playing = false;
     }
@@ -176,7 +176,6 @@ impl QuadplanApp {
         self.session.set_map(map, label);
         self.selection = None;
         self.drag = None;
-        self.problem = None;
         self.playback.t_s = 0.0;
         self.playback.playing = false;
     }
@@ -225,14 +224,13 @@ impl QuadplanApp {
         .to_string()
     }
 
+    /// Writes the status JSON into the page when it changed (browser only).
+    #[cfg(target_arch = "wasm32")]
     fn publish_status(&mut self) {
         let s = self.status_json();
         if s != self.published {
-            #[cfg(target_arch = "wasm32")]
-            {
-                web::set_status(&s);
-                log::info!("quadplan status: {s}");
-            }
+            web::set_status(&s);
+            log::info!("quadplan status: {s}");
             self.published = s;
         }
     }
@@ -244,19 +242,7 @@ impl QuadplanApp {
         }
         #[cfg(target_arch = "wasm32")]
         self.take_picked_file();
-        let had_problem = self.problem.is_some();
         let flown = self.session.poll();
-        if self.session.is_planning() && !had_problem {
-            self.problem = self.session.problem().ok();
-        }
-        // A warm replan after an edit: the swarm is decoded on the edited map.
-        if self.session.is_planning()
-            && let Some(p) = &self.problem
-            && p.map() != &self.session.map
-            && self.drag.is_none()
-        {
-            self.problem = self.session.problem().ok();
-        }
         // Native jobs wake the UI from their threads; the web's are stepped by repainting.
         if self.session.is_planning() || self.session.is_flying() {
             ctx.request_repaint();
@@ -274,6 +260,7 @@ impl QuadplanApp {
             }
             ctx.request_repaint();
         }
+        #[cfg(target_arch = "wasm32")]
         self.publish_status();
         if self.follow
             && let Some(p) = self.quad_position()
@@ -336,7 +323,7 @@ impl QuadplanApp {
         self.view_input(ui, &response, rect, ppp, size);
         let mut draw = view_frame(
             &self.session,
-            self.problem.as_ref(),
+            self.session.planned_problem(),
             self.playback.t_s,
             self.selection,
             self.view_options,

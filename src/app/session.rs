@@ -100,6 +100,7 @@ pub struct Session {
     pub shown: Algorithm,
     /// A short line for the status bar.
     pub status: String,
+    planned: Option<PlanningProblem>,
     plan_jobs: Vec<PlanJob>,
     flight_jobs: Vec<FlightJob>,
     repaint: Arc<dyn Fn() + Send + Sync>,
@@ -118,6 +119,7 @@ impl Session {
             results: BTreeMap::new(),
             shown: Algorithm::HhoGwo,
             status: "Press Plan to run the optimiser.".into(),
+            planned: None,
             plan_jobs: Vec::new(),
             flight_jobs: Vec::new(),
             repaint,
@@ -141,6 +143,12 @@ impl Session {
             ObjectiveWeights::default(),
         )
         .map_err(|e| e.to_string())
+    }
+
+    /// The problem of the latest Plan (the map as it was then): the swarm's
+    /// decision vectors are decoded on it.
+    pub fn planned_problem(&self) -> Option<&PlanningProblem> {
+        self.planned.as_ref()
     }
 
     /// True while any optimiser runs.
@@ -202,6 +210,7 @@ impl Session {
             ));
             self.results.insert(algo, AlgoResult::default());
         }
+        self.planned = Some(problem);
         self.status = format!(
             "Planning with {}{}...",
             self.settings
@@ -247,6 +256,7 @@ impl Session {
         self.reset();
         self.history.clear();
         self.map = map;
+        self.planned = None;
         self.map_label = label.into();
         self.map_problem = None;
         self.status = format!("Loaded {}. Press Plan.", self.map_label);

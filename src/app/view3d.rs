@@ -9,6 +9,7 @@ use parry3d_f64::query::{Ray, RayCast};
 use parry3d_f64::shape::Ball;
 
 use crate::planning::Map;
+use crate::render::offscreen::target_texture;
 use crate::render::renderer::{DEPTH_FORMAT, SceneRenderer};
 use crate::scene::{DrawData, OrbitCamera};
 
@@ -63,18 +64,7 @@ impl Viewport3d {
             depth_or_array_layers: 1,
         };
         let make = |format, samples, usage| {
-            rs.device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some("3d view"),
-                    size: extent,
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
+            target_texture(&rs.device, "3d view", extent, format, samples, usage).create_view(&Default::default())
         };
         let color = make(
             VIEW_FORMAT,

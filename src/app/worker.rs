@@ -7,26 +7,11 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::Instant;
 
 use crate::model::VehicleParams;
-use crate::optim::{Algorithm, OptimizerConfig, State};
+use crate::optim::{Algorithm, OptimizerConfig};
 use crate::planning::{Map, PlanSummary, PlanningProblem, planner};
 use crate::sim::{FlightConfig, FlightReport, fly_mission};
 
-/// What a planning thread reports.
-pub enum PlanMsg {
-    /// The population after an iteration.
-    Progress(Box<State>),
-    /// The run finished.
-    Done {
-        /// Best plan, checked.
-        summary: Box<PlanSummary>,
-        /// Final state.
-        state: Box<State>,
-        /// Wall time of the run (ms), pauses and the watching pace left out.
-        elapsed_ms: f64,
-    },
-    /// The run could not start.
-    Failed(String),
-}
+pub use super::plan_msg::PlanMsg;
 
 /// A planning run on its own thread.
 pub struct PlanJob {

@@ -9,29 +9,14 @@ use std::sync::Arc;
 use web_time::Instant;
 
 use crate::model::VehicleParams;
-use crate::optim::{Algorithm, OptimizerConfig, Run, State};
+use crate::optim::{Algorithm, OptimizerConfig, Run};
 use crate::planning::{Map, PlanSummary, PlanningProblem, planner};
 use crate::sim::{FlightConfig, FlightReport, fly_mission};
 
 /// Time one frame may spend stepping the optimiser (ms).
 const FRAME_BUDGET_MS: f64 = 8.0;
 
-/// What a planning job reports.
-pub enum PlanMsg {
-    /// The population after an iteration.
-    Progress(Box<State>),
-    /// The run finished.
-    Done {
-        /// Best plan, checked.
-        summary: Box<PlanSummary>,
-        /// Final state.
-        state: Box<State>,
-        /// Time spent stepping (ms).
-        elapsed_ms: f64,
-    },
-    /// The run could not start.
-    Failed(String),
-}
+pub use super::plan_msg::PlanMsg;
 
 /// A planning run stepped from the UI loop.
 pub struct PlanJob {

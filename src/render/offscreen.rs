@@ -74,18 +74,7 @@ impl OffscreenTarget {
             height,
             depth_or_array_layers: 1,
         };
-        let texture = |label, format, samples, usage| {
-            ctx.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
+        let texture = |label, format, samples, usage| target_texture(&ctx.device, label, size, format, samples, usage);
         let msaa_view = (samples > 1).then(|| {
             texture(
                 "msaa colour",
@@ -209,6 +198,27 @@ impl OffscreenTarget {
             },
         ))
     }
+}
+
+/// One 2D render-target texture (colour, MSAA colour or depth) of `size`.
+pub fn target_texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: wgpu::Extent3d,
+    format: wgpu::TextureFormat,
+    samples: u32,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size,
+        mip_level_count: 1,
+        sample_count: samples,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
 }
 
 /// Records one frame into `color` (resolved into `resolve` when multisampled) with `depth`.
