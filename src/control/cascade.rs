@@ -108,7 +108,13 @@ pub struct FlightController {
     rates_cmd_rad_s: DVec3,
     thrust_cmd_n: f64,
     ang_accel_cmd: DVec3,
-    step: u64,
+    /// cos(roll) cos(pitch) of the estimate, for the altitude loop's tilt compensation.
+    cos_tilt: f64,
+    /// Steps until the attitude/altitude loop and the position loop run next
+    /// (0 = this step); countdowns, because a 64-bit modulo per step costs
+    /// more than the rate loop's arithmetic.
+    att_countdown: u32,
+    pos_countdown: u32,
 }
 
 impl FlightController {
@@ -138,7 +144,9 @@ impl FlightController {
             rates_cmd_rad_s: DVec3::ZERO,
             thrust_cmd_n: nominal.mass_kg * GRAVITY_M_S2,
             ang_accel_cmd: DVec3::ZERO,
-            step: 0,
+            cos_tilt: 1.0,
+            att_countdown: 0,
+            pos_countdown: 0,
             params,
         }
     }
@@ -148,7 +156,14 @@ impl FlightController {
         self.translation.pos_world_m()
     }
 
+    /// Whether the next [`Self::step`] runs a loop that reads the setpoint
+    /// (position or attitude/altitude); the body-rate loop alone does not.
+    pub fn needs_setpoint(&self) -> bool {
+        self.att_countdown == 0 || self.pos_countdown == 0
+    }
+
     /// One 1 kHz control step: sense, estimate, run the loops due now, mix.
+    /// `sp` is read only when [`Self::needs_setpoint`] said so.
     /// `quad` and `truth` stand for the real vehicle: the sensors read them.
     pub fn step(
         &mut self,
@@ -159,9 +174,8 @@ impl FlightController {
         dt_s: f64,
     ) -> MixOutput {
         let g = &self.gains;
-        let att_due = self.step.is_multiple_of(u64::from(g.attitude_every.max(1)));
-        let pos_due = self.step.is_multiple_of(u64::from(g.position_every.max(1)));
-        self.step += 1;
+        let att_due = tick(&mut self.att_countdown, g.attitude_every);
+        let pos_due = tick(&mut self.pos_countdown, g.position_every);
 
         // Estimation: rotation at 1 kHz; translation driven by the accelerometer
         // at 250 Hz and fixed by position at 50 Hz.
@@ -173,6 +187,9 @@ impl FlightController {
             self.rotation.update_attitude(&self.tuning, sensors.attitude(truth));
             let e = self.rotation.euler_rad();
             let world_from_body = glam::DQuat::from_euler(glam::EulerRot::ZYX, e.z, e.y, e.x);
+            // cos(roll) cos(pitch) of the same estimate: body z's world z component.
+            let q = world_from_body;
+            self.cos_tilt = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
             let acc_world = world_from_body * sensors.accelerometer(quad, truth) - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
             self.translation.predict(&self.tuning, acc_world, dt_att);
         }
@@ -240,7 +257,7 @@ impl FlightController {
         let dez = sp.vel_world_m_s.z - vel.z;
         let az = sp.acc_world_m_s2.z + self.pid_pos[2].update(&g.pos_z, ez, dez, dt);
         self.acc_cmd_world.z = az;
-        let tilt = (euler.x.cos() * euler.y.cos()).max(0.5);
+        let tilt = self.cos_tilt.max(0.5);
         self.thrust_cmd_n = (self.nominal.mass_kg * (GRAVITY_M_S2 + az) / tilt).max(0.0);
         // Attitude (Eq. 13-15).
         let e = DVec3::new(
@@ -254,4 +271,12 @@ impl FlightController {
             self.pid_att[2].update(&g.att_yaw, e.z, 0.0, dt),
         );
     }
+}
+
+/// Advances a countdown for a loop that runs every `every` steps (0 counts as 1):
+/// true when the loop is due this step.
+fn tick(countdown: &mut u32, every: u32) -> bool {
+    let due = *countdown == 0;
+    *countdown = if due { every.max(1) - 1 } else { *countdown - 1 };
+    due
 }

@@ -35,6 +35,7 @@ impl Kf2 {
     /// Prediction over `dt_s` for x' = [x1, u] with input `u` (second-state
     /// derivative) and white-noise spectral density `q` on that derivative:
     /// x = F x + B u, P = F P F^T + Q with F = [1 dt; 0 1], B = [dt^2/2; dt].
+    #[inline]
     pub fn predict(&mut self, dt_s: f64, u: f64, q: f64) {
         let dt = dt_s;
         let dt2 = dt * dt;
@@ -42,14 +43,15 @@ impl Kf2 {
         self.x[1] += dt * u;
         // F P F^T written out (P symmetric); Q of the continuous white-noise model.
         let (p00, p01, p11) = (self.p[(0, 0)], self.p[(0, 1)], self.p[(1, 1)]);
-        let n00 = p00 + 2.0 * dt * p01 + dt2 * p11 + q * dt2 * dt / 3.0;
-        let n01 = p01 + dt * p11 + q * dt2 / 2.0;
+        let n00 = p00 + 2.0 * dt * p01 + dt2 * p11 + q * dt2 * dt * (1.0 / 3.0);
+        let n01 = p01 + dt * p11 + q * dt2 * 0.5;
         let n11 = p11 + q * dt;
         self.p = Matrix2::new(n00, n01, n01, n11);
     }
 
     /// Scalar update measuring state component `idx` (H = e_idx), with
     /// innovation z - x[idx] and measurement variance `r`.
+    #[inline]
     pub fn update(&mut self, idx: usize, innovation: f64, r: f64) {
         let s = self.p[(idx, idx)] + r;
         if !(s > 0.0 && s.is_finite()) {
@@ -181,6 +183,9 @@ impl RotationFilter {
 /// Wraps an angle to [-pi, pi).
 pub fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
+    if (-PI..PI).contains(&a) {
+        return a; // the common case, without a floating-point remainder
+    }
     (a + PI).rem_euclid(TAU) - PI
 }
 

@@ -29,18 +29,11 @@ pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
     let tau: DVec3 = demand.torque_body_nm;
 
     // Inverse of rotors::wrench_from_speeds, split into roll/pitch, yaw and collective parts (w^2 units).
-    let rp = [
-        -tau.y / (2.0 * l * kt),
-        tau.x / (2.0 * l * kt),
-        tau.y / (2.0 * l * kt),
-        -tau.x / (2.0 * l * kt),
-    ];
-    let yaw = [
-        tau.z / (4.0 * kd),
-        -tau.z / (4.0 * kd),
-        tau.z / (4.0 * kd),
-        -tau.z / (4.0 * kd),
-    ];
+    let inv_2lkt = (2.0 * l * kt).recip();
+    let inv_4kd = (4.0 * kd).recip();
+    let rp = [-tau.y * inv_2lkt, tau.x * inv_2lkt, tau.y * inv_2lkt, -tau.x * inv_2lkt];
+    let yaw_share = tau.z * inv_4kd;
+    let yaw = [yaw_share, -yaw_share, yaw_share, -yaw_share];
     let collective = demand.thrust_n.max(0.0) / (4.0 * kt);
     let mut saturated = demand.thrust_n < 0.0;
 

@@ -24,7 +24,9 @@ pub struct PidGains {
 /// State of one PID loop.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Pid {
-    integral: f64,
+    /// The integrator's contribution ki * integral of the error, kept as a
+    /// term (no division by ki per step, and bumpless when ki changes).
+    i_term: f64,
 }
 
 impl Pid {
@@ -34,24 +36,25 @@ impl Pid {
     /// differenced, so a setpoint step gives no derivative kick and noise is not
     /// amplified. The integrator is clamped to `i_limit` and frozen while the
     /// output saturates in the direction the error would push it.
+    #[inline]
     pub fn update(&mut self, g: &PidGains, error: f64, error_rate: f64, dt_s: f64) -> f64 {
-        let unclamped = g.kp * error + g.ki * self.integral + g.kd * error_rate;
+        let pd = g.kp * error + g.kd * error_rate;
+        let unclamped = pd + self.i_term;
         let saturating = unclamped.abs() >= g.out_limit && unclamped.signum() == error.signum();
         if !saturating && g.ki > 0.0 && error.abs() <= g.i_zone {
-            let limit = g.i_limit / g.ki;
-            self.integral = (self.integral + error * dt_s).clamp(-limit, limit);
+            self.i_term = (self.i_term + g.ki * error * dt_s).clamp(-g.i_limit, g.i_limit);
         }
-        (g.kp * error + g.ki * self.integral + g.kd * error_rate).clamp(-g.out_limit, g.out_limit)
+        (pd + self.i_term).clamp(-g.out_limit, g.out_limit)
     }
 
-    /// The integrator's current contribution for gains `g`.
-    pub fn integral_term(&self, g: &PidGains) -> f64 {
-        g.ki * self.integral
+    /// The integrator's current contribution to the output.
+    pub fn integral_term(&self) -> f64 {
+        self.i_term
     }
 
     /// Clears the integrator.
     pub fn reset(&mut self) {
-        self.integral = 0.0;
+        self.i_term = 0.0;
     }
 }
 
@@ -73,7 +76,7 @@ mod tests {
         for _ in 0..1000 {
             pid.update(&g, 1.0, 0.0, 0.1);
         }
-        assert!((pid.integral_term(&g) - 2.0).abs() < 1e-12);
+        assert!((pid.integral_term() - 2.0).abs() < 1e-12);
     }
 
     #[test]
@@ -89,7 +92,7 @@ mod tests {
         let mut pid = Pid::default();
         let out = pid.update(&g, 1.0, 0.0, 1.0);
         assert_eq!(out, 1.0);
-        assert_eq!(pid.integral_term(&g), 0.0);
+        assert_eq!(pid.integral_term(), 0.0);
     }
 }
 
@@ -109,8 +112,8 @@ mod zone_tests {
         };
         let mut pid = Pid::default();
         pid.update(&g, 1.0, 0.0, 1.0);
-        assert_eq!(pid.integral_term(&g), 0.0);
+        assert_eq!(pid.integral_term(), 0.0);
         pid.update(&g, 0.4, 0.0, 1.0);
-        assert!((pid.integral_term(&g) - 0.4).abs() < 1e-12);
+        assert!((pid.integral_term() - 0.4).abs() < 1e-12);
     }
 }

@@ -149,8 +149,9 @@ impl Quadcopter {
             0.0,
             -p.rotor.rotor_inertia_kg_m2 * net_rotor_speed_rad_s(&s.motor_rad_s),
         );
-        let rates_dot = (wrench.torque_body_nm - w.cross(j * w) - w.cross(h_rotors)) * self.inv_inertia;
-        let quat_dot = s.world_from_body * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
+        let rates_dot = (wrench.torque_body_nm - w.cross(j * w + h_rotors)) * self.inv_inertia;
+        let half_w = 0.5 * w;
+        let quat_dot = s.world_from_body * DQuat::from_xyzw(half_w.x, half_w.y, half_w.z, 0.0);
 
         let motor_dot = std::array::from_fn(|i| (motor_cmd_rad_s[i] - s.motor_rad_s[i]) * self.inv_motor_tau_per_s);
         StateRate {

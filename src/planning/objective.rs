@@ -30,10 +30,10 @@
 
 use glam::DVec3;
 
-use super::collision::{min_clearance_m, segment_penetration_m};
+use super::collision::{min_clearance_m, penetration_depth_m};
 use super::map::Map;
 use super::path::{
-    HOLD_INDEX, MISSION_WAYPOINTS, OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, planned_polyline, spline_into,
+    HOLD_INDEX, MISSION_WAYPOINTS, OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, planned_polyline, spline_raw_into,
 };
 use crate::error::{Error, Result};
 use crate::model::{PowerModel, VehicleParams};
@@ -205,49 +205,72 @@ impl PlanningProblem {
         let wps = self.waypoints(x);
         let inflate = self.uav_radius_m + self.weights.safety_margin_m;
         let v = self.cruise_speed_m_s;
-        let (mut length, mut energy, mut weighted_violation) = (0.0, 0.0, 0.0);
+        let (mut length, mut energy_x_v, mut weighted_violation) = (0.0, 0.0, 0.0);
         let legs: [(&[DVec3], f64); 2] = [
             (&wps[..=HOLD_INDEX], self.mass_empty_kg),
             (&wps[HOLD_INDEX..], self.mass_loaded_kg),
         ];
-        let mut samples = [DVec3::ZERO; LEG_SAMPLES];
+        // Per sample k: position, squared thrust; per segment k (samples k-1, k): length, midpoint.
+        let mut pos = [DVec3::ZERO; LEG_SAMPLES];
+        let mut thrust_sq = [0.0; LEG_SAMPLES];
+        let mut ds = [0.0; LEG_SAMPLES];
+        let mut mid = [DVec3::ZERO; LEG_SAMPLES];
         for (points, mass_kg) in legs {
-            // Pass 1: sample the leg, accumulating length and energy.
+            // Pass 1: sample the leg; the thrust for the curve's centripetal
+            // acceleration at the cruise speed (a cusp has no tangent: hover thrust).
             let mut n = 0;
-            spline_into(points, PER_SEGMENT, &mut |s| {
-                if n > 0 {
-                    let ds = samples[n - 1].distance(s.pos_m);
-                    length += ds;
-                    let acc = s.curvature_per_m * (v * v);
-                    energy += self.power.steady_flight_w(mass_kg, s.tangent * v, acc) * ds / v;
-                }
-                samples[n] = s.pos_m;
+            spline_raw_into(points, PER_SEGMENT, &mut |s| {
+                let (vel, acc) = match s.tangent_curvature() {
+                    Some((tangent, curvature)) => (tangent * v, curvature * (v * v)),
+                    None => (DVec3::ZERO, DVec3::ZERO),
+                };
+                pos[n] = s.pos_m;
+                thrust_sq[n] = self.power.required_thrust_n(mass_kg, vel, acc).length_squared();
                 n += 1;
             });
-            // Pass 2: violation, with a box test per spline segment (chunk of
-            // samples) so that only obstacles near a chunk see its segments.
-            for chunk in samples[..n].windows(PER_SEGMENT + 1).step_by(PER_SEGMENT) {
-                let (lo, hi) = chunk
-                    .iter()
-                    .fold((chunk[0], chunk[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+            // Pass 2: length and energy (Eq. 22-23), independent per sample so the square roots overlap.
+            for k in 1..n {
+                ds[k] = pos[k - 1].distance(pos[k]);
+                mid[k] = 0.5 * (pos[k - 1] + pos[k]);
+            }
+            for k in 1..n {
+                length += ds[k];
+                energy_x_v += self.power.shared_thrust_w(thrust_sq[k]) * ds[k];
+            }
+            // Pass 3: violation. A segment lies within half its length of its
+            // midpoint; a spline segment's chunk of samples, of arc length L
+            // between ends a and b, lies in the ball of radius L/2 around
+            // (a + b)/2 (|p - a| + |p - b| <= L). Only pairs that these balls
+            // cannot rule out are measured exactly.
+            let mut start = 0;
+            while start + 1 < n {
+                let end = (start + PER_SEGMENT).min(n - 1);
+                let chunk_half_m = 0.5 * ds[start + 1..=end].iter().sum::<f64>();
+                let chunk_mid = 0.5 * (pos[start] + pos[end]);
                 for o in &self.map.obstacles {
                     let reach = o.radius_m + inflate;
-                    let gap = (lo - o.center_m).max(o.center_m - hi).max(DVec3::ZERO);
-                    if gap.length_squared() >= reach * reach {
+                    let far = reach + chunk_half_m;
+                    if chunk_mid.distance_squared(o.center_m) >= far * far {
                         continue;
                     }
-                    for w in chunk.windows(2) {
-                        let ds = w[0].distance(w[1]);
-                        weighted_violation += segment_penetration_m(w[0], w[1], 0.5 * ds, o, inflate) / o.radius_m * ds;
+                    let mut depth_x_len = 0.0;
+                    for k in start + 1..=end {
+                        let far = reach + 0.5 * ds[k];
+                        if mid[k].distance_squared(o.center_m) < far * far {
+                            depth_x_len += penetration_depth_m(pos[k - 1], pos[k], o, inflate) * ds[k];
+                        }
+                    }
+                    weighted_violation += depth_x_len / o.radius_m;
+                }
+                if chunk_mid.z - chunk_half_m < 0.0 {
+                    for k in start + 1..=end {
+                        weighted_violation += (-pos[k - 1].z.min(pos[k].z)).max(0.0) * ds[k];
                     }
                 }
-                if lo.z < 0.0 {
-                    for w in chunk.windows(2) {
-                        weighted_violation += (-w[0].z.min(w[1].z)).max(0.0) * w[0].distance(w[1]);
-                    }
-                }
+                start = end;
             }
         }
+        let energy = energy_x_v / v;
         let violation = if length > 0.0 { weighted_violation / length } else { 0.0 };
         let cost = (length + self.energy_weight_m_per_j * energy) * (1.0 + self.weights.zeta * violation);
         CostTerms {

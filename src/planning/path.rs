@@ -19,7 +19,7 @@ pub const SAMPLES_PER_SEGMENT: usize = 32;
 /// objective's safety margin (0.2 m) is far wider than the few millimetres
 /// between the coarse and the dense polyline, and the dense one is what the
 /// exact clearance check sees.
-pub const OBJECTIVE_SAMPLES_PER_SEGMENT: usize = 8;
+pub const OBJECTIVE_SAMPLES_PER_SEGMENT: usize = 6;
 
 /// One point of the sampled curve with its local geometry.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,6 +63,44 @@ impl SampledLeg {
 /// Consecutive duplicate points are skipped; fewer than two distinct points
 /// yield that single point.
 pub fn spline_into(points: &[DVec3], per_segment: usize, visit: &mut impl FnMut(PathSample)) {
+    visit_spline(points, per_segment, &mut |cubic, raw| visit(cubic.sample(raw)));
+}
+
+/// Position and the first two derivatives of the spline with respect to a
+/// segment's parameter u in [0, 1] (not arc length): what the objective needs
+/// to get tangent and curvature its own, cheaper way.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RawSample {
+    /// Position (m, world).
+    pub pos_m: DVec3,
+    /// dS/du (m).
+    pub d1_m: DVec3,
+    /// d2S/du2 (m).
+    pub d2_m: DVec3,
+}
+
+impl RawSample {
+    /// Unit tangent and curvature vector dT/ds (1/m), or `None` where the
+    /// parametric speed vanishes (a cusp: no tangent).
+    #[inline]
+    pub fn tangent_curvature(&self) -> Option<(DVec3, DVec3)> {
+        let speed2 = self.d1_m.length_squared();
+        if speed2 < 1e-24 {
+            return None;
+        }
+        let inv_speed2 = speed2.recip();
+        // (d2 - T (d2 . T)) / |d1|^2 with T = d1 / |d1|, without the square root.
+        let curvature = (self.d2_m - self.d1_m * (self.d1_m.dot(self.d2_m) * inv_speed2)) * inv_speed2;
+        Some((self.d1_m * inv_speed2.sqrt(), curvature))
+    }
+}
+
+/// [`spline_into`] with the raw derivatives in u (same samples, same order).
+pub fn spline_raw_into(points: &[DVec3], per_segment: usize, visit: &mut impl FnMut(RawSample)) {
+    visit_spline(points, per_segment, &mut |_, raw| visit(raw));
+}
+
+fn visit_spline(points: &[DVec3], per_segment: usize, visit: &mut impl FnMut(&Cubic, RawSample)) {
     // Mission legs have five points: keep the work on the stack for them.
     const STACK: usize = 8;
     if points.len() <= STACK {
@@ -83,22 +121,21 @@ fn spline_with_scratch(
     pts: &mut [DVec3],
     m: &mut [DVec3],
     h: &mut [f64],
-    visit: &mut impl FnMut(PathSample),
+    visit: &mut impl FnMut(&Cubic, RawSample),
 ) {
     let mut n = 0;
     for &p in points {
-        if n == 0 || pts[n - 1].distance(p) > 1e-9 {
+        if n == 0 || pts[n - 1].distance_squared(p) > 1e-18 {
             pts[n] = p;
             n += 1;
         }
     }
     if n < 2 {
         if n == 1 {
-            visit(PathSample {
-                pos_m: pts[0],
-                tangent: DVec3::Z,
-                curvature_per_m: DVec3::ZERO,
-            });
+            // A single point: a still cubic whose sample is that point with tangent +z.
+            let p = pts[0];
+            let still = Cubic::of_segment(p, p, DVec3::ZERO, DVec3::ZERO, 0.0);
+            visit(&still, still.raw_at_start());
         }
         return;
     }
@@ -112,8 +149,9 @@ fn spline_with_scratch(
     for seg in 0..n - 1 {
         let cubic = Cubic::of_segment(pts[seg], pts[seg + 1], m[seg], m[seg + 1], h[seg]);
         let last = if seg == n - 2 { per } else { per - 1 };
-        for k in 0..=last {
-            visit(cubic.sample(k as f64 * du));
+        let mut walk = cubic.walk(du);
+        for _ in 0..=last {
+            visit(&cubic, walk.next_sample());
         }
     }
 }
@@ -128,7 +166,7 @@ fn natural_second_derivatives(p: &[DVec3], h: &[f64], m: &mut [DVec3]) {
     }
     // Rows i = 1..n-2: h[i-1] M[i-1] + 2 (h[i-1] + h[i]) M[i] + h[i] M[i+1] = rhs[i].
     // The forward sweep keeps its modified diagonal in `diag` and right-hand side in `m`.
-    let mut diag = [0.0; 64];
+    let mut diag = [0.0; 16];
     let mut diag_heap = Vec::new();
     let diag: &mut [f64] = if n <= diag.len() {
         &mut diag[..n]
@@ -175,27 +213,73 @@ impl Cubic {
         }
     }
 
-    /// Position, unit tangent and curvature vector at `u`. Curvature is invariant
-    /// to the parameter's scale, so derivatives in u serve.
-    fn sample(&self, u: f64) -> PathSample {
-        let pos = self.a + u * (self.b + u * (self.c + u * self.d));
-        let d1 = self.b + u * (2.0 * self.c + (3.0 * u) * self.d);
-        let d2 = 2.0 * self.c + (6.0 * u) * self.d;
-        let speed2 = d1.length_squared();
-        if speed2 < 1e-24 {
-            return PathSample {
-                pos_m: pos,
+    /// Position and derivatives at u = 0.
+    fn raw_at_start(&self) -> RawSample {
+        RawSample {
+            pos_m: self.a,
+            d1_m: self.b,
+            d2_m: 2.0 * self.c,
+        }
+    }
+
+    /// Samples at u = 0, h, 2h, ... by forward differences: six vector
+    /// additions per sample instead of evaluating the three polynomials
+    /// (exact in exact arithmetic; the rounding over a few dozen steps is
+    /// around 1e-15 of the segment's size).
+    fn walk(&self, h: f64) -> CubicWalk {
+        let (h2, h3) = (h * h, h * h * h);
+        CubicWalk {
+            next: self.raw_at_start(),
+            pos_step: self.b * h + self.c * h2 + self.d * h3,
+            pos_step2: self.c * (2.0 * h2) + self.d * (6.0 * h3),
+            pos_step3: self.d * (6.0 * h3),
+            d1_step: self.c * (2.0 * h) + self.d * (3.0 * h2),
+            d1_step2: self.d * (6.0 * h2),
+            d2_step: self.d * (6.0 * h),
+        }
+    }
+
+    /// Position, unit tangent and curvature vector from the derivatives in u.
+    /// Curvature is invariant to the parameter's scale, so derivatives in u serve.
+    fn sample(&self, raw: RawSample) -> PathSample {
+        match raw.tangent_curvature() {
+            Some((tangent, curvature_per_m)) => PathSample {
+                pos_m: raw.pos_m,
+                tangent,
+                curvature_per_m,
+            },
+            None => PathSample {
+                pos_m: raw.pos_m,
                 tangent: self.chord.normalize_or(DVec3::Z),
                 curvature_per_m: DVec3::ZERO,
-            };
+            },
         }
-        let inv_speed = speed2.sqrt().recip();
-        let t = d1 * inv_speed;
-        PathSample {
-            pos_m: pos,
-            tangent: t,
-            curvature_per_m: (d2 - t * d2.dot(t)) * (inv_speed * inv_speed),
-        }
+    }
+}
+
+/// Forward-difference state of [`Cubic::walk`].
+struct CubicWalk {
+    next: RawSample,
+    pos_step: DVec3,
+    pos_step2: DVec3,
+    pos_step3: DVec3,
+    d1_step: DVec3,
+    d1_step2: DVec3,
+    d2_step: DVec3,
+}
+
+impl CubicWalk {
+    /// The current sample; advances by one step.
+    #[inline]
+    fn next_sample(&mut self) -> RawSample {
+        let out = self.next;
+        self.next.pos_m += self.pos_step;
+        self.pos_step += self.pos_step2;
+        self.pos_step2 += self.pos_step3;
+        self.next.d1_m += self.d1_step;
+        self.d1_step += self.d1_step2;
+        self.next.d2_m += self.d2_step;
+        out
     }
 }
 

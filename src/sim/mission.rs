@@ -184,6 +184,10 @@ pub enum PayloadEvent {
 pub trait Reference {
     /// Setpoint at `t_s`; `cursor` is the caller's scratch for forward walks.
     fn sample(&self, t_s: f64, cursor: &mut usize) -> Setpoint;
+    /// Only the position of [`Self::sample`]; override where it is cheaper.
+    fn position(&self, t_s: f64, cursor: &mut usize) -> glam::DVec3 {
+        self.sample(t_s, cursor).pos_world_m
+    }
     /// Length of the run (s).
     fn duration_s(&self) -> f64;
 }
@@ -191,6 +195,9 @@ pub trait Reference {
 impl Reference for MissionReference {
     fn sample(&self, t_s: f64, cursor: &mut usize) -> Setpoint {
         self.sample_with_cursor(t_s, cursor)
+    }
+    fn position(&self, t_s: f64, cursor: &mut usize) -> DVec3 {
+        self.position_with_cursor(t_s, cursor)
     }
     fn duration_s(&self) -> f64 {
         MissionReference::duration_s(self)
@@ -234,6 +241,8 @@ pub fn fly_reference(
     let (mut err_sum, mut err2_sum) = (0.0, 0.0);
     let mut held = false;
     let mut power_w = quad.power_w(&state.motor_rad_s);
+    let mut sp = Setpoint::default();
+    let mut until_record = 0;
     for k in 0..=steps {
         let t = k as f64 * cfg.dt_s;
         match payload(t) {
@@ -249,21 +258,32 @@ pub fn fly_reference(
             }
             _ => {}
         }
-        let sp = reference.sample(t, &mut cursor);
-        let err = state.pos_world_m.distance(sp.pos_world_m);
+        // The full setpoint only when a loop that reads it runs; the tracking
+        // error needs the reference position every step.
+        let ref_m = if fc.needs_setpoint() {
+            sp = reference.sample(t, &mut cursor);
+            sp.pos_world_m
+        } else {
+            reference.position(t, &mut cursor)
+        };
+        let err = state.pos_world_m.distance(ref_m);
         err_sum += err;
         err2_sum += err * err;
         r.max_error_m = r.max_error_m.max(err);
-        if k % record_every == 0 {
+        // A countdown rather than k % record_every: no 64-bit division per step.
+        if until_record == 0 {
+            until_record = record_every - 1;
             r.telemetry.push(TelemetryRow {
                 t_s: t,
                 pos_m: state.pos_world_m,
-                ref_m: sp.pos_world_m,
+                ref_m,
                 mass_kg: quad.mass_properties().mass_kg,
                 euler_rad: state.euler_rad(),
                 motor_rad_s: state.motor_rad_s,
                 energy_j: r.energy_j,
             });
+        } else {
+            until_record -= 1;
         }
         if k == steps {
             break;

@@ -78,6 +78,8 @@ struct Knot {
     speed_m_s: f64,
     /// Tangential acceleration on the interval to the next knot (m/s^2).
     accel_to_next_m_s2: f64,
+    /// 1 / distance to the next knot (1/m); 0 for the last knot and for pauses.
+    inv_len_to_next_per_m: f64,
 }
 
 /// The timed mission reference.
@@ -102,6 +104,10 @@ impl MissionReference {
         push_leg(&mut knots, &to_release, p);
         let release_time_s = knots.last().map_or(0.0, |k| k.t_s);
         push_pause(&mut knots, p.release_pause_s);
+        for i in 0..knots.len() {
+            let len_m = knots.get(i + 1).map_or(0.0, |b| knots[i].pos_m.distance(b.pos_m));
+            knots[i].inv_len_to_next_per_m = if len_m < 1e-12 { 0.0 } else { len_m.recip() };
+        }
         Ok(Self {
             knots,
             hold_time_s,
@@ -144,9 +150,44 @@ impl MissionReference {
     /// [`Self::sample`] for a caller that walks forward in time: `cursor` keeps
     /// the last knot index, so a step costs O(1) instead of a binary search.
     pub fn sample_with_cursor(&self, t_s: f64, cursor: &mut usize) -> Setpoint {
+        let Some(at) = self.locate(t_s, cursor) else {
+            return Setpoint::default();
+        };
+        let a = &self.knots[at.knot];
+        let Some(b) = self.knots.get(at.knot + 1).filter(|_| a.inv_len_to_next_per_m > 0.0) else {
+            return still(a.pos_m);
+        };
+        let speed = (a.speed_m_s + a.accel_to_next_m_s2 * at.tau_s).max(0.0);
+        let tangent = a.tangent.lerp(b.tangent, at.fraction).normalize_or(a.tangent);
+        let curvature = a.curvature_per_m.lerp(b.curvature_per_m, at.fraction);
+        Setpoint {
+            pos_world_m: a.pos_m.lerp(b.pos_m, at.fraction),
+            vel_world_m_s: tangent * speed,
+            acc_world_m_s2: tangent * a.accel_to_next_m_s2 + curvature * speed * speed,
+            yaw_rad: 0.0,
+        }
+    }
+
+    /// Only the position of [`Self::sample_with_cursor`] (the same value), for
+    /// the per-step tracking error between the controller's setpoint updates.
+    pub fn position_with_cursor(&self, t_s: f64, cursor: &mut usize) -> DVec3 {
+        let Some(at) = self.locate(t_s, cursor) else {
+            return DVec3::ZERO;
+        };
+        let a = &self.knots[at.knot];
+        match self.knots.get(at.knot + 1).filter(|_| a.inv_len_to_next_per_m > 0.0) {
+            Some(b) => a.pos_m.lerp(b.pos_m, at.fraction),
+            None => a.pos_m,
+        }
+    }
+
+    /// The knot interval containing `t_s` (clamped to the span), the time
+    /// into it and the fraction of its length travelled.
+    #[inline]
+    fn locate(&self, t_s: f64, cursor: &mut usize) -> Option<Located> {
         let n = self.knots.len();
         if n == 0 {
-            return Setpoint::default();
+            return None;
         }
         let t = t_s.clamp(0.0, self.duration_s());
         let last = n.saturating_sub(2);
@@ -159,26 +200,21 @@ impl MissionReference {
         }
         *cursor = i;
         let a = &self.knots[i];
-        let Some(b) = self.knots.get(i + 1) else {
-            return still(a.pos_m);
-        };
-        let tau = (t - a.t_s).max(0.0);
-        let ds_total = a.pos_m.distance(b.pos_m);
-        if ds_total < 1e-12 {
-            return still(a.pos_m);
-        }
-        let speed = (a.speed_m_s + a.accel_to_next_m_s2 * tau).max(0.0);
-        let s = (a.speed_m_s * tau + 0.5 * a.accel_to_next_m_s2 * tau * tau).clamp(0.0, ds_total);
-        let f = s / ds_total;
-        let tangent = a.tangent.lerp(b.tangent, f).normalize_or(a.tangent);
-        let curvature = a.curvature_per_m.lerp(b.curvature_per_m, f);
-        Setpoint {
-            pos_world_m: a.pos_m.lerp(b.pos_m, f),
-            vel_world_m_s: tangent * speed,
-            acc_world_m_s2: tangent * a.accel_to_next_m_s2 + curvature * speed * speed,
-            yaw_rad: 0.0,
-        }
+        let tau_s = (t - a.t_s).max(0.0);
+        let s_m = a.speed_m_s * tau_s + 0.5 * a.accel_to_next_m_s2 * tau_s * tau_s;
+        Some(Located {
+            knot: i,
+            tau_s,
+            fraction: (s_m * a.inv_len_to_next_per_m).clamp(0.0, 1.0),
+        })
     }
+}
+
+/// Where a time falls on the knots.
+struct Located {
+    knot: usize,
+    tau_s: f64,
+    fraction: f64,
 }
 
 fn still(pos_world_m: DVec3) -> Setpoint {
@@ -244,6 +280,7 @@ fn push_leg(knots: &mut Vec<Knot>, leg: &SampledLeg, p: &ReferenceParams) {
             curvature_per_m: samples[i].curvature_per_m,
             speed_m_s: v[i],
             accel_to_next_m_s2: accel,
+            inv_len_to_next_per_m: 0.0, // set once all legs are in
         });
         if i + 1 < n {
             let vsum = v[i] + v[i + 1];
