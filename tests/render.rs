@@ -105,9 +105,27 @@ fn map1_path_pixels_are_where_the_geometry_projects() {
             img.get_pixel(x as u32, y as u32)
         );
     }
-    // The path is drawn where its samples project (those not inside an obstacle's disc).
+    // The path is drawn where its samples project, wherever no obstacle (or
+    // its UAV-radius shell, both translucent) lies between the eye and the sample.
+    let eye = cam.eye_m();
+    let hidden = |p: Vec3| {
+        map.obstacles.iter().any(|o| {
+            let (c, r) = (o.center_m.as_vec3(), (o.radius_m + r_uav) as f32 + 0.05);
+            let d = p - eye;
+            let t = ((c - eye).dot(d) / d.length_squared()).clamp(0.0, 1.0);
+            (eye + d * t).distance(c) < r
+        })
+    };
+    let samples: Vec<Vec3> = out
+        .summary
+        .reference_m
+        .iter()
+        .step_by(8)
+        .map(|p| p.as_vec3())
+        .filter(|p| !hidden(*p))
+        .collect();
+    assert!(samples.len() >= 10, "only {} unoccluded samples", samples.len());
     let mut hits = 0;
-    let samples: Vec<Vec3> = out.summary.reference_m.iter().step_by(8).map(|p| p.as_vec3()).collect();
     for p in &samples {
         let (x, y) = cam.project_px(*p, w, h).unwrap();
         if near(&img, x, y, 2, bluish) {
@@ -115,8 +133,8 @@ fn map1_path_pixels_are_where_the_geometry_projects() {
         }
     }
     assert!(
-        hits * 10 >= samples.len() * 8,
-        "path visible at {hits} of {} samples",
+        hits * 10 >= samples.len() * 9,
+        "path visible at {hits} of {} unoccluded samples",
         samples.len()
     );
     // And a point far from everything is background.

@@ -154,9 +154,15 @@ fn polish(problem: &PlanningProblem, mut x: Vec<f64>, mut step: f64, min_step: f
     x
 }
 
-/// The best-known path of a map: long runs of every algorithm from several
-/// seeds, each polished by compass search; the shortest collision-free wins.
-fn best_known(problem: &PlanningProblem) -> Result<f64> {
+/// Length of the plan at `x` after compass polish, if it is collision-free.
+fn polished_length(problem: &PlanningProblem, x: Vec<f64>) -> f64 {
+    let s = problem.summarize(&polish(problem, x, 0.5, 1e-5));
+    if s.collision_free { s.length_m } else { f64::INFINITY }
+}
+
+/// Long runs of every algorithm from several seeds, each polished by compass
+/// search: the shortest collision-free length they reach.
+fn long_runs_best(problem: &PlanningProblem) -> Result<f64> {
     let candidates: Vec<(Algorithm, u64)> = Algorithm::ALL
         .iter()
         .flat_map(|&a| (1000..1004).map(move |s| (a, s)))
@@ -167,20 +173,22 @@ fn best_known(problem: &PlanningProblem) -> Result<f64> {
             let mut config = OptimizerConfig::new(algo).agents(60).iterations(2000).seed(seed);
             config.parallel = false;
             let out = plan(problem, config, None)?;
-            let x = polish(problem, out.state.best_position, 0.5, 1e-5);
-            let s = problem.summarize(&x);
-            Ok(if s.collision_free { s.length_m } else { f64::INFINITY })
+            Ok(polished_length(problem, out.state.best_position))
         })
         .collect::<Result<Vec<f64>>>()?;
     Ok(lengths.into_iter().fold(f64::INFINITY, f64::min))
 }
+
+/// One benchmark run: planned length, collision-free, best decision vector.
+type QualityRun = (f64, bool, Vec<f64>);
 
 fn bench_quality(seeds: u64) -> Result<()> {
     anyhow::ensure!(seeds >= 1, "--seeds must be at least 1");
     let vehicle = VehicleParams::default();
     println!(
         "quality: median planned length over seeds 1..={seeds} (30 agents x 500 iterations) vs the best-known \
-         collision-free path (16 runs of 60 x 2000 + compass polish), same objective and 0.2 m margin"
+         collision-free path: the shortest of 16 long runs (60 x 2000) and of the 8 best benchmark runs, \
+         each polished by compass search; same objective and 0.2 m margin"
     );
     println!(
         "{:<6} {:<8} {:>10} {:>10} {:>9} {:>8} {:>8}",
@@ -188,21 +196,36 @@ fn bench_quality(seeds: u64) -> Result<()> {
     );
     for n in 1..=3 {
         let problem = super::plan::problem_for(Map::builtin(n, vehicle.uav_radius_m())?, &vehicle)?;
-        let t0 = Instant::now();
-        let known = best_known(&problem)?;
-        let known_s = t0.elapsed().as_secs_f64();
+        let mut runs: Vec<(Algorithm, Vec<QualityRun>)> = Vec::new();
         for algo in Algorithm::ALL {
-            let runs = (1..=seeds)
+            let r = (1..=seeds)
                 .into_par_iter()
-                .map(|seed| -> Result<(f64, bool)> {
+                .map(|seed| -> Result<QualityRun> {
                     let mut config = OptimizerConfig::new(algo).seed(seed);
                     config.parallel = false;
-                    let s = plan(&problem, config, None)?.summary;
-                    Ok((s.length_m, s.collision_free))
+                    let out = plan(&problem, config, None)?;
+                    Ok((
+                        out.summary.length_m,
+                        out.summary.collision_free,
+                        out.state.best_position,
+                    ))
                 })
                 .collect::<Result<Vec<_>>>()?;
-            let lengths: Vec<f64> = runs.iter().map(|r| r.0).collect();
-            let free = runs.iter().filter(|r| r.1).count();
+            runs.push((algo, r));
+        }
+        let t0 = Instant::now();
+        let mut best_runs: Vec<&QualityRun> = runs.iter().flat_map(|(_, r)| r).filter(|r| r.1).collect();
+        best_runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let from_runs = best_runs
+            .par_iter()
+            .take(8)
+            .map(|r| polished_length(&problem, r.2.clone()).min(r.0))
+            .reduce(|| f64::INFINITY, f64::min);
+        let known = long_runs_best(&problem)?.min(from_runs);
+        let known_s = t0.elapsed().as_secs_f64();
+        for (algo, r) in &runs {
+            let lengths: Vec<f64> = r.iter().map(|r| r.0).collect();
+            let free = r.iter().filter(|r| r.1).count();
             let median = super::reproduce::median(&lengths);
             let best = lengths.iter().cloned().fold(f64::INFINITY, f64::min);
             println!(

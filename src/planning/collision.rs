@@ -104,13 +104,21 @@ mod tests {
             let mut p = DVec3::ZERO;
             let path: Vec<DVec3> = (0..200)
                 .map(|_| {
-                    p += DVec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                    p += DVec3::new(
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-1.0..1.0),
+                    );
                     p
                 })
                 .collect();
             let obstacles: Vec<Obstacle> = (0..7)
                 .map(|_| Obstacle {
-                    center_m: DVec3::new(rng.random_range(-8.0..8.0), rng.random_range(-8.0..8.0), rng.random_range(-8.0..8.0)),
+                    center_m: DVec3::new(
+                        rng.random_range(-8.0..8.0),
+                        rng.random_range(-8.0..8.0),
+                        rng.random_range(-8.0..8.0),
+                    ),
                     radius_m: rng.random_range(0.5..3.0),
                 })
                 .collect();

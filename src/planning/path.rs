@@ -15,10 +15,11 @@ use glam::DVec3;
 /// reference that is flown, drawn, reported and checked exactly.
 pub const SAMPLES_PER_SEGMENT: usize = 32;
 /// Samples per spline segment when the planner's objective scores the same
-/// spline: four times coarser, which keeps one evaluation near 3 us. The
-/// objective's safety margin (0.2 m) is far wider than the few millimetres
-/// between the coarse and the dense polyline, and the dense one is what the
-/// exact clearance check sees.
+/// spline: about five times coarser, which keeps one evaluation near 3 us.
+/// On a 4.5 m segment the step is 0.75 m, whose chord leaves a turn of
+/// radius 2.6 m (a 2 m obstacle plus the UAV radius) by Δs^2 / 8R ≈ 3 cm,
+/// far inside the objective's 0.2 m safety margin; the dense polyline is what
+/// the exact clearance check sees.
 pub const OBJECTIVE_SAMPLES_PER_SEGMENT: usize = 6;
 
 /// One point of the sampled curve with its local geometry.
