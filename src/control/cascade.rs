@@ -108,8 +108,6 @@ pub struct FlightController {
     rates_cmd_rad_s: DVec3,
     thrust_cmd_n: f64,
     ang_accel_cmd: DVec3,
-    /// cos(roll) cos(pitch) of the estimate, for the altitude loop's tilt compensation.
-    cos_tilt: f64,
     /// Steps until the attitude/altitude loop and the position loop run next
     /// (0 = this step); countdowns, because a 64-bit modulo per step costs
     /// more than the rate loop's arithmetic.
@@ -144,7 +142,6 @@ impl FlightController {
             rates_cmd_rad_s: DVec3::ZERO,
             thrust_cmd_n: nominal.mass_kg * GRAVITY_M_S2,
             ang_accel_cmd: DVec3::ZERO,
-            cos_tilt: 1.0,
             att_countdown: 0,
             pos_countdown: 0,
             params,
@@ -183,13 +180,15 @@ impl FlightController {
         self.rotation.update_gyro(&self.tuning, sensors.gyro(truth));
         let dt_att = dt_s * f64::from(g.attitude_every.max(1));
         let dt_pos = dt_s * f64::from(g.position_every.max(1));
+        // cos(roll) cos(pitch) of the attitude estimate, for the altitude loop's tilt compensation.
+        let mut cos_tilt = 1.0;
         if att_due {
             self.rotation.update_attitude(&self.tuning, sensors.attitude(truth));
             let e = self.rotation.euler_rad();
             let world_from_body = glam::DQuat::from_euler(glam::EulerRot::ZYX, e.z, e.y, e.x);
-            // cos(roll) cos(pitch) of the same estimate: body z's world z component.
+            // Body z's world z component is cos(roll) cos(pitch): no cos calls.
             let q = world_from_body;
-            self.cos_tilt = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
+            cos_tilt = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
             let acc_world = world_from_body * sensors.accelerometer(quad, truth) - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
             self.translation.predict(&self.tuning, acc_world, dt_att);
         }
@@ -205,7 +204,7 @@ impl FlightController {
             self.position_loop(sp, pos, vel, euler.z, dt_pos);
         }
         if att_due {
-            self.attitude_altitude_loop(sp, pos, vel, euler, dt_att);
+            self.attitude_altitude_loop(sp, pos, vel, euler, cos_tilt, dt_att);
         }
         // Body-rate loop, every step.
         let g = &self.gains;
@@ -250,14 +249,14 @@ impl FlightController {
         self.euler_cmd_rad = DVec3::new(roll, pitch, sp.yaw_rad);
     }
 
-    fn attitude_altitude_loop(&mut self, sp: &Setpoint, pos: DVec3, vel: DVec3, euler: DVec3, dt: f64) {
+    fn attitude_altitude_loop(&mut self, sp: &Setpoint, pos: DVec3, vel: DVec3, euler: DVec3, cos_tilt: f64, dt: f64) {
         let g = &self.gains;
         // Altitude (Eq. 12) with the nominal (empty) mass as feed-forward.
         let ez = sp.pos_world_m.z - pos.z;
         let dez = sp.vel_world_m_s.z - vel.z;
         let az = sp.acc_world_m_s2.z + self.pid_pos[2].update(&g.pos_z, ez, dez, dt);
         self.acc_cmd_world.z = az;
-        let tilt = self.cos_tilt.max(0.5);
+        let tilt = cos_tilt.max(0.5);
         self.thrust_cmd_n = (self.nominal.mass_kg * (GRAVITY_M_S2 + az) / tilt).max(0.0);
         // Attitude (Eq. 13-15).
         let e = DVec3::new(

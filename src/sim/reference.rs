@@ -153,15 +153,14 @@ impl MissionReference {
         let Some(at) = self.locate(t_s, cursor) else {
             return Setpoint::default();
         };
-        let a = &self.knots[at.knot];
-        let Some(b) = self.knots.get(at.knot + 1).filter(|_| a.inv_len_to_next_per_m > 0.0) else {
-            return still(a.pos_m);
+        let (a, Some(b)) = (at.from, at.to) else {
+            return still(at.from.pos_m);
         };
         let speed = (a.speed_m_s + a.accel_to_next_m_s2 * at.tau_s).max(0.0);
         let tangent = a.tangent.lerp(b.tangent, at.fraction).normalize_or(a.tangent);
         let curvature = a.curvature_per_m.lerp(b.curvature_per_m, at.fraction);
         Setpoint {
-            pos_world_m: a.pos_m.lerp(b.pos_m, at.fraction),
+            pos_world_m: at.pos_m(),
             vel_world_m_s: tangent * speed,
             acc_world_m_s2: tangent * a.accel_to_next_m_s2 + curvature * speed * speed,
             yaw_rad: 0.0,
@@ -171,20 +170,13 @@ impl MissionReference {
     /// Only the position of [`Self::sample_with_cursor`] (the same value), for
     /// the per-step tracking error between the controller's setpoint updates.
     pub fn position_with_cursor(&self, t_s: f64, cursor: &mut usize) -> DVec3 {
-        let Some(at) = self.locate(t_s, cursor) else {
-            return DVec3::ZERO;
-        };
-        let a = &self.knots[at.knot];
-        match self.knots.get(at.knot + 1).filter(|_| a.inv_len_to_next_per_m > 0.0) {
-            Some(b) => a.pos_m.lerp(b.pos_m, at.fraction),
-            None => a.pos_m,
-        }
+        self.locate(t_s, cursor).map_or(DVec3::ZERO, |at| at.pos_m())
     }
 
     /// The knot interval containing `t_s` (clamped to the span), the time
     /// into it and the fraction of its length travelled.
     #[inline]
-    fn locate(&self, t_s: f64, cursor: &mut usize) -> Option<Located> {
+    fn locate(&self, t_s: f64, cursor: &mut usize) -> Option<Located<'_>> {
         let n = self.knots.len();
         if n == 0 {
             return None;
@@ -203,7 +195,9 @@ impl MissionReference {
         let tau_s = (t - a.t_s).max(0.0);
         let s_m = a.speed_m_s * tau_s + 0.5 * a.accel_to_next_m_s2 * tau_s * tau_s;
         Some(Located {
-            knot: i,
+            from: a,
+            // The last knot and pauses (zero length) have nowhere to move to.
+            to: self.knots.get(i + 1).filter(|_| a.inv_len_to_next_per_m > 0.0),
             tau_s,
             fraction: (s_m * a.inv_len_to_next_per_m).clamp(0.0, 1.0),
         })
@@ -211,10 +205,21 @@ impl MissionReference {
 }
 
 /// Where a time falls on the knots.
-struct Located {
-    knot: usize,
+struct Located<'a> {
+    from: &'a Knot,
+    /// The next knot, `None` when standing still at `from`.
+    to: Option<&'a Knot>,
     tau_s: f64,
     fraction: f64,
+}
+
+impl Located<'_> {
+    fn pos_m(&self) -> DVec3 {
+        match self.to {
+            Some(b) => self.from.pos_m.lerp(b.pos_m, self.fraction),
+            None => self.from.pos_m,
+        }
+    }
 }
 
 fn still(pos_world_m: DVec3) -> Setpoint {
