@@ -7,6 +7,7 @@
 
 use glam::DVec3;
 
+use crate::model::rotors::RotorCoefficients;
 use crate::model::{VehicleParams, Wrench};
 
 /// Motor speed commands from the mixer.
@@ -37,9 +38,18 @@ pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
     let collective = demand.thrust_n.max(0.0) / (4.0 * kt);
     let mut saturated = demand.thrust_n < 0.0;
 
+    // Plain comparisons: f64::min/max also order NaNs, which costs more than the
+    // rest of this 1 kHz function, and a NaN demand is NaN output either way.
     let range = |d: &[f64; 4]| {
-        let hi = d.iter().cloned().fold(f64::MIN, f64::max);
-        let lo = d.iter().cloned().fold(f64::MAX, f64::min);
+        let (mut lo, mut hi) = (d[0], d[0]);
+        for &v in &d[1..] {
+            if v < lo {
+                lo = v;
+            }
+            if v > hi {
+                hi = v;
+            }
+        }
         (lo, hi)
     };
 
@@ -81,14 +91,7 @@ pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
     MixOutput {
         motor_rad_s: w2.map(f64::sqrt),
         saturated,
-        achieved: Wrench {
-            thrust_n: kt * (w2[0] + w2[1] + w2[2] + w2[3]),
-            torque_body_nm: DVec3::new(
-                l * kt * (w2[1] - w2[3]),
-                l * kt * (w2[2] - w2[0]),
-                kd * (w2[0] - w2[1] + w2[2] - w2[3]),
-            ),
-        },
+        achieved: RotorCoefficients::new(p).wrench_from_squared(&w2),
     }
 }
 

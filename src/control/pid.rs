@@ -36,7 +36,7 @@ impl Pid {
     /// differenced, so a setpoint step gives no derivative kick and noise is not
     /// amplified. The integrator is clamped to `i_limit` and frozen while the
     /// output saturates in the direction the error would push it.
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, g: &PidGains, error: f64, error_rate: f64, dt_s: f64) -> f64 {
         let pd = g.kp * error + g.kd * error_rate;
         let unclamped = pd + self.i_term;

@@ -15,7 +15,7 @@ use glam::{DQuat, DVec3};
 
 use super::params::{GRAVITY_M_S2, MassProperties, VehicleParams};
 use super::power::PowerModel;
-use super::rotors::{net_rotor_speed_rad_s, wrench_from_speeds};
+use super::rotors::{RotorCoefficients, Wrench, net_rotor_speed_rad_s};
 
 /// Full simulated state of the vehicle.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,21 +76,45 @@ pub struct Quadcopter {
     params: VehicleParams,
     mass: MassProperties,
     power: PowerModel,
-    // Reciprocals used in the derivative, evaluated 4000 times per simulated second.
+    /// The constants the derivative reads, evaluated 4000 times per simulated second.
+    k: RateConstants,
+}
+
+/// Constants of [`Quadcopter::rate`], copied out of the parameters (and
+/// reciprocals taken) once, so the 1 kHz step neither divides nor chases
+/// pointers. Products are formed in the order Eq. 6 evaluates them, so the
+/// results are the same, bit for bit, as computing them inline.
+#[derive(Clone, Copy, Debug)]
+struct RateConstants {
+    rotors: RotorCoefficients,
+    rotor_inertia_kg_m2: f64,
+    drag_n_s_per_m: DVec3,
+    max_speed_rad_s: f64,
+    inv_motor_tau_per_s: f64,
+    inertia_kg_m2: DVec3,
     inv_mass_per_kg: f64,
     inv_inertia: DVec3,
-    inv_motor_tau_per_s: f64,
 }
 
 impl Quadcopter {
     /// A vehicle without payload.
     pub fn new(params: VehicleParams) -> Self {
+        let mass = params.mass_properties(false);
+        let r = &params.rotor;
+        let k = RateConstants {
+            rotors: RotorCoefficients::new(&params),
+            rotor_inertia_kg_m2: r.rotor_inertia_kg_m2,
+            drag_n_s_per_m: DVec3::from_array(params.drag.linear_n_s_per_m),
+            max_speed_rad_s: r.max_speed_rad_s,
+            inv_motor_tau_per_s: 1.0 / r.motor_time_constant_s,
+            inertia_kg_m2: mass.inertia_kg_m2,
+            inv_mass_per_kg: 1.0 / mass.mass_kg,
+            inv_inertia: mass.inertia_kg_m2.recip(),
+        };
         let mut quad = Self {
             power: PowerModel::new(&params),
-            mass: params.mass_properties(false),
-            inv_mass_per_kg: 0.0,
-            inv_inertia: DVec3::ZERO,
-            inv_motor_tau_per_s: 1.0 / params.rotor.motor_time_constant_s,
+            mass,
+            k,
             params,
         };
         quad.set_payload(false);
@@ -110,8 +134,9 @@ impl Quadcopter {
     /// Picks up (true) or drops (false) the payload: mass and inertia step (Eq. 5).
     pub fn set_payload(&mut self, held: bool) {
         self.mass = self.params.mass_properties(held);
-        self.inv_mass_per_kg = 1.0 / self.mass.mass_kg;
-        self.inv_inertia = self.mass.inertia_kg_m2.recip();
+        self.k.inertia_kg_m2 = self.mass.inertia_kg_m2;
+        self.k.inv_mass_per_kg = 1.0 / self.mass.mass_kg;
+        self.k.inv_inertia = self.mass.inertia_kg_m2.recip();
     }
 
     /// Total electrical power at the given motor speeds (Eq. 21), W.
@@ -122,15 +147,21 @@ impl Quadcopter {
     /// What an ideal accelerometer reads: non-gravitational acceleration
     /// (thrust and drag over mass) in the body frame (m/s^2).
     pub fn specific_force_body_m_s2(&self, s: &VehicleState) -> DVec3 {
-        let wrench = wrench_from_speeds(&self.params, &s.motor_rad_s);
+        let wrench = self.k.rotors.wrench_from_squared(&s.motor_rad_s.map(|w| w * w));
         let drag_world = DVec3::from_array(self.params.drag.linear_n_s_per_m) * s.vel_world_m_s;
         let drag_body = s.world_from_body.inverse() * drag_world;
-        (DVec3::new(0.0, 0.0, wrench.thrust_n) - drag_body) * self.inv_mass_per_kg
+        (DVec3::new(0.0, 0.0, wrench.thrust_n) - drag_body) * self.k.inv_mass_per_kg
     }
 
+    /// The state derivative (Eq. 2-4 and the motor lag) at `s` with the motor
+    /// commands `motor_cmd_rad_s`.
+    #[inline(always)]
     fn rate(&self, s: &VehicleState, motor_cmd_rad_s: &[f64; 4]) -> StateRate {
-        let p = &self.params;
-        let wrench = wrench_from_speeds(p, &s.motor_rad_s);
+        let k = &self.k;
+        let Wrench {
+            thrust_n,
+            torque_body_nm,
+        } = k.rotors.wrench_from_squared(&s.motor_rad_s.map(|w| w * w));
         // Body z axis in the world frame, the third column of the rotation matrix.
         let q = s.world_from_body;
         let z_body = DVec3::new(
@@ -138,22 +169,24 @@ impl Quadcopter {
             2.0 * (q.y * q.z - q.w * q.x),
             1.0 - 2.0 * (q.x * q.x + q.y * q.y),
         );
-        let thrust_world = z_body * wrench.thrust_n;
-        let drag = DVec3::from_array(p.drag.linear_n_s_per_m) * s.vel_world_m_s;
-        let acc = (thrust_world - drag) * self.inv_mass_per_kg - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
+        let thrust_world = z_body * thrust_n;
+        let drag = k.drag_n_s_per_m * s.vel_world_m_s;
+        let acc = (thrust_world - drag) * k.inv_mass_per_kg - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
 
         let w = s.rates_body_rad_s;
-        let j = self.mass.inertia_kg_m2;
-        let h_rotors = DVec3::new(
-            0.0,
-            0.0,
-            -p.rotor.rotor_inertia_kg_m2 * net_rotor_speed_rad_s(&s.motor_rad_s),
+        let h_rotors = DVec3::new(0.0, 0.0, -k.rotor_inertia_kg_m2 * net_rotor_speed_rad_s(&s.motor_rad_s));
+        let rates_dot = (torque_body_nm - w.cross(k.inertia_kg_m2 * w + h_rotors)) * k.inv_inertia;
+        // q_dot = q (0, w / 2): the quaternion product with a zero scalar part
+        // written out (glam's general product multiplies by that zero).
+        let (hx, hy, hz) = (0.5 * w.x, 0.5 * w.y, 0.5 * w.z);
+        let quat_dot = DQuat::from_xyzw(
+            q.w * hx + q.y * hz - q.z * hy,
+            q.w * hy - q.x * hz + q.z * hx,
+            q.w * hz + q.x * hy - q.y * hx,
+            -(q.x * hx) - q.y * hy - q.z * hz,
         );
-        let rates_dot = (wrench.torque_body_nm - w.cross(j * w + h_rotors)) * self.inv_inertia;
-        let half_w = 0.5 * w;
-        let quat_dot = s.world_from_body * DQuat::from_xyzw(half_w.x, half_w.y, half_w.z, 0.0);
 
-        let motor_dot = std::array::from_fn(|i| (motor_cmd_rad_s[i] - s.motor_rad_s[i]) * self.inv_motor_tau_per_s);
+        let motor_dot = std::array::from_fn(|i| (motor_cmd_rad_s[i] - s.motor_rad_s[i]) * k.inv_motor_tau_per_s);
         StateRate {
             vel: s.vel_world_m_s,
             acc,
@@ -166,27 +199,29 @@ impl Quadcopter {
     /// Advances the state by `dt_s` with one classical Runge-Kutta 4 step, the
     /// motor commands held constant over the step (zero-order hold).
     pub fn step_rk4(&self, s: &VehicleState, motor_cmd_rad_s: &[f64; 4], dt_s: f64) -> VehicleState {
-        let w_max = self.params.rotor.max_speed_rad_s;
+        let w_max = self.k.max_speed_rad_s;
         let cmd = motor_cmd_rad_s.map(|w| w.clamp(0.0, w_max));
         let k1 = self.rate(s, &cmd);
         let k2 = self.rate(&advance(s, &k1, 0.5 * dt_s), &cmd);
         let k3 = self.rate(&advance(s, &k2, 0.5 * dt_s), &cmd);
         let k4 = self.rate(&advance(s, &k3, dt_s), &cmd);
         let h6 = dt_s / 6.0;
-        let mut next = *s;
-        next.pos_world_m += (k1.vel + 2.0 * (k2.vel + k3.vel) + k4.vel) * h6;
-        next.vel_world_m_s += (k1.acc + 2.0 * (k2.acc + k3.acc) + k4.acc) * h6;
-        next.world_from_body =
-            (s.world_from_body + (k1.quat_dot + (k2.quat_dot + k3.quat_dot) * 2.0 + k4.quat_dot) * h6).normalize();
-        next.rates_body_rad_s += (k1.rates_dot + 2.0 * (k2.rates_dot + k3.rates_dot) + k4.rates_dot) * h6;
-        for i in 0..4 {
-            let d = k1.motor_dot[i] + 2.0 * (k2.motor_dot[i] + k3.motor_dot[i]) + k4.motor_dot[i];
-            next.motor_rad_s[i] = (s.motor_rad_s[i] + d * h6).clamp(0.0, w_max);
+        VehicleState {
+            pos_world_m: s.pos_world_m + (k1.vel + 2.0 * (k2.vel + k3.vel) + k4.vel) * h6,
+            vel_world_m_s: s.vel_world_m_s + (k1.acc + 2.0 * (k2.acc + k3.acc) + k4.acc) * h6,
+            world_from_body: (s.world_from_body + (k1.quat_dot + (k2.quat_dot + k3.quat_dot) * 2.0 + k4.quat_dot) * h6)
+                .normalize(),
+            rates_body_rad_s: s.rates_body_rad_s
+                + (k1.rates_dot + 2.0 * (k2.rates_dot + k3.rates_dot) + k4.rates_dot) * h6,
+            motor_rad_s: std::array::from_fn(|i| {
+                let d = k1.motor_dot[i] + 2.0 * (k2.motor_dot[i] + k3.motor_dot[i]) + k4.motor_dot[i];
+                (s.motor_rad_s[i] + d * h6).clamp(0.0, w_max)
+            }),
         }
-        next
     }
 }
 
+#[inline(always)]
 fn advance(s: &VehicleState, d: &StateRate, h: f64) -> VehicleState {
     VehicleState {
         pos_world_m: s.pos_world_m + d.vel * h,

@@ -23,20 +23,45 @@ pub struct Wrench {
     pub torque_body_nm: DVec3,
 }
 
+/// The coefficients of Eq. 6, gathered once from the parameters for loops
+/// that evaluate it thousands of times per simulated second.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RotorCoefficients {
+    /// K_T: thrust per squared motor speed (N s^2).
+    pub thrust_n_s2: f64,
+    /// l K_T: roll/pitch torque per squared motor speed (N m s^2).
+    pub arm_thrust_nm_s2: f64,
+    /// K_d: yaw torque per squared motor speed (N m s^2).
+    pub drag_torque_nm_s2: f64,
+}
+
+impl RotorCoefficients {
+    /// The coefficients of an airframe.
+    pub fn new(p: &VehicleParams) -> Self {
+        Self {
+            thrust_n_s2: p.rotor.thrust_coeff_n_s2,
+            arm_thrust_nm_s2: p.mass.arm_length_m * p.rotor.thrust_coeff_n_s2,
+            drag_torque_nm_s2: p.rotor.drag_torque_coeff_nm_s2,
+        }
+    }
+
+    /// Thrust and torque from the four squared motor speeds (rad^2/s^2), Eq. 6.
+    #[inline(always)]
+    pub fn wrench_from_squared(&self, w2: &[f64; 4]) -> Wrench {
+        Wrench {
+            thrust_n: self.thrust_n_s2 * (w2[0] + w2[1] + w2[2] + w2[3]),
+            torque_body_nm: DVec3::new(
+                self.arm_thrust_nm_s2 * (w2[1] - w2[3]),
+                self.arm_thrust_nm_s2 * (w2[2] - w2[0]),
+                self.drag_torque_nm_s2 * (w2[0] - w2[1] + w2[2] - w2[3]),
+            ),
+        }
+    }
+}
+
 /// Thrust and torque produced by four motor speeds (Eq. 6, body FLU frame).
 pub fn wrench_from_speeds(p: &VehicleParams, speeds_rad_s: &[f64; 4]) -> Wrench {
-    let kt = p.rotor.thrust_coeff_n_s2;
-    let kd = p.rotor.drag_torque_coeff_nm_s2;
-    let l = p.mass.arm_length_m;
-    let w2 = speeds_rad_s.map(|w| w * w);
-    Wrench {
-        thrust_n: kt * (w2[0] + w2[1] + w2[2] + w2[3]),
-        torque_body_nm: DVec3::new(
-            l * kt * (w2[1] - w2[3]),
-            l * kt * (w2[2] - w2[0]),
-            kd * (w2[0] - w2[1] + w2[2] - w2[3]),
-        ),
-    }
+    RotorCoefficients::new(p).wrench_from_squared(&speeds_rad_s.map(|w| w * w))
 }
 
 /// Net rotor spin w1 - w2 + w3 - w4 (rad/s) that drives the gyroscopic torque (Eq. 4).
