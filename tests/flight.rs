@@ -2,12 +2,11 @@
 //! that a broken model, controller or filter would fail.
 
 use glam::DVec3;
-use quadplan::control::{ControllerGains, FlightController, SensorNoise, Sensors, Setpoint};
+use quadplan::control::{ControllerGains, FlightController, SensorNoise, SensorRng, Sensors, Setpoint};
 use quadplan::model::{GRAVITY_M_S2, Quadcopter, VehicleParams, VehicleState};
 use quadplan::planning::Map;
 use quadplan::sim::{FlightConfig, PayloadEvent, Reference, fly_mission, fly_reference};
 use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 /// Hover at `from` until `t_step_s`, then at `to`.
 struct Step {
@@ -165,8 +164,8 @@ fn kalman_estimate_beats_the_raw_position_fix() {
     let p = VehicleParams::default();
     let quad = Quadcopter::new(p.clone());
     let noise = SensorNoise::DEFAULT;
-    let mut sensors = Sensors::new(noise, ChaCha8Rng::seed_from_u64(7));
-    let mut raw = Sensors::new(noise, ChaCha8Rng::seed_from_u64(8));
+    let mut sensors = Sensors::new(noise, SensorRng::seed_from_u64(7));
+    let mut raw = Sensors::new(noise, SensorRng::seed_from_u64(8));
     let mut state = VehicleState::at_rest(AT, p.hover_speed_rad_s(3.0));
     let mut fc = FlightController::new(p.clone(), ControllerGains::default(), &sensors, &state);
     let (mut est2, mut raw2, mut n) = (0.0, 0.0, 0.0);

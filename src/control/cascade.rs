@@ -24,6 +24,7 @@ use super::kalman::{FilterTuning, RotationFilter, TranslationFilter, wrap_angle}
 use super::mixer::{MixOutput, mix};
 use super::pid::{Pid, PidGains};
 use super::sensors::Sensors;
+use crate::model::dynamics::quat_from_euler_zyx;
 use crate::model::{GRAVITY_M_S2, MassProperties, Quadcopter, VehicleParams, VehicleState, Wrench};
 
 /// What the controller is asked to track at one instant.
@@ -185,7 +186,7 @@ impl FlightController {
         if att_due {
             self.rotation.update_attitude(&self.tuning, sensors.attitude(truth));
             let e = self.rotation.euler_rad();
-            let world_from_body = glam::DQuat::from_euler(glam::EulerRot::ZYX, e.z, e.y, e.x);
+            let world_from_body = quat_from_euler_zyx(e);
             // Body z's world z component is cos(roll) cos(pitch): no cos calls.
             let q = world_from_body;
             cos_tilt = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);

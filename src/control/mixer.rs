@@ -38,6 +38,14 @@ pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
     let collective = demand.thrust_n.max(0.0) / (4.0 * kt);
     let mut saturated = demand.thrust_n < 0.0;
 
+    // The common case, every motor in range as demanded: the wrench is met
+    // exactly and the priorities below have nothing to give up (they would
+    // produce these same squared speeds, summed in the same order).
+    let direct: [f64; 4] = std::array::from_fn(|i| collective + (rp[i] + yaw[i]));
+    if !saturated && direct.iter().all(|w2| (0.0..=w2_max).contains(w2)) {
+        return output(p, direct, false);
+    }
+
     // Plain comparisons: f64::min/max also order NaNs, which costs more than the
     // rest of this 1 kHz function, and a NaN demand is NaN output either way.
     let range = |d: &[f64; 4]| {
@@ -88,6 +96,12 @@ pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
         saturated = true;
     }
     let w2: [f64; 4] = std::array::from_fn(|i| (c + diff[i]).clamp(0.0, w2_max));
+    output(p, w2, saturated)
+}
+
+/// The commands for squared motor speeds `w2` (in [0, w_max^2]) and the wrench they produce.
+#[inline(always)]
+fn output(p: &VehicleParams, w2: [f64; 4], saturated: bool) -> MixOutput {
     MixOutput {
         motor_rad_s: w2.map(f64::sqrt),
         saturated,

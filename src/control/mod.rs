@@ -11,4 +11,4 @@ pub mod sensors;
 
 pub use cascade::{ControllerGains, FlightController, Setpoint};
 pub use mixer::MixOutput;
-pub use sensors::{SensorNoise, Sensors};
+pub use sensors::{SensorNoise, SensorRng, Sensors};

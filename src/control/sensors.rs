@@ -1,8 +1,8 @@
 //! Simulated sensors: true state plus seeded Gaussian noise.
 
 use glam::DVec3;
-use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Quadcopter, VehicleState};
@@ -61,16 +61,23 @@ impl Default for SensorNoise {
     }
 }
 
+/// The generator of sensor noise: xoshiro256++ (Blackman and Vigna), a small,
+/// fast generator with good statistical quality, specified exactly so a seed
+/// gives the same flight everywhere. The flight draws about 4700 Gaussian
+/// numbers per simulated second, and a cryptographic generator (ChaCha, which
+/// the optimisers use) cost a tenth of the whole 1 kHz loop.
+pub type SensorRng = Xoshiro256PlusPlus;
+
 /// Draws noisy readings of the true state from an injected, seeded generator.
 #[derive(Clone, Debug)]
 pub struct Sensors {
     noise: SensorNoise,
-    rng: ChaCha8Rng,
+    rng: SensorRng,
 }
 
 impl Sensors {
     /// Sensors with the given noise, drawing from `rng`.
-    pub fn new(noise: SensorNoise, rng: ChaCha8Rng) -> Self {
+    pub fn new(noise: SensorNoise, rng: SensorRng) -> Self {
         Self { noise, rng }
     }
 

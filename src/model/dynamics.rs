@@ -60,6 +60,24 @@ pub fn euler_zyx_rad(q: DQuat) -> DVec3 {
     DVec3::new(roll, pitch, yaw)
 }
 
+/// The attitude quaternion of roll, pitch, yaw (rad), Z-Y-X convention (Eq. 1):
+/// q = q_z(yaw) q_y(pitch) q_x(roll). The same formula, term for term, as
+/// glam's `DQuat::from_euler(EulerRot::ZYX, yaw, pitch, roll)`, without its
+/// run-time dispatch on the rotation order (the 250 Hz estimator calls this).
+#[inline]
+pub fn quat_from_euler_zyx(euler_rad: DVec3) -> DQuat {
+    let (sr, cr) = (euler_rad.x * 0.5).sin_cos();
+    let (sp, cp) = (euler_rad.y * 0.5).sin_cos();
+    let (sy, cy) = (euler_rad.z * 0.5).sin_cos();
+    let (cc, cs, sc, ss) = (cr * cy, cr * sy, sr * cy, sr * sy);
+    DQuat::from_xyzw(
+        cp * sc - sp * cs,
+        cp * ss + sp * cc,
+        cp * cs - sp * sc,
+        cp * cc + sp * ss,
+    )
+}
+
 /// Time derivative of [`VehicleState`].
 #[derive(Clone, Copy, Debug)]
 struct StateRate {
@@ -241,6 +259,18 @@ mod tests {
         let q = DQuat::from_euler(glam::EulerRot::ZYX, 0.7, -0.3, 0.2);
         let e = euler_zyx_rad(q);
         assert!((e - DVec3::new(0.2, -0.3, 0.7)).length() < 1e-12, "{e:?}");
+    }
+
+    #[test]
+    fn quat_from_euler_is_glams_bit_for_bit() {
+        for k in 0..200 {
+            let t = f64::from(k);
+            let e = DVec3::new((0.37 * t).sin() * 3.0, (0.11 * t).cos() * 1.5, (0.23 * t).sin() * 3.1);
+            let ours = quat_from_euler_zyx(e);
+            let glams = DQuat::from_euler(glam::EulerRot::ZYX, e.z, e.y, e.x);
+            assert_eq!(ours.to_array(), glams.to_array(), "{e:?}");
+            assert!((euler_zyx_rad(ours) - e).length() < 1e-12, "{e:?}");
+        }
     }
 
     #[test]

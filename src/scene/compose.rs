@@ -1,7 +1,7 @@
 //! Whole frames for the stages a user looks at: the map, the swarm mid-run,
 //! the plan, and the flight at a given time.
 
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 
 use super::build::{MapStyle, SceneBuilder};
 use super::draw::DrawData;
@@ -126,9 +126,7 @@ pub fn add_flight(b: &mut SceneBuilder, vehicle: &VehicleParams, flight: &Flight
     let errors: Vec<f64> = rows.iter().map(|r| r.pos_m.distance(r.ref_m)).collect();
     b.trail(&points, &errors, TRAIL_RED_AT_M);
     if let Some(last) = rows.last() {
-        let e = last.euler_rad;
-        let attitude = DQuat::from_euler(glam::EulerRot::ZYX, e.z, e.y, e.x);
         let held = last.mass_kg > vehicle.mass_properties(false).mass_kg + 1e-9;
-        b.quadcopter(vehicle, last.pos_m, attitude, held, QUAD_DRAW_SCALE);
+        b.quadcopter(vehicle, last.pos_m, last.world_from_body, held, QUAD_DRAW_SCALE);
     }
 }

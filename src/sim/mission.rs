@@ -7,13 +7,12 @@
 //! reference clock). There is no ground-contact model: the hold point at z = 0
 //! is flown like any other point.
 
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::reference::{MissionReference, ReferenceParams};
-use crate::control::{ControllerGains, FlightController, SensorNoise, Sensors, Setpoint};
+use crate::control::{ControllerGains, FlightController, SensorNoise, SensorRng, Sensors, Setpoint};
 use crate::error::{Error, Result, check_finite3};
 use crate::model::{Quadcopter, VehicleParams, VehicleState};
 use crate::planning::Map;
@@ -61,8 +60,9 @@ pub struct TelemetryRow {
     pub ref_m: DVec3,
     /// True mass (kg).
     pub mass_kg: f64,
-    /// Roll, pitch, yaw (rad).
-    pub euler_rad: DVec3,
+    /// True attitude, rotating body vectors into the world frame (roll,
+    /// pitch, yaw via [`crate::model::dynamics::euler_zyx_rad`]).
+    pub world_from_body: DQuat,
     /// Motor speeds (rad/s).
     pub motor_rad_s: [f64; 4],
     /// Energy used so far (J).
@@ -218,7 +218,7 @@ pub fn fly_reference(
     let start = reference.sample(0.0, &mut cursor).pos_world_m;
     let hover = params.hover_speed_rad_s(quad.mass_properties().mass_kg);
     let mut state = VehicleState::at_rest(start, hover);
-    let mut sensors = Sensors::new(cfg.noise, ChaCha8Rng::seed_from_u64(cfg.seed));
+    let mut sensors = Sensors::new(cfg.noise, SensorRng::seed_from_u64(cfg.seed));
     let mut fc = FlightController::new(params.clone(), cfg.gains.clone(), &sensors, &state);
 
     let steps = (reference.duration_s() / cfg.dt_s).ceil() as u64;
@@ -278,7 +278,7 @@ pub fn fly_reference(
                 pos_m: state.pos_world_m,
                 ref_m,
                 mass_kg: quad.mass_properties().mass_kg,
-                euler_rad: state.euler_rad(),
+                world_from_body: state.world_from_body,
                 motor_rad_s: state.motor_rad_s,
                 energy_j: r.energy_j,
             });
