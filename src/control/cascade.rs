@@ -21,7 +21,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::kalman::{FilterTuning, RotationFilter, TranslationFilter, wrap_angle};
-use super::mixer::{MixOutput, mix};
+use super::mixer::{MixOutput, Mixer};
 use super::pid::{Pid, PidGains};
 use super::sensors::Sensors;
 use crate::model::dynamics::quat_from_euler_zyx;
@@ -95,7 +95,7 @@ impl Default for ControllerGains {
 #[derive(Clone, Debug)]
 pub struct FlightController {
     gains: ControllerGains,
-    params: VehicleParams,
+    mixer: Mixer,
     nominal: MassProperties,
     inv_nominal_inertia: DVec3,
     tuning: FilterTuning,
@@ -145,7 +145,7 @@ impl FlightController {
             ang_accel_cmd: DVec3::ZERO,
             att_countdown: 0,
             pos_countdown: 0,
-            params,
+            mixer: Mixer::new(&params),
         }
     }
 
@@ -220,7 +220,7 @@ impl FlightController {
             thrust_n: self.thrust_cmd_n,
             torque_body_nm: j * alpha + rates.cross(j * rates),
         };
-        let out = mix(&self.params, &demand);
+        let out = self.mixer.mix(&demand);
         // The filter's input is what the motors were actually asked for.
         self.ang_accel_cmd = out.achieved.torque_body_nm * self.inv_nominal_inertia;
         out

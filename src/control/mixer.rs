@@ -21,91 +21,121 @@ pub struct MixOutput {
     pub achieved: Wrench,
 }
 
-/// Converts a demanded thrust and body torque into four motor speeds.
-pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
-    let kt = p.rotor.thrust_coeff_n_s2;
-    let kd = p.rotor.drag_torque_coeff_nm_s2;
-    let l = p.mass.arm_length_m;
-    let w2_max = p.rotor.max_speed_rad_s.powi(2);
-    let tau: DVec3 = demand.torque_body_nm;
-
-    // Inverse of rotors::wrench_from_speeds, split into roll/pitch, yaw and collective parts (w^2 units).
-    let inv_2lkt = (2.0 * l * kt).recip();
-    let inv_4kd = (4.0 * kd).recip();
-    let rp = [-tau.y * inv_2lkt, tau.x * inv_2lkt, tau.y * inv_2lkt, -tau.x * inv_2lkt];
-    let yaw_share = tau.z * inv_4kd;
-    let yaw = [yaw_share, -yaw_share, yaw_share, -yaw_share];
-    let collective = demand.thrust_n.max(0.0) / (4.0 * kt);
-    let mut saturated = demand.thrust_n < 0.0;
-
-    // The common case, every motor in range as demanded: the wrench is met
-    // exactly and the priorities below have nothing to give up (they would
-    // produce these same squared speeds, summed in the same order).
-    let direct: [f64; 4] = std::array::from_fn(|i| collective + (rp[i] + yaw[i]));
-    if !saturated && direct.iter().all(|w2| (0.0..=w2_max).contains(w2)) {
-        return output(p, direct, false);
-    }
-
-    // Plain comparisons: f64::min/max also order NaNs, which costs more than the
-    // rest of this 1 kHz function, and a NaN demand is NaN output either way.
-    let range = |d: &[f64; 4]| {
-        let (mut lo, mut hi) = (d[0], d[0]);
-        for &v in &d[1..] {
-            if v < lo {
-                lo = v;
-            }
-            if v > hi {
-                hi = v;
-            }
-        }
-        (lo, hi)
-    };
-
-    // Roll/pitch alone wider than the motor range: scale them down, drop yaw.
-    let (lo, hi) = range(&rp);
-    let mut diff = rp;
-    let mut yaw_scale = 1.0;
-    if hi - lo > w2_max {
-        let k = w2_max / (hi - lo);
-        diff = rp.map(|d| d * k);
-        yaw_scale = 0.0;
-        saturated = true;
-    } else {
-        let with_yaw: [f64; 4] = std::array::from_fn(|i| rp[i] + yaw[i]);
-        let (ylo, yhi) = range(&with_yaw);
-        if yhi - ylo > w2_max {
-            // Largest yaw share that fits; the spread is convex in the share, bisect it.
-            let (mut a, mut b) = (0.0, 1.0);
-            for _ in 0..30 {
-                let m = 0.5 * (a + b);
-                let d: [f64; 4] = std::array::from_fn(|i| rp[i] + m * yaw[i]);
-                let (l2, h2) = range(&d);
-                if h2 - l2 > w2_max { b = m } else { a = m }
-            }
-            yaw_scale = a;
-            saturated = true;
-        }
-    }
-    for i in 0..4 {
-        diff[i] += yaw_scale * yaw[i];
-    }
-    // Shift the collective so every motor fits in [0, w_max^2].
-    let (lo, hi) = range(&diff);
-    let c = collective.clamp(-lo, (w2_max - hi).max(-lo));
-    if (c - collective).abs() > 1e-9 * w2_max {
-        saturated = true;
-    }
-    let w2: [f64; 4] = std::array::from_fn(|i| (c + diff[i]).clamp(0.0, w2_max));
-    output(p, w2, saturated)
+/// The mixer of one airframe: the inverse of Eq. 6 with its constants (and
+/// reciprocals) computed once, since the rate loop calls it at 1 kHz.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mixer {
+    rotors: RotorCoefficients,
+    /// 1 / (2 l K_T): squared-speed difference per N m of roll/pitch torque.
+    inv_2lkt: f64,
+    /// 1 / (4 K_d): squared-speed share per N m of yaw torque.
+    inv_4kd: f64,
+    /// 4 K_T: collective thrust per squared speed of all four motors.
+    four_kt: f64,
+    /// w_max^2 (rad^2/s^2).
+    w2_max: f64,
 }
 
-/// The commands for squared motor speeds `w2` (in [0, w_max^2]) and the wrench they produce.
-#[inline(always)]
-fn output(p: &VehicleParams, w2: [f64; 4], saturated: bool) -> MixOutput {
-    MixOutput {
-        motor_rad_s: w2.map(f64::sqrt),
-        saturated,
-        achieved: RotorCoefficients::new(p).wrench_from_squared(&w2),
+/// Converts a demanded thrust and body torque into four motor speeds
+/// (builds the [`Mixer`] for `p`; loops keep one instead).
+pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
+    Mixer::new(p).mix(demand)
+}
+
+impl Mixer {
+    /// The mixer of an airframe.
+    pub fn new(p: &VehicleParams) -> Self {
+        let kt = p.rotor.thrust_coeff_n_s2;
+        let l = p.mass.arm_length_m;
+        Self {
+            rotors: RotorCoefficients::new(p),
+            inv_2lkt: (2.0 * l * kt).recip(),
+            inv_4kd: (4.0 * p.rotor.drag_torque_coeff_nm_s2).recip(),
+            four_kt: 4.0 * kt,
+            w2_max: p.rotor.max_speed_rad_s.powi(2),
+        }
+    }
+
+    /// Converts a demanded thrust and body torque into four motor speeds.
+    pub fn mix(&self, demand: &Wrench) -> MixOutput {
+        let (inv_2lkt, w2_max) = (self.inv_2lkt, self.w2_max);
+        let tau: DVec3 = demand.torque_body_nm;
+        // Roll/pitch, yaw and collective parts, in squared-speed units.
+        let rp = [-tau.y * inv_2lkt, tau.x * inv_2lkt, tau.y * inv_2lkt, -tau.x * inv_2lkt];
+        let yaw_share = tau.z * self.inv_4kd;
+        let yaw = [yaw_share, -yaw_share, yaw_share, -yaw_share];
+        let collective = demand.thrust_n.max(0.0) / self.four_kt;
+        let mut saturated = demand.thrust_n < 0.0;
+
+        // The common case, every motor in range as demanded: the wrench is met
+        // exactly and the priorities below have nothing to give up (they would
+        // produce these same squared speeds, summed in the same order).
+        let direct: [f64; 4] = std::array::from_fn(|i| collective + (rp[i] + yaw[i]));
+        if !saturated && direct.iter().all(|w2| (0.0..=w2_max).contains(w2)) {
+            return self.output(direct, false);
+        }
+
+        // Plain comparisons, cheaper than f64::min/max, which also order NaNs
+        // (a NaN demand is NaN output either way).
+        let range = |d: &[f64; 4]| {
+            let (mut lo, mut hi) = (d[0], d[0]);
+            for &v in &d[1..] {
+                if v < lo {
+                    lo = v;
+                }
+                if v > hi {
+                    hi = v;
+                }
+            }
+            (lo, hi)
+        };
+
+        // Roll/pitch alone wider than the motor range: scale them down, drop yaw.
+        let (lo, hi) = range(&rp);
+        let mut diff = rp;
+        let mut yaw_scale = 1.0;
+        if hi - lo > w2_max {
+            let k = w2_max / (hi - lo);
+            diff = rp.map(|d| d * k);
+            yaw_scale = 0.0;
+            saturated = true;
+        } else {
+            let with_yaw: [f64; 4] = std::array::from_fn(|i| rp[i] + yaw[i]);
+            let (ylo, yhi) = range(&with_yaw);
+            if yhi - ylo > w2_max {
+                // Largest yaw share that fits; the spread is convex in the share, bisect it.
+                let (mut a, mut b) = (0.0, 1.0);
+                for _ in 0..30 {
+                    let m = 0.5 * (a + b);
+                    let d: [f64; 4] = std::array::from_fn(|i| rp[i] + m * yaw[i]);
+                    let (l2, h2) = range(&d);
+                    if h2 - l2 > w2_max { b = m } else { a = m }
+                }
+                yaw_scale = a;
+                saturated = true;
+            }
+        }
+        for i in 0..4 {
+            diff[i] += yaw_scale * yaw[i];
+        }
+        // Shift the collective so every motor fits in [0, w_max^2].
+        let (lo, hi) = range(&diff);
+        let c = collective.clamp(-lo, (w2_max - hi).max(-lo));
+        if (c - collective).abs() > 1e-9 * w2_max {
+            saturated = true;
+        }
+        let w2: [f64; 4] = std::array::from_fn(|i| (c + diff[i]).clamp(0.0, w2_max));
+        self.output(w2, saturated)
+    }
+
+    /// The commands for squared motor speeds `w2` (in [0, w_max^2]) and the wrench they produce.
+    #[inline(always)]
+    fn output(&self, w2: [f64; 4], saturated: bool) -> MixOutput {
+        MixOutput {
+            motor_rad_s: w2.map(f64::sqrt),
+            saturated,
+            achieved: self.rotors.wrench_from_squared(&w2),
+        }
     }
 }
 
