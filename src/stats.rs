@@ -146,9 +146,68 @@ pub fn median(v: &[f64]) -> f64 {
     quantile(v, 0.5)
 }
 
+/// Tukey's box-plot figures of a sample.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxStats {
+    /// Lower quartile.
+    pub q1: f64,
+    /// Median.
+    pub median: f64,
+    /// Upper quartile.
+    pub q3: f64,
+    /// Smallest value no further than 1.5 IQR below the box.
+    pub whisker_lo: f64,
+    /// Largest value no further than 1.5 IQR above the box.
+    pub whisker_hi: f64,
+    /// The values beyond the whiskers, drawn one by one.
+    pub outliers: Vec<f64>,
+}
+
+impl BoxStats {
+    /// Tukey's box of the finite values of `v` (quartiles by [`quantile`]);
+    /// `None` when there are none. Whiskers end at data, not at the fences.
+    pub fn tukey(v: &[f64]) -> Option<Self> {
+        let finite: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+        if finite.is_empty() {
+            return None;
+        }
+        let (q1, median, q3) = (quantile(&finite, 0.25), quantile(&finite, 0.5), quantile(&finite, 0.75));
+        let (fence_lo, fence_hi) = (q1 - 1.5 * (q3 - q1), q3 + 1.5 * (q3 - q1));
+        let inside = || finite.iter().copied().filter(|x| (fence_lo..=fence_hi).contains(x));
+        let mut outliers: Vec<f64> = finite
+            .iter()
+            .copied()
+            .filter(|x| !(fence_lo..=fence_hi).contains(x))
+            .collect();
+        outliers.sort_by(f64::total_cmp);
+        Some(Self {
+            q1,
+            median,
+            q3,
+            // The quartiles lie inside the fences, so neither fold stays infinite.
+            whisker_lo: inside().fold(f64::INFINITY, f64::min).min(q1),
+            whisker_hi: inside().fold(f64::NEG_INFINITY, f64::max).max(q3),
+            outliers,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tukey_whiskers_end_at_data_and_outliers_are_kept() {
+        let v = [10.0, 11.0, 12.0, 13.0, 14.0, 40.0, f64::NAN];
+        let b = BoxStats::tukey(&v).unwrap();
+        assert_eq!((b.q1, b.median, b.q3), (11.25, 12.5, 13.75));
+        // Fences at 7.5 and 17.5: the whiskers stop at the data inside them.
+        assert_eq!((b.whisker_lo, b.whisker_hi), (10.0, 14.0));
+        assert_eq!(b.outliers, vec![40.0]);
+        assert!(BoxStats::tukey(&[f64::NAN]).is_none());
+        let one = BoxStats::tukey(&[3.0]).unwrap();
+        assert_eq!((one.whisker_lo, one.q1, one.q3, one.whisker_hi), (3.0, 3.0, 3.0, 3.0));
+    }
 
     #[test]
     fn exact_p_matches_tables() {

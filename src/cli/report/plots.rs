@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use quadplan::optim::Algorithm;
 use quadplan::scene::palette::algorithm_rgb;
 use quadplan::sim::FlightReport;
-use quadplan::stats::quantile;
+use quadplan::stats::{BoxStats, quantile};
 
 use super::{ReportData, RunResult, group};
 
@@ -67,6 +67,38 @@ fn best_at(history: &[(usize, f64)], evals: usize) -> f64 {
         .map_or(f64::NAN, |h| h.1)
 }
 
+/// Ticks of a log axis over [lo, hi]: 1, 2 and 5 times powers of ten
+/// (labelled, bold grid) and the other integer mantissas (light grid). plotters'
+/// own log ticks put each power of ten in twice (as the last light point of a
+/// decade and the first bold point of the next), so its label is drawn twice.
+fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut bold, mut light) = (Vec::new(), Vec::new());
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return (bold, light);
+    }
+    let mut decade = 10f64.powf(lo.log10().floor());
+    while decade <= hi {
+        for m in 1..10 {
+            let v = decade * f64::from(m);
+            if (lo..=hi).contains(&v) {
+                if matches!(m, 1 | 2 | 5) {
+                    bold.push(v)
+                } else {
+                    light.push(v)
+                }
+            }
+        }
+        decade *= 10.0;
+    }
+    (bold, light)
+}
+
+/// A tick label without trailing zeros: 100, 2000, 0.5, 1.25.
+fn tick_label(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 /// Median and inter-quartile band of best cost per evaluation, per algorithm, on one map.
 pub fn convergence(path: &Path, data: &ReportData, map: &str) -> Result<()> {
     let budget = data.agents * (data.iterations + 1);
@@ -95,18 +127,22 @@ pub fn convergence(path: &Path, data: &ReportData, map: &str) -> Result<()> {
     }
     let lo = (lo * 0.95).max(1e-9);
     let hi = (hi * 1.05).max(lo * 1.01);
+    let (bold, light) = log_ticks(lo, hi);
     save(path, (W, H), |root| {
+        let y_axis = (lo..hi).log_scale().with_key_points(bold).with_light_points(light);
         let mut chart = ChartBuilder::on(root)
             .caption(format!("Convergence on {map} ({} seeds)", data.runs), (FONT, 28))
             .margin(16)
             .x_label_area_size(50)
             .y_label_area_size(80)
-            .build_cartesian_2d(0f64..budget as f64, (lo..hi).log_scale())
+            .build_cartesian_2d(0f64..budget as f64, y_axis)
             .map_err(err)?;
         chart
             .configure_mesh()
             .x_desc("objective evaluations")
             .y_desc("best cost J (log)")
+            .x_label_formatter(&|x| tick_label(*x))
+            .y_label_formatter(&|y| tick_label(*y))
             .label_style((FONT, 18))
             .axis_desc_style((FONT, 20))
             .draw()
@@ -135,9 +171,13 @@ pub fn convergence(path: &Path, data: &ReportData, map: &str) -> Result<()> {
     })
 }
 
-/// Box plots of `value` per algorithm, one panel per map.
+/// Tukey box plots of `value` per algorithm, one panel per map: box from the
+/// lower to the upper quartile, median line, whiskers to the most extreme runs
+/// within 1.5 IQR of the box, and every run beyond them as a circle.
+/// (plotters' `Boxplot` draws its whiskers at the fences themselves, past the
+/// data, and drops the outliers, so the boxes are drawn here.)
 pub fn boxes(path: &Path, data: &ReportData, maps: &[String], what: &str, value: fn(&RunResult) -> f64) -> Result<()> {
-    let names: Vec<&str> = Algorithm::ALL.iter().map(|a| a.name()).collect();
+    const HALF_W: f64 = 0.22;
     save(path, (W, H), |root| {
         let panels = root.split_evenly((1, maps.len().max(1)));
         for (panel, map) in panels.iter().zip(maps) {
@@ -145,49 +185,66 @@ pub fn boxes(path: &Path, data: &ReportData, maps: &[String], what: &str, value:
             let mut stats = Vec::new();
             for a in Algorithm::ALL {
                 let v: Vec<f64> = group(&data.results, map, a.name()).iter().map(|r| value(r)).collect();
-                if v.is_empty() {
-                    continue;
+                if let Some(b) = BoxStats::tukey(&v) {
+                    all.extend(v.iter().copied().filter(|x| x.is_finite()));
+                    stats.push((a, b));
                 }
-                all.extend(v.iter().copied());
-                stats.push((a, Quartiles::new(&v)));
             }
             if all.is_empty() {
                 continue;
             }
-            let lo = all.iter().copied().fold(f64::INFINITY, f64::min) as f32;
-            let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max) as f32;
+            let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let pad = ((hi - lo) * 0.08).max(1e-3);
+            let names: Vec<&str> = stats.iter().map(|(a, _)| a.name()).collect();
+            let x_axis = -0.5..names.len() as f64 - 0.5;
             let mut chart = ChartBuilder::on(panel)
                 .caption(map, (FONT, 24))
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(70)
-                .build_cartesian_2d(names[..].into_segmented(), (lo - pad)..(hi + pad))
+                .build_cartesian_2d(x_axis, (lo - pad)..(hi + pad))
                 .map_err(err)?;
             chart
                 .configure_mesh()
                 .disable_x_mesh()
-                .x_label_formatter(&|v| match v {
-                    SegmentValue::CenterOf(s) | SegmentValue::Exact(s) => s.to_string(),
-                    SegmentValue::Last => String::new(),
+                .x_labels(names.len())
+                .x_label_formatter(&|x| {
+                    // One label per box, at its integer position.
+                    let i = x.round();
+                    let on_box = (x - i).abs() < 1e-6 && i >= 0.0;
+                    names
+                        .get(i as usize)
+                        .filter(|_| on_box)
+                        .map_or(String::new(), |n| n.to_string())
                 })
+                .y_label_formatter(&|y| tick_label(*y))
                 .y_desc(what)
                 .label_style((FONT, 16))
                 .axis_desc_style((FONT, 18))
                 .draw()
                 .map_err(err)?;
-            for (a, q) in &stats {
-                let name = names
-                    .iter()
-                    .find(|n| **n == a.name())
-                    .expect("every algorithm is named");
+            for (i, (a, b)) in stats.iter().enumerate() {
+                let (x, c) = (i as f64, color(*a));
+                let line = |p: Vec<(f64, f64)>, w: u32| PathElement::new(p, c.stroke_width(w));
+                let cap = HALF_W * 0.5;
                 chart
-                    .draw_series(std::iter::once(
-                        Boxplot::new_vertical(SegmentValue::CenterOf(name), q)
-                            .width(28)
-                            .whisker_width(0.6)
-                            .style(color(*a).stroke_width(2)),
-                    ))
+                    .draw_series([
+                        Rectangle::new([(x - HALF_W, b.q1), (x + HALF_W, b.q3)], c.mix(0.15).filled()),
+                        Rectangle::new([(x - HALF_W, b.q1), (x + HALF_W, b.q3)], c.stroke_width(2)),
+                    ])
+                    .map_err(err)?;
+                chart
+                    .draw_series([
+                        line(vec![(x - HALF_W, b.median), (x + HALF_W, b.median)], 3),
+                        line(vec![(x, b.q3), (x, b.whisker_hi)], 2),
+                        line(vec![(x, b.q1), (x, b.whisker_lo)], 2),
+                        line(vec![(x - cap, b.whisker_hi), (x + cap, b.whisker_hi)], 2),
+                        line(vec![(x - cap, b.whisker_lo), (x + cap, b.whisker_lo)], 2),
+                    ])
+                    .map_err(err)?;
+                chart
+                    .draw_series(b.outliers.iter().map(|v| Circle::new((x, *v), 4, c.stroke_width(2))))
                     .map_err(err)?;
             }
         }
@@ -327,4 +384,27 @@ pub fn mass_energy(path: &Path, f: &FlightReport) -> Result<()> {
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_ticks_are_one_two_five_and_unique() {
+        let (bold, light) = log_ticks(70.0, 1300.0);
+        assert_eq!(bold, vec![100.0, 200.0, 500.0, 1000.0]);
+        assert_eq!(light, vec![70.0, 80.0, 90.0, 300.0, 400.0, 600.0, 700.0, 800.0, 900.0]);
+        let (bold, light) = log_ticks(0.5, 0.4);
+        assert!(bold.is_empty() && light.is_empty());
+    }
+
+    #[test]
+    fn tick_labels_drop_trailing_zeros() {
+        assert_eq!(tick_label(1000.0), "1000");
+        assert_eq!(tick_label(2000.0), "2000");
+        assert_eq!(tick_label(0.5), "0.5");
+        assert_eq!(tick_label(1.25), "1.25");
+        assert_eq!(tick_label(0.0), "0");
+    }
 }
