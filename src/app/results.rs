@@ -3,7 +3,7 @@
 //! table with the paper's figures beside ours.
 
 use eframe::egui;
-use egui_plot::{HoverPosition, Legend, Line, Plot, PlotPoints, VLine};
+use egui_plot::{GridInput, GridMark, HoverPosition, Legend, Line, Plot, PlotPoints, VLine, log_grid_spacer};
 
 use super::panel::algo_label;
 use super::{BottomTab, QuadplanApp};
@@ -33,11 +33,26 @@ impl QuadplanApp {
     }
 
     fn convergence_plot(&self, ui: &mut egui::Ui) {
-        Plot::new("convergence")
+        let empty = self.session.results.values().all(|r| r.state.is_none());
+        let settings = &self.session.settings;
+        let budget = (settings.agents * (settings.iterations + 1)) as f64;
+        let mut plot = Plot::new("convergence");
+        if empty {
+            // Before any run: the budget on x and 10..1000 J on y, not egui's unit square.
+            plot = plot.include_x(0.0).include_x(budget).include_y(1.0).include_y(3.0);
+        }
+        let response = plot
             .legend(Legend::default())
             .x_axis_label("evaluations")
             .y_axis_label("best cost J (log)")
-            .y_axis_formatter(|mark, _| format!("{:.3}", 10f64.powf(mark.value)))
+            .y_grid_spacer(cost_grid_marks)
+            .y_axis_formatter(|mark, _| {
+                // Labels on 1, 2 and 5 times powers of ten; the other marks are grid lines only.
+                let j = 10f64.powf(mark.value);
+                let mantissa = j / 10f64.powf(j.log10().floor());
+                let round = [1.0, 2.0, 5.0, 10.0].iter().any(|m| (mantissa - m).abs() < 1e-6);
+                if round { cost_label(j) } else { String::new() }
+            })
             .label_formatter(|hover| match hover {
                 HoverPosition::NearDataPoint {
                     plot_name, position, ..
@@ -60,6 +75,15 @@ impl QuadplanApp {
                     plot.line(Line::new(algo_label(*algo), pts).color(color(*algo)).width(2.0));
                 }
             });
+        if empty {
+            ui.painter().text(
+                response.response.rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "No runs yet: press Plan (each algorithm's best cost is drawn as it runs).",
+                egui::FontId::proportional(14.0),
+                ui.visuals().weak_text_color(),
+            );
+        }
     }
 
     fn tracking_plots(&self, ui: &mut egui::Ui) {
@@ -186,6 +210,49 @@ impl QuadplanApp {
     }
 }
 
+/// Grid marks of the log cost axis (values are log10 J): every integer
+/// mantissa 1..9 of each decade in view, decades drawn strongest, 2 and 5
+/// next. When the view spans too little for three of them (zoomed in), egui's
+/// own log spacer subdivides further.
+fn cost_grid_marks(input: GridInput) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    let mut marks = Vec::new();
+    if lo.is_finite() && hi.is_finite() && hi > lo && hi - lo < 30.0 {
+        for decade in (lo.floor() as i64)..=(hi.ceil() as i64) {
+            for m in 1..10 {
+                let value = decade as f64 + f64::from(m).log10();
+                let step_size = match m {
+                    1 => 1.0,
+                    2 | 5 => 0.3,
+                    _ => 0.1,
+                };
+                if (lo..=hi).contains(&value) {
+                    marks.push(GridMark { value, step_size });
+                }
+            }
+        }
+    }
+    if marks.len() < 3 {
+        return log_grid_spacer(10)(input);
+    }
+    marks
+}
+
+/// A cost tick with at most four significant digits, no exponent and no
+/// trailing zeros: 1234, 85.27, 0.531, 500.
+fn cost_label(j: f64) -> String {
+    if !(j.is_finite() && j > 0.0) {
+        return String::new();
+    }
+    let decimals = (3 - j.log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{j:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 type Series<'a> = &'a dyn Fn(&TelemetryRow) -> Vec<f64>;
 
 /// One point list per component of `series` over the flight.
@@ -200,4 +267,19 @@ fn split_series(f: &FlightReport, series: Series<'_>) -> Vec<Vec<[f64; 2]>> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cost_label;
+
+    #[test]
+    fn cost_labels_keep_four_significant_digits() {
+        assert_eq!(cost_label(1234.5), "1234");
+        assert_eq!(cost_label(85.271), "85.27");
+        assert_eq!(cost_label(0.53104), "0.531");
+        assert_eq!(cost_label(500.0), "500");
+        assert_eq!(cost_label(10.0), "10");
+        assert_eq!(cost_label(f64::NAN), "");
+    }
 }

@@ -30,6 +30,10 @@ pub struct Viewport3d {
     samples: u32,
     targets: Option<Targets>,
     texture_id: Option<egui::TextureId>,
+    /// What the texture holds now: egui repaints on every pointer move over
+    /// the panel, and on a software rasteriser a redraw of an unchanged scene
+    /// costs tens of milliseconds, so an equal frame is not drawn again.
+    drawn: Option<(DrawData, OrbitCamera)>,
 }
 
 impl Viewport3d {
@@ -50,6 +54,7 @@ impl Viewport3d {
             samples,
             targets: None,
             texture_id: None,
+            drawn: None,
         }
     }
 
@@ -58,6 +63,8 @@ impl Viewport3d {
         if self.targets.as_ref().is_some_and(|t| t.size == size) {
             return;
         }
+        // New textures hold nothing yet.
+        self.drawn = None;
         let extent = wgpu::Extent3d {
             width: size[0],
             height: size[1],
@@ -107,6 +114,9 @@ impl Viewport3d {
         let size = [size[0].min(max), size[1].min(max)];
         self.ensure_targets(size);
         let t = self.targets.as_ref()?;
+        if self.drawn.as_ref().is_some_and(|(d, c)| d == draw && c == camera) {
+            return self.texture_id;
+        }
         self.renderer
             .prepare(&rs.device, &rs.queue, draw, camera, size[0], size[1]);
         let mut encoder = rs.device.create_command_encoder(&Default::default());
@@ -116,6 +126,7 @@ impl Viewport3d {
         };
         crate::render::offscreen::draw_into(&mut encoder, &self.renderer, view, resolve, &t.depth);
         rs.queue.submit([encoder.finish()]);
+        self.drawn = Some((draw.clone(), *camera));
         self.texture_id
     }
 }

@@ -129,14 +129,12 @@ impl Quadcopter {
             inv_mass_per_kg: 1.0 / mass.mass_kg,
             inv_inertia: mass.inertia_kg_m2.recip(),
         };
-        let mut quad = Self {
+        Self {
             power: PowerModel::new(&params),
             mass,
             k,
             params,
-        };
-        quad.set_payload(false);
-        quad
+        }
     }
 
     /// The airframe constants.
@@ -166,7 +164,7 @@ impl Quadcopter {
     /// (thrust and drag over mass) in the body frame (m/s^2).
     pub fn specific_force_body_m_s2(&self, s: &VehicleState) -> DVec3 {
         let wrench = self.k.rotors.wrench_from_squared(&s.motor_rad_s.map(|w| w * w));
-        let drag_world = DVec3::from_array(self.params.drag.linear_n_s_per_m) * s.vel_world_m_s;
+        let drag_world = self.k.drag_n_s_per_m * s.vel_world_m_s;
         let drag_body = s.world_from_body.inverse() * drag_world;
         (DVec3::new(0.0, 0.0, wrench.thrust_n) - drag_body) * self.k.inv_mass_per_kg
     }
