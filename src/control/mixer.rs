@@ -36,23 +36,16 @@ pub struct Mixer {
     w2_max: f64,
 }
 
-/// Converts a demanded thrust and body torque into four motor speeds
-/// (builds the [`Mixer`] for `p`; loops keep one instead).
-pub fn mix(p: &VehicleParams, demand: &Wrench) -> MixOutput {
-    Mixer::new(p).mix(demand)
-}
-
 impl Mixer {
-    /// The mixer of an airframe.
+    /// The mixer of an airframe (its reciprocals from Eq. 6's coefficients).
     pub fn new(p: &VehicleParams) -> Self {
-        let kt = p.rotor.thrust_coeff_n_s2;
-        let l = p.mass.arm_length_m;
+        let rotors = RotorCoefficients::new(p);
         Self {
-            rotors: RotorCoefficients::new(p),
-            inv_2lkt: (2.0 * l * kt).recip(),
-            inv_4kd: (4.0 * p.rotor.drag_torque_coeff_nm_s2).recip(),
-            four_kt: 4.0 * kt,
+            inv_2lkt: (2.0 * rotors.arm_thrust_nm_s2).recip(),
+            inv_4kd: (4.0 * rotors.drag_torque_nm_s2).recip(),
+            four_kt: 4.0 * rotors.thrust_n_s2,
             w2_max: p.rotor.max_speed_rad_s.powi(2),
+            rotors,
         }
     }
 
@@ -151,7 +144,7 @@ mod tests {
             thrust_n: 30.0,
             torque_body_nm: DVec3::new(0.3, -0.2, 0.05),
         };
-        let out = mix(&p, &demand);
+        let out = Mixer::new(&p).mix(&demand);
         assert!(!out.saturated);
         let back = wrench_from_speeds(&p, &out.motor_rad_s);
         assert!((back.torque_body_nm - out.achieved.torque_body_nm).length() < 1e-9);
@@ -166,7 +159,7 @@ mod tests {
             thrust_n: 40.0,
             torque_body_nm: DVec3::new(1.0, 0.0, 3.0),
         };
-        let out = mix(&p, &demand);
+        let out = Mixer::new(&p).mix(&demand);
         assert!(out.saturated);
         let back = wrench_from_speeds(&p, &out.motor_rad_s);
         assert!((back.torque_body_nm.x - 1.0).abs() < 1e-6, "{back:?}");

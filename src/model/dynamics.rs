@@ -98,18 +98,15 @@ pub struct Quadcopter {
     k: RateConstants,
 }
 
-/// Constants of [`Quadcopter::rate`], copied out of the parameters (and
-/// reciprocals taken) once, so the 1 kHz step neither divides nor chases
-/// pointers. Products are formed in the order Eq. 6 evaluates them, so the
-/// results are the same, bit for bit, as computing them inline.
+/// What [`Quadcopter::rate`] derives from the parameters and the current mass,
+/// formed once so the 1 kHz step neither divides nor recombines parameters.
+/// Products are formed in the order Eq. 6 evaluates them, so the results are
+/// the same, bit for bit, as computing them inline.
 #[derive(Clone, Copy, Debug)]
 struct RateConstants {
     rotors: RotorCoefficients,
-    rotor_inertia_kg_m2: f64,
     drag_n_s_per_m: DVec3,
-    max_speed_rad_s: f64,
     inv_motor_tau_per_s: f64,
-    inertia_kg_m2: DVec3,
     inv_mass_per_kg: f64,
     inv_inertia: DVec3,
 }
@@ -118,14 +115,10 @@ impl Quadcopter {
     /// A vehicle without payload.
     pub fn new(params: VehicleParams) -> Self {
         let mass = params.mass_properties(false);
-        let r = &params.rotor;
         let k = RateConstants {
             rotors: RotorCoefficients::new(&params),
-            rotor_inertia_kg_m2: r.rotor_inertia_kg_m2,
             drag_n_s_per_m: DVec3::from_array(params.drag.linear_n_s_per_m),
-            max_speed_rad_s: r.max_speed_rad_s,
-            inv_motor_tau_per_s: 1.0 / r.motor_time_constant_s,
-            inertia_kg_m2: mass.inertia_kg_m2,
+            inv_motor_tau_per_s: 1.0 / params.rotor.motor_time_constant_s,
             inv_mass_per_kg: 1.0 / mass.mass_kg,
             inv_inertia: mass.inertia_kg_m2.recip(),
         };
@@ -150,7 +143,6 @@ impl Quadcopter {
     /// Picks up (true) or drops (false) the payload: mass and inertia step (Eq. 5).
     pub fn set_payload(&mut self, held: bool) {
         self.mass = self.params.mass_properties(held);
-        self.k.inertia_kg_m2 = self.mass.inertia_kg_m2;
         self.k.inv_mass_per_kg = 1.0 / self.mass.mass_kg;
         self.k.inv_inertia = self.mass.inertia_kg_m2.recip();
     }
@@ -190,8 +182,12 @@ impl Quadcopter {
         let acc = (thrust_world - drag) * k.inv_mass_per_kg - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
 
         let w = s.rates_body_rad_s;
-        let h_rotors = DVec3::new(0.0, 0.0, -k.rotor_inertia_kg_m2 * net_rotor_speed_rad_s(&s.motor_rad_s));
-        let rates_dot = (torque_body_nm - w.cross(k.inertia_kg_m2 * w + h_rotors)) * k.inv_inertia;
+        let h_rotors = DVec3::new(
+            0.0,
+            0.0,
+            -self.params.rotor.rotor_inertia_kg_m2 * net_rotor_speed_rad_s(&s.motor_rad_s),
+        );
+        let rates_dot = (torque_body_nm - w.cross(self.mass.inertia_kg_m2 * w + h_rotors)) * k.inv_inertia;
         // q_dot = q (0, w / 2): the quaternion product with a zero scalar part
         // written out (glam's general product multiplies by that zero).
         let (hx, hy, hz) = (0.5 * w.x, 0.5 * w.y, 0.5 * w.z);
@@ -215,7 +211,7 @@ impl Quadcopter {
     /// Advances the state by `dt_s` with one classical Runge-Kutta 4 step, the
     /// motor commands held constant over the step (zero-order hold).
     pub fn step_rk4(&self, s: &VehicleState, motor_cmd_rad_s: &[f64; 4], dt_s: f64) -> VehicleState {
-        let w_max = self.k.max_speed_rad_s;
+        let w_max = self.params.rotor.max_speed_rad_s;
         let cmd = motor_cmd_rad_s.map(|w| w.clamp(0.0, w_max));
         let k1 = self.rate(s, &cmd);
         let k2 = self.rate(&advance(s, &k1, 0.5 * dt_s), &cmd);
