@@ -29,5 +29,6 @@ pub mod render;
 pub mod scene;
 pub mod sim;
 pub mod stats;
+pub mod ticks;
 
 pub use error::{Error, Result};

@@ -9,6 +9,7 @@ use super::panel::algo_label;
 use super::{BottomTab, QuadplanApp};
 use crate::optim::Algorithm;
 use crate::sim::{FlightReport, TelemetryRow};
+use crate::ticks::{is_labelled_log_value, log_ticks, significant};
 
 fn color(a: Algorithm) -> egui::Color32 {
     let [r, g, b] = crate::scene::palette::algorithm_rgb(a);
@@ -49,9 +50,11 @@ impl QuadplanApp {
             .y_axis_formatter(|mark, _| {
                 // Labels on 1, 2 and 5 times powers of ten; the other marks are grid lines only.
                 let j = 10f64.powf(mark.value);
-                let mantissa = j / 10f64.powf(j.log10().floor());
-                let round = [1.0, 2.0, 5.0, 10.0].iter().any(|m| (mantissa - m).abs() < 1e-6);
-                if round { cost_label(j) } else { String::new() }
+                if is_labelled_log_value(j) {
+                    significant(j, 4)
+                } else {
+                    String::new()
+                }
             })
             .label_formatter(|hover| match hover {
                 HoverPosition::NearDataPoint {
@@ -210,47 +213,30 @@ impl QuadplanApp {
     }
 }
 
-/// Grid marks of the log cost axis (values are log10 J): every integer
-/// mantissa 1..9 of each decade in view, decades drawn strongest, 2 and 5
-/// next. When the view spans too little for three of them (zoomed in), egui's
-/// own log spacer subdivides further.
+/// Grid marks of the log cost axis (values are log10 J): the ticks of
+/// [`log_ticks`] in view, decades drawn strongest, 2 and 5 next. When the view
+/// spans too little for three of them (zoomed in), egui's own log spacer
+/// subdivides further.
 fn cost_grid_marks(input: GridInput) -> Vec<GridMark> {
     let (lo, hi) = input.bounds;
     let mut marks = Vec::new();
     if lo.is_finite() && hi.is_finite() && hi > lo && hi - lo < 30.0 {
-        for decade in (lo.floor() as i64)..=(hi.ceil() as i64) {
-            for m in 1..10 {
-                let value = decade as f64 + f64::from(m).log10();
-                let step_size = match m {
+        marks = log_ticks(10f64.powf(lo), 10f64.powf(hi))
+            .into_iter()
+            .map(|t| GridMark {
+                value: t.value.log10(),
+                step_size: match t.mantissa {
                     1 => 1.0,
                     2 | 5 => 0.3,
                     _ => 0.1,
-                };
-                if (lo..=hi).contains(&value) {
-                    marks.push(GridMark { value, step_size });
-                }
-            }
-        }
+                },
+            })
+            .collect();
     }
     if marks.len() < 3 {
         return log_grid_spacer(10)(input);
     }
     marks
-}
-
-/// A cost tick with at most four significant digits, no exponent and no
-/// trailing zeros: 1234, 85.27, 0.531, 500.
-fn cost_label(j: f64) -> String {
-    if !(j.is_finite() && j > 0.0) {
-        return String::new();
-    }
-    let decimals = (3 - j.log10().floor() as i32).clamp(0, 6) as usize;
-    let s = format!("{j:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
 }
 
 type Series<'a> = &'a dyn Fn(&TelemetryRow) -> Vec<f64>;
@@ -267,19 +253,4 @@ fn split_series(f: &FlightReport, series: Series<'_>) -> Vec<Vec<[f64; 2]>> {
         }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::cost_label;
-
-    #[test]
-    fn cost_labels_keep_four_significant_digits() {
-        assert_eq!(cost_label(1234.5), "1234");
-        assert_eq!(cost_label(85.271), "85.27");
-        assert_eq!(cost_label(0.53104), "0.531");
-        assert_eq!(cost_label(500.0), "500");
-        assert_eq!(cost_label(10.0), "10");
-        assert_eq!(cost_label(f64::NAN), "");
-    }
 }

@@ -12,6 +12,7 @@ use quadplan::optim::Algorithm;
 use quadplan::scene::palette::algorithm_rgb;
 use quadplan::sim::FlightReport;
 use quadplan::stats::{BoxStats, quantile};
+use quadplan::ticks::{log_ticks, plain_number};
 
 use super::{ReportData, RunResult, group};
 
@@ -67,36 +68,9 @@ fn best_at(history: &[(usize, f64)], evals: usize) -> f64 {
         .map_or(f64::NAN, |h| h.1)
 }
 
-/// Ticks of a log axis over [lo, hi]: 1, 2 and 5 times powers of ten
-/// (labelled, bold grid) and the other integer mantissas (light grid). plotters'
-/// own log ticks put each power of ten in twice (as the last light point of a
-/// decade and the first bold point of the next), so its label is drawn twice.
-fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
-    let (mut bold, mut light) = (Vec::new(), Vec::new());
-    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
-        return (bold, light);
-    }
-    let mut decade = 10f64.powf(lo.log10().floor());
-    while decade <= hi {
-        for m in 1..10 {
-            let v = decade * f64::from(m);
-            if (lo..=hi).contains(&v) {
-                if matches!(m, 1 | 2 | 5) {
-                    bold.push(v)
-                } else {
-                    light.push(v)
-                }
-            }
-        }
-        decade *= 10.0;
-    }
-    (bold, light)
-}
-
-/// A tick label without trailing zeros: 100, 2000, 0.5, 1.25.
+/// A tick label of the report's charts: up to three decimals, no trailing zeros.
 fn tick_label(v: f64) -> String {
-    let s = format!("{v:.3}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    plain_number(v, 3)
 }
 
 /// Median and inter-quartile band of best cost per evaluation, per algorithm, on one map.
@@ -127,7 +101,9 @@ pub fn convergence(path: &Path, data: &ReportData, map: &str) -> Result<()> {
     }
     let lo = (lo * 0.95).max(1e-9);
     let hi = (hi * 1.05).max(lo * 1.01);
-    let (bold, light) = log_ticks(lo, hi);
+    let ticks = log_ticks(lo, hi);
+    let bold: Vec<f64> = ticks.iter().filter(|t| t.labelled()).map(|t| t.value).collect();
+    let light: Vec<f64> = ticks.iter().filter(|t| !t.labelled()).map(|t| t.value).collect();
     save(path, (W, H), |root| {
         let y_axis = (lo..hi).log_scale().with_key_points(bold).with_light_points(light);
         let mut chart = ChartBuilder::on(root)
@@ -384,27 +360,4 @@ pub fn mass_energy(path: &Path, f: &FlightReport) -> Result<()> {
         }
         Ok(())
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn log_ticks_are_one_two_five_and_unique() {
-        let (bold, light) = log_ticks(70.0, 1300.0);
-        assert_eq!(bold, vec![100.0, 200.0, 500.0, 1000.0]);
-        assert_eq!(light, vec![70.0, 80.0, 90.0, 300.0, 400.0, 600.0, 700.0, 800.0, 900.0]);
-        let (bold, light) = log_ticks(0.5, 0.4);
-        assert!(bold.is_empty() && light.is_empty());
-    }
-
-    #[test]
-    fn tick_labels_drop_trailing_zeros() {
-        assert_eq!(tick_label(1000.0), "1000");
-        assert_eq!(tick_label(2000.0), "2000");
-        assert_eq!(tick_label(0.5), "0.5");
-        assert_eq!(tick_label(1.25), "1.25");
-        assert_eq!(tick_label(0.0), "0");
-    }
 }
