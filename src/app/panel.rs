@@ -243,13 +243,14 @@ impl QuadplanApp {
         egui::ComboBox::from_label("optimiser")
             .selected_text(match s.algo {
                 AlgoChoice::One(a) => algo_label(a),
-                AlgoChoice::All => "All four",
+                AlgoChoice::All => "All five",
             })
             .show_ui(ui, |ui| {
-                for a in Algorithm::ALL {
+                let recommended_first = std::iter::once(Algorithm::RECOMMENDED).chain(Algorithm::PAPER);
+                for a in recommended_first {
                     ui.selectable_value(&mut s.algo, AlgoChoice::One(a), algo_label(a));
                 }
-                ui.selectable_value(&mut s.algo, AlgoChoice::All, "All four");
+                ui.selectable_value(&mut s.algo, AlgoChoice::All, "All five");
             });
         ui.add(egui::Slider::new(&mut s.agents, 2..=200).text("agents"));
         ui.add(
@@ -388,5 +389,6 @@ pub fn algo_label(a: Algorithm) -> &'static str {
         Algorithm::Gwo => "GWO",
         Algorithm::Hho => "HHO",
         Algorithm::HhoGwo => "HHO-GWO (hybrid)",
+        Algorithm::Cmaes => "CMA-ES (recommended)",
     }
 }

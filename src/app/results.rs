@@ -8,6 +8,7 @@ use egui_plot::{GridInput, GridMark, HoverPosition, Legend, Line, Plot, PlotPoin
 use super::panel::algo_label;
 use super::{BottomTab, QuadplanApp};
 use crate::optim::Algorithm;
+use crate::planning::ObjectiveWeights;
 use crate::sim::{FlightReport, TelemetryRow};
 use crate::ticks::{is_labelled_log_value, log_ticks, significant};
 
@@ -148,6 +149,10 @@ impl QuadplanApp {
             return;
         }
         let paper_note = "ours (paper)";
+        let known = self
+            .session
+            .map
+            .best_known_m(self.session.vehicle.uav_radius_m(), ObjectiveWeights::default().safety_margin_m);
         egui::Grid::new("metrics")
             .striped(true)
             .spacing([14.0, 4.0])
@@ -155,6 +160,7 @@ impl QuadplanApp {
                 for h in [
                     "algorithm",
                     "length (m)",
+                    "vs best known",
                     "min clearance (m)",
                     "collision-free",
                     "evaluations",
@@ -180,6 +186,10 @@ impl QuadplanApp {
                     let s = r.summary.as_ref();
                     let fl: Option<&FlightReport> = r.flight.as_ref();
                     ui.label(pair(s.map(|s| s.length_m), paper.map(|p| p.path_length_m), 2));
+                    ui.label(match (s, known) {
+                        (Some(s), Some(k)) => format!("{:+.2} %", (s.length_m / k - 1.0) * 100.0),
+                        _ => "-".into(),
+                    });
                     ui.label(pair(s.map(|s| s.min_clearance_m), None, 3));
                     ui.label(match s {
                         Some(s) if s.collision_free => "yes",
@@ -204,9 +214,14 @@ impl QuadplanApp {
                     ui.end_row();
                 }
             });
+        let known_note = match known {
+            Some(k) => format!("best-known path {k:.2} m (stored in the map; an edit drops it)"),
+            None => "no best-known path for this map".into(),
+        };
         ui.label(
             egui::RichText::new(format!(
-                "Cells read {paper_note}. The paper's \"RMSE\" is Eq. 52 as printed, a mean error; its waypoints cut into obstacles (NOTES.md)."
+                "Cells read {paper_note}; {known_note}. The paper's \"RMSE\" is Eq. 52 as printed, a mean error; \
+                 its published waypoints cut into its own obstacles (see docs/paper-notes.md)."
             ))
             .small(),
         );

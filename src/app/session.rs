@@ -18,7 +18,7 @@ use crate::sim::{FlightConfig, FlightReport, ReferenceParams};
 pub enum AlgoChoice {
     /// A single optimiser.
     One(Algorithm),
-    /// PSO, GWO, HHO and the hybrid, run together on the same seed.
+    /// All five (the recommended planner and the paper's four), run together on the same seed.
     All,
 }
 
@@ -54,7 +54,7 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Self {
-            algo: AlgoChoice::One(Algorithm::HhoGwo),
+            algo: AlgoChoice::One(Algorithm::RECOMMENDED),
             agents: 30,
             iterations: 500,
             seed: 1,
@@ -117,7 +117,7 @@ impl Session {
             history: EditHistory::default(),
             settings: Settings::default(),
             results: BTreeMap::new(),
-            shown: Algorithm::HhoGwo,
+            shown: Algorithm::RECOMMENDED,
             status: "Press Plan to run the optimiser.".into(),
             planned: None,
             plan_jobs: Vec::new(),
@@ -268,6 +268,8 @@ impl Session {
         if before == self.map {
             return;
         }
+        // The stored best-known path belongs to the map as it was.
+        self.map.best_known = None;
         self.history.record(before);
         self.after_change();
     }

@@ -6,9 +6,11 @@ use anyhow::Result;
 
 use quadplan::control::SensorNoise;
 use quadplan::model::VehicleParams;
-use quadplan::optim::{Algorithm, Objective, OptimizerConfig};
-use quadplan::planning::Map;
-use quadplan::planning::{PlanningProblem, plan};
+use quadplan::optim::{Algorithm, OptimizerConfig};
+use anyhow::Context;
+use glam::DVec3;
+use quadplan::planning::map::BestKnown;
+use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanSummary, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
 use rayon::prelude::*;
 
@@ -24,6 +26,16 @@ pub struct BenchArgs {
     /// Seeds per map and algorithm for `quality`.
     #[arg(long, default_value_t = 100)]
     pub seeds: u64,
+    /// Algorithms for `quality` (default: all five) and `plan` (default: cma-es and hho-gwo).
+    #[arg(long, num_args = 1.., value_parser = super::plan::parse_algorithm)]
+    pub algos: Vec<Algorithm>,
+    /// `quality` only: also run every map moved as a whole by DX,DY,DZ metres
+    /// and print both medians (a translation-invariant method gives the same).
+    #[arg(long, allow_hyphen_values = true)]
+    pub translate: Option<String>,
+    /// Starts for `best-known`.
+    #[arg(long, default_value_t = 200)]
+    pub starts: u64,
 }
 
 /// Available benchmarks.
@@ -31,11 +43,14 @@ pub struct BenchArgs {
 pub enum BenchKind {
     /// The paper's map-1 hybrid mission at 1 kHz with control, sensors and filters.
     Flight,
-    /// One plan of map 1 (hybrid, 30 x 500) on one thread.
+    /// One plan of map 1 (30 x 500 budget) on one thread, per algorithm.
     Plan,
-    /// Planning quality: each algorithm's median length over --seeds seeds
-    /// against the best-known path of each map (long runs + local polish).
+    /// Planning quality: each algorithm's median and worst length over
+    /// --seeds seeds against the best-known path stored in each map.
     Quality,
+    /// Recompute the best-known path of each built-in map (--starts long runs
+    /// + local polish) and print the `[best_known]` tables for the map files.
+    BestKnown,
     /// A 1280x720 off-screen frame of the full scene: render and readback times.
     #[cfg(feature = "render")]
     Render,
@@ -58,11 +73,12 @@ pub fn summarize_ms(mut samples: Vec<f64>) -> (f64, f64, f64) {
 
 /// Runs `bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
-    anyhow::ensure!(args.runs >= 1, "--runs must be at least 1");
+    anyhow::ensure!((1..=100_000).contains(&args.runs), "--runs must be 1..=100000, got {}", args.runs);
     match args.kind {
         BenchKind::Flight => bench_flight(args.runs),
-        BenchKind::Plan => bench_plan(args.runs),
-        BenchKind::Quality => bench_quality(args.seeds),
+        BenchKind::Plan => bench_plan(args.runs, &args.algos),
+        BenchKind::Quality => bench_quality(args.seeds, &args.algos, args.translate.as_deref()),
+        BenchKind::BestKnown => bench_best_known(args.starts),
         #[cfg(feature = "render")]
         BenchKind::Render => bench_render(args.runs),
     }
@@ -104,13 +120,21 @@ fn bench_flight(runs: usize) -> Result<()> {
     Ok(())
 }
 
-fn bench_plan(runs: usize) -> Result<()> {
+fn bench_plan(runs: usize, algos: &[Algorithm]) -> Result<()> {
+    let default = [Algorithm::RECOMMENDED, Algorithm::HhoGwo];
+    for &algo in if algos.is_empty() { &default[..] } else { algos } {
+        bench_plan_one(runs, algo)?;
+    }
+    Ok(())
+}
+
+fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
     let vehicle = VehicleParams::default();
     let problem = super::plan::problem_for(Map::builtin(1, vehicle.uav_radius_m())?, &vehicle)?;
     let mut times = Vec::with_capacity(runs);
     let mut evals = 0;
     for seed in 0..=runs as u64 {
-        let mut config = OptimizerConfig::new(Algorithm::HhoGwo).seed(seed);
+        let mut config = OptimizerConfig::new(algo).seed(seed);
         config.parallel = false;
         let t0 = Instant::now();
         let out = plan(&problem, config, None)?;
@@ -121,7 +145,7 @@ fn bench_plan(runs: usize) -> Result<()> {
         }
     }
     let (median, min, max) = summarize_ms(times);
-    println!("plan: map 1, hho-gwo, 30 agents x 500 iterations = {evals} evaluations, one thread");
+    println!("plan: map 1, {algo}, budget 30 agents x (500 + 1) = {evals} evaluations, one thread");
     println!(
         "  runs {runs}: median {median:.1} ms (min {min:.1}, max {max:.1}), {:.2} us per evaluation",
         median * 1e3 / evals as f64
@@ -129,113 +153,163 @@ fn bench_plan(runs: usize) -> Result<()> {
     Ok(())
 }
 
-/// Compass search from `x`: tries +-step on every coordinate, keeps any
-/// improvement, halves the step when none helps, stops below `min_step`.
-fn polish(problem: &PlanningProblem, mut x: Vec<f64>, mut step: f64, min_step: f64) -> Vec<f64> {
-    let space = problem.space();
-    let mut f = problem.evaluate(&x);
-    while step > min_step {
-        let mut improved = false;
-        for j in 0..x.len() {
-            for dir in [1.0, -1.0] {
-                let mut y = x.clone();
-                y[j] += dir * step;
-                space.clamp(&mut y);
-                let fy = problem.evaluate(&y);
-                if fy < f {
-                    (x, f, improved) = (y, fy, true);
-                }
-            }
-        }
-        if !improved {
-            step *= 0.5;
-        }
-    }
-    x
+/// A local CMA-ES run from `x`: small steps, one population size, ten times
+/// the planning budget (compass search stalls on the penalty's ridges).
+fn polish(problem: &PlanningProblem, x: &[f64], seed: u64) -> Result<PlanOutcome> {
+    let mut config = OptimizerConfig::new(Algorithm::Cmaes).agents(2).iterations(75_000).seed(seed);
+    config.parallel = false;
+    config.cmaes.sigma0_fraction = 0.03;
+    config.cmaes.lambda_growth = 1.0;
+    config.cmaes.tol_fun_rel = 1e-12;
+    config.cmaes.tol_x = 1e-10;
+    Ok(plan(problem, config, Some(&[x.to_vec(), x.to_vec()]))?)
 }
 
-/// Length of the plan at `x` after compass polish, if it is collision-free.
-fn polished_length(problem: &PlanningProblem, x: Vec<f64>) -> f64 {
-    let s = problem.summarize(&polish(problem, x, 0.5, 1e-5));
-    if s.collision_free { s.length_m } else { f64::INFINITY }
-}
-
-/// Long runs of every algorithm from several seeds, each polished by compass
-/// search: the shortest collision-free length they reach.
-fn long_runs_best(problem: &PlanningProblem) -> Result<f64> {
-    let candidates: Vec<(Algorithm, u64)> = Algorithm::ALL
-        .iter()
-        .flat_map(|&a| (1000..1004).map(move |s| (a, s)))
-        .collect();
-    let lengths = candidates
-        .par_iter()
-        .map(|&(algo, seed)| -> Result<f64> {
-            let mut config = OptimizerConfig::new(algo).agents(60).iterations(2000).seed(seed);
+/// The best-known plan of `problem`: `starts` runs of the recommended
+/// planner at ten times the budget, the 8 lowest-cost ones polished, the
+/// shortest collision-free result kept.
+fn best_known(problem: &PlanningProblem, starts: u64) -> Result<(BestKnown, PlanSummary)> {
+    let runs = (1..=starts)
+        .into_par_iter()
+        .map(|seed| -> Result<PlanOutcome> {
+            let mut config = OptimizerConfig::new(Algorithm::RECOMMENDED).iterations(5009).seed(seed);
             config.parallel = false;
-            let out = plan(problem, config, None)?;
-            Ok(polished_length(problem, out.state.best_position))
+            Ok(plan(problem, config, None)?)
         })
-        .collect::<Result<Vec<f64>>>()?;
-    Ok(lengths.into_iter().fold(f64::INFINITY, f64::min))
+        .collect::<Result<Vec<_>>>()?;
+    let mut order: Vec<&PlanOutcome> = runs.iter().filter(|r| r.summary.collision_free).collect();
+    order.sort_by(|a, b| a.state.best_fitness.total_cmp(&b.state.best_fitness));
+    let polished = order
+        .par_iter()
+        .take(8)
+        .enumerate()
+        .map(|(k, r)| polish(problem, &r.state.best_position, k as u64 + 1))
+        .collect::<Result<Vec<_>>>()?;
+    let best = polished
+        .iter()
+        .chain(order.iter().copied())
+        .filter(|r| r.summary.collision_free)
+        .min_by(|a, b| a.summary.length_m.total_cmp(&b.summary.length_m))
+        .context("no collision-free plan among the starts")?;
+    let s = best.summary.clone();
+    Ok((
+        BestKnown {
+            length_m: s.length_m,
+            cost: s.terms.cost,
+            min_clearance_m: s.min_clearance_m,
+            safety_margin_m: ObjectiveWeights::default().safety_margin_m,
+            uav_radius_m: problem.uav_radius_m(),
+            method: format!(
+                "quadplan bench best-known --starts {starts}: {starts} runs of cma-es (seeds 1-{starts}, 30 agents x \
+                 5009 iterations, ten times the planning budget), the 8 lowest-cost ones polished by a local CMA-ES \
+                 (sigma 3 % of the range, 150 000 evaluations); the shortest collision-free plan"
+            ),
+            waypoints_m: s.waypoints_m.to_vec(),
+        },
+        s,
+    ))
 }
 
-/// One benchmark run: planned length, collision-free, best decision vector.
-type QualityRun = (f64, bool, Vec<f64>);
-
-fn bench_quality(seeds: u64) -> Result<()> {
-    anyhow::ensure!(seeds >= 1, "--seeds must be at least 1");
+fn bench_best_known(starts: u64) -> Result<()> {
+    anyhow::ensure!((1..=10_000).contains(&starts), "--starts must be 1..=10000, got {starts}");
     let vehicle = VehicleParams::default();
-    println!(
-        "quality: median planned length over seeds 1..={seeds} (30 agents x 500 iterations) vs the best-known \
-         collision-free path: the shortest of 16 long runs (60 x 2000) and of the 8 best benchmark runs, \
-         each polished by compass search; same objective and 0.2 m margin"
-    );
-    println!(
-        "{:<6} {:<8} {:>10} {:>10} {:>9} {:>8} {:>8}",
-        "map", "algo", "median m", "best m", "vs known", "free", "known m"
-    );
     for n in 1..=3 {
         let problem = super::plan::problem_for(Map::builtin(n, vehicle.uav_radius_m())?, &vehicle)?;
-        let mut runs: Vec<(Algorithm, Vec<QualityRun>)> = Vec::new();
-        for algo in Algorithm::ALL {
-            let r = (1..=seeds)
-                .into_par_iter()
-                .map(|seed| -> Result<QualityRun> {
-                    let mut config = OptimizerConfig::new(algo).seed(seed);
-                    config.parallel = false;
-                    let out = plan(&problem, config, None)?;
-                    Ok((
-                        out.summary.length_m,
-                        out.summary.collision_free,
-                        out.state.best_position,
-                    ))
-                })
-                .collect::<Result<Vec<_>>>()?;
-            runs.push((algo, r));
-        }
         let t0 = Instant::now();
-        let mut best_runs: Vec<&QualityRun> = runs.iter().flat_map(|(_, r)| r).filter(|r| r.1).collect();
-        best_runs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let from_runs = best_runs
-            .par_iter()
-            .take(8)
-            .map(|r| polished_length(&problem, r.2.clone()).min(r.0))
-            .reduce(|| f64::INFINITY, f64::min);
-        let known = long_runs_best(&problem)?.min(from_runs);
-        let known_s = t0.elapsed().as_secs_f64();
-        for (algo, r) in &runs {
-            let lengths: Vec<f64> = r.iter().map(|r| r.0).collect();
-            let free = r.iter().filter(|r| r.1).count();
-            let median = super::reproduce::median(&lengths);
-            let best = lengths.iter().cloned().fold(f64::INFINITY, f64::min);
-            println!(
-                "map{n:<3} {:<8} {median:>10.3} {best:>10.3} {:>8.2}% {:>4}/{seeds} {known:>8.3}",
-                algo.name(),
-                (median / known - 1.0) * 100.0,
-                free
-            );
+        let (b, _) = best_known(&problem, starts)?;
+        println!("# maps/map{n}.toml ({:.1} s)", t0.elapsed().as_secs_f64());
+        let table = toml::to_string(&BestKnownTable { best_known: b })?;
+        println!("{table}");
+    }
+    Ok(())
+}
+
+#[derive(serde::Serialize)]
+struct BestKnownTable {
+    best_known: BestKnown,
+}
+
+/// Median planned length over `seeds` seeds, and how many were collision-free.
+fn quality_runs(problem: &PlanningProblem, algo: Algorithm, seeds: u64) -> Result<(f64, f64, usize)> {
+    let runs = (1..=seeds)
+        .into_par_iter()
+        .map(|seed| -> Result<(f64, bool)> {
+            let mut config = OptimizerConfig::new(algo).seed(seed);
+            config.parallel = false;
+            let out = plan(problem, config, None)?;
+            Ok((out.summary.length_m, out.summary.collision_free))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let lengths: Vec<f64> = runs.iter().map(|r| r.0).collect();
+    let worst = lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Ok((quadplan::stats::median(&lengths), worst, runs.iter().filter(|r| r.1).count()))
+}
+
+/// Parses `DX,DY,DZ` (m).
+fn parse_offset(s: &str) -> Result<DVec3> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .with_context(|| format!("--translate {s:?}: need three numbers DX,DY,DZ"))?;
+    anyhow::ensure!(
+        v.len() == 3 && v.iter().all(|x| x.is_finite() && x.abs() <= 1e6),
+        "--translate {s:?}: need three finite numbers DX,DY,DZ within 1e6 m"
+    );
+    Ok(DVec3::new(v[0], v[1], v[2]))
+}
+
+fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -> Result<()> {
+    anyhow::ensure!((1..=10_000).contains(&seeds), "--seeds must be 1..=10000, got {seeds}");
+    let algos = if algos.is_empty() { &Algorithm::ALL[..] } else { algos };
+    let offset = translate.map(parse_offset).transpose()?;
+    let vehicle = VehicleParams::default();
+    println!(
+        "quality: median and worst planned length over seeds 1..={seeds} (30 agents x 500 iterations, 15 030 \
+         evaluations each) against the best-known path stored in each map; same objective and 0.2 m margin"
+    );
+    if let Some(d) = offset {
+        println!("translated: every map moved as a whole by ({}, {}, {}) m", d.x, d.y, d.z);
+        println!(
+            "{:<6} {:<8} {:>11} {:>9} {:>13} {:>9} {:>9}",
+            "map", "algo", "median m", "vs known", "moved med m", "vs known", "free"
+        );
+    } else {
+        println!(
+            "{:<6} {:<8} {:>10} {:>9} {:>10} {:>9} {:>9} {:>8}",
+            "map", "algo", "median m", "vs known", "worst m", "vs known", "free", "known m"
+        );
+    }
+    for n in 1..=3 {
+        let map = Map::builtin(n, vehicle.uav_radius_m())?;
+        let known = map
+            .best_known_m(vehicle.uav_radius_m(), ObjectiveWeights::default().safety_margin_m)
+            .with_context(|| format!("map {n} has no best-known plan for this airframe and margin"))?;
+        let gap = |len: f64| (len / known - 1.0) * 100.0;
+        let problem = super::plan::problem_for(map.clone(), &vehicle)?;
+        let moved = offset
+            .map(|d| super::plan::problem_for(map.translated(d), &vehicle))
+            .transpose()?;
+        for &algo in algos {
+            let (median, worst, free) = quality_runs(&problem, algo, seeds)?;
+            if let Some(moved) = &moved {
+                let (m2, _, free2) = quality_runs(moved, algo, seeds)?;
+                println!(
+                    "map{n:<3} {:<8} {median:>11.3} {:>8.2}% {m2:>13.3} {:>8.2}% {:>4}/{seeds}",
+                    algo.name(),
+                    gap(median),
+                    gap(m2),
+                    free.min(free2)
+                );
+            } else {
+                println!(
+                    "map{n:<3} {:<8} {median:>10.3} {:>8.2}% {worst:>10.3} {:>8.2}% {free:>4}/{seeds} {known:>8.3}",
+                    algo.name(),
+                    gap(median),
+                    gap(worst)
+                );
+            }
         }
-        println!("  (best-known search took {known_s:.1} s)");
     }
     Ok(())
 }

@@ -19,8 +19,9 @@ pub struct FlyArgs {
     /// JSON file with 9 [x, y, z] waypoints; default: the paper's hybrid waypoints stored in the map.
     #[arg(long, conflicts_with = "algo")]
     pub waypoints: Option<PathBuf>,
-    /// Plan first with this optimiser (pso, gwo, hho, hho-gwo), then fly the plan.
-    #[arg(long, value_parser = super::plan::parse_algorithm)]
+    /// Plan first, then fly the plan: `--algo` alone plans with the
+    /// recommended cma-es; or name one of the paper's pso, gwo, hho, hho-gwo.
+    #[arg(long, value_parser = super::plan::parse_algorithm, num_args = 0..=1, default_missing_value = "cma-es")]
     pub algo: Option<quadplan::optim::Algorithm>,
     /// Optimiser seed (with --algo).
     #[arg(long, default_value_t = 1)]
@@ -165,14 +166,13 @@ pub fn run(args: &FlyArgs) -> Result<()> {
     let waypoints = match (&args.waypoints, args.algo) {
         (_, Some(algo)) => {
             let opts = super::plan::PlanOptions {
-                algo,
                 seed: args.seed,
                 agents: args.agents,
                 iters: args.iters,
-                hho_share: 0.5,
+                ..super::plan::PlanOptions::new(algo)
             };
             let problem = super::plan::problem_for(map.clone(), &vehicle)?;
-            let (out, ms) = super::plan::timed_plan(&problem, opts.config())?;
+            let (out, ms) = super::plan::timed_plan(&problem, opts.config()?)?;
             plan_value = Some(super::plan::plan_json(
                 &args.map.display().to_string(),
                 &opts,

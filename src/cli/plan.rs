@@ -7,30 +7,54 @@ use anyhow::Result;
 use serde_json::json;
 
 use quadplan::model::VehicleParams;
-use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::optim::{Algorithm, GwoLeaderRule, HhoSchedule, OptimizerConfig};
 use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanningProblem, plan};
 use quadplan::sim::ReferenceParams;
 
 use super::fly::{load_map, write_json};
 
 /// Options shared by every command that plans.
+///
+/// Equal budgets: every algorithm gets agents x (iterations + 1) objective
+/// evaluations, the initial population included, and stops when they are
+/// spent. HHO's rapid dives and CMA-ES's smaller generations count against
+/// the same budget, so their iteration counts differ; only
+/// `--hho-paper-iterations` lifts the rule, for plain HHO.
 #[derive(Debug, Clone, clap::Args)]
 pub struct PlanOptions {
-    /// Optimiser: pso, gwo, hho or hho-gwo.
-    #[arg(long, default_value = "hho-gwo", value_parser = parse_algorithm)]
+    /// Optimiser: cma-es (recommended: IPOP-CMA-ES, not in the paper), or the
+    /// paper's pso, gwo, hho, hho-gwo.
+    #[arg(long, default_value = "cma-es", value_parser = parse_algorithm)]
     pub algo: Algorithm,
     /// Seed of the optimiser.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Population size.
+    /// Population size (for cma-es: the evaluated start population; its own
+    /// generations start at 4 + 3 ln(18) = 12 and double at each restart).
     #[arg(long, default_value_t = 30)]
     pub agents: usize,
-    /// Iterations (the evaluation budget is agents x (iterations + 1) for every algorithm).
+    /// Iterations: the evaluation budget is agents x (iterations + 1) for every algorithm.
     #[arg(long, default_value_t = 500)]
     pub iters: usize,
-    /// Hybrid only: share of the budget HHO spends before GWO takes over.
-    #[arg(long, default_value_t = 0.5)]
-    pub hho_share: f64,
+    /// hho-gwo only: share of the budget HHO spends before GWO takes over [default: 0.5].
+    #[arg(long)]
+    pub hho_share: Option<f64>,
+    /// gwo and hho-gwo only: how alpha, beta and delta are updated.
+    #[arg(long, value_enum)]
+    pub gwo_leaders: Option<GwoLeadersArg>,
+    /// hho only: run the paper's way, a fixed number of iterations with the
+    /// rapid dives' evaluations not counted (up to agents x (2 iterations + 1)).
+    #[arg(long)]
+    pub hho_paper_iterations: bool,
+}
+
+/// `--gwo-leaders`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum GwoLeadersArg {
+    /// The authors' GWO.m: each leader replaced in turn, no shifting down (default).
+    Authors,
+    /// The three best distinct points seen so far.
+    BestDistinct,
 }
 
 /// Parses an algorithm name for clap.
@@ -39,14 +63,49 @@ pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
 }
 
 impl PlanOptions {
-    /// The optimiser configuration (validated later by the run).
-    pub fn config(&self) -> OptimizerConfig {
-        let mut c = OptimizerConfig::new(self.algo)
+    /// Defaults for `algo`: seed 1, 30 agents, 500 iterations.
+    pub fn new(algo: Algorithm) -> Self {
+        Self {
+            algo,
+            seed: 1,
+            agents: 30,
+            iters: 500,
+            hho_share: None,
+            gwo_leaders: None,
+            hho_paper_iterations: false,
+        }
+    }
+
+    /// The optimiser configuration; an option the chosen algorithm does not
+    /// take is an error that names it.
+    pub fn config(&self) -> Result<OptimizerConfig> {
+        let a = self.algo;
+        let refuse = |option: &str, takers: &str| {
+            anyhow::anyhow!("{option} applies to {takers} only, not to --algo {a}")
+        };
+        if self.hho_share.is_some() && a != Algorithm::HhoGwo {
+            return Err(refuse("--hho-share", "hho-gwo"));
+        }
+        if self.gwo_leaders.is_some() && !matches!(a, Algorithm::Gwo | Algorithm::HhoGwo) {
+            return Err(refuse("--gwo-leaders", "gwo and hho-gwo"));
+        }
+        if self.hho_paper_iterations && a != Algorithm::Hho {
+            return Err(refuse("--hho-paper-iterations", "hho"));
+        }
+        let mut c = OptimizerConfig::new(a)
             .agents(self.agents)
             .iterations(self.iters)
             .seed(self.seed);
-        c.hho_share = self.hho_share;
-        c
+        if let Some(share) = self.hho_share {
+            c.hho_share = share;
+        }
+        if self.gwo_leaders == Some(GwoLeadersArg::BestDistinct) {
+            c.gwo_leaders = GwoLeaderRule::BestDistinct;
+        }
+        if self.hho_paper_iterations {
+            c.hho_schedule = HhoSchedule::Iterations;
+        }
+        Ok(c)
     }
 }
 
@@ -75,7 +134,7 @@ pub fn problem_for(map: Map, vehicle: &VehicleParams) -> Result<PlanningProblem>
 
 /// Plans and measures the wall time (ms).
 pub fn timed_plan(problem: &PlanningProblem, config: OptimizerConfig) -> Result<(PlanOutcome, f64)> {
-    config.validate()?;
+    config.validate_for_dim(problem.space().dim())?;
     let t0 = Instant::now();
     let out = plan(problem, config, None)?;
     Ok((out, t0.elapsed().as_secs_f64() * 1e3))
@@ -98,6 +157,8 @@ pub fn plan_json(
         "iterations": out.state.iteration,
         "evaluations": out.state.evaluations,
         "uav_radius_m": problem.uav_radius_m(),
+        "safety_margin_m": problem.safety_margin_m(),
+        "best_known_m": problem.best_known_m(),
         "waypoints": s.waypoints_m.iter().map(|w| w.to_array()).collect::<Vec<_>>(),
         "reference": s.reference_m.iter().map(|w| w.to_array()).collect::<Vec<_>>(),
         "path_length_m": s.length_m,
@@ -118,7 +179,7 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     let vehicle = VehicleParams::default();
     let map = load_map(&args.map, vehicle.uav_radius_m())?;
     let problem = problem_for(map, &vehicle)?;
-    let (out, ms) = timed_plan(&problem, args.plan.config())?;
+    let (out, ms) = timed_plan(&problem, args.plan.config()?)?;
     let value = plan_json(&args.map.display().to_string(), &args.plan, &problem, &out, ms);
     match &args.json {
         Some(target) => write_json(target, &value)?,
@@ -151,6 +212,12 @@ fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, 
         problem.uav_radius_m(),
         if s.collision_free { "collision-free" } else { "COLLIDES" }
     );
+    if let Some(known) = problem.best_known_m() {
+        println!(
+            "  best-known path {known:.3} m: this plan is {:+.2} %",
+            (s.length_m / known - 1.0) * 100.0
+        );
+    }
     if let Some(p) = problem.map().paper_result(opts.algo.name()) {
         println!("  paper ({}): {:.2} m", opts.algo, p.path_length_m);
     }

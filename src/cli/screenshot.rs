@@ -22,7 +22,7 @@ pub struct ScreenshotArgs {
     #[arg(long, default_value = "maps/map1.toml")]
     pub map: PathBuf,
     /// Optimiser for the swarm, path and flight stages.
-    #[arg(long, default_value = "hho-gwo", value_parser = parse_algorithm)]
+    #[arg(long, default_value = "cma-es", value_parser = parse_algorithm)]
     pub algo: Algorithm,
     /// Optimiser seed.
     #[arg(long, default_value_t = 1)]
@@ -96,13 +96,13 @@ pub fn build_stage(
         Stage::Scene => scene_frame(map, vehicle.uav_radius_m(), px_scale).finish(),
         Stage::Swarm => {
             // Mid-run: a quarter of the budget, where the swarm is still spread.
-            let mut run = planner::start(problem, opts.config(), None)?;
+            let mut run = planner::start(problem, opts.config()?, None)?;
             let budget = run.state().budget;
             while run.state().evaluations < budget / 4 && run.step() {}
             swarm_frame(problem, run.state(), px_scale)
         }
         Stage::Path | Stage::Flight => {
-            let out = planner::plan(problem, opts.config(), None)?;
+            let out = planner::plan(problem, opts.config()?, None)?;
             if stage == Stage::Path {
                 path_frame(map, vehicle.uav_radius_m(), &out.summary, px_scale)
             } else {
@@ -148,11 +148,8 @@ pub fn run(args: &ScreenshotArgs) -> Result<()> {
     }
     let problem = problem_for(map, &vehicle)?;
     let opts = PlanOptions {
-        algo: args.algo,
         seed: args.seed,
-        agents: 30,
-        iters: 500,
-        hho_share: 0.5,
+        ..PlanOptions::new(args.algo)
     };
     let px_scale = (h as f32 / 720.0).max(0.5);
     let draw = build_stage(&problem, &vehicle, &opts, stage, args.time, px_scale)?;

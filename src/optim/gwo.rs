@@ -3,10 +3,16 @@
 //! For every wolf and dimension, with r1, r2 uniform: A = 2 a r1 - a, C = 2 r2,
 //! D = |C x_leader - x|, X_leader = x_leader - A D, for the alpha, beta and
 //! delta wolves; the new position is the mean of the three. `a` falls linearly
-//! from 2 to 0 over this phase's budget. Alpha, beta and delta are the three
-//! best distinct points seen so far (the original code's intent; its
-//! rank-update cascade can let beta and delta go stale). Boundary handling:
-//! clamp to the box, as the original code does.
+//! from 2 to 0 over this phase's budget. Boundary handling: clamp to the box,
+//! as the original code does.
+//!
+//! Leaders ([`GwoLeaderRule`]): by default exactly the authors' GWO.m. The
+//! three start at the origin with score +inf, and as each wolf is evaluated,
+//! in order, it replaces alpha if better than alpha, else beta if better than
+//! beta, else delta if better than delta. A new alpha does not push the old
+//! one down to beta, so beta and delta can go stale, and a leader never
+//! replaced stays at the origin. The option [`GwoLeaderRule::BestDistinct`]
+//! keeps the three best distinct points seen instead.
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -15,41 +21,74 @@ use super::best::Best;
 use super::problem::{Evaluator, Objective, SearchSpace};
 use super::state::{Leaders, Population};
 
+/// How GWO updates alpha, beta and delta.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GwoLeaderRule {
+    /// The authors' GWO.m: each leader is replaced in turn, with no shifting down.
+    #[default]
+    Authors,
+    /// The three best distinct points seen so far, ranked (old alpha becomes beta).
+    BestDistinct,
+}
+
 /// GWO's state: the three leaders.
 #[derive(Clone, Debug)]
 pub struct Gwo {
+    rule: GwoLeaderRule,
     leaders: [Best; 3],
 }
 
 impl Gwo {
-    /// Starts from an evaluated population (and the best point seen before, for a hand-off).
-    pub fn new(pop: &Population, best: &Best) -> Self {
-        let mut ranked: Vec<Best> = std::iter::once(best.clone())
-            .chain(pop.positions.iter().zip(&pop.fitness).map(|(x, f)| Best {
-                position: x.clone(),
-                fitness: *f,
-            }))
-            .collect();
-        ranked.sort_by(|a, b| a.fitness.total_cmp(&b.fitness));
-        ranked.dedup_by(|a, b| a.position == b.position);
-        // With fewer than three distinct points, the last one fills the ranks.
-        let pick = |k: usize| ranked[k.min(ranked.len() - 1)].clone();
-        Self {
-            leaders: [pick(0), pick(1), pick(2)],
+    /// Starts from an evaluated population; `carried` is the best point of an
+    /// earlier phase (the hybrid's hand-off), offered before the population.
+    pub fn new(rule: GwoLeaderRule, pop: &Population, carried: Option<&Best>) -> Self {
+        let dim = pop.positions.first().map_or(0, Vec::len);
+        let mut gwo = Self {
+            rule,
+            leaders: [Best::none(dim), Best::none(dim), Best::none(dim)],
+        };
+        if let Some(b) = carried {
+            gwo.offer(&b.position, b.fitness);
         }
+        for (x, f) in pop.positions.iter().zip(&pop.fitness) {
+            gwo.offer(x, *f);
+        }
+        if rule == GwoLeaderRule::BestDistinct {
+            // With fewer than three distinct points, the last one fills the ranks.
+            for k in 1..3 {
+                if gwo.leaders[k].fitness == f64::INFINITY {
+                    gwo.leaders[k] = gwo.leaders[k - 1].clone();
+                }
+            }
+        }
+        gwo
     }
 
-    /// Inserts a point into the ranked leaders if it beats one of them and is not already there.
+    /// Offers an evaluated point to the leaders, under the chosen rule.
     fn offer(&mut self, x: &[f64], f: f64) {
-        if self.leaders.iter().any(|l| l.position == x) {
-            return;
-        }
-        if let Some(rank) = self.leaders.iter().position(|l| f < l.fitness) {
-            self.leaders[rank..].rotate_right(1);
-            self.leaders[rank] = Best {
-                position: x.to_vec(),
-                fitness: f,
-            };
+        let [alpha, beta, delta] = &mut self.leaders;
+        match self.rule {
+            GwoLeaderRule::Authors => {
+                // GWO.m, lines "if fitness<Alpha_score ... if fitness>Alpha_score && fitness<Beta_score ...".
+                if f < alpha.fitness {
+                    set(alpha, x, f);
+                }
+                if f > alpha.fitness && f < beta.fitness {
+                    set(beta, x, f);
+                }
+                if f > alpha.fitness && f > beta.fitness && f < delta.fitness {
+                    set(delta, x, f);
+                }
+            }
+            GwoLeaderRule::BestDistinct => {
+                if self.leaders.iter().any(|l| l.position == x) {
+                    return;
+                }
+                if let Some(rank) = self.leaders.iter().position(|l| f < l.fitness) {
+                    self.leaders[rank..].rotate_right(1);
+                    set(&mut self.leaders[rank], x, f);
+                }
+            }
         }
     }
 
@@ -96,4 +135,10 @@ impl Gwo {
             self.offer(&candidates[i], f);
         }
     }
+}
+
+fn set(leader: &mut Best, x: &[f64], f: f64) {
+    leader.fitness = f;
+    leader.position.clear();
+    leader.position.extend_from_slice(x);
 }

@@ -15,7 +15,7 @@
 //!   - r < 0.5, |E| < 0.5, hard besiege with rapid dives: as above with
 //!     Y = x_rabbit - E |J x_rabbit - x_mean|.
 //!
-//! Choices where the paper and the original code differ (see NOTES.md): the
+//! Choices where the paper and the original code differ (docs/paper-notes.md): the
 //! Levy flight uses normal u, v (Mantegna, beta = 1.5, scale 0.01) as in the
 //! original code, not the paper's uniform ones; the branch conditions on r are
 //! the partition r < 0.5 / r >= 0.5 (the paper's Algorithm 4 overlaps); the
@@ -38,6 +38,20 @@ use super::state::{Leaders, Population};
 /// (Gamma(2.5) sin(0.75 pi) / (Gamma(1.25) 1.5 2^0.25))^(1 / 1.5).
 const LEVY_SIGMA_U: f64 = 0.696_574_502_557_696_2;
 const LEVY_BETA: f64 = 1.5;
+
+/// What drives HHO's escaping energy and ends its run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum HhoSchedule {
+    /// The default, for comparisons at equal cost: E falls with the fraction
+    /// of the evaluation budget spent, dives included, and the run ends when
+    /// the budget is spent.
+    #[default]
+    Evaluations,
+    /// The paper's way (HHO.m): E falls with t / T over a fixed number of
+    /// iterations T, and the dives' extra evaluations are not counted against
+    /// any budget. Reproduces the published F1-F13 runs (30 hawks, T = 500).
+    Iterations,
+}
 
 /// HHO keeps no state beyond the population and the rabbit (the best point).
 #[derive(Clone, Debug, Default)]

@@ -1,5 +1,6 @@
-//! Population-based optimisers: PSO, GWO, HHO and the hybrid HHO -> GWO,
-//! generic over any objective, seeded, steppable.
+//! Population-based optimisers: the paper's PSO, GWO, HHO and hybrid HHO -> GWO,
+//! and the recommended planner, IPOP-CMA-ES; generic over any objective,
+//! seeded, steppable.
 //!
 //! A [`Run`] is created from an objective, a [`SearchSpace`] and an
 //! [`OptimizerConfig`]; each [`Run::step`] is one iteration and leaves a
@@ -25,6 +26,7 @@
 //! ```
 
 mod best;
+pub mod cmaes;
 pub mod gwo;
 pub mod hho;
 pub mod problem;
@@ -32,6 +34,9 @@ pub mod pso;
 pub mod run;
 pub mod state;
 
+pub use cmaes::CmaesParams;
+pub use gwo::GwoLeaderRule;
+pub use hho::HhoSchedule;
 pub use problem::{Evaluator, Objective, SearchSpace};
 pub use pso::PsoParams;
 pub use run::{Algorithm, OptimizerConfig, Run};

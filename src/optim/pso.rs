@@ -1,10 +1,11 @@
 //! Particle swarm optimisation (Kennedy and Eberhart 1995; the paper's Eq. 30-31)
-//! with the inertia weight of Shi and Eberhart (1998).
+//! with an inertia weight (Shi and Eberhart 1998).
 //!
 //! v <- w v + c1 r1 (pbest - x) + c2 r2 (gbest - x), x <- x + v, with r1, r2
-//! uniform per dimension, w falling linearly from `w_start` to `w_end` over the
+//! uniform per dimension, w moving linearly from `w_start` to `w_end` over the
 //! budget, and |v_j| clamped to `v_max_fraction` of the range of dimension j.
 //! The paper omits inertia and the velocity clamp; without them PSO diverges.
+//! The default coefficients are one standard set, see [`PsoParams::default`].
 //! Boundary handling: a component that leaves the box is clamped to the bound
 //! and its velocity reversed (the "velocity mirror" of the widely used Yarpiz
 //! code the paper's formulation follows).
@@ -32,13 +33,18 @@ pub struct PsoParams {
 }
 
 impl Default for PsoParams {
-    /// Shi and Eberhart (1998): w 0.9 -> 0.4, c1 = c2 = 2; v_max = 20 % of the range.
+    /// The constriction coefficients of Clerc and Kennedy (2002), the set that
+    /// Bratton and Kennedy (2007, "Defining a standard for particle swarm
+    /// optimization") recommend: chi = 0.72984 as a constant inertia weight
+    /// (`w_start` = `w_end`) and c1 = c2 = chi x 2.05 = 1.49618; with the
+    /// velocity limit of 10 % of each range of the Yarpiz code that the
+    /// paper's formulation follows.
     fn default() -> Self {
         Self {
-            w_start: 0.9,
-            w_end: 0.4,
-            c1: 1.5,
-            c2: 1.5,
+            w_start: 0.72984,
+            w_end: 0.72984,
+            c1: 1.49618,
+            c2: 1.49618,
             v_max_fraction: 0.1,
         }
     }

@@ -4,14 +4,15 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::best::Best;
-use super::gwo::Gwo;
-use super::hho::Hho;
+use super::cmaes::{Cmaes, CmaesParams};
+use super::gwo::{Gwo, GwoLeaderRule};
+use super::hho::{Hho, HhoSchedule};
 use super::problem::{Evaluator, Objective, ObjectiveRef, SearchSpace};
 use super::pso::{Pso, PsoParams};
 use super::state::{IterationRecord, Population, State};
 use crate::error::{Error, Result};
 
-/// The four optimisers.
+/// The paper's four optimisers and the recommended planner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Algorithm {
     /// Particle swarm optimisation.
@@ -22,20 +23,40 @@ pub enum Algorithm {
     Hho,
     /// HHO, then GWO from HHO's final population (the paper's Algorithm 4).
     HhoGwo,
+    /// IPOP-CMA-ES (Auger and Hansen 2005): the recommended planner, not in the paper.
+    Cmaes,
 }
 
 impl Algorithm {
-    /// All four, in the paper's order of presentation.
-    pub const ALL: [Algorithm; 4] = [Algorithm::Pso, Algorithm::Gwo, Algorithm::Hho, Algorithm::HhoGwo];
+    /// The paper's four, in its order of presentation.
+    pub const PAPER: [Algorithm; 4] = [Algorithm::Pso, Algorithm::Gwo, Algorithm::Hho, Algorithm::HhoGwo];
 
-    /// Short name: `pso`, `gwo`, `hho`, `hho-gwo`.
+    /// All five: the paper's four, then the recommended planner.
+    pub const ALL: [Algorithm; 5] = [
+        Algorithm::Pso,
+        Algorithm::Gwo,
+        Algorithm::Hho,
+        Algorithm::HhoGwo,
+        Algorithm::Cmaes,
+    ];
+
+    /// The default planner: near-optimal and translation-invariant.
+    pub const RECOMMENDED: Algorithm = Algorithm::Cmaes;
+
+    /// Short name: `pso`, `gwo`, `hho`, `hho-gwo`, `cma-es`.
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Pso => "pso",
             Algorithm::Gwo => "gwo",
             Algorithm::Hho => "hho",
             Algorithm::HhoGwo => "hho-gwo",
+            Algorithm::Cmaes => "cma-es",
         }
+    }
+
+    /// True for the four algorithms of the paper.
+    pub fn is_paper(self) -> bool {
+        Algorithm::PAPER.contains(&self)
     }
 }
 
@@ -54,7 +75,7 @@ impl std::str::FromStr for Algorithm {
             .ok_or_else(|| {
                 Error::invalid(
                     "algorithm",
-                    format!("unknown algorithm {s:?}; use pso, gwo, hho or hho-gwo"),
+                    format!("unknown algorithm {s:?}; use cma-es, pso, gwo, hho or hho-gwo"),
                 )
             })
     }
@@ -74,7 +95,8 @@ pub struct OptimizerConfig {
     pub agents: usize,
     /// Iterations of PSO or GWO. Every algorithm gets the same budget of
     /// `agents * (iterations + 1)` objective evaluations (the initial population
-    /// included); HHO, whose dives cost extra evaluations, makes fewer iterations.
+    /// included); HHO, whose dives cost extra evaluations, makes fewer
+    /// iterations, and CMA-ES, whose generations are smaller, makes more.
     pub iterations: usize,
     /// Seed of the run's random generator.
     pub seed: u64,
@@ -82,6 +104,12 @@ pub struct OptimizerConfig {
     pub hho_share: f64,
     /// PSO coefficients.
     pub pso: PsoParams,
+    /// GWO (and the hybrid's GWO phase): how alpha, beta and delta are updated.
+    pub gwo_leaders: GwoLeaderRule,
+    /// HHO (and the hybrid's HHO phase): what drives the escaping energy and ends the run.
+    pub hho_schedule: HhoSchedule,
+    /// CMA-ES settings.
+    pub cmaes: CmaesParams,
     /// Evaluate each population in parallel (results do not depend on it).
     pub parallel: bool,
 }
@@ -96,6 +124,9 @@ impl OptimizerConfig {
             seed: 1,
             hho_share: 0.5,
             pso: PsoParams::default(),
+            gwo_leaders: GwoLeaderRule::default(),
+            hho_schedule: HhoSchedule::default(),
+            cmaes: CmaesParams::default(),
             parallel: true,
         }
     }
@@ -118,9 +149,20 @@ impl OptimizerConfig {
         self
     }
 
-    /// Total objective evaluations allowed.
+    /// Total objective evaluations allowed: `agents * (iterations + 1)`, the
+    /// same for every algorithm. Only HHO run the paper's way
+    /// ([`HhoSchedule::Iterations`]) may spend more: its dives are not
+    /// counted, so up to `agents * (2 iterations + 1)`.
     pub fn budget(&self) -> usize {
-        self.agents.saturating_mul(self.iterations.saturating_add(1))
+        let per_iteration = if self.uncounted_dives() { 2 } else { 1 };
+        self.agents
+            .saturating_mul(self.iterations.saturating_mul(per_iteration).saturating_add(1))
+    }
+
+    /// True for plain HHO run the paper's way: a fixed number of iterations
+    /// whatever its dives cost.
+    pub fn uncounted_dives(&self) -> bool {
+        self.algorithm == Algorithm::Hho && self.hho_schedule == HhoSchedule::Iterations
     }
 
     /// Rejects zero or absurd sizes and a hybrid share outside (0, 1).
@@ -143,6 +185,27 @@ impl OptimizerConfig {
                 format!("must be in (0, 1), got {}", self.hho_share),
             ));
         }
+        if self.algorithm == Algorithm::HhoGwo && self.hho_schedule == HhoSchedule::Iterations {
+            return Err(Error::invalid(
+                "hho_schedule",
+                "the paper's iteration schedule applies to plain HHO only; the hybrid shares an evaluation budget",
+            ));
+        }
+        if self.algorithm == Algorithm::Cmaes {
+            let c = &self.cmaes;
+            if !(c.sigma0_fraction.is_finite() && c.sigma0_fraction > 0.0)
+                || !(c.lambda_growth.is_finite() && c.lambda_growth >= 1.0)
+                || !(c.tol_fun_rel.is_finite() && c.tol_fun_rel >= 0.0 && c.tol_x.is_finite() && c.tol_x >= 0.0)
+            {
+                return Err(Error::invalid(
+                    "cmaes",
+                    "sigma0_fraction must be > 0, lambda_growth >= 1 and the tolerances >= 0",
+                ));
+            }
+            if c.lambda0.is_some_and(|l| l < 4) {
+                return Err(Error::invalid("cmaes.lambda0", "CMA-ES needs a population of at least 4"));
+            }
+        }
         let p = &self.pso;
         if ![p.w_start, p.w_end, p.c1, p.c2, p.v_max_fraction]
             .iter()
@@ -156,6 +219,28 @@ impl OptimizerConfig {
         }
         Ok(())
     }
+
+    /// Rejects a budget too small for CMA-ES: after the initial population it
+    /// must hold at least two generations of the first run.
+    pub fn validate_for_dim(&self, dim: usize) -> Result<()> {
+        self.validate()?;
+        if self.algorithm == Algorithm::Cmaes {
+            let lambda = self.cmaes.first_lambda(dim);
+            let need = self.agents + 2 * lambda;
+            if self.budget() < need {
+                return Err(Error::invalid(
+                    "iterations",
+                    format!(
+                        "cma-es needs a budget of at least agents + 2 x its population ({} + 2 x {lambda} = {need} \
+                         evaluations in {dim} dimensions); agents x (iterations + 1) = {}",
+                        self.agents,
+                        self.budget()
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -163,6 +248,7 @@ enum Engine {
     Pso(Pso),
     Gwo(Gwo),
     Hho(Hho),
+    Cmaes(Cmaes),
 }
 
 /// A run in progress: call [`Run::step`] until it returns false, reading
@@ -200,8 +286,8 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         config: OptimizerConfig,
         initial: Option<&[Vec<f64>]>,
     ) -> Result<Self> {
-        config.validate()?;
         let dim = space.dim();
+        config.validate_for_dim(dim)?;
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         let mut positions = Vec::with_capacity(config.agents);
         for (k, x) in initial.unwrap_or(&[]).iter().take(config.agents).enumerate() {
@@ -227,11 +313,18 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         }
         let (engine, phase_end) = match config.algorithm {
             Algorithm::Pso => (Engine::Pso(Pso::new(config.pso, &population)), config.budget()),
-            Algorithm::Gwo => (Engine::Gwo(Gwo::new(&population, &best)), config.budget()),
+            Algorithm::Gwo => (
+                Engine::Gwo(Gwo::new(config.gwo_leaders, &population, None)),
+                config.budget(),
+            ),
             Algorithm::Hho => (Engine::Hho(Hho), config.budget()),
             Algorithm::HhoGwo => (Engine::Hho(Hho), hybrid_switch(&config)),
+            Algorithm::Cmaes => (
+                Engine::Cmaes(Cmaes::new(config.cmaes, &space, &best)),
+                config.budget(),
+            ),
         };
-        let leaders = leaders_of(&engine, &best);
+        let leaders = leaders_of(&engine, &best, &space);
         let state = State {
             iteration: 0,
             evaluations: eval.used(),
@@ -270,9 +363,10 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         &self.state
     }
 
-    /// True once the budget is spent.
+    /// True once the budget is spent (or, for HHO run the paper's way, its iterations).
     pub fn is_done(&self) -> bool {
         self.eval.remaining() == 0
+            || (self.config.uncounted_dives() && self.state.iteration >= self.config.iterations)
     }
 
     /// Runs one iteration; false (and nothing done) once the budget is spent.
@@ -285,12 +379,21 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
             && matches!(self.engine, Engine::Hho(_))
             && self.eval.used() >= self.phase_end
         {
-            self.engine = Engine::Gwo(Gwo::new(&self.state.population, &self.best));
+            self.engine = Engine::Gwo(Gwo::new(
+                self.config.gwo_leaders,
+                &self.state.population,
+                Some(&self.best),
+            ));
             self.phase_start = self.eval.used();
             self.phase_end = self.config.budget();
         }
-        let span = self.phase_end.saturating_sub(self.phase_start).max(1);
-        let progress = (self.eval.used() - self.phase_start) as f64 / span as f64;
+        let progress = if self.config.uncounted_dives() {
+            // HHO.m: E1 = 2 (1 - t / T) with t = 0, 1, ..., T - 1.
+            self.state.iteration as f64 / self.config.iterations as f64
+        } else {
+            let span = self.phase_end.saturating_sub(self.phase_start).max(1);
+            (self.eval.used() - self.phase_start) as f64 / span as f64
+        };
         let pop = &mut self.state.population;
         match &mut self.engine {
             Engine::Pso(e) => e.step(
@@ -317,11 +420,12 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
                 &mut self.rng,
                 progress,
             ),
+            Engine::Cmaes(e) => e.step(&self.space, pop, &mut self.best, &mut self.eval, &mut self.rng),
         }
         let s = &mut self.state;
         s.iteration += 1;
         s.evaluations = self.eval.used();
-        s.leaders = leaders_of(&self.engine, &self.best);
+        s.leaders = leaders_of(&self.engine, &self.best, &self.space);
         s.phase = phase_name(&self.engine);
         s.best_position.clone_from(&self.best.position);
         s.best_fitness = self.best.fitness;
@@ -353,11 +457,12 @@ fn hybrid_switch(config: &OptimizerConfig) -> usize {
     ((b as f64 * config.hho_share).round() as usize).clamp(config.agents, b)
 }
 
-fn leaders_of(engine: &Engine, best: &Best) -> super::state::Leaders {
+fn leaders_of(engine: &Engine, best: &Best, space: &SearchSpace) -> super::state::Leaders {
     match engine {
         Engine::Pso(e) => e.leaders(best),
         Engine::Gwo(e) => e.leaders(),
         Engine::Hho(e) => e.leaders(best),
+        Engine::Cmaes(e) => e.leaders(space),
     }
 }
 
@@ -366,5 +471,6 @@ fn phase_name(engine: &Engine) -> &'static str {
         Engine::Pso(_) => "pso",
         Engine::Gwo(_) => "gwo",
         Engine::Hho(_) => "hho",
+        Engine::Cmaes(_) => "cma-es",
     }
 }

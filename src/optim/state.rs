@@ -43,13 +43,15 @@ pub enum Leaders {
     },
     /// HHO: the rabbit (best so far).
     Rabbit(Vec<f64>),
+    /// CMA-ES: the mean of the search distribution.
+    Mean(Vec<f64>),
 }
 
 impl Leaders {
     /// The leader positions, best first.
     pub fn positions(&self) -> Vec<&[f64]> {
         match self {
-            Leaders::GlobalBest(g) | Leaders::Rabbit(g) => vec![g.as_slice()],
+            Leaders::GlobalBest(g) | Leaders::Rabbit(g) | Leaders::Mean(g) => vec![g.as_slice()],
             Leaders::Wolves { alpha, beta, delta } => vec![alpha.as_slice(), beta.as_slice(), delta.as_slice()],
         }
     }
@@ -80,6 +82,7 @@ pub struct State {
     /// Leaders of the current phase.
     pub leaders: Leaders,
     /// Which algorithm is moving the agents now (`"hho"` then `"gwo"` for the hybrid).
+    /// CMA-ES's population is its current generation, and its size grows at each restart.
     pub phase: &'static str,
     /// Best point found so far.
     pub best_position: Vec<f64>,

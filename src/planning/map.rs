@@ -79,6 +79,27 @@ pub struct PaperResult {
     pub waypoints_m: Vec<DVec3>,
 }
 
+/// The best-known plan of a map: a reference for judging planners that does
+/// not come from the contest itself (written by `quadplan bench best-known`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BestKnown {
+    /// Planned length, waypoint 1 to 9 (m).
+    pub length_m: f64,
+    /// Objective value J at these waypoints.
+    pub cost: f64,
+    /// Exact clearance of the reference curve (m).
+    pub min_clearance_m: f64,
+    /// Safety margin of the objective it was found with (m).
+    pub safety_margin_m: f64,
+    /// UAV collision radius it was found with (m).
+    pub uav_radius_m: f64,
+    /// How it was found.
+    pub method: String,
+    /// The nine waypoints (m).
+    pub waypoints_m: Vec<DVec3>,
+}
+
 /// A planning map.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -95,6 +116,9 @@ pub struct Map {
     /// The paper's published results on this map, if any.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub paper: Vec<PaperResult>,
+    /// The best-known plan, if computed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_known: Option<BestKnown>,
 }
 
 /// The paper's three maps, embedded (the web build has no file system).
@@ -208,6 +232,28 @@ impl Map {
                 ));
             }
         }
+        if let Some(b) = &self.best_known {
+            for (field, v) in [
+                ("best_known.length_m", b.length_m),
+                ("best_known.cost", b.cost),
+                ("best_known.min_clearance_m", b.min_clearance_m),
+                ("best_known.safety_margin_m", b.safety_margin_m),
+                ("best_known.uav_radius_m", b.uav_radius_m),
+            ] {
+                if !v.is_finite() {
+                    return Err(Error::invalid(field, format!("must be a finite number, got {v}")));
+                }
+            }
+            if b.waypoints_m.len() != 9 {
+                return Err(Error::invalid(
+                    "best_known.waypoints_m",
+                    format!("need 9 waypoints, got {}", b.waypoints_m.len()),
+                ));
+            }
+            for (i, w) in b.waypoints_m.iter().enumerate() {
+                check_finite3(&format!("best_known.waypoints_m[{i}]"), w.to_array())?;
+            }
+        }
         if m.start_m.distance(m.hold_m) < 1e-6 || m.hold_m.distance(m.release_m) < 1e-6 {
             return Err(Error::invalid(
                 "mission",
@@ -215,6 +261,38 @@ impl Map {
             ));
         }
         Ok(())
+    }
+
+    /// The same map moved by `offset_m` as a whole: obstacles, mission
+    /// points, bounds, and the stored waypoints (the ground stays at z = 0).
+    pub fn translated(&self, offset_m: DVec3) -> Map {
+        let mut m = self.clone();
+        for o in &mut m.obstacles {
+            o.center_m += offset_m;
+        }
+        let mp = &mut m.mission;
+        for p in [&mut mp.start_m, &mut mp.hold_m, &mut mp.release_m] {
+            *p += offset_m;
+        }
+        m.bounds.min_m += offset_m;
+        m.bounds.max_m += offset_m;
+        for p in &mut m.paper {
+            p.waypoints_m.iter_mut().for_each(|w| *w += offset_m);
+        }
+        if let Some(b) = &mut m.best_known {
+            b.waypoints_m.iter_mut().for_each(|w| *w += offset_m);
+        }
+        m.name = format!("{} moved by ({}, {}, {}) m", m.name, offset_m.x, offset_m.y, offset_m.z);
+        m
+    }
+
+    /// The stored best-known length, if it was found with this collision
+    /// radius and safety margin (a reference for other settings would mislead).
+    pub fn best_known_m(&self, uav_radius_m: f64, safety_margin_m: f64) -> Option<f64> {
+        self.best_known
+            .as_ref()
+            .filter(|b| (b.uav_radius_m - uav_radius_m).abs() < 1e-9 && (b.safety_margin_m - safety_margin_m).abs() < 1e-9)
+            .map(|b| b.length_m)
     }
 
     /// The paper's published result for `algo`, if the map carries one.

@@ -170,6 +170,17 @@ impl PlanningProblem {
         self.uav_radius_m
     }
 
+    /// Extra clearance demanded on top of the UAV radius (m).
+    pub fn safety_margin_m(&self) -> f64 {
+        self.weights.safety_margin_m
+    }
+
+    /// The map's stored best-known length, if it was found with this
+    /// problem's collision radius and safety margin (m).
+    pub fn best_known_m(&self) -> Option<f64> {
+        self.map.best_known_m(self.uav_radius_m, self.weights.safety_margin_m)
+    }
+
     /// The 18-dimensional search box.
     pub fn space(&self) -> SearchSpace {
         self.space.clone()

@@ -81,6 +81,7 @@ pub fn algorithm_rgb(a: crate::optim::Algorithm) -> [u8; 3] {
         Algorithm::Gwo => [255, 127, 14],
         Algorithm::Hho => [44, 160, 44],
         Algorithm::HhoGwo => [214, 39, 40],
+        Algorithm::Cmaes => [148, 103, 189],
     }
 }
 

@@ -5,6 +5,7 @@
 //! Same seeds -> the same report: wall-clock times are left out of every file.
 
 mod doc;
+mod findings;
 mod plots;
 mod renders;
 
@@ -113,6 +114,8 @@ pub struct ReportData {
     pub results: Vec<RunResult>,
     /// Every test against the hybrid.
     pub comparisons: Vec<Comparison>,
+    /// Every algorithm's median on each map and on the map moved as a whole.
+    pub translation: Vec<findings::TranslationRow>,
 }
 
 fn run_one(
@@ -227,10 +230,12 @@ fn pm(v: &[f64], digits: usize) -> String {
 /// Runs `report`.
 pub fn run(args: &ReportArgs) -> Result<()> {
     anyhow::ensure!(args.runs >= 1, "--runs must be at least 1");
-    OptimizerConfig::new(Algorithm::Pso)
-        .agents(args.agents)
-        .iterations(args.iters)
-        .validate()?;
+    for a in Algorithm::ALL {
+        OptimizerConfig::new(a)
+            .agents(args.agents)
+            .iterations(args.iters)
+            .validate_for_dim(18)?;
+    }
     let vehicle = VehicleParams::default();
     let maps = super::reproduce::problems(&args.maps, &vehicle)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
@@ -258,13 +263,16 @@ pub fn run(args: &ReportArgs) -> Result<()> {
     bar.set_message("plots and renders");
     let labels: Vec<String> = maps.iter().map(|(l, _)| l.clone()).collect();
     let comparisons = comparisons(&results, &labels);
-    let data = ReportData {
+    let mut data = ReportData {
         runs: args.runs,
         agents: args.agents,
         iterations: args.iters,
         results,
         comparisons,
+        translation: Vec::new(),
     };
+    bar.set_message("translation test");
+    data.translation = findings::translation_rows(&data, &maps, &vehicle)?;
     write_atomic(&args.out.join("results.json"), &serde_json::to_string_pretty(&data)?)?;
     write_atomic(&args.out.join("results.csv"), &csv(&data.results))?;
     let mut doc = Doc::default();
@@ -325,7 +333,9 @@ fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProbl
     doc.para(&format!(
         "{} seeds per map and algorithm; {} agents x {} iterations, so every algorithm gets {} objective evaluations. \
          Success = the plan's exact clearance and the flight's clearance are both >= 0 with the UAV radius. \
-         Paper figures (single runs) in brackets, with our difference.",
+         Paper figures (single runs) in brackets, with our difference. Equal budgets: HHO's rapid dives and \
+         CMA-ES's smaller generations count against the same budget, so their iteration counts differ. \
+         cma-es is IPOP-CMA-ES, the recommended planner; it is not in the paper.",
         data.runs,
         data.agents,
         data.iterations,
@@ -354,6 +364,9 @@ fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProbl
                 g[0].evaluations.to_string(),
                 pm(&lengths, 2),
                 with_paper(median(&lengths), paper.map(|p| p.path_length_m), 2),
+                problem
+                    .best_known_m()
+                    .map_or("-".into(), |k| format!("{:+.2} %", (median(&lengths) / k - 1.0) * 100.0)),
                 pm(&col(|r| r.cost), 2),
                 with_paper(mean_std(&col(|r| r.mean_error_m)).0, paper.map(|p| p.rmse_m), 3),
                 pm(&col(|r| r.rmse_m), 3),
@@ -379,6 +392,7 @@ fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProbl
             "evaluations",
             "length m (mean ± std)",
             "median length m [paper, diff]",
+            "median vs best known",
             "cost J (mean ± std)",
             "mean error m [paper 'RMSE']",
             "RMSE m (mean ± std)",
@@ -390,9 +404,12 @@ fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProbl
     );
     doc.para(
         "The paper's 'RMSE' is Eq. 52 as printed, a mean Euclidean error, so it is set beside our mean error; \
-         our true RMSE is its own column. The paper's own waypoints cut into its obstacles (see NOTES.md), \
-         so shorter paper lengths are not feasible paths.",
+         our true RMSE is its own column. The paper's own published waypoints cut into its obstacles \
+         (docs/paper-notes.md in the project), so shorter paper lengths are not feasible paths. \
+         The best-known path of each map is stored in the map file; it comes from 200 long runs and a local \
+         polish, not from these runs.",
     );
+    findings::write_findings(doc, data, maps);
     doc.heading(2, "Wilcoxon signed-rank tests against the hybrid (paired by seed)");
     if data.runs < 6 {
         doc.para(&format!(
@@ -469,16 +486,18 @@ fn make_images(
         images.push((file, format!("Convergence on {label}: median best cost per evaluation across seeds, band = inter-quartile range (log axis)")));
     }
     let labels: Vec<String> = maps.iter().map(|(l, _)| l.clone()).collect();
+    let known: Vec<Option<f64>> = maps.iter().map(|(_, p)| p.best_known_m()).collect();
     plots::boxes(
         &args.out.join("box_path_length.png"),
         data,
         &labels,
         "planned length (m)",
         |r| r.path_length_m,
+        &known,
     )?;
     images.push((
         "box_path_length.png".into(),
-        "Planned path length per algorithm and map, across seeds".into(),
+        "Planned path length per algorithm and map, across seeds; dashed: the map's best-known path".into(),
     ));
     plots::boxes(
         &args.out.join("box_tracking_error.png"),
@@ -486,6 +505,7 @@ fn make_images(
         &labels,
         "mean tracking error (m)",
         |r| r.mean_error_m,
+        &[],
     )?;
     images.push((
         "box_tracking_error.png".into(),

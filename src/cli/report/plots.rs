@@ -147,17 +147,58 @@ pub fn convergence(path: &Path, data: &ReportData, map: &str) -> Result<()> {
     })
 }
 
+/// Draws a legend (a colour swatch and a name per entry) into the top-left
+/// corner of a rendered picture.
+pub fn legend_onto(img: &mut image::RgbaImage, entries: &[(&str, [u8; 3])]) -> Result<()> {
+    register_font();
+    let (w, h) = img.dimensions();
+    let mut buf: Vec<u8> = img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect();
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let row = 30;
+        let (x0, y0) = (16, 16);
+        let box_h = row * entries.len() as i32 + 12;
+        root.draw(&Rectangle::new([(x0, y0), (x0 + 190, y0 + box_h)], WHITE.mix(0.85).filled()))
+            .map_err(err)?;
+        root.draw(&Rectangle::new([(x0, y0), (x0 + 190, y0 + box_h)], BLACK.stroke_width(1)))
+            .map_err(err)?;
+        for (k, (name, [r, g, b])) in entries.iter().enumerate() {
+            let y = y0 + 8 + row * k as i32;
+            let c = RGBColor(*r, *g, *b);
+            root.draw(&Rectangle::new([(x0 + 10, y + 8), (x0 + 44, y + 14)], c.filled()))
+                .map_err(err)?;
+            root.draw(&Text::new(name.to_string(), (x0 + 54, y), (FONT, 22).into_font().color(&BLACK)))
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    for (p, rgb) in img.pixels_mut().zip(buf.chunks_exact(3)) {
+        p.0 = [rgb[0], rgb[1], rgb[2], p[3]];
+    }
+    Ok(())
+}
+
 /// Tukey box plots of `value` per algorithm, one panel per map: box from the
 /// lower to the upper quartile, median line, whiskers to the most extreme runs
 /// within 1.5 IQR of the box, and every run beyond them as a circle.
 /// (plotters' `Boxplot` draws its whiskers at the fences themselves, past the
-/// data, and drops the outliers, so the boxes are drawn here.)
-pub fn boxes(path: &Path, data: &ReportData, maps: &[String], what: &str, value: fn(&RunResult) -> f64) -> Result<()> {
+/// data, and drops the outliers, so the boxes are drawn here.) `reference`
+/// holds, per map, a value drawn as a dashed line across the panel (the
+/// best-known length), or `None`.
+pub fn boxes(
+    path: &Path,
+    data: &ReportData,
+    maps: &[String],
+    what: &str,
+    value: fn(&RunResult) -> f64,
+    reference: &[Option<f64>],
+) -> Result<()> {
     const HALF_W: f64 = 0.22;
     save(path, (W, H), |root| {
         let panels = root.split_evenly((1, maps.len().max(1)));
-        for (panel, map) in panels.iter().zip(maps) {
-            let mut all = Vec::new();
+        for (k, (panel, map)) in panels.iter().zip(maps).enumerate() {
+            let reference = reference.get(k).copied().flatten();
+            let mut all: Vec<f64> = reference.into_iter().collect();
             let mut stats = Vec::new();
             for a in Algorithm::ALL {
                 let v: Vec<f64> = group(&data.results, map, a.name()).iter().map(|r| value(r)).collect();
@@ -166,7 +207,7 @@ pub fn boxes(path: &Path, data: &ReportData, maps: &[String], what: &str, value:
                     stats.push((a, b));
                 }
             }
-            if all.is_empty() {
+            if stats.is_empty() {
                 continue;
             }
             let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
@@ -221,6 +262,26 @@ pub fn boxes(path: &Path, data: &ReportData, maps: &[String], what: &str, value:
                     .map_err(err)?;
                 chart
                     .draw_series(b.outliers.iter().map(|v| Circle::new((x, *v), 4, c.stroke_width(2))))
+                    .map_err(err)?;
+            }
+            if let Some(y) = reference {
+                let x_end = names.len() as f64 - 0.5;
+                let dashes = (0..40).map(|i| {
+                    let x = -0.5 + (x_end + 0.5) * i as f64 / 40.0;
+                    PathElement::new(vec![(x, y), (x + (x_end + 0.5) / 80.0, y)], BLACK.stroke_width(2))
+                });
+                chart
+                    .draw_series(dashes)
+                    .map_err(err)?
+                    .label(format!("best known {y:.2}"))
+                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .label_font((FONT, 16))
+                    .background_style(WHITE.mix(0.9))
+                    .border_style(BLACK)
+                    .draw()
                     .map_err(err)?;
             }
         }

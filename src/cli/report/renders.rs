@@ -28,14 +28,10 @@ pub fn render_all(
     let target = OffscreenTarget::new(&ctx, SIZE.0, SIZE.1)?;
     let mut renderer = SceneRenderer::new(&ctx.device, OFFSCREEN_FORMAT, target.samples());
     let mut out = Vec::new();
-    let legend = Algorithm::ALL
+    let legend: Vec<(&str, [u8; 3])> = Algorithm::ALL
         .iter()
-        .map(|a| {
-            let [r, g, b] = palette::algorithm_rgb(*a);
-            format!("{} #{r:02x}{g:02x}{b:02x}", a.name())
-        })
-        .collect::<Vec<_>>()
-        .join(", ");
+        .map(|a| (a.name(), palette::algorithm_rgb(*a)))
+        .collect();
     for (label, problem) in maps {
         let mut b = scene_frame(problem.map(), vehicle.uav_radius_m(), 1.0);
         for a in Algorithm::ALL {
@@ -48,9 +44,10 @@ pub fn render_all(
         }
         let (lo, hi) = map_extent(problem.map());
         let file = format!("render_{label}_paths.png");
-        let (img, _) = target.render(&ctx, &mut renderer, &b.finish(), &OrbitCamera::framing(lo, hi))?;
+        let (mut img, _) = target.render(&ctx, &mut renderer, &b.finish(), &OrbitCamera::framing(lo, hi))?;
+        super::plots::legend_onto(&mut img, &legend)?;
         save_png(&img, &args.out.join(&file))?;
-        out.push((file, format!("{label}: best path of each algorithm ({legend})")));
+        out.push((file, format!("{label}: best path of each algorithm (legend: algorithm and colour)")));
     }
     // The hybrid's swarm on the first map at a quarter of its budget, seed 1.
     let (label, problem) = &maps[0];
