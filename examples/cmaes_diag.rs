@@ -22,8 +22,11 @@ fn main() {
                 c.cmaes.tol_fun_rel = env("TOLF", 1e-10);
                 c.cmaes.tol_x = env("TOLX", 1e-9);
                 c.cmaes.lambda_growth = env("GROW", 2.0);
+                c.cmaes.active = env("ACTIVE", 1.0) > 0.5;
                 let l0 = env("L0", 0.0) as usize;
-                if l0 > 0 { c.cmaes.lambda0 = Some(l0); }
+                if l0 > 0 {
+                    c.cmaes.lambda0 = Some(l0);
+                }
                 c.agents = env("AGENTS", 30.0) as usize;
                 c.iterations = 15030 / c.agents - 1;
                 let out = planner::plan(&problem, c, None).unwrap();
@@ -32,7 +35,12 @@ fn main() {
             .collect();
         res.sort_by(|a, b| a.0.total_cmp(&b.0));
         let lens: Vec<f64> = res.iter().map(|r| r.0).collect();
-        println!("map{n} best {:.3} median {:.3} worst {:.3}  pops {:?}", lens[0], lens[lens.len()/2], lens[lens.len()-1],
-            res.iter().map(|r| r.2).collect::<Vec<_>>());
+        println!(
+            "map{n} best {:.3} median {:.3} worst {:.3}  pops {:?}",
+            lens[0],
+            lens[lens.len() / 2],
+            lens[lens.len() - 1],
+            res.iter().map(|r| r.2).collect::<Vec<_>>()
+        );
     }
 }

@@ -9,7 +9,10 @@ fn main() {
     let map = Map::builtin(n, vehicle.uav_radius_m()).unwrap();
     let problem = PlanningProblem::new(map, &vehicle, 1.0, ObjectiveWeights::default()).unwrap();
     let mut c = OptimizerConfig::new(Algorithm::Cmaes).seed(1).iterations(it);
-    c.parallel = false; c.cmaes.lambda0 = Some(l0); c.cmaes.tol_fun_rel = 1e-13; c.cmaes.tol_x = 1e-12;
+    c.parallel = false;
+    c.cmaes.lambda0 = Some(l0);
+    c.cmaes.tol_fun_rel = 1e-13;
+    c.cmaes.tol_x = 1e-12;
     let out = planner::plan(&problem, c, None).unwrap();
     println!("len {:.3}", out.summary.length_m);
 }

@@ -103,25 +103,37 @@ fn starts_on_map1_with_the_scene_and_the_panel() {
 }
 
 #[test]
-fn plan_with_the_hybrid_ends_collision_free_in_the_table() {
+fn plan_with_the_recommended_planner_ends_collision_free_in_the_table() {
     let mut h = harness();
     h.run_steps(2);
     press_plan(&mut h);
     run_until_idle(&mut h, Duration::from_secs(240));
-    let r = h.state().session.results[&Algorithm::HhoGwo].clone();
+    let r = h.state().session.results[&Algorithm::RECOMMENDED].clone();
     let s = r.summary.as_ref().expect("a plan");
     assert!(s.collision_free, "clearance {}", s.min_clearance_m);
     assert!(r.flight.is_some(), "the flight was simulated");
     h.get_by_label("Metrics").click();
     h.run_steps(2);
-    h.get_by_label("HHO-GWO (hybrid)");
+    h.get_by_label("CMA-ES (recommended)");
     h.get_by_label("yes");
     assert!(h.query_by_label("NO").is_none());
-    let length = format!("{:.2} (", s.length_m);
+    // No paper figure in brackets: the recommended planner is not in the paper.
+    let length = format!("{:.2}", s.length_m);
     assert!(
-        h.query_by_label_contains(&length).is_some(),
+        h.query_by_label(&length).is_some(),
         "the planned length {length} is in the table"
     );
+    // The gap to the map's stored best-known path.
+    let known = h
+        .state()
+        .session
+        .map
+        .best_known
+        .as_ref()
+        .expect("map 1 has one")
+        .length_m;
+    let gap = format!("{:+.2} %", (s.length_m / known - 1.0) * 100.0);
+    assert!(h.query_by_label(&gap).is_some(), "the gap {gap} is in the table");
 }
 
 /// A camera looking at the midpoint of `a` and `b` from a direction
@@ -147,7 +159,7 @@ fn dragging_an_obstacle_onto_the_path_replans_around_it() {
     h.run_steps(2);
     press_plan(&mut h);
     run_until_idle(&mut h, Duration::from_secs(240));
-    let old_plan = h.state().session.results[&Algorithm::HhoGwo]
+    let old_plan = h.state().session.results[&Algorithm::RECOMMENDED]
         .summary
         .clone()
         .expect("first plan");
@@ -222,7 +234,7 @@ fn dragging_an_obstacle_onto_the_path_replans_around_it() {
     assert!(h.state().session.is_planning(), "a replan started on release");
     run_until_idle(&mut h, Duration::from_secs(240));
     // ...and the new one goes around it, and around every other obstacle.
-    let new_plan = h.state().session.results[&Algorithm::HhoGwo]
+    let new_plan = h.state().session.results[&Algorithm::RECOMMENDED]
         .summary
         .clone()
         .expect("replanned");
@@ -230,6 +242,10 @@ fn dragging_an_obstacle_onto_the_path_replans_around_it() {
     assert!(new_plan.collision_free, "clearance {}", new_plan.min_clearance_m);
     assert!(min_clearance_m(&new_plan.reference_m, &edited.obstacles, uav) >= 0.0);
     assert!(h.state().session.history.can_undo());
+    assert!(
+        edited.best_known.is_none(),
+        "an edited map has no stored best-known path"
+    );
 }
 
 #[test]

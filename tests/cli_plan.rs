@@ -43,6 +43,8 @@ fn plan_prints_the_documented_json() {
         "iterations",
         "evaluations",
         "uav_radius_m",
+        "safety_margin_m",
+        "best_known_m",
         "waypoints",
         "reference",
         "path_length_m",
@@ -58,6 +60,12 @@ fn plan_prints_the_documented_json() {
     }
     assert_eq!(v["algo"], "hho-gwo");
     assert_eq!(v["evaluations"], 30 * 201);
+    assert_eq!(v["safety_margin_m"], 0.2);
+    let known = v["best_known_m"].as_f64().unwrap();
+    assert!(
+        known > 36.0 && known <= v["path_length_m"].as_f64().unwrap() * 1.0005,
+        "{known}"
+    );
     assert_eq!(v["waypoints"].as_array().unwrap().len(), 9);
     assert_eq!(v["collision_free"], true);
     assert!(v["min_clearance_m"].as_f64().unwrap() >= 0.0);
@@ -95,7 +103,7 @@ fn fly_with_algo_plans_then_flies() {
 fn reproduce_has_a_row_per_map_and_algorithm() {
     let v = json_of(&["reproduce", "--runs", "2", "--iters", "60", "--json", "-"]);
     let rows = v["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 12);
+    assert_eq!(rows.len(), 15, "three maps x five algorithms");
     for r in rows {
         for key in [
             "map",
@@ -128,6 +136,47 @@ fn fails_with(args: &[&str], needle: &str) {
     assert!(!out.status.success(), "{args:?} should fail");
     assert!(err.contains(needle), "{args:?}: {err:?} lacks {needle:?}");
     assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn plan_defaults_to_the_recommended_planner() {
+    let v = json_of(&["plan", "--json", "-"]);
+    assert_eq!(v["algo"], "cma-es");
+    assert_eq!(v["evaluations"], 30 * 501, "the same budget as the paper's algorithms");
+    assert_eq!(v["collision_free"], true);
+    let v = json_of(&["fly", "--algo", "--json", "-"]);
+    assert_eq!(
+        v["plan"]["algo"], "cma-es",
+        "`fly --algo` alone plans with the recommended planner"
+    );
+}
+
+#[test]
+fn options_of_other_algorithms_are_refused_by_name() {
+    fails_with(&["plan", "--algo", "pso", "--hho-share", "0.3"], "--hho-share");
+    fails_with(&["plan", "--hho-share", "0.3"], "--hho-share");
+    fails_with(
+        &["plan", "--algo", "hho", "--gwo-leaders", "best-distinct"],
+        "--gwo-leaders",
+    );
+    fails_with(
+        &["plan", "--algo", "hho-gwo", "--hho-paper-iterations"],
+        "--hho-paper-iterations",
+    );
+    fails_with(&["plan", "--agents", "2", "--iters", "5"], "cma-es needs a budget");
+    // The paper's HHO schedule: exactly --iters iterations, dives not counted.
+    let v = json_of(&[
+        "plan",
+        "--algo",
+        "hho",
+        "--hho-paper-iterations",
+        "--iters",
+        "50",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(v["iterations"], 50);
+    assert!(v["evaluations"].as_u64().unwrap() > 30 * 51, "{}", v["evaluations"]);
 }
 
 #[test]

@@ -61,7 +61,16 @@ fn report_writes_tables_plots_and_consistent_statistics() {
 
     let data: Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
     let results = data["results"].as_array().unwrap();
-    assert_eq!(results.len(), 3 * 4 * 3, "maps x algorithms x seeds");
+    assert_eq!(results.len(), 3 * 5 * 3, "maps x algorithms x seeds");
+    // The findings, the gap to the stored best-known paths and the translation test.
+    assert!(md.contains("## Findings") && md.contains("median vs best known"));
+    let translation = data["translation"].as_array().unwrap();
+    assert_eq!(translation.len(), 3 * 5 * 2, "maps x algorithms x offsets");
+    for t in translation {
+        assert!(t["median_moved_m"].as_f64().unwrap() > 29.0, "{t}");
+        let label = format!("| {} | {} |", t["map"].as_str().unwrap(), t["algo"].as_str().unwrap());
+        assert!(md.contains(&label), "{label} in the translation table");
+    }
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + results.len());
     // Recompute every test from the per-run figures.
@@ -76,7 +85,7 @@ fn report_writes_tables_plots_and_consistent_statistics() {
     let comparisons = data["comparisons"].as_array().unwrap();
     assert_eq!(
         comparisons.len(),
-        3 * 3 * 2,
+        3 * 4 * 2,
         "maps x (algorithms but the hybrid) x metrics"
     );
     for c in comparisons {

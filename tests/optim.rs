@@ -1,5 +1,9 @@
 //! The optimisers on standard 30-dimensional test functions with known optima,
-//! at 30 agents x 500 iterations (15 030 evaluations each, the same for all four).
+//! at 30 agents x 500 iterations (15 030 evaluations each, the same for all five).
+//! These functions are centred on the origin, which favours GWO and HHO
+//! (tests/translation.rs moves them). CMA-ES's bounds sit one to two orders
+//! above its measured medians here (1e-12, 19, 23, 2e-7, 1e-12), since its
+//! literature runs use far larger budgets.
 //!
 //! Bounds are on the median of three seeds and are set from the literature's
 //! 30-D results at the same population and iteration count:
@@ -44,13 +48,13 @@ fn griewank(x: &[f64]) -> f64 {
 
 type TestFn = fn(&[f64]) -> f64;
 
-/// (name, function, half-width of the box, bounds for PSO, GWO, HHO, HHO-GWO)
-const CASES: [(&str, TestFn, f64, [f64; 4]); 5] = [
-    ("sphere", sphere, 100.0, [0.1, 1e-25, 1e-60, 1e-40]),
-    ("rosenbrock", rosenbrock, 30.0, [200.0, 29.0, 0.5, 1.0]),
-    ("rastrigin", rastrigin, 5.12, [100.0, 25.0, 1e-10, 1e-10]),
-    ("ackley", ackley, 32.0, [3.0, 1e-12, 1e-14, 1e-14]),
-    ("griewank", griewank, 600.0, [0.2, 0.05, 1e-12, 1e-12]),
+/// (name, function, half-width of the box, bounds for PSO, GWO, HHO, HHO-GWO, CMA-ES)
+const CASES: [(&str, TestFn, f64, [f64; 5]); 5] = [
+    ("sphere", sphere, 100.0, [0.1, 1e-25, 1e-60, 1e-40, 1e-10]),
+    ("rosenbrock", rosenbrock, 30.0, [200.0, 29.0, 0.5, 1.0, 30.0]),
+    ("rastrigin", rastrigin, 5.12, [100.0, 25.0, 1e-10, 1e-10, 60.0]),
+    ("ackley", ackley, 32.0, [3.0, 1e-12, 1e-14, 1e-14, 1e-5]),
+    ("griewank", griewank, 600.0, [0.2, 0.05, 1e-12, 1e-12, 1e-6]),
 ];
 
 fn median_of_three(f: TestFn, half: f64, algo: Algorithm) -> f64 {
@@ -192,4 +196,81 @@ fn bad_configurations_are_named_errors() {
     )
     .unwrap();
     assert_eq!(s.best_fitness, f64::INFINITY);
+}
+
+#[test]
+fn gwo_uses_the_authors_leader_update_by_default() {
+    use quadplan::optim::{GwoLeaderRule, Leaders};
+    // Wolves evaluated in falling order of fitness: under GWO.m's rule each one
+    // replaces alpha and never pushes the old alpha down, so beta and delta
+    // stay at their initial position, the origin.
+    let space = SearchSpace::uniform(2, 1.0, 10.0).unwrap();
+    let initial = vec![vec![9.0, 9.0], vec![7.0, 7.0], vec![5.0, 5.0], vec![3.0, 3.0]];
+    let run = |rule| {
+        let mut cfg = OptimizerConfig::new(Algorithm::Gwo).agents(4).iterations(1);
+        cfg.gwo_leaders = rule;
+        Run::new(&sphere, space.clone(), cfg, Some(&initial)).unwrap()
+    };
+    let authors = run(GwoLeaderRule::default());
+    let Leaders::Wolves { alpha, beta, delta } = authors.state().leaders.clone() else {
+        panic!("GWO has wolves")
+    };
+    assert_eq!(alpha, vec![3.0, 3.0]);
+    assert_eq!((beta, delta), (vec![0.0, 0.0], vec![0.0, 0.0]));
+    let ranked = run(GwoLeaderRule::BestDistinct);
+    let Leaders::Wolves { alpha, beta, delta } = ranked.state().leaders.clone() else {
+        panic!("GWO has wolves")
+    };
+    assert_eq!((alpha, beta, delta), (vec![3.0, 3.0], vec![5.0, 5.0], vec![7.0, 7.0]));
+}
+
+#[test]
+fn hho_paper_schedule_runs_fixed_iterations_with_uncounted_dives() {
+    use quadplan::optim::HhoSchedule;
+    let space = SearchSpace::uniform(10, -100.0, 100.0).unwrap();
+    let mut cfg = OptimizerConfig::new(Algorithm::Hho).agents(30).iterations(100);
+    let equal = minimize(&sphere, space.clone(), cfg.clone()).unwrap();
+    assert_eq!(equal.evaluations, 30 * 101, "equal budgets by default");
+    assert!(equal.iteration < 100, "dives cost iterations: {}", equal.iteration);
+    cfg.hho_schedule = HhoSchedule::Iterations;
+    let paper = minimize(&sphere, space.clone(), cfg.clone()).unwrap();
+    assert_eq!(paper.iteration, 100);
+    assert!(
+        paper.evaluations > 30 * 101 && paper.evaluations <= 30 * 201,
+        "{}",
+        paper.evaluations
+    );
+    cfg.algorithm = Algorithm::HhoGwo;
+    let err = minimize(&sphere, space, cfg).unwrap_err().to_string();
+    assert!(err.contains("hho_schedule"), "{err}");
+}
+
+#[test]
+fn cmaes_restarts_with_a_larger_population_and_keeps_the_budget() {
+    // Rastrigin has many local minima, so runs converge and IPOP restarts them.
+    let space = SearchSpace::uniform(5, -5.12, 5.12).unwrap();
+    let cfg = OptimizerConfig::new(Algorithm::Cmaes).agents(10).iterations(999);
+    let mut run = Run::new(&rastrigin, space.clone(), cfg.clone(), None).unwrap();
+    let mut sizes = vec![];
+    while run.step() {
+        let n = run.state().population.len();
+        if sizes.last() != Some(&n) {
+            sizes.push(n);
+        }
+        assert!(
+            run.state()
+                .population
+                .positions
+                .iter()
+                .flatten()
+                .all(|v| v.abs() <= 5.12)
+        );
+    }
+    assert_eq!(run.state().evaluations, 10 * 1000);
+    assert_eq!(sizes[0], 8, "4 + floor(3 ln 5) = 8");
+    assert!(sizes.contains(&16), "restarted with twice the population: {sizes:?}");
+    let err = minimize(&sphere, space, cfg.agents(10).iterations(1))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("iterations") && err.contains("cma-es"), "{err}");
 }

@@ -106,3 +106,52 @@ fn a_map_with_the_hold_inside_an_inflated_obstacle_is_rejected() {
     let err = PlanningProblem::new(map, &v, 1.0, ObjectiveWeights::default()).unwrap_err();
     assert!(err.to_string().contains("mission.hold_m"), "{err}");
 }
+
+/// The stored best-known paths are a reference no benchmarked plan may beat:
+/// if one does by more than 0.05 %, the reference is stale and must be
+/// recomputed (`quadplan bench best-known`).
+#[test]
+fn no_plan_beats_the_stored_best_known_path() {
+    for n in 1..=3 {
+        let prob = problem(n);
+        let stored = prob
+            .map()
+            .best_known
+            .clone()
+            .expect("built-in maps carry a best-known path");
+        let known = prob.best_known_m().unwrap();
+        // The stored waypoints reproduce the stored figures and are collision-free.
+        let wps: [DVec3; 9] = std::array::from_fn(|i| stored.waypoints_m[i]);
+        let s = prob.summarize(&PlanningProblem::decision_vector(&wps));
+        assert!(
+            (s.length_m - stored.length_m).abs() < 1e-9,
+            "map {n}: {} vs {}",
+            s.length_m,
+            stored.length_m
+        );
+        assert!((s.terms.cost - stored.cost).abs() < 1e-9 * stored.cost);
+        assert!(s.collision_free && s.min_clearance_m >= 0.0);
+        // The benchmark's plans (bench quality and reproduce use these settings) never beat it.
+        for algo in Algorithm::ALL {
+            for seed in 1..=2 {
+                let out = plan(&prob, OptimizerConfig::new(algo).seed(seed), None).unwrap();
+                assert!(
+                    out.summary.length_m >= known * (1.0 - 0.0005),
+                    "map {n} {algo} seed {seed}: {:.4} m beats the best-known {known:.4} m; recompute it",
+                    out.summary.length_m
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn best_known_length_needs_the_same_radius_and_margin() {
+    let map = Map::builtin(1, 0.377).unwrap();
+    assert!(map.best_known_m(0.377, 0.2).is_some());
+    assert!(
+        map.best_known_m(0.377, 0.3).is_none(),
+        "another margin, another optimum"
+    );
+    assert!(map.best_known_m(0.5, 0.2).is_none());
+}

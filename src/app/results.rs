@@ -149,10 +149,10 @@ impl QuadplanApp {
             return;
         }
         let paper_note = "ours (paper)";
-        let known = self
-            .session
-            .map
-            .best_known_m(self.session.vehicle.uav_radius_m(), ObjectiveWeights::default().safety_margin_m);
+        let known = self.session.map.best_known_m(
+            self.session.vehicle.uav_radius_m(),
+            ObjectiveWeights::default().safety_margin_m,
+        );
         egui::Grid::new("metrics")
             .striped(true)
             .spacing([14.0, 4.0])

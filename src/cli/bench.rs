@@ -4,11 +4,11 @@ use std::time::Instant;
 
 use anyhow::Result;
 
+use anyhow::Context;
+use glam::DVec3;
 use quadplan::control::SensorNoise;
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
-use anyhow::Context;
-use glam::DVec3;
 use quadplan::planning::map::BestKnown;
 use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanSummary, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
@@ -73,7 +73,11 @@ pub fn summarize_ms(mut samples: Vec<f64>) -> (f64, f64, f64) {
 
 /// Runs `bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
-    anyhow::ensure!((1..=100_000).contains(&args.runs), "--runs must be 1..=100000, got {}", args.runs);
+    anyhow::ensure!(
+        (1..=100_000).contains(&args.runs),
+        "--runs must be 1..=100000, got {}",
+        args.runs
+    );
     match args.kind {
         BenchKind::Flight => bench_flight(args.runs),
         BenchKind::Plan => bench_plan(args.runs, &args.algos),
@@ -156,7 +160,10 @@ fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
 /// A local CMA-ES run from `x`: small steps, one population size, ten times
 /// the planning budget (compass search stalls on the penalty's ridges).
 fn polish(problem: &PlanningProblem, x: &[f64], seed: u64) -> Result<PlanOutcome> {
-    let mut config = OptimizerConfig::new(Algorithm::Cmaes).agents(2).iterations(75_000).seed(seed);
+    let mut config = OptimizerConfig::new(Algorithm::Cmaes)
+        .agents(2)
+        .iterations(75_000)
+        .seed(seed);
     config.parallel = false;
     config.cmaes.sigma0_fraction = 0.03;
     config.cmaes.lambda_growth = 1.0;
@@ -211,7 +218,10 @@ fn best_known(problem: &PlanningProblem, starts: u64) -> Result<(BestKnown, Plan
 }
 
 fn bench_best_known(starts: u64) -> Result<()> {
-    anyhow::ensure!((1..=10_000).contains(&starts), "--starts must be 1..=10000, got {starts}");
+    anyhow::ensure!(
+        (1..=10_000).contains(&starts),
+        "--starts must be 1..=10000, got {starts}"
+    );
     let vehicle = VehicleParams::default();
     for n in 1..=3 {
         let problem = super::plan::problem_for(Map::builtin(n, vehicle.uav_radius_m())?, &vehicle)?;
@@ -242,7 +252,11 @@ fn quality_runs(problem: &PlanningProblem, algo: Algorithm, seeds: u64) -> Resul
         .collect::<Result<Vec<_>>>()?;
     let lengths: Vec<f64> = runs.iter().map(|r| r.0).collect();
     let worst = lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Ok((quadplan::stats::median(&lengths), worst, runs.iter().filter(|r| r.1).count()))
+    Ok((
+        quadplan::stats::median(&lengths),
+        worst,
+        runs.iter().filter(|r| r.1).count(),
+    ))
 }
 
 /// Parses `DX,DY,DZ` (m).
@@ -269,7 +283,10 @@ fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -> Re
          evaluations each) against the best-known path stored in each map; same objective and 0.2 m margin"
     );
     if let Some(d) = offset {
-        println!("translated: every map moved as a whole by ({}, {}, {}) m", d.x, d.y, d.z);
+        println!(
+            "translated: every map moved as a whole by ({}, {}, {}) m",
+            d.x, d.y, d.z
+        );
         println!(
             "{:<6} {:<8} {:>11} {:>9} {:>13} {:>9} {:>9}",
             "map", "algo", "median m", "vs known", "moved med m", "vs known", "free"

@@ -80,9 +80,8 @@ impl PlanOptions {
     /// take is an error that names it.
     pub fn config(&self) -> Result<OptimizerConfig> {
         let a = self.algo;
-        let refuse = |option: &str, takers: &str| {
-            anyhow::anyhow!("{option} applies to {takers} only, not to --algo {a}")
-        };
+        let refuse =
+            |option: &str, takers: &str| anyhow::anyhow!("{option} applies to {takers} only, not to --algo {a}");
         if self.hho_share.is_some() && a != Algorithm::HhoGwo {
             return Err(refuse("--hho-share", "hho-gwo"));
         }

@@ -53,23 +53,29 @@ pub struct CmaesParams {
     /// ... or when sigma times the largest standard deviation falls below this
     /// (in units of the box's range).
     pub tol_x: f64,
+    /// Active covariance update: the worst half of each generation shrinks
+    /// the covariance along its directions (the tutorial's default weights).
+    pub active: bool,
 }
 
 impl Default for CmaesParams {
     /// sigma0 = 0.3 of the range, lambda0 from the tutorial, doubling
-    /// population; a run is over once its best values stall within 0.1 % or
-    /// its steps fall below 0.1 % of the range. Tighter tolerances (the
-    /// tutorial's 1e-11) leave a 15 030-evaluation budget to the first run
-    /// alone: on the planning maps it then creeps along the obstacles'
-    /// penalty ridges and never restarts, and its median plan is longer
-    /// (measured: +2.9 % against +1.6 % on map 1 over 20 seeds).
+    /// population; a run is over once its best values stall within 0.1 %
+    /// (relative to their magnitude, so an objective with a large constant
+    /// offset restarts early) or its steps fall below 1e-9 of the range. A
+    /// tight value tolerance (the tutorial's 1e-11) leaves a
+    /// 15 030-evaluation budget to the first run alone: on the planning maps
+    /// it then creeps along the obstacles' penalty ridges and never restarts,
+    /// and its median plan is longer (measured over 20 seeds: +2.9 % above
+    /// the best-known path on map 1, against +1.6 % with 0.1 %).
     fn default() -> Self {
         Self {
             sigma0_fraction: 0.3,
             lambda0: None,
             lambda_growth: 2.0,
             tol_fun_rel: 1e-3,
-            tol_x: 1e-3,
+            tol_x: 1e-9,
+            active: true,
         }
     }
 }
@@ -86,7 +92,11 @@ impl CmaesParams {
 #[derive(Clone, Debug)]
 struct Constants {
     lambda: usize,
+    /// Recombination weights of the mu best steps (positive, summing to 1).
     weights: Vec<f64>,
+    /// Active CMA: weights of the other lambda - mu steps in the covariance
+    /// update (negative, worst last), or empty without it.
+    neg_weights: Vec<f64>,
     mueff: f64,
     cc: f64,
     cs: f64,
@@ -97,24 +107,38 @@ struct Constants {
 }
 
 impl Constants {
-    fn new(n: usize, lambda: usize) -> Self {
+    /// The tutorial's defaults (Hansen 2016, Eq. 48-58); with `active`, the
+    /// negative weights of its Eq. 49-53 (active CMA, Jastrebski and Arnold 2006).
+    fn new(n: usize, lambda: usize, active: bool) -> Self {
         let nf = n as f64;
         let mu = lambda / 2;
-        let raw: Vec<f64> = (1..=mu)
+        let raw: Vec<f64> = (1..=lambda)
             .map(|i| ((lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln())
             .collect();
-        let sum: f64 = raw.iter().sum();
-        let weights: Vec<f64> = raw.iter().map(|w| w / sum).collect();
+        let sum_pos: f64 = raw[..mu].iter().sum();
+        let weights: Vec<f64> = raw[..mu].iter().map(|w| w / sum_pos).collect();
         let mueff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();
         let cc = (4.0 + mueff / nf) / (nf + 4.0 + 2.0 * mueff / nf);
         let cs = (mueff + 2.0) / (nf + mueff + 5.0);
         let c1 = 2.0 / ((nf + 1.3).powi(2) + mueff);
         let cmu = (1.0 - c1).min(2.0 * (mueff - 2.0 + 1.0 / mueff) / ((nf + 2.0).powi(2) + mueff));
+        let neg = &raw[mu..];
+        let neg_weights = if active && !neg.is_empty() {
+            let sum_neg: f64 = neg.iter().map(|w| w.abs()).sum();
+            let mueff_neg = sum_neg.powi(2) / neg.iter().map(|w| w * w).sum::<f64>();
+            let alpha = (1.0 + c1 / cmu)
+                .min(1.0 + 2.0 * mueff_neg / (mueff + 2.0))
+                .min((1.0 - c1 - cmu) / (nf * cmu));
+            neg.iter().map(|w| w * alpha / sum_neg.max(1e-300)).collect()
+        } else {
+            Vec::new()
+        };
         let damps = 1.0 + 2.0 * (((mueff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + cs;
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
         Self {
             lambda,
             weights,
+            neg_weights,
             mueff,
             cc,
             cs,
@@ -145,10 +169,10 @@ struct Strategy {
 }
 
 impl Strategy {
-    fn new(mean: DVector<f64>, sigma: f64, lambda: usize) -> Self {
+    fn new(mean: DVector<f64>, sigma: f64, lambda: usize, active: bool) -> Self {
         let n = mean.len();
         Self {
-            k: Constants::new(n, lambda),
+            k: Constants::new(n, lambda, active),
             mean,
             sigma,
             cov: DMatrix::identity(n, n),
@@ -173,9 +197,10 @@ impl Strategy {
             .collect()
     }
 
-    /// Updates mean, paths, covariance and step size from the steps `ys`
-    /// ranked best first (Hansen 2016, Eq. 39-47 with positive weights).
+    /// Updates mean, paths, covariance and step size from all lambda steps
+    /// ranked best first (Hansen 2016, Eq. 39-47).
     fn update(&mut self, ranked: &[&DVector<f64>]) {
+        debug_assert_eq!(ranked.len(), self.k.lambda);
         let k = &self.k;
         let n = self.mean.len() as f64;
         let mut y_w = DVector::zeros(self.mean.len());
@@ -195,11 +220,21 @@ impl Strategy {
         if hsig {
             self.pc.axpy((k.cc * (2.0 - k.cc) * k.mueff).sqrt(), &y_w, 1.0);
         }
-        let old_weight = 1.0 - k.c1 - k.cmu + if hsig { 0.0 } else { k.c1 * k.cc * (2.0 - k.cc) };
+        // The weights sum to 1 + sum(neg_weights); Eq. 47's factor keeps C's scale.
+        let weight_sum = 1.0 + k.neg_weights.iter().sum::<f64>();
+        let old_weight = 1.0 - k.c1 - k.cmu * weight_sum + if hsig { 0.0 } else { k.c1 * k.cc * (2.0 - k.cc) };
         self.cov *= old_weight;
         self.cov.ger(k.c1, &self.pc, &self.pc, 1.0);
         for (w, y) in k.weights.iter().zip(ranked) {
             self.cov.ger(k.cmu * w, y, y, 1.0);
+        }
+        // Active update: the worst steps shrink C along their directions,
+        // rescaled to the length n in the C^(-1/2) metric (Eq. 46).
+        let worst_steps = ranked.iter().skip(k.weights.len());
+        for (w, y) in k.neg_weights.iter().zip(worst_steps) {
+            let whitened = (self.basis.tr_mul(y)).component_div(&self.scales);
+            let rescale = n / whitened.norm_squared().max(1e-300);
+            self.cov.ger(k.cmu * w * rescale, y, y, 1.0);
         }
         self.sigma *= ((k.cs / k.damps) * (ps_norm / k.chi_n - 1.0)).exp();
         let lazy_gap = k.lambda as f64 / ((k.c1 + k.cmu) * n * 10.0);
@@ -260,7 +295,7 @@ impl Cmaes {
         let lambda = params.first_lambda(space.dim());
         Self {
             params,
-            run: Strategy::new(mean, params.sigma0_fraction, lambda),
+            run: Strategy::new(mean, params.sigma0_fraction, lambda, params.active),
             restarts: 0,
         }
     }
@@ -317,7 +352,13 @@ impl Cmaes {
         }
         // Penalised values rank the steps; the penalty grows with the
         // objective's own scale so it neither vanishes nor dominates.
-        let scale = 1.0 + fitness.iter().copied().filter(|f| f.is_finite()).map(f64::abs).fold(0.0, f64::max);
+        let scale = 1.0
+            + fitness
+                .iter()
+                .copied()
+                .filter(|f| f.is_finite())
+                .map(f64::abs)
+                .fold(0.0, f64::max);
         let penalised: Vec<f64> = fitness
             .iter()
             .zip(&excess_sq)
@@ -334,7 +375,12 @@ impl Cmaes {
         self.restarts += 1;
         let lambda = ((self.run.k.lambda as f64) * self.params.lambda_growth).round() as usize;
         let mean = DVector::from_fn(space.dim(), |_, _| rng.random::<f64>());
-        self.run = Strategy::new(mean, self.params.sigma0_fraction, lambda.max(self.run.k.lambda));
+        self.run = Strategy::new(
+            mean,
+            self.params.sigma0_fraction,
+            lambda.max(self.run.k.lambda),
+            self.params.active,
+        );
     }
 }
 
@@ -358,7 +404,7 @@ mod tests {
 
     #[test]
     fn default_constants_match_the_tutorial_for_n_18() {
-        let k = Constants::new(18, CmaesParams::default().first_lambda(18));
+        let k = Constants::new(18, CmaesParams::default().first_lambda(18), true);
         assert_eq!(k.lambda, 12); // 4 + floor(3 ln 18) = 4 + 8
         assert_eq!(k.weights.len(), 6);
         assert!((k.weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
@@ -366,5 +412,14 @@ mod tests {
         // mu_eff of the log weights for mu = 6 is about 3.7.
         assert!((k.mueff - 3.729).abs() < 0.01, "{}", k.mueff);
         assert!(k.c1 + k.cmu < 1.0 && k.cs < 1.0 && k.cc < 1.0);
+        assert_eq!(k.neg_weights.len(), 6);
+        assert!(k.neg_weights.iter().all(|w| *w < 0.0));
+        assert!(
+            k.neg_weights.windows(2).all(|w| w[0] > w[1]),
+            "the worst step weighs most"
+        );
+        // Eq. 53's alpha_posdef keeps C positive definite: c1 + c_mu sum|w-| <= 1 - c_mu... bound.
+        let neg_sum: f64 = k.neg_weights.iter().map(|w| w.abs()).sum();
+        assert!(k.cmu * neg_sum <= (1.0 - k.c1 - k.cmu) / 18.0 + 1e-12);
     }
 }

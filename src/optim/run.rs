@@ -203,7 +203,10 @@ impl OptimizerConfig {
                 ));
             }
             if c.lambda0.is_some_and(|l| l < 4) {
-                return Err(Error::invalid("cmaes.lambda0", "CMA-ES needs a population of at least 4"));
+                return Err(Error::invalid(
+                    "cmaes.lambda0",
+                    "CMA-ES needs a population of at least 4",
+                ));
             }
         }
         let p = &self.pso;
@@ -319,10 +322,7 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
             ),
             Algorithm::Hho => (Engine::Hho(Hho), config.budget()),
             Algorithm::HhoGwo => (Engine::Hho(Hho), hybrid_switch(&config)),
-            Algorithm::Cmaes => (
-                Engine::Cmaes(Cmaes::new(config.cmaes, &space, &best)),
-                config.budget(),
-            ),
+            Algorithm::Cmaes => (Engine::Cmaes(Cmaes::new(config.cmaes, &space, &best)), config.budget()),
         };
         let leaders = leaders_of(&engine, &best, &space);
         let state = State {
@@ -365,8 +365,7 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
 
     /// True once the budget is spent (or, for HHO run the paper's way, its iterations).
     pub fn is_done(&self) -> bool {
-        self.eval.remaining() == 0
-            || (self.config.uncounted_dives() && self.state.iteration >= self.config.iterations)
+        self.eval.remaining() == 0 || (self.config.uncounted_dives() && self.state.iteration >= self.config.iterations)
     }
 
     /// Runs one iteration; false (and nothing done) once the budget is spent.

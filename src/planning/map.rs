@@ -291,7 +291,9 @@ impl Map {
     pub fn best_known_m(&self, uav_radius_m: f64, safety_margin_m: f64) -> Option<f64> {
         self.best_known
             .as_ref()
-            .filter(|b| (b.uav_radius_m - uav_radius_m).abs() < 1e-9 && (b.safety_margin_m - safety_margin_m).abs() < 1e-9)
+            .filter(|b| {
+                (b.uav_radius_m - uav_radius_m).abs() < 1e-9 && (b.safety_margin_m - safety_margin_m).abs() < 1e-9
+            })
             .map(|b| b.length_m)
     }
 

@@ -84,7 +84,10 @@ pub fn write_findings(doc: &mut Doc, data: &ReportData, maps: &[(String, Plannin
         let gaps: Vec<String> = Algorithm::ALL
             .iter()
             .filter_map(|a| {
-                let v: Vec<f64> = group(&data.results, label, a.name()).iter().map(|r| r.path_length_m).collect();
+                let v: Vec<f64> = group(&data.results, label, a.name())
+                    .iter()
+                    .map(|r| r.path_length_m)
+                    .collect();
                 (!v.is_empty()).then(|| format!("{} {:+.1} %", a.name(), (median(&v) / known - 1.0) * 100.0))
             })
             .collect();

@@ -364,9 +364,9 @@ fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProbl
                 g[0].evaluations.to_string(),
                 pm(&lengths, 2),
                 with_paper(median(&lengths), paper.map(|p| p.path_length_m), 2),
-                problem
-                    .best_known_m()
-                    .map_or("-".into(), |k| format!("{:+.2} %", (median(&lengths) / k - 1.0) * 100.0)),
+                problem.best_known_m().map_or("-".into(), |k| {
+                    format!("{:+.2} %", (median(&lengths) / k - 1.0) * 100.0)
+                }),
                 pm(&col(|r| r.cost), 2),
                 with_paper(mean_std(&col(|r| r.mean_error_m)).0, paper.map(|p| p.rmse_m), 3),
                 pm(&col(|r| r.rmse_m), 3),

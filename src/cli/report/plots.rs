@@ -158,17 +158,27 @@ pub fn legend_onto(img: &mut image::RgbaImage, entries: &[(&str, [u8; 3])]) -> R
         let row = 30;
         let (x0, y0) = (16, 16);
         let box_h = row * entries.len() as i32 + 12;
-        root.draw(&Rectangle::new([(x0, y0), (x0 + 190, y0 + box_h)], WHITE.mix(0.85).filled()))
-            .map_err(err)?;
-        root.draw(&Rectangle::new([(x0, y0), (x0 + 190, y0 + box_h)], BLACK.stroke_width(1)))
-            .map_err(err)?;
+        root.draw(&Rectangle::new(
+            [(x0, y0), (x0 + 190, y0 + box_h)],
+            WHITE.mix(0.85).filled(),
+        ))
+        .map_err(err)?;
+        root.draw(&Rectangle::new(
+            [(x0, y0), (x0 + 190, y0 + box_h)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
         for (k, (name, [r, g, b])) in entries.iter().enumerate() {
             let y = y0 + 8 + row * k as i32;
             let c = RGBColor(*r, *g, *b);
             root.draw(&Rectangle::new([(x0 + 10, y + 8), (x0 + 44, y + 14)], c.filled()))
                 .map_err(err)?;
-            root.draw(&Text::new(name.to_string(), (x0 + 54, y), (FONT, 22).into_font().color(&BLACK)))
-                .map_err(err)?;
+            root.draw(&Text::new(
+                name.to_string(),
+                (x0 + 54, y),
+                (FONT, 22).into_font().color(&BLACK),
+            ))
+            .map_err(err)?;
         }
         root.present().map_err(err)?;
     }

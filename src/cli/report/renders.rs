@@ -47,7 +47,10 @@ pub fn render_all(
         let (mut img, _) = target.render(&ctx, &mut renderer, &b.finish(), &OrbitCamera::framing(lo, hi))?;
         super::plots::legend_onto(&mut img, &legend)?;
         save_png(&img, &args.out.join(&file))?;
-        out.push((file, format!("{label}: best path of each algorithm (legend: algorithm and colour)")));
+        out.push((
+            file,
+            format!("{label}: best path of each algorithm (legend: algorithm and colour)"),
+        ));
     }
     // The hybrid's swarm on the first map at a quarter of its budget, seed 1.
     let (label, problem) = &maps[0];
