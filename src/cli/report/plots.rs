@@ -157,7 +157,7 @@ pub fn legend_onto(img: &mut image::RgbaImage, entries: &[(&str, [u8; 3])]) -> R
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         let row = 30;
         let (x0, y0) = (16, 16);
-        let box_h = row * entries.len() as i32 + 12;
+        let box_h = row * entries.len() as i32 + 8;
         root.draw(&Rectangle::new(
             [(x0, y0), (x0 + 190, y0 + box_h)],
             WHITE.mix(0.85).filled(),
@@ -171,7 +171,7 @@ pub fn legend_onto(img: &mut image::RgbaImage, entries: &[(&str, [u8; 3])]) -> R
         for (k, (name, [r, g, b])) in entries.iter().enumerate() {
             let y = y0 + 8 + row * k as i32;
             let c = RGBColor(*r, *g, *b);
-            root.draw(&Rectangle::new([(x0 + 10, y + 8), (x0 + 44, y + 14)], c.filled()))
+            root.draw(&Rectangle::new([(x0 + 10, y + 10), (x0 + 44, y + 16)], c.filled()))
                 .map_err(err)?;
             root.draw(&Text::new(
                 name.to_string(),
