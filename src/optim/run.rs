@@ -193,10 +193,13 @@ impl OptimizerConfig {
         }
         if self.algorithm == Algorithm::Cmaes {
             let c = &self.cmaes;
-            if !(c.sigma0_fraction.is_finite() && c.sigma0_fraction > 0.0)
-                || !(c.lambda_growth.is_finite() && c.lambda_growth >= 1.0)
-                || !(c.tol_fun_rel.is_finite() && c.tol_fun_rel >= 0.0 && c.tol_x.is_finite() && c.tol_x >= 0.0)
-            {
+            let finite_at_least = |v: f64, lo: f64| v.is_finite() && v >= lo;
+            let ok = finite_at_least(c.sigma0_fraction, 0.0)
+                && c.sigma0_fraction > 0.0
+                && finite_at_least(c.lambda_growth, 1.0)
+                && finite_at_least(c.tol_fun_rel, 0.0)
+                && finite_at_least(c.tol_x, 0.0);
+            if !ok {
                 return Err(Error::invalid(
                     "cmaes",
                     "sigma0_fraction must be > 0, lambda_growth >= 1 and the tolerances >= 0",
@@ -251,7 +254,8 @@ enum Engine {
     Pso(Pso),
     Gwo(Gwo),
     Hho(Hho),
-    Cmaes(Cmaes),
+    // Boxed: its covariance and eigenbasis make it far larger than the others.
+    Cmaes(Box<Cmaes>),
 }
 
 /// A run in progress: call [`Run::step`] until it returns false, reading
@@ -322,7 +326,10 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
             ),
             Algorithm::Hho => (Engine::Hho(Hho), config.budget()),
             Algorithm::HhoGwo => (Engine::Hho(Hho), hybrid_switch(&config)),
-            Algorithm::Cmaes => (Engine::Cmaes(Cmaes::new(config.cmaes, &space, &best)), config.budget()),
+            Algorithm::Cmaes => (
+                Engine::Cmaes(Box::new(Cmaes::new(config.cmaes, &space, &best))),
+                config.budget(),
+            ),
         };
         let leaders = leaders_of(&engine, &best, &space);
         let state = State {
