@@ -108,8 +108,16 @@ impl PlanOptions {
     }
 }
 
+/// What `plan --help` says about budgets and the algorithms.
+pub const PLAN_NOTES: &str = "Equal budgets: every algorithm gets agents x (iterations + 1) objective evaluations, \
+the initial population included, and stops when they are spent; HHO's rapid dives and CMA-ES's generations count \
+against the same budget, so their iteration counts differ. Only --hho-paper-iterations lifts the rule, for plain HHO. \
+cma-es (IPOP-CMA-ES) is the recommended planner and is not in the paper; pso, gwo, hho and hho-gwo are the paper's \
+algorithms as their authors define them.";
+
 /// Arguments of `plan`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(after_help = PLAN_NOTES)]
 pub struct PlanArgs {
     /// Map file (TOML, see maps/README.md).
     #[arg(long, default_value = "maps/map1.toml")]
