@@ -32,13 +32,15 @@ pub enum Error {
         /// Why it is rejected.
         reason: String,
     },
-    /// Something happened in a named file.
-    #[error("{path}: {source}")]
+    /// Something happened in a named file. The underlying error is part of
+    /// the message, not a separate `source()`, so an error chain printed
+    /// with `{:#}` does not repeat it.
+    #[error("{path}: {inner}")]
     InFile {
         /// The file.
         path: String,
         /// The underlying error.
-        source: Box<Error>,
+        inner: Box<Error>,
     },
 }
 
@@ -55,7 +57,7 @@ impl Error {
     pub fn in_file(self, path: &std::path::Path) -> Self {
         Error::InFile {
             path: path.display().to_string(),
-            source: Box::new(self),
+            inner: Box::new(self),
         }
     }
 }

@@ -10,6 +10,7 @@
 //! - [`scene`]: the camera and plain draw data built from maps, plans and flights.
 //! - [`sim`]: the timed reference and the mission runner with its figures.
 //! - [`stats`]: summaries and the Wilcoxon signed-rank test across seeds.
+//! - `fsio` (native only): the one file writer, atomic for regular files.
 //!
 //! Shells (behind features): `render` (wgpu renderer, off-screen PNGs) and
 //! `app` (the eframe window, built on `render`).
@@ -21,6 +22,8 @@
 pub mod app;
 pub mod control;
 pub mod error;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod fsio;
 pub mod model;
 pub mod optim;
 pub mod planning;

@@ -322,3 +322,103 @@ fn whole_window_snapshot() {
         &egui_kittest::SnapshotOptions::new().max_failed_pixels(200),
     );
 }
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("quadplan-app-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn save_writes_a_map_that_opens_again_and_refuses_an_invalid_one() {
+    let dir = temp_dir("save");
+    let mut h = harness();
+    h.run_steps(2);
+    let file = dir.join("saved.toml");
+    h.state_mut().file_path = file.display().to_string();
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let uav = h.state().session.vehicle.uav_radius_m();
+    let saved = quadplan::planning::Map::load(&file, uav).expect("the saved map opens");
+    assert_eq!(saved, h.state().session.map);
+    // Swallow the hold point: Save refuses, with the reason, and writes nothing.
+    let hold = h.state().session.map.mission.hold_m;
+    h.state_mut().session.map.obstacles[0].center_m = hold;
+    let other = dir.join("invalid.toml");
+    h.state_mut().file_path = other.display().to_string();
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    assert!(!other.exists(), "an invalid map is not saved");
+    let msg = h.state().file_message.clone().unwrap_or_default();
+    assert!(msg.contains("not valid") && msg.contains("mission.hold_m"), "{msg}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn open_of_a_bad_file_keeps_the_map_and_says_why() {
+    let dir = temp_dir("open");
+    let mut h = harness();
+    h.run_steps(2);
+    let before = h.state().session.map.clone();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "name = \"x\"\n[mission\n").unwrap();
+    h.state_mut().file_path = bad.display().to_string();
+    h.get_by_label("Open").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.map, before, "the map on screen stays");
+    let msg = h.state().file_message.clone().unwrap_or_default();
+    assert!(msg.contains("Cannot open") && msg.contains("line 2"), "{msg}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn overwrite_acts_on_the_file_the_prompt_showed() {
+    let dir = temp_dir("overwrite");
+    let (shown, typed_later) = (dir.join("shown.toml"), dir.join("typed_later.toml"));
+    std::fs::write(&shown, "old contents").unwrap();
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().file_path = shown.display().to_string();
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    assert_eq!(std::fs::read_to_string(&shown).unwrap(), "old contents", "asked first");
+    h.get_by_label_contains("exists. Overwrite it?");
+    // The field changes after the prompt; Overwrite still means the file it named.
+    h.state_mut().file_path = typed_later.display().to_string();
+    h.get_by_label("Overwrite").click();
+    h.run_steps(2);
+    assert!(!typed_later.exists(), "a file nobody confirmed is not written");
+    let uav = h.state().session.vehicle.uav_radius_m();
+    assert_eq!(
+        quadplan::planning::Map::load(&shown, uav).unwrap(),
+        h.state().session.map
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn switching_maps_with_unsaved_edits_can_be_undone() {
+    let mut h = harness();
+    h.run_steps(2);
+    let before = h.state().session.map.clone();
+    let mut edited = before.clone();
+    edited.obstacles[2].center_m.x += 1.5;
+    h.state_mut().session.map = edited.clone();
+    h.state_mut().session.commit_edit(before);
+    h.run_steps(2);
+    h.get_by_label("Map 2").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.map.name, "Map 2");
+    h.get_by_label("Undo").click();
+    h.run_steps(2);
+    let mut back = h.state().session.map.clone();
+    // The edit dropped the stored best-known path; everything else is the edited map.
+    back.best_known = None;
+    let mut expect = edited;
+    expect.best_known = None;
+    assert_eq!(back, expect, "Undo brings the edited map back");
+    h.get_by_label("Redo").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.map.name, "Map 2");
+}

@@ -128,6 +128,48 @@ fn same_seeds_give_the_same_report() {
 }
 
 #[test]
+fn an_existing_report_is_replaced_only_with_force() {
+    let out = tmp("e");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(["report", "--runs", "2", "--agents", "10", "--iters", "20", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine",
+        "untouched"
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args([
+            "report", "--runs", "2", "--agents", "10", "--iters", "20", "--force", "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        out.join("index.md").is_file() && !out.join("notes.txt").exists(),
+        "replaced whole"
+    );
+    // Nothing left beside it: no staging or old folder.
+    let parent = out.parent().unwrap();
+    let stem = out.file_name().unwrap().to_string_lossy().into_owned();
+    let leftovers: Vec<_> = std::fs::read_dir(parent)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(&format!("{stem}.old")))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn bad_arguments_are_refused_with_a_message() {
     let out = tmp("d");
     let o = Command::new(env!("CARGO_BIN_EXE_quadplan"))

@@ -39,12 +39,6 @@ impl EditHistory {
         self.redo.clear();
     }
 
-    /// Forgets everything (a new map was loaded).
-    pub fn clear(&mut self) {
-        self.undo.clear();
-        self.redo.clear();
-    }
-
     /// The map before the last edit, swapping `current` onto the redo stack.
     pub fn undo(&mut self, current: &Map) -> Option<Map> {
         let prev = self.undo.pop()?;

@@ -82,9 +82,11 @@ pub struct QuadplanApp {
     view: Option<Viewport3d>,
     render_error: Option<String>,
     drag: Option<DragEdit>,
+    /// The panel's file field (the path Open and Save use).
     #[cfg(not(target_arch = "wasm32"))]
-    file_path: String,
-    file_message: Option<String>,
+    pub file_path: String,
+    /// The last file operation's message, shown under the file row.
+    pub file_message: Option<String>,
     #[cfg(not(target_arch = "wasm32"))]
     overwrite_pending: Option<std::path::PathBuf>,
     pending_panel_edit: Option<Map>,

@@ -75,7 +75,7 @@ impl QuadplanApp {
                 self.open_file();
             }
             if ui.button("Save").clicked() {
-                self.save_file(false);
+                self.save_file(None);
             }
         });
         if let Some(path) = self.overwrite_pending.clone() {
@@ -85,7 +85,8 @@ impl QuadplanApp {
             );
             ui.horizontal(|ui| {
                 if ui.button("Overwrite").clicked() {
-                    self.save_file(true);
+                    // The file named in the prompt, whatever the field says now.
+                    self.save_file(Some(path.clone()));
                 }
                 if ui.button("Cancel").clicked() {
                     self.overwrite_pending = None;
@@ -138,11 +139,20 @@ impl QuadplanApp {
         }
     }
 
+    /// Saves to the file field's path, asking first if it exists; with
+    /// `confirmed`, to that path (the one the prompt showed). A map that
+    /// would not open again (it fails validation) is refused with the reason.
     #[cfg(not(target_arch = "wasm32"))]
-    fn save_file(&mut self, overwrite: bool) {
-        let path = PathBuf::from(self.file_path.trim());
+    fn save_file(&mut self, confirmed: Option<PathBuf>) {
+        let overwrite = confirmed.is_some();
+        let path = confirmed.unwrap_or_else(|| PathBuf::from(self.file_path.trim()));
         if path.as_os_str().is_empty() {
             self.file_message = Some("Cannot save: type a file name first".into());
+            return;
+        }
+        if let Err(e) = self.session.map.validate(self.session.vehicle.uav_radius_m()) {
+            self.overwrite_pending = None;
+            self.file_message = Some(format!("Cannot save: the map is not valid ({e}); undo or fix it first"));
             return;
         }
         if path.exists() && !overwrite {
@@ -157,15 +167,9 @@ impl QuadplanApp {
                 return;
             }
         };
-        // Written next to the target, then renamed: a failed write leaves no half file.
-        let tmp = path.with_extension("toml.tmp");
-        let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, &path));
-        self.file_message = Some(match result {
+        self.file_message = Some(match crate::fsio::write_atomic(&path, text.as_bytes()) {
             Ok(()) => format!("Saved {}", path.display()),
-            Err(e) => {
-                let _ = std::fs::remove_file(&tmp);
-                format!("Cannot save {}: {e}", path.display())
-            }
+            Err(e) => format!("Cannot save {}: {e}", path.display()),
         });
     }
 

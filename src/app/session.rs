@@ -251,15 +251,22 @@ impl Session {
         self.flight_jobs.clear();
     }
 
-    /// Replaces the map (loaded or chosen), dropping results and edit history.
+    /// Replaces the map (loaded or chosen), dropping results. The switch is
+    /// an edit like any other: Undo brings the previous map back, unsaved
+    /// changes included.
     pub fn set_map(&mut self, map: Map, label: impl Into<String>) {
         self.reset();
-        self.history.clear();
-        self.map = map;
+        let before = std::mem::replace(&mut self.map, map);
+        if before != self.map {
+            self.history.record(before);
+        }
         self.planned = None;
         self.map_label = label.into();
         self.map_problem = None;
-        self.status = format!("Loaded {}. Press Plan.", self.map_label);
+        self.status = format!(
+            "Loaded {}. Press Plan (Undo returns to the previous map).",
+            self.map_label
+        );
     }
 
     /// After an edit of the map (`before` is what it was): records it for undo
@@ -274,20 +281,26 @@ impl Session {
         self.after_change();
     }
 
-    /// Undoes the last edit.
+    /// Undoes the last edit (a map switch included).
     pub fn undo(&mut self) {
         if let Some(m) = self.history.undo(&self.map) {
-            self.map = m;
-            self.after_change();
+            self.restore(m);
         }
     }
 
     /// Redoes the last undone edit.
     pub fn redo(&mut self) {
         if let Some(m) = self.history.redo(&self.map) {
-            self.map = m;
-            self.after_change();
+            self.restore(m);
         }
+    }
+
+    fn restore(&mut self, m: Map) {
+        if m.name != self.map.name {
+            self.map_label = m.name.clone();
+        }
+        self.map = m;
+        self.after_change();
     }
 
     fn after_change(&mut self) {

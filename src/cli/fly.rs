@@ -50,6 +50,11 @@ pub struct FlyArgs {
 }
 
 impl FlyArgs {
+    /// The defaults of --seed, --agents and --iters.
+    fn default_values() -> (u64, usize, usize) {
+        (1, 30, 500)
+    }
+
     /// `fly` on map 1 with the paper's hybrid waypoints, printed as a table
     /// (what a build without the window runs when given no command).
     #[cfg(not(feature = "app"))]
@@ -138,7 +143,10 @@ pub fn flight_json(r: &FlightReport) -> serde_json::Value {
         "energy_efficiency_pct": r.energy_efficiency_pct,
         "saturated_steps": r.saturated_steps,
         "min_clearance_m": r.min_clearance_m,
+        "min_altitude_m": r.min_altitude_m,
         "collided": r.collided,
+        "collision_cause": r.collision_cause,
+        "diverged": r.diverged,
         "hold_time_s": r.hold_time_s,
         "release_time_s": r.release_time_s,
         "trajectory": trajectory,
@@ -152,10 +160,7 @@ pub fn write_json(target: &str, value: &serde_json::Value) -> Result<()> {
         println!("{text}");
         return Ok(());
     }
-    let tmp = format!("{target}.tmp");
-    std::fs::write(&tmp, text).with_context(|| format!("cannot write {tmp}"))?;
-    std::fs::rename(&tmp, target).with_context(|| format!("cannot write {target}"))?;
-    Ok(())
+    quadplan::fsio::write_atomic(Path::new(target), text.as_bytes()).with_context(|| format!("cannot write {target}"))
 }
 
 /// Runs `fly`.
@@ -163,6 +168,19 @@ pub fn run(args: &FlyArgs) -> Result<()> {
     let vehicle = load_vehicle(args.vehicle.as_ref(), args.payload_kg)?;
     let map = load_map(&args.map, vehicle.uav_radius_m())?;
     let mut plan_value = None;
+    if args.algo.is_none() {
+        // Planner options without a planner would be silently ignored.
+        let defaults = FlyArgs::default_values();
+        for (given, default, name) in [
+            (args.seed, defaults.0, "--seed"),
+            (args.agents as u64, defaults.1 as u64, "--agents"),
+            (args.iters as u64, defaults.2 as u64, "--iters"),
+        ] {
+            if given != default {
+                bail!("{name} applies only when planning: add --algo [NAME]");
+            }
+        }
+    }
     let waypoints = match (&args.waypoints, args.algo) {
         (_, Some(algo)) => {
             let opts = super::plan::PlanOptions {
@@ -226,6 +244,13 @@ pub fn run(args: &FlyArgs) -> Result<()> {
             print_table(&map, &report, vehicle.uav_radius_m())
         }
     }
+    // The figures are out; a flight that did not complete is still a failure.
+    if let Some(d) = &report.diverged {
+        bail!("the flight diverged at {:.2} s: {}", d.t_s, d.cause);
+    }
+    if report.collision_cause.as_deref() == Some("ground") {
+        bail!("the vehicle hit the ground; the flight ended early");
+    }
     Ok(())
 }
 
@@ -247,7 +272,21 @@ fn print_table(map: &Map, r: &FlightReport, uav_radius_m: f64) {
         ),
         ("motor-saturated steps", r.saturated_steps.to_string()),
         ("min clearance (m)", format!("{:.3}", r.min_clearance_m)),
-        ("collided", r.collided.to_string()),
+        ("min altitude (m)", format!("{:.3}", r.min_altitude_m)),
+        (
+            "collided",
+            match &r.collision_cause {
+                Some(c) => format!("yes ({c})"),
+                None => "no".into(),
+            },
+        ),
+        (
+            "diverged",
+            match &r.diverged {
+                Some(d) => format!("at {:.2} s: {}", d.t_s, d.cause),
+                None => "no".into(),
+            },
+        ),
         ("payload held at (s)", format!("{:.2}", r.hold_time_s)),
         ("payload released at (s)", format!("{:.2}", r.release_time_s)),
     ];

@@ -17,10 +17,13 @@ use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
 use super::fly::{load_map, write_json};
 use super::plan::{parse_algorithm, problem_for, timed_plan};
 
+/// The most seeds `reproduce` and `report` accept (a larger count is a typo, not a study).
+pub const MAX_RUNS: u64 = 100_000;
+
 /// Arguments of `reproduce`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ReproduceArgs {
-    /// Seeds 1..=N for every map and algorithm.
+    /// Seeds 1..=N for every map and algorithm (N at most 100 000).
     #[arg(long, default_value_t = 10)]
     pub runs: u64,
     /// Map files (default: the paper's three maps).
@@ -178,7 +181,7 @@ pub fn one_run(
         cost: s.terms.cost,
         min_clearance_m: s.min_clearance_m,
         plan_collision_free: s.collision_free,
-        flight_collision_free: !flight.collided,
+        flight_collision_free: !flight.collided && flight.diverged.is_none(),
         mean_error_m: flight.mean_error_m,
         rmse_m: flight.rmse_m,
         total_path_m: flight.total_path_m,
@@ -289,7 +292,11 @@ pub fn problems(paths: &[PathBuf], vehicle: &VehicleParams) -> Result<Vec<(Strin
 
 /// Runs `reproduce`.
 pub fn run(args: &ReproduceArgs) -> Result<()> {
-    anyhow::ensure!(args.runs >= 1, "--runs must be at least 1");
+    anyhow::ensure!(
+        (1..=MAX_RUNS).contains(&args.runs),
+        "--runs must be 1..={MAX_RUNS}, got {}",
+        args.runs
+    );
     let vehicle = VehicleParams::default();
     let maps = problems(&args.maps, &vehicle)?;
     let algos = if args.algos.is_empty() {

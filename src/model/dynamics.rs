@@ -44,6 +44,15 @@ impl VehicleState {
         }
     }
 
+    /// True when every component is a finite number.
+    pub fn is_finite(&self) -> bool {
+        self.pos_world_m.is_finite()
+            && self.vel_world_m_s.is_finite()
+            && self.world_from_body.is_finite()
+            && self.rates_body_rad_s.is_finite()
+            && self.motor_rad_s.iter().all(|w| w.is_finite())
+    }
+
     /// Euler angles (roll, pitch, yaw) in radians, Z-Y-X convention (Eq. 1).
     pub fn euler_rad(&self) -> DVec3 {
         euler_zyx_rad(self.world_from_body)

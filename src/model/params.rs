@@ -131,8 +131,12 @@ impl VehicleParams {
         Ok(p)
     }
 
-    /// Checks every field: finite, positive where it must be, and a
-    /// thrust-to-weight ratio above 1.2 with the payload on board.
+    /// Checks every field: finite, positive where it must be, within the
+    /// physical ranges the simulation and the controller are built for
+    /// (motor lag against the 1 kHz step, rotor inertia against the body's,
+    /// centre body within the arms, payload up to [`MAX_PAYLOAD_FRACTION`] of
+    /// the empty mass), and a thrust-to-weight ratio above 1.2 with the
+    /// payload on board.
     pub fn validate(&self) -> Result<()> {
         let m = &self.mass;
         let r = &self.rotor;
@@ -165,6 +169,32 @@ impl VehicleParams {
                 ),
             ));
         }
+        in_range(
+            "rotor.motor_time_constant_s",
+            r.motor_time_constant_s,
+            MOTOR_TIME_CONSTANT_RANGE_S,
+            "the motor lag must be at least five 1 ms physics steps and faster than the 30 rad/s rate loop",
+        )?;
+        if m.center_radius_m > m.arm_length_m {
+            return Err(Error::invalid(
+                "mass.center_radius_m",
+                format!(
+                    "the centre body ({} m) must fit inside the arms ({} m)",
+                    m.center_radius_m, m.arm_length_m
+                ),
+            ));
+        }
+        let body = self.mass_properties(false).inertia_kg_m2;
+        let smallest = body.min_element();
+        if r.rotor_inertia_kg_m2 > MAX_ROTOR_INERTIA_FRACTION * smallest {
+            return Err(Error::invalid(
+                "rotor.rotor_inertia_kg_m2",
+                format!(
+                    "{} kg m^2 is more than {} of the body's smallest inertia {smallest:.4} kg m^2",
+                    r.rotor_inertia_kg_m2, MAX_ROTOR_INERTIA_FRACTION
+                ),
+            ));
+        }
         let twr = self.thrust_to_weight(true);
         if twr < MIN_THRUST_TO_WEIGHT {
             return Err(Error::invalid(
@@ -172,6 +202,18 @@ impl VehicleParams {
                 format!(
                     "thrust-to-weight with the payload is {twr:.2}, below {MIN_THRUST_TO_WEIGHT}: \
                      the vehicle could not hover and manoeuvre"
+                ),
+            ));
+        }
+        let empty_kg = self.mass_properties(false).mass_kg;
+        if m.payload_kg > MAX_PAYLOAD_FRACTION * empty_kg + 1e-12 {
+            return Err(Error::invalid(
+                "mass.payload_kg",
+                format!(
+                    "{} kg is more than the controller holds: at most {MAX_PAYLOAD_FRACTION:.4} of the empty mass, \
+                     {:.3} kg (its altitude integrator absorbs the payload; tested to this limit)",
+                    m.payload_kg,
+                    MAX_PAYLOAD_FRACTION * empty_kg
                 ),
             ));
         }
@@ -225,6 +267,18 @@ impl VehicleParams {
     }
 }
 
+/// The heaviest payload accepted, as a fraction of the empty mass (2 kg on the
+/// default 3 kg airframe). The controller knows only the empty mass and its
+/// altitude integrator absorbs the payload; the map-1 mission keeps its
+/// largest tracking error below 0.5 m up to this fraction (tests/flight.rs).
+pub const MAX_PAYLOAD_FRACTION: f64 = 2.0 / 3.0;
+
+/// Accepted motor time constants (s): at least five 1 ms steps, at most 0.1 s.
+pub const MOTOR_TIME_CONSTANT_RANGE_S: (f64, f64) = (0.005, 0.1);
+
+/// The rotor's inertia may be at most this fraction of the body's smallest.
+pub const MAX_ROTOR_INERTIA_FRACTION: f64 = 0.01;
+
 /// The lowest thrust-to-weight ratio we accept (with payload).
 pub const MIN_THRUST_TO_WEIGHT: f64 = 1.2;
 
@@ -241,6 +295,17 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Error::invalid(field, format!("must be a finite number >= 0, got {v}")))
+    }
+}
+
+fn in_range(field: &str, v: f64, (lo, hi): (f64, f64), why: &str) -> Result<()> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must be in [{lo}, {hi}], got {v}: {why}"),
+        ))
     }
 }
 

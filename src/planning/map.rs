@@ -13,6 +13,14 @@ use crate::error::{Error, Result, check_finite3};
 /// The most obstacles a map may hold (the planner's cost is linear in it).
 pub const MAX_OBSTACLES: usize = 256;
 
+/// The largest side of a map's search box (m): a mission across it stays
+/// within the simulator's duration limit at the default cruise speed.
+pub const MAX_EXTENT_M: f64 = 1000.0;
+
+/// How far outside the search box a flown waypoint may lie (m): a user's
+/// waypoint file may step a little beyond the planner's box, not kilometres.
+pub const WAYPOINT_MARGIN_M: f64 = 10.0;
+
 /// A spherical obstacle.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -189,6 +197,15 @@ impl Map {
                 format!("min_m {:?} must be below max_m {:?} on every axis", b.min_m, b.max_m),
             ));
         }
+        if (b.max_m - b.min_m).max_element() > MAX_EXTENT_M {
+            return Err(Error::invalid(
+                "bounds",
+                format!(
+                    "the box {:?} .. {:?} is larger than {MAX_EXTENT_M} m on a side",
+                    b.min_m, b.max_m
+                ),
+            ));
+        }
         for (i, o) in self.obstacles.iter().enumerate() {
             check_finite3(&format!("obstacles[{i}].center_m"), o.center_m.to_array())?;
             if !(o.radius_m.is_finite() && o.radius_m > 0.0) {
@@ -209,6 +226,12 @@ impl Map {
             ("mission.release_m", m.release_m),
         ] {
             check_finite3(field, p.to_array())?;
+            if p.z < 0.0 {
+                return Err(Error::invalid(
+                    field,
+                    format!("{p:?} lies below the ground (z = 0); the world frame is Z up"),
+                ));
+            }
             if !b.contains(p) {
                 return Err(Error::invalid(
                     field,
@@ -244,20 +267,61 @@ impl Map {
                     return Err(Error::invalid(field, format!("must be a finite number, got {v}")));
                 }
             }
-            if b.waypoints_m.len() != 9 {
-                return Err(Error::invalid(
-                    "best_known.waypoints_m",
-                    format!("need 9 waypoints, got {}", b.waypoints_m.len()),
-                ));
-            }
-            for (i, w) in b.waypoints_m.iter().enumerate() {
-                check_finite3(&format!("best_known.waypoints_m[{i}]"), w.to_array())?;
-            }
+            self.check_waypoint_list("best_known.waypoints_m", &b.waypoints_m)?;
         }
-        if m.start_m.distance(m.hold_m) < 1e-6 || m.hold_m.distance(m.release_m) < 1e-6 {
+        if m.start_m.distance(m.hold_m) < 1e-6
+            || m.hold_m.distance(m.release_m) < 1e-6
+            || m.start_m.distance(m.release_m) < 1e-6
+        {
             return Err(Error::invalid(
                 "mission",
                 "start, hold and release must be distinct points",
+            ));
+        }
+        for (i, p) in self.paper.iter().enumerate() {
+            for (field, v) in [
+                ("path_length_m", p.path_length_m),
+                ("total_path_m", p.total_path_m),
+                ("rmse_m", p.rmse_m),
+                ("mission_time_s", p.mission_time_s),
+                ("energy_efficiency_pct", p.energy_efficiency_pct),
+            ] {
+                if !v.is_finite() {
+                    return Err(Error::invalid(
+                        format!("paper[{i}].{field}"),
+                        format!("must be a finite number, got {v}"),
+                    ));
+                }
+            }
+            self.check_waypoint_list(&format!("paper[{i}].waypoints_m"), &p.waypoints_m)?;
+        }
+        Ok(())
+    }
+
+    /// Nine finite waypoints within the bounds grown by [`WAYPOINT_MARGIN_M`].
+    fn check_waypoint_list(&self, field: &str, waypoints_m: &[DVec3]) -> Result<()> {
+        if waypoints_m.len() != 9 {
+            return Err(Error::invalid(
+                field,
+                format!("need 9 waypoints, got {}", waypoints_m.len()),
+            ));
+        }
+        for (i, w) in waypoints_m.iter().enumerate() {
+            self.check_waypoint(&format!("{field}[{i}]"), *w)?;
+        }
+        Ok(())
+    }
+
+    /// A flown waypoint: finite, and inside the bounds grown by
+    /// [`WAYPOINT_MARGIN_M`] on every side.
+    pub fn check_waypoint(&self, field: &str, w: DVec3) -> Result<()> {
+        check_finite3(field, w.to_array())?;
+        let grow = DVec3::splat(WAYPOINT_MARGIN_M);
+        let (lo, hi) = (self.bounds.min_m - grow, self.bounds.max_m + grow);
+        if !(w.cmpge(lo).all() && w.cmple(hi).all()) {
+            return Err(Error::invalid(
+                field,
+                format!("{w:?} lies outside the map's bounds grown by {WAYPOINT_MARGIN_M} m ({lo:?} .. {hi:?})"),
             ));
         }
         Ok(())

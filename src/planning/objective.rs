@@ -39,6 +39,11 @@ use crate::error::{Error, Result};
 use crate::model::{PowerModel, VehicleParams};
 use crate::optim::{Objective, SearchSpace};
 
+/// How far below the ground (z = 0) a planned reference may dip and still be
+/// collision-free (m): a spline arriving at a hold point on the ground can
+/// overshoot by a fraction of a millimetre.
+pub const PLAN_GROUND_TOLERANCE_M: f64 = 1e-3;
+
 /// Samples of one planned leg (five waypoints, four spline segments).
 const LEG_SAMPLES: usize = HOLD_INDEX * PER_SEGMENT + 1;
 
@@ -93,7 +98,8 @@ pub struct PlanSummary {
     /// point is on it, so a spline arriving there can dip a fraction of a
     /// millimetre below; V penalises it, and it is reported, not hidden.
     pub min_altitude_m: f64,
-    /// True only when `min_clearance_m >= 0` (never because V = 0 at samples).
+    /// True only when `min_clearance_m >= 0` and the reference stays above
+    /// the ground within [`PLAN_GROUND_TOLERANCE_M`] (never because V = 0 at samples).
     pub collision_free: bool,
 }
 
@@ -302,7 +308,7 @@ impl PlanningProblem {
             waypoints_m,
             length_m: reference_m.windows(2).map(|w| w[0].distance(w[1])).sum(),
             terms: self.terms(x),
-            collision_free: min_clearance_m >= 0.0,
+            collision_free: min_clearance_m >= 0.0 && min_altitude_m >= -PLAN_GROUND_TOLERANCE_M,
             min_clearance_m,
             min_altitude_m,
             reference_m,

@@ -8,5 +8,7 @@ pub mod offscreen;
 pub mod renderer;
 
 pub use context::{GpuContext, RenderError};
-pub use offscreen::{FrameTiming, OffscreenTarget, save_png};
+#[cfg(not(target_arch = "wasm32"))]
+pub use offscreen::save_png;
+pub use offscreen::{FrameTiming, OffscreenTarget};
 pub use renderer::SceneRenderer;

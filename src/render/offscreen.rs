@@ -255,24 +255,11 @@ pub fn draw_into(
     renderer.paint(&mut pass);
 }
 
-/// Writes `img` as a PNG at `path` atomically: a temporary file in the same
-/// folder, renamed on success, removed on failure.
+/// Writes `img` as a PNG at `path` through [`crate::fsio::write_atomic`].
+#[cfg(not(target_arch = "wasm32"))]
 pub fn save_png(img: &image::RgbaImage, path: &std::path::Path) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "image".into());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = img
-        .save_with_format(&tmp, image::ImageFormat::Png)
-        .map_err(std::io::Error::other)
-        .and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(std::io::Error::other)?;
+    crate::fsio::write_atomic(path, &png)
 }

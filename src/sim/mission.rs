@@ -5,7 +5,14 @@
 //! The payload is attached when the reference arrives at the hold point and
 //! detached when it arrives at the release point (deterministic events on the
 //! reference clock). There is no ground-contact model: the hold point at z = 0
-//! is flown like any other point.
+//! is flown like any other point, and the ground is a collision surface: a
+//! vehicle more than [`GROUND_TOLERANCE_M`] below it while touching down, or
+//! [`GROUND_TOLERANCE_AWAY_M`] anywhere else, has crashed, and the flight
+//! ends there.
+//!
+//! A watchdog ends a flight that the loop has lost: a state that is not
+//! finite, or a tracking error above [`MAX_TRACKING_ERROR_M`]. The report then
+//! says `diverged`, with the time and the cause.
 
 use glam::{DQuat, DVec3};
 use rand::SeedableRng;
@@ -13,11 +20,44 @@ use serde::{Deserialize, Serialize};
 
 use super::reference::{MissionReference, ReferenceParams};
 use crate::control::{ControllerGains, FlightController, SensorNoise, SensorRng, Sensors, Setpoint};
-use crate::error::{Error, Result, check_finite3};
+use crate::error::{Error, Result};
 use crate::model::{Quadcopter, VehicleParams, VehicleState};
 use crate::planning::Map;
 use crate::planning::collision::min_clearance_m;
 use crate::planning::path::{HOLD_INDEX, MISSION_WAYPOINTS};
+
+/// How far below the ground (z = 0) the vehicle may dip while it touches
+/// down, where its reference is within [`TOUCHDOWN_HEIGHT_M`] of the ground
+/// (m). There is no contact model, so picking up the payload at a hold point
+/// on the ground sags the simulated vehicle below z = 0 where a real one
+/// would rest on the ground; measured on the paper's map-1 mission (noise
+/// seed 1): 0.05 m empty, 0.15 m with 1 kg, 0.27 m with 2 kg, the largest
+/// payload accepted.
+pub const GROUND_TOLERANCE_M: f64 = 0.4;
+
+/// Below this reference height the vehicle counts as touching down (m).
+pub const TOUCHDOWN_HEIGHT_M: f64 = 0.5;
+
+/// How far below the ground the vehicle may be anywhere else (m): sensor
+/// noise and tracking error, no more.
+pub const GROUND_TOLERANCE_AWAY_M: f64 = 0.05;
+
+/// A tracking error beyond this ends the flight as diverged (m): no mission
+/// the cascade holds comes near it (its errors are centimetres).
+pub const MAX_TRACKING_ERROR_M: f64 = 10.0;
+
+/// The longest mission the simulator flies (s); a longer one is refused
+/// before anything is allocated for it.
+pub const MAX_MISSION_S: f64 = 3600.0;
+
+/// Why the watchdog ended a flight.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Divergence {
+    /// Time (s).
+    pub t_s: f64,
+    /// What was seen.
+    pub cause: String,
+}
 
 /// How to fly: step, noise, seed, reference limits and gains.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,10 +128,17 @@ pub struct FlightReport {
     pub energy_efficiency_pct: f64,
     /// Control steps in which the mixer had to give up demanded thrust or torque.
     pub saturated_steps: u64,
-    /// Smallest clearance of the flown trajectory: centre distance - radius - UAV radius (m).
+    /// Smallest clearance of the flown trajectory: centre distance - radius -
+    /// UAV radius (m); +inf (`null` in JSON) on a map without obstacles.
     pub min_clearance_m: f64,
-    /// True when the clearance went negative.
+    /// Lowest true altitude of the flight (m).
+    pub min_altitude_m: f64,
+    /// True when the flight hit an obstacle or the ground.
     pub collided: bool,
+    /// What it hit: `"obstacle"` or `"ground"` (the flight ends at a ground crash).
+    pub collision_cause: Option<String>,
+    /// Set when the watchdog ended the flight.
+    pub diverged: Option<Divergence>,
     /// Time the payload was picked up (s).
     pub hold_time_s: f64,
     /// Time the payload was released (s).
@@ -101,8 +148,9 @@ pub struct FlightReport {
     pub telemetry: Vec<TelemetryRow>,
 }
 
-/// Checks a waypoint list against the map: nine finite points, with 1, 5 and 9
-/// at the map's start, hold and release.
+/// Checks a waypoint list against the map: nine finite points inside the
+/// map's bounds grown by [`WAYPOINT_MARGIN_M`](crate::planning::map::WAYPOINT_MARGIN_M),
+/// with 1, 5 and 9 at the map's start, hold and release.
 pub fn check_waypoints(map: &Map, waypoints_m: &[DVec3]) -> Result<[DVec3; MISSION_WAYPOINTS]> {
     if waypoints_m.len() != MISSION_WAYPOINTS {
         return Err(Error::invalid(
@@ -114,7 +162,7 @@ pub fn check_waypoints(map: &Map, waypoints_m: &[DVec3]) -> Result<[DVec3; MISSI
         ));
     }
     for (i, w) in waypoints_m.iter().enumerate() {
-        check_finite3(&format!("waypoints[{i}]"), w.to_array())?;
+        map.check_waypoint(&format!("waypoints[{i}]"), *w)?;
     }
     let fixed = [
         (0, map.mission.start_m, "start"),
@@ -154,6 +202,16 @@ pub fn fly_mission(
         ));
     }
     let reference = MissionReference::new(map.mission.takeoff_m(), &wps, &cfg.reference)?;
+    let duration_s = reference.duration_s();
+    if duration_s.is_nan() || duration_s > MAX_MISSION_S {
+        return Err(Error::invalid(
+            "waypoints",
+            format!(
+                "the mission would last {:.0} s, more than the simulator's limit of {MAX_MISSION_S} s",
+                reference.duration_s()
+            ),
+        ));
+    }
     let mut report = fly_reference(params, &reference, cfg, |t| {
         if t >= reference.release_time_s() {
             PayloadEvent::Released
@@ -165,7 +223,10 @@ pub fn fly_mission(
     });
     let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
     report.min_clearance_m = min_clearance_m(&path, &map.obstacles, params.uav_radius_m());
-    report.collided = report.min_clearance_m < 0.0;
+    if report.min_clearance_m < 0.0 && !report.collided {
+        report.collided = true;
+        report.collision_cause = Some("obstacle".into());
+    }
     Ok(report)
 }
 
@@ -223,6 +284,8 @@ pub fn fly_reference(
 
     let steps = (reference.duration_s() / cfg.dt_s).ceil() as u64;
     let record_every = u64::from(cfg.record_every.max(1));
+    // Bounded whatever the caller passes ([`fly_mission`] refuses long missions).
+    let rows = (steps / record_every + 2).min(1 << 22) as usize;
     let mut r = FlightReport {
         total_path_m: 0.0,
         mean_error_m: 0.0,
@@ -233,11 +296,15 @@ pub fn fly_reference(
         energy_efficiency_pct: 100.0,
         saturated_steps: 0,
         min_clearance_m: f64::INFINITY,
+        min_altitude_m: f64::INFINITY,
         collided: false,
+        collision_cause: None,
+        diverged: None,
         hold_time_s: f64::NAN,
         release_time_s: f64::NAN,
-        telemetry: Vec::with_capacity((steps / record_every + 2) as usize),
+        telemetry: Vec::with_capacity(rows),
     };
+    let mut last_k = steps;
     let (mut err_sum, mut err2_sum) = (0.0, 0.0);
     let mut held = false;
     let mut power_w = quad.power_w(&state.motor_rad_s);
@@ -270,6 +337,32 @@ pub fn fly_reference(
         err_sum += err;
         err2_sum += err * err;
         r.max_error_m = r.max_error_m.max(err);
+        r.min_altitude_m = r.min_altitude_m.min(state.pos_world_m.z);
+        let stop = if !(err.is_finite() && state.is_finite()) {
+            r.diverged = Some(Divergence {
+                t_s: t,
+                cause: "the vehicle's state is no longer finite".into(),
+            });
+            true
+        } else if err > MAX_TRACKING_ERROR_M {
+            r.diverged = Some(Divergence {
+                t_s: t,
+                cause: format!("tracking error {err:.1} m beyond {MAX_TRACKING_ERROR_M} m"),
+            });
+            true
+        } else if state.pos_world_m.z
+            < -if ref_m.z < TOUCHDOWN_HEIGHT_M {
+                GROUND_TOLERANCE_M
+            } else {
+                GROUND_TOLERANCE_AWAY_M
+            }
+        {
+            r.collided = true;
+            r.collision_cause = Some("ground".into());
+            true
+        } else {
+            false
+        };
         // A countdown rather than k % record_every: no 64-bit division per step.
         if until_record == 0 {
             until_record = record_every - 1;
@@ -285,7 +378,8 @@ pub fn fly_reference(
         } else {
             until_record -= 1;
         }
-        if k == steps {
+        if stop || k == steps {
+            last_k = k;
             break;
         }
         let out = fc.step(&mut sensors, &quad, &state, &sp, cfg.dt_s);
@@ -298,7 +392,10 @@ pub fn fly_reference(
         power_w = next_power_w;
         state = next;
     }
-    let n = (steps + 1) as f64;
+    let n = (last_k + 1) as f64;
+    if last_k < steps {
+        r.mission_time_s = last_k as f64 * cfg.dt_s; // ended early
+    }
     r.mean_error_m = err_sum / n;
     r.rmse_m = (err2_sum / n).sqrt();
     let battery = params.energy.battery_energy_j;

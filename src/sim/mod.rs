@@ -4,5 +4,7 @@
 pub mod mission;
 pub mod reference;
 
-pub use mission::{FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_reference};
+pub use mission::{
+    Divergence, FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_reference,
+};
 pub use reference::{MissionReference, ReferenceParams};

@@ -28,12 +28,17 @@ use doc::Doc;
 /// Arguments of `report`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ReportArgs {
-    /// Seeds 1..=N for every map and algorithm.
+    /// Seeds 1..=N for every map and algorithm (N at most 100 000).
     #[arg(long, default_value_t = 10)]
     pub runs: u64,
-    /// Output folder (created; files in it are replaced).
+    /// Output folder. The report is built in a temporary folder beside it and
+    /// renamed into place when complete, so a failed run leaves nothing half
+    /// written; an existing folder is replaced only with --force.
     #[arg(long, default_value = "report")]
     pub out: PathBuf,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub force: bool,
     /// Population size.
     #[arg(long, default_value_t = 30)]
     pub agents: usize,
@@ -137,7 +142,7 @@ fn run_one(
         path_length_m: s.length_m,
         cost: s.terms.cost,
         min_clearance_m: s.min_clearance_m,
-        success: s.collision_free && !flight.collided,
+        success: s.collision_free && !flight.collided && flight.diverged.is_none(),
         mean_error_m: flight.mean_error_m,
         rmse_m: flight.rmse_m,
         max_error_m: flight.max_error_m,
@@ -236,9 +241,32 @@ pub fn run(args: &ReportArgs) -> Result<()> {
             .iterations(args.iters)
             .validate_for_dim(18)?;
     }
+    anyhow::ensure!(
+        args.runs <= super::reproduce::MAX_RUNS,
+        "--runs {} is more than {} seeds",
+        args.runs,
+        super::reproduce::MAX_RUNS
+    );
+    let target = args.out.clone();
+    if target.exists() && !args.force {
+        anyhow::bail!(
+            "--out {}: it exists; pass --force to replace it (nothing was written)",
+            target.display()
+        );
+    }
+    let parent = quadplan::fsio::parent_dir(&target);
+    std::fs::create_dir_all(&parent).with_context(|| format!("cannot create {}", parent.display()))?;
+    let staging = tempfile::Builder::new()
+        .prefix(".quadplan-report-")
+        .tempdir_in(&parent)
+        .with_context(|| format!("cannot create a temporary folder in {}", parent.display()))?;
+    let staged = ReportArgs {
+        out: staging.path().to_path_buf(),
+        ..args.clone()
+    };
+    let args = &staged;
     let vehicle = VehicleParams::default();
     let maps = super::reproduce::problems(&args.maps, &vehicle)?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let jobs: Vec<(usize, Algorithm, u64)> = (0..maps.len())
         .flat_map(|m| {
             Algorithm::ALL
@@ -286,19 +314,42 @@ pub fn run(args: &ReportArgs) -> Result<()> {
     write_atomic(&args.out.join("index.html"), &doc.html_page("quadplan report"))?;
     bar.inc(1);
     bar.finish_and_clear();
+    move_into_place(staging, &target)?;
     eprintln!(
         "wrote {} (index.md, index.html, results.json, results.csv, {} PNGs)",
-        args.out.display(),
+        target.display(),
         images.len()
     );
     Ok(())
 }
 
+/// Renames the finished report folder to `target`, replacing an old one
+/// (moved aside first, removed after).
+fn move_into_place(staging: tempfile::TempDir, target: &Path) -> Result<()> {
+    let built = staging.keep();
+    let old = target.exists().then(|| {
+        let mut name = target.as_os_str().to_owned();
+        name.push(format!(".old-{}", std::process::id()));
+        PathBuf::from(name)
+    });
+    if let Some(old) = &old {
+        std::fs::rename(target, old).with_context(|| format!("cannot move the old {} aside", target.display()))?;
+    }
+    if let Err(e) = std::fs::rename(&built, target) {
+        if let Some(old) = &old {
+            let _ = std::fs::rename(old, target);
+        }
+        let _ = std::fs::remove_dir_all(&built);
+        return Err(e).with_context(|| format!("cannot move the report to {}", target.display()));
+    }
+    if let Some(old) = old {
+        let _ = std::fs::remove_dir_all(old);
+    }
+    Ok(())
+}
+
 fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .with_context(|| format!("cannot write {}", path.display()))
+    quadplan::fsio::write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
 }
 
 fn csv(results: &[RunResult]) -> String {

@@ -48,9 +48,9 @@ fn save(
         root.present().map_err(|e| anyhow!("{e}"))?;
     }
     let img = image::RgbImage::from_raw(size.0, size.1, buf).ok_or_else(|| anyhow!("bad plot buffer"))?;
-    let tmp = path.with_extension("png.tmp");
-    img.save_with_format(&tmp, image::ImageFormat::Png)?;
-    std::fs::rename(&tmp, path)?;
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
+    quadplan::fsio::write_atomic(path, &png).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
     Ok(())
 }
 
