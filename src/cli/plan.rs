@@ -214,10 +214,17 @@ fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, 
         s.length_m, s.terms.energy_j, s.terms.violation, s.terms.cost
     );
     println!(
-        "  exact min clearance {:.3} m (UAV radius {:.3} m): {}",
+        "  exact min clearance {:.3} m (UAV radius {:.3} m), lowest point {:.3} m: {}",
         s.min_clearance_m,
         problem.uav_radius_m(),
-        if s.collision_free { "collision-free" } else { "COLLIDES" }
+        s.min_altitude_m,
+        if s.collision_free {
+            "collision-free"
+        } else if s.min_clearance_m >= 0.0 {
+            "COLLIDES with the ground"
+        } else {
+            "COLLIDES"
+        }
     );
     if let Some(known) = problem.best_known_m() {
         println!(

@@ -40,9 +40,13 @@ use crate::model::{PowerModel, VehicleParams};
 use crate::optim::{Objective, SearchSpace};
 
 /// How far below the ground (z = 0) a planned reference may dip and still be
-/// collision-free (m): a spline arriving at a hold point on the ground can
-/// overshoot by a fraction of a millimetre.
-pub const PLAN_GROUND_TOLERANCE_M: f64 = 1e-3;
+/// collision-free (m), the same as the flight's tolerance away from a
+/// touch-down (`sim::mission::GROUND_TOLERANCE_AWAY_M`): a spline arriving at
+/// a hold point on the ground overshoots it, by a fraction of a millimetre
+/// for the recommended planner and by about a centimetre for plans whose
+/// waypoints hug the ground (measured: -0.012 m, hho-gwo on map 2, seed 3,
+/// 30 x 200). Deeper is a collision with the ground.
+pub const PLAN_GROUND_TOLERANCE_M: f64 = 0.05;
 
 /// Samples of one planned leg (five waypoints, four spline segments).
 const LEG_SAMPLES: usize = HOLD_INDEX * PER_SEGMENT + 1;
