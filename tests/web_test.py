@@ -203,7 +203,7 @@ def console_texts(events):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dist", default="web/dist")
-    ap.add_argument("--native-json", help="output of `quadplan plan --map maps/map1.toml --algo hho-gwo --seed 1 --json -`")
+    ap.add_argument("--native-json", help="output of `quadplan plan --map maps/map1.toml --seed 1 --json -` (the default planner, as the page's Plan)")
     ap.add_argument("--shot", help="write the screenshot here")
     ap.add_argument("--timeout", type=float, default=300)
     args = ap.parse_args()
@@ -272,6 +272,11 @@ def main():
             if args.native_json:
                 with open(args.native_json) as f:
                     native = json.load(f)
+                if (final["algo"], final["seed"]) != (native["algo"], native["seed"]):
+                    failures.append(
+                        f"the web planned {final['algo']} seed {final['seed']}, the native file holds "
+                        f"{native['algo']} seed {native['seed']}"
+                    )
                 worst = max(
                     abs(a - b)
                     for wa, wb in zip(final["waypoints_m"], native["waypoints"])
