@@ -198,3 +198,19 @@ fn an_error_in_a_file_is_reported_once() {
     assert_eq!(shown.matches("invalid obstacles[0].radius_m").count(), 1, "{shown}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_vehicle_the_loop_cannot_fly_is_refused_by_its_closed_loop_check() {
+    // Every constant passes its own check, but a drag of 300 N s/m leaves the
+    // position loop a metre short of a 1 m step after 6 s.
+    let text = DEFAULT_VEHICLE_TOML.replacen(
+        "linear_n_s_per_m = [0.25, 0.25, 0.35]",
+        "linear_n_s_per_m = [300.0, 300.0, 300.0]",
+        1,
+    );
+    assert_ne!(text, DEFAULT_VEHICLE_TOML);
+    let v = VehicleParams::from_toml(&text).expect("each constant is in range");
+    let err = quadplan::sim::check_closed_loop(&v).unwrap_err().to_string();
+    assert!(err.contains("closed loop") && err.contains("step"), "{err}");
+    quadplan::sim::check_closed_loop(&VehicleParams::default()).unwrap();
+}

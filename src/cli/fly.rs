@@ -81,8 +81,15 @@ pub fn load_vehicle(path: Option<&PathBuf>, payload_kg: f64) -> Result<VehiclePa
         Some(p) => VehicleParams::from_file(p)?,
         None => VehicleParams::default(),
     };
-    base.with_payload_kg(payload_kg)
-        .with_context(|| format!("--payload-kg {payload_kg}"))
+    let vehicle = base
+        .with_payload_kg(payload_kg)
+        .with_context(|| format!("--payload-kg {payload_kg}"))?;
+    // A file's constants can each be plausible and still make a loop the
+    // controller cannot fly: check it in closed loop once, before the mission.
+    if let Some(p) = path {
+        quadplan::sim::check_closed_loop(&vehicle).with_context(|| format!("{}", p.display()))?;
+    }
+    Ok(vehicle)
 }
 
 /// Loads a map file. `maps/map1.toml` .. `maps/map3.toml` fall back to the

@@ -3,8 +3,10 @@
 
 pub mod mission;
 pub mod reference;
+pub mod vehicle_check;
 
 pub use mission::{
     Divergence, FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_reference,
 };
 pub use reference::{MissionReference, ReferenceParams};
+pub use vehicle_check::check_closed_loop;
