@@ -214,3 +214,17 @@ fn a_vehicle_the_loop_cannot_fly_is_refused_by_its_closed_loop_check() {
     assert!(err.contains("closed loop") && err.contains("step"), "{err}");
     quadplan::sim::check_closed_loop(&VehicleParams::default()).unwrap();
 }
+
+#[test]
+fn saturated_steps_count_the_altitude_loop_at_its_limit() {
+    // With 2 kg on a 3 kg airframe the altitude integrator needs more than
+    // its 5 m/s^2 limit for the loaded leg; the motors never saturate.
+    let map = Map::builtin(1, R).unwrap();
+    let fly = |kg: f64| {
+        let v = VehicleParams::default().with_payload_kg(kg).unwrap();
+        fly_mission(&v, &map, &hybrid_waypoints(&map), &FlightConfig::default()).unwrap()
+    };
+    assert_eq!(fly(1.0).saturated_steps, 0);
+    let heavy = fly(2.0);
+    assert!(heavy.saturated_steps > 10_000, "{}", heavy.saturated_steps);
+}

@@ -108,6 +108,8 @@ pub struct FlightController {
     euler_cmd_rad: DVec3,
     rates_cmd_rad_s: DVec3,
     thrust_cmd_n: f64,
+    /// The altitude loop sat at its output or integrator limit at its last update.
+    altitude_limited: bool,
     ang_accel_cmd: DVec3,
     /// Steps until the attitude/altitude loop and the position loop run next
     /// (0 = this step); countdowns, because a 64-bit modulo per step costs
@@ -142,6 +144,7 @@ impl FlightController {
             euler_cmd_rad: DVec3::new(0.0, 0.0, start.euler_rad().z),
             rates_cmd_rad_s: DVec3::ZERO,
             thrust_cmd_n: nominal.mass_kg * GRAVITY_M_S2,
+            altitude_limited: false,
             ang_accel_cmd: DVec3::ZERO,
             att_countdown: 0,
             pos_countdown: 0,
@@ -220,7 +223,8 @@ impl FlightController {
             thrust_n: self.thrust_cmd_n,
             torque_body_nm: j * alpha + rates.cross(j * rates),
         };
-        let out = self.mixer.mix(&demand);
+        let mut out = self.mixer.mix(&demand);
+        out.saturated |= self.altitude_limited;
         // The filter's input is what the motors were actually asked for.
         self.ang_accel_cmd = out.achieved.torque_body_nm * self.inv_nominal_inertia;
         out
@@ -255,8 +259,13 @@ impl FlightController {
         // Altitude (Eq. 12) with the nominal (empty) mass as feed-forward.
         let ez = sp.pos_world_m.z - pos.z;
         let dez = sp.vel_world_m_s.z - vel.z;
-        let az = sp.acc_world_m_s2.z + self.pid_pos[2].update(&g.pos_z, ez, dez, dt);
+        let az_pid = self.pid_pos[2].update(&g.pos_z, ez, dez, dt);
+        let az = sp.acc_world_m_s2.z + az_pid;
         self.acc_cmd_world.z = az;
+        // At a limit the loop can no longer add thrust: a heavy payload shows here
+        // long before the motors saturate.
+        self.altitude_limited = az_pid.abs() >= g.pos_z.out_limit
+            || self.pid_pos[2].integral_term().abs() >= g.pos_z.i_limit * (1.0 - 1e-9);
         let tilt = cos_tilt.max(0.5);
         self.thrust_cmd_n = (self.nominal.mass_kg * (GRAVITY_M_S2 + az) / tilt).max(0.0);
         // Attitude (Eq. 13-15).

@@ -15,7 +15,9 @@ use crate::model::{VehicleParams, Wrench};
 pub struct MixOutput {
     /// Commanded motor speeds in [0, w_max] (rad/s).
     pub motor_rad_s: [f64; 4],
-    /// True when the demanded wrench had to be modified to fit the motor limits.
+    /// True when the demanded wrench had to be modified to fit the motor
+    /// limits (the flight controller also sets it while its altitude loop
+    /// sits at an output or integrator limit).
     pub saturated: bool,
     /// The wrench these commands produce once the motors reach them.
     pub achieved: Wrench,

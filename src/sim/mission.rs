@@ -126,7 +126,10 @@ pub struct FlightReport {
     pub energy_j: f64,
     /// Eq. 53 with the airframe's battery energy (%).
     pub energy_efficiency_pct: f64,
-    /// Control steps in which the mixer had to give up demanded thrust or torque.
+    /// Control steps in which something saturated: the mixer gave up
+    /// demanded thrust or torque, or the altitude loop sat at its output or
+    /// integrator limit (measured on the map-1 mission: none empty or with
+    /// 1 kg, 19 196 with 2 kg, the largest payload accepted).
     pub saturated_steps: u64,
     /// Smallest clearance of the flown trajectory: centre distance - radius -
     /// UAV radius (m); +inf (`null` in JSON) on a map without obstacles.
