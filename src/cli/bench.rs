@@ -20,10 +20,10 @@ pub struct BenchArgs {
     /// Which benchmark.
     #[arg(value_enum, default_value_t = BenchKind::Flight)]
     pub kind: BenchKind,
-    /// Repetitions; the median is reported.
+    /// Repetitions, at most 100 000; the median is reported.
     #[arg(long, default_value_t = 21)]
     pub runs: usize,
-    /// Seeds per map and algorithm for `quality`.
+    /// Seeds per map and algorithm for `quality`, at most 10 000.
     #[arg(long, default_value_t = 100)]
     pub seeds: u64,
     /// Algorithms for `quality` (default: all five) and `plan` (default: cma-es and hho-gwo).
@@ -33,7 +33,7 @@ pub struct BenchArgs {
     /// and print both medians (a translation-invariant method gives the same).
     #[arg(long, allow_hyphen_values = true)]
     pub translate: Option<String>,
-    /// Starts for `best-known`.
+    /// Starts for `best-known`, at most 10 000.
     #[arg(long, default_value_t = 200)]
     pub starts: u64,
 }
