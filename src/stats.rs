@@ -104,17 +104,10 @@ fn exact_two_sided(n: usize, w: usize) -> f64 {
     (2.0 * tail / total).min(1.0)
 }
 
-/// Upper tail of the standard normal, 1 - Phi(z) (Abramowitz-Stegun 7.1.26 erfc, |error| < 1.5e-7).
+/// Upper tail of the standard normal, 1 - Phi(z), from libm's erfc (accurate
+/// to a few ulps, so small p-values keep their digits).
 pub fn normal_sf(z: f64) -> f64 {
-    0.5 * erfc(z / std::f64::consts::SQRT_2)
-}
-
-fn erfc(x: f64) -> f64 {
-    let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
-    let poly =
-        t * (0.254_829_592 + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
-    let r = poly * (-x * x).exp();
-    if x >= 0.0 { r } else { 2.0 - r }
+    0.5 * libm::erfc(z / std::f64::consts::SQRT_2)
 }
 
 /// Mean and sample standard deviation (0 for one value; NaN for none).
@@ -245,6 +238,16 @@ mod tests {
         assert!(!w.exact);
         assert!(w.p_value < 1e-5, "{}", w.p_value);
         assert!((normal_sf(1.959_964) - 0.025).abs() < 1e-6);
+        // scipy.stats.norm.sf at 1.96, 3, 5 and 8 (SciPy 1.x, double precision).
+        for (z, sf) in [
+            (1.96, 0.024_997_895_148_220_435),
+            (3.0, 0.001_349_898_031_630_094_6),
+            (5.0, 2.866_515_718_791_939e-7),
+            (8.0, 6.220_960_574_271_785e-16),
+        ] {
+            let got = normal_sf(z);
+            assert!((got - sf).abs() <= 1e-12 * sf, "sf({z}) = {got:e}, not {sf:e}");
+        }
         assert!(wilcoxon_signed_rank(&[1.0], &[f64::NAN]).is_none());
         assert!(wilcoxon_signed_rank(&[1.0], &[]).is_none());
     }

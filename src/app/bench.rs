@@ -25,15 +25,13 @@ pub struct FrameBench {
     pub reported: bool,
 }
 
-/// Median and 95th percentile of `v` (ms), or `None` when empty.
+/// Median and 95th percentile of `v` (ms), or `None` when empty; both by
+/// [`crate::stats::quantile`], the crate's one quantile.
 pub fn median_p95(v: &[f64]) -> Option<(f64, f64)> {
     if v.is_empty() {
         return None;
     }
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let at = |q: f64| s[((s.len() - 1) as f64 * q).round() as usize];
-    Some((at(0.5), at(0.95)))
+    Some((crate::stats::quantile(v, 0.5), crate::stats::quantile(v, 0.95)))
 }
 
 /// What the app is doing this frame.
@@ -124,7 +122,8 @@ mod tests {
     fn median_and_p95_of_known_samples() {
         let v: Vec<f64> = (1..=100).map(f64::from).collect();
         let (m, p) = median_p95(&v).unwrap();
-        assert!((m - 50.0).abs() <= 1.0 && (p - 95.0).abs() <= 1.0, "{m} {p}");
+        // Linear interpolation between order statistics: 50.5 and 95.05.
+        assert!((m - 50.5).abs() < 1e-12 && (p - 95.05).abs() < 1e-9, "{m} {p}");
         assert!(median_p95(&[]).is_none());
     }
 }
