@@ -56,19 +56,10 @@ pub enum BenchKind {
     Render,
 }
 
-/// Median and spread of a list of durations (ms).
-pub fn summarize_ms(mut samples: Vec<f64>) -> (f64, f64, f64) {
-    samples.sort_by(f64::total_cmp);
-    let n = samples.len();
-    if n == 0 {
-        return (f64::NAN, f64::NAN, f64::NAN);
-    }
-    let median = if n % 2 == 1 {
-        samples[n / 2]
-    } else {
-        0.5 * (samples[n / 2 - 1] + samples[n / 2])
-    };
-    (median, samples[0], samples[n - 1])
+/// Median, smallest and largest of a list of durations (ms); NaN when empty.
+pub fn summarize_ms(samples: Vec<f64>) -> (f64, f64, f64) {
+    use quadplan::stats::quantile;
+    (quantile(&samples, 0.5), quantile(&samples, 0.0), quantile(&samples, 1.0))
 }
 
 /// Runs `bench`.
