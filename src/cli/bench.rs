@@ -59,7 +59,11 @@ pub enum BenchKind {
 /// Median, smallest and largest of a list of durations (ms); NaN when empty.
 pub fn summarize_ms(samples: Vec<f64>) -> (f64, f64, f64) {
     use quadplan::stats::quantile;
-    (quantile(&samples, 0.5), quantile(&samples, 0.0), quantile(&samples, 1.0))
+    (
+        quantile(&samples, 0.5),
+        quantile(&samples, 0.0),
+        quantile(&samples, 1.0),
+    )
 }
 
 /// Runs `bench`.
