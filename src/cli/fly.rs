@@ -10,6 +10,11 @@ use quadplan::model::VehicleParams;
 use quadplan::planning::Map;
 use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
 
+/// Defaults of the planner options of `fly` (used only with `--algo`).
+const PLAN_SEED: u64 = 1;
+const PLAN_AGENTS: usize = 30;
+const PLAN_ITERS: usize = 500;
+
 /// Arguments of `fly`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FlyArgs {
@@ -24,13 +29,13 @@ pub struct FlyArgs {
     #[arg(long, value_parser = super::plan::parse_algorithm, num_args = 0..=1, default_missing_value = "cma-es")]
     pub algo: Option<quadplan::optim::Algorithm>,
     /// Optimiser seed (with --algo).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = PLAN_SEED)]
     pub seed: u64,
     /// Population size (with --algo).
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = PLAN_AGENTS)]
     pub agents: usize,
     /// Iterations (with --algo).
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = PLAN_ITERS)]
     pub iters: usize,
     /// Payload mass picked up at the hold point (kg).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
@@ -50,11 +55,6 @@ pub struct FlyArgs {
 }
 
 impl FlyArgs {
-    /// The defaults of --seed, --agents and --iters.
-    fn default_values() -> (u64, usize, usize) {
-        (1, 30, 500)
-    }
-
     /// `fly` on map 1 with the paper's hybrid waypoints, printed as a table
     /// (what a build without the window runs when given no command).
     #[cfg(not(feature = "app"))]
@@ -63,9 +63,9 @@ impl FlyArgs {
             map: PathBuf::from("maps/map1.toml"),
             waypoints: None,
             algo: None,
-            seed: 1,
-            agents: 30,
-            iters: 500,
+            seed: PLAN_SEED,
+            agents: PLAN_AGENTS,
+            iters: PLAN_ITERS,
             payload_kg: 1.0,
             vehicle: None,
             noise_seed: 1,
@@ -177,11 +177,10 @@ pub fn run(args: &FlyArgs) -> Result<()> {
     let mut plan_value = None;
     if args.algo.is_none() {
         // Planner options without a planner would be silently ignored.
-        let defaults = FlyArgs::default_values();
         for (given, default, name) in [
-            (args.seed, defaults.0, "--seed"),
-            (args.agents as u64, defaults.1 as u64, "--agents"),
-            (args.iters as u64, defaults.2 as u64, "--iters"),
+            (args.seed, PLAN_SEED, "--seed"),
+            (args.agents as u64, PLAN_AGENTS as u64, "--agents"),
+            (args.iters as u64, PLAN_ITERS as u64, "--iters"),
         ] {
             if given != default {
                 bail!("{name} applies only when planning: add --algo [NAME]");

@@ -256,17 +256,16 @@ impl Map {
             }
         }
         if let Some(b) = &self.best_known {
-            for (field, v) in [
-                ("best_known.length_m", b.length_m),
-                ("best_known.cost", b.cost),
-                ("best_known.min_clearance_m", b.min_clearance_m),
-                ("best_known.safety_margin_m", b.safety_margin_m),
-                ("best_known.uav_radius_m", b.uav_radius_m),
-            ] {
-                if !v.is_finite() {
-                    return Err(Error::invalid(field, format!("must be a finite number, got {v}")));
-                }
-            }
+            check_finite_fields(
+                "best_known",
+                &[
+                    ("length_m", b.length_m),
+                    ("cost", b.cost),
+                    ("min_clearance_m", b.min_clearance_m),
+                    ("safety_margin_m", b.safety_margin_m),
+                    ("uav_radius_m", b.uav_radius_m),
+                ],
+            )?;
             self.check_waypoint_list("best_known.waypoints_m", &b.waypoints_m)?;
         }
         if m.start_m.distance(m.hold_m) < 1e-6
@@ -279,20 +278,16 @@ impl Map {
             ));
         }
         for (i, p) in self.paper.iter().enumerate() {
-            for (field, v) in [
-                ("path_length_m", p.path_length_m),
-                ("total_path_m", p.total_path_m),
-                ("rmse_m", p.rmse_m),
-                ("mission_time_s", p.mission_time_s),
-                ("energy_efficiency_pct", p.energy_efficiency_pct),
-            ] {
-                if !v.is_finite() {
-                    return Err(Error::invalid(
-                        format!("paper[{i}].{field}"),
-                        format!("must be a finite number, got {v}"),
-                    ));
-                }
-            }
+            check_finite_fields(
+                &format!("paper[{i}]"),
+                &[
+                    ("path_length_m", p.path_length_m),
+                    ("total_path_m", p.total_path_m),
+                    ("rmse_m", p.rmse_m),
+                    ("mission_time_s", p.mission_time_s),
+                    ("energy_efficiency_pct", p.energy_efficiency_pct),
+                ],
+            )?;
             self.check_waypoint_list(&format!("paper[{i}].waypoints_m"), &p.waypoints_m)?;
         }
         Ok(())
@@ -364,6 +359,17 @@ impl Map {
     /// The paper's published result for `algo`, if the map carries one.
     pub fn paper_result(&self, algo: &str) -> Option<&PaperResult> {
         self.paper.iter().find(|p| p.algo == algo)
+    }
+}
+
+/// Every named number of a table must be finite; the error names `table.field`.
+fn check_finite_fields(table: &str, fields: &[(&str, f64)]) -> Result<()> {
+    match fields.iter().find(|(_, v)| !v.is_finite()) {
+        Some((field, v)) => Err(Error::invalid(
+            format!("{table}.{field}"),
+            format!("must be a finite number, got {v}"),
+        )),
+        None => Ok(()),
     }
 }
 
