@@ -48,6 +48,11 @@ use crate::optim::{Objective, SearchSpace};
 /// 30 x 200). Deeper is a collision with the ground.
 pub const PLAN_GROUND_TOLERANCE_M: f64 = 0.05;
 
+/// Free waypoints (2-4 and 6-8), and the length of the decision vector.
+pub const FREE_WAYPOINTS: usize = 6;
+/// See [`FREE_WAYPOINTS`]: three coordinates each.
+pub const DECISION_DIM: usize = 3 * FREE_WAYPOINTS;
+
 /// Samples of one planned leg (five waypoints, four spline segments).
 const LEG_SAMPLES: usize = HOLD_INDEX * PER_SEGMENT + 1;
 
@@ -156,7 +161,10 @@ impl PlanningProblem {
             None => cruise_speed_m_s / hover_w,
         };
         let (lo, hi) = (map.bounds.min_m.to_array(), map.bounds.max_m.to_array());
-        let space = SearchSpace::new((0..6).flat_map(|_| lo).collect(), (0..6).flat_map(|_| hi).collect())?;
+        let space = SearchSpace::new(
+            (0..FREE_WAYPOINTS).flat_map(|_| lo).collect(),
+            (0..FREE_WAYPOINTS).flat_map(|_| hi).collect(),
+        )?;
         Ok(Self {
             mass_loaded_kg: params.mass_properties(true).mass_kg,
             map,

@@ -234,19 +234,19 @@ fn pm(v: &[f64], digits: usize) -> String {
 
 /// Runs `report`.
 pub fn run(args: &ReportArgs) -> Result<()> {
-    anyhow::ensure!(args.runs >= 1, "--runs must be at least 1");
+    anyhow::ensure!(
+        (1..=super::reproduce::MAX_RUNS).contains(&args.runs),
+        "--runs must be 1..={}, got {}",
+        super::reproduce::MAX_RUNS,
+        args.runs
+    );
+    // Every algorithm must accept the budget, before anything is written.
     for a in Algorithm::ALL {
         OptimizerConfig::new(a)
             .agents(args.agents)
             .iterations(args.iters)
-            .validate_for_dim(18)?;
+            .validate_for_dim(quadplan::planning::objective::DECISION_DIM)?;
     }
-    anyhow::ensure!(
-        args.runs <= super::reproduce::MAX_RUNS,
-        "--runs {} is more than {} seeds",
-        args.runs,
-        super::reproduce::MAX_RUNS
-    );
     let target = args.out.clone();
     if target.exists() && !args.force {
         anyhow::bail!(
