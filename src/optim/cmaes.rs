@@ -285,7 +285,6 @@ impl Strategy {
 pub struct Cmaes {
     params: CmaesParams,
     run: Strategy,
-    restarts: usize,
 }
 
 impl Cmaes {
@@ -296,18 +295,7 @@ impl Cmaes {
         Self {
             params,
             run: Strategy::new(mean, params.sigma0_fraction, lambda, params.active),
-            restarts: 0,
         }
-    }
-
-    /// Restarts so far.
-    pub fn restarts(&self) -> usize {
-        self.restarts
-    }
-
-    /// Population size of the current run.
-    pub fn lambda(&self) -> usize {
-        self.run.k.lambda
     }
 
     /// Leaders for drawing: the distribution's mean.
@@ -372,7 +360,6 @@ impl Cmaes {
     }
 
     fn restart(&mut self, space: &SearchSpace, rng: &mut ChaCha8Rng) {
-        self.restarts += 1;
         let lambda = ((self.run.k.lambda as f64) * self.params.lambda_growth).round() as usize;
         let mean = DVector::from_fn(space.dim(), |_, _| rng.random::<f64>());
         self.run = Strategy::new(

@@ -53,11 +53,6 @@ impl Algorithm {
             Algorithm::Cmaes => "cma-es",
         }
     }
-
-    /// True for the four algorithms of the paper.
-    pub fn is_paper(self) -> bool {
-        Algorithm::PAPER.contains(&self)
-    }
 }
 
 impl std::fmt::Display for Algorithm {

@@ -39,20 +39,23 @@ pub fn translation_rows(
     maps: &[(String, PlanningProblem)],
     vehicle: &quadplan::model::VehicleParams,
 ) -> Result<Vec<TranslationRow>> {
-    let mut jobs = Vec::new();
+    // Each moved map is built once; the jobs borrow it.
+    let mut moved_maps = Vec::new();
     for offset in OFFSETS_M {
         for (label, problem) in maps {
             let moved = problem_for(problem.map().translated(DVec3::from_array(offset)), vehicle)?;
-            for algo in Algorithm::ALL {
-                jobs.push((label.clone(), algo, offset, moved.clone()));
-            }
+            moved_maps.push((label, offset, moved));
         }
     }
+    let jobs: Vec<_> = moved_maps
+        .iter()
+        .flat_map(|(label, offset, moved)| Algorithm::ALL.map(|algo| (*label, algo, offset, moved)))
+        .collect();
     jobs.par_iter()
-        .map(|(label, algo, offset, moved)| -> Result<TranslationRow> {
+        .map(|&(label, algo, offset, moved)| -> Result<TranslationRow> {
             let lengths = (1..=data.runs)
                 .map(|seed| -> Result<f64> {
-                    let mut config = OptimizerConfig::new(*algo)
+                    let mut config = OptimizerConfig::new(algo)
                         .agents(data.agents)
                         .iterations(data.iterations)
                         .seed(seed);

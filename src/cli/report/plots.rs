@@ -54,6 +54,23 @@ fn save(
     Ok(())
 }
 
+/// The charts' one legend style: a white, black-framed box at `position`.
+fn legend<'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
+    position: SeriesLabelPosition,
+    font_px: u32,
+) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font((FONT, font_px))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
 fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("plot: {e}")
 }
@@ -136,13 +153,7 @@ pub fn convergence(path: &Path, data: &ReportData, map: &str) -> Result<()> {
                 .label(a.name())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3)));
         }
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 20))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, SeriesLabelPosition::MiddleRight, 20)?;
         Ok(())
     })
 }
@@ -285,14 +296,7 @@ pub fn boxes(
                     .map_err(err)?
                     .label(format!("best known {y:.2}"))
                     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .label_font((FONT, 16))
-                    .background_style(WHITE.mix(0.9))
-                    .border_style(BLACK)
-                    .draw()
-                    .map_err(err)?;
+                legend(&mut chart, SeriesLabelPosition::UpperRight, 16)?;
             }
         }
         Ok(())
@@ -351,14 +355,7 @@ pub fn tracking(path: &Path, f: &FlightReport) -> Result<()> {
             .label("|p - p_ref|")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], RGBColor(33, 102, 172).stroke_width(2)));
         hold_release(&mut chart, f, (0.0, e_max))?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font((FONT, 20))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperLeft, 20)?;
         Ok(())
     })
 }
@@ -420,14 +417,7 @@ pub fn mass_energy(path: &Path, f: &FlightReport) -> Result<()> {
                 ))
                 .map_err(err)?;
             hold_release(&mut chart, f, (lo - pad, hi + pad))?;
-            chart
-                .configure_series_labels()
-                .position(legend_at)
-                .label_font((FONT, 16))
-                .background_style(WHITE.mix(0.9))
-                .border_style(BLACK)
-                .draw()
-                .map_err(err)?;
+            legend(&mut chart, legend_at, 16)?;
         }
         Ok(())
     })
