@@ -106,8 +106,11 @@ fn same_seed_is_bit_identical_on_one_and_two_threads() {
         assert_eq!(a, b, "{algo}");
         let c = {
             let space = SearchSpace::uniform(10, -5.12, 5.12).unwrap();
-            let mut cfg = OptimizerConfig::new(algo).agents(20).iterations(100).seed(43);
-            cfg.parallel = false;
+            let cfg = OptimizerConfig::new(algo)
+                .agents(20)
+                .iterations(100)
+                .seed(43)
+                .parallel(false);
             minimize(&rastrigin, space, cfg).unwrap()
         };
         assert_ne!(a.best_position, c.best_position, "{algo}: another seed, another run");
@@ -207,8 +210,10 @@ fn gwo_uses_the_authors_leader_update_by_default() {
     let space = SearchSpace::uniform(2, 1.0, 10.0).unwrap();
     let initial = vec![vec![9.0, 9.0], vec![7.0, 7.0], vec![5.0, 5.0], vec![3.0, 3.0]];
     let run = |rule| {
-        let mut cfg = OptimizerConfig::new(Algorithm::Gwo).agents(4).iterations(1);
-        cfg.gwo_leaders = rule;
+        let cfg = OptimizerConfig::new(Algorithm::Gwo)
+            .agents(4)
+            .iterations(1)
+            .gwo_leaders(rule);
         Run::new(&sphere, space.clone(), cfg, Some(&initial)).unwrap()
     };
     let authors = run(GwoLeaderRule::default());
@@ -228,11 +233,11 @@ fn gwo_uses_the_authors_leader_update_by_default() {
 fn hho_paper_schedule_runs_fixed_iterations_with_uncounted_dives() {
     use quadplan::optim::HhoSchedule;
     let space = SearchSpace::uniform(10, -100.0, 100.0).unwrap();
-    let mut cfg = OptimizerConfig::new(Algorithm::Hho).agents(30).iterations(100);
+    let cfg = OptimizerConfig::new(Algorithm::Hho).agents(30).iterations(100);
     let equal = minimize(&sphere, space.clone(), cfg.clone()).unwrap();
     assert_eq!(equal.evaluations, 30 * 101, "equal budgets by default");
     assert!(equal.iteration < 100, "dives cost iterations: {}", equal.iteration);
-    cfg.hho_schedule = HhoSchedule::Iterations;
+    let mut cfg = cfg.hho_schedule(HhoSchedule::Iterations);
     let paper = minimize(&sphere, space.clone(), cfg.clone()).unwrap();
     assert_eq!(paper.iteration, 100);
     assert!(
@@ -273,4 +278,102 @@ fn cmaes_restarts_with_a_larger_population_and_keeps_the_budget() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("iterations") && err.contains("cma-es"), "{err}");
+}
+
+#[test]
+fn any_two_engines_compose_and_the_hybrid_is_such_a_composition() {
+    use quadplan::optim::problem::ObjectiveRef;
+    use quadplan::optim::{CmaesParams, GwoLeaderRule, Method, PsoParams, Sequence};
+    let space = SearchSpace::uniform(10, -100.0, 100.0).unwrap();
+    let cfg = OptimizerConfig::new(Algorithm::Pso).agents(20).iterations(100).seed(3);
+    let budget = cfg.budget();
+    // PSO for 30 % of the budget, then CMA-ES from PSO's best point.
+    let run = Run::with_engine(ObjectiveRef::Borrowed(&sphere), space.clone(), cfg, None, |s, p, b| {
+        Box::new(Sequence::new(
+            Method::Pso(PsoParams::default()).start(s, p, b, false),
+            Method::Cmaes(CmaesParams::default()),
+            0.3,
+        ))
+    })
+    .unwrap();
+    let mut phases = vec![(run.state().phase, 0)];
+    let state = run.run_observed(|s| {
+        if phases.last().unwrap().0 != s.phase {
+            phases.push((s.phase, s.evaluations));
+        }
+    });
+    assert_eq!(phases.iter().map(|p| p.0).collect::<Vec<_>>(), ["pso", "cma-es"]);
+    let switched_after = phases[1].1;
+    assert!(
+        switched_after >= budget * 3 / 10 && switched_after <= budget * 3 / 10 + 2 * 20,
+        "switch at {switched_after} of {budget}"
+    );
+    assert_eq!(state.evaluations, budget);
+    assert!(state.best_fitness < 1e-3, "{}", state.best_fitness);
+
+    // The paper's hybrid built by hand from the public pieces is bit-identical to Algorithm::HhoGwo.
+    let hybrid = OptimizerConfig::new(Algorithm::HhoGwo)
+        .agents(20)
+        .iterations(100)
+        .seed(3);
+    let by_name = minimize(&sphere, space.clone(), hybrid.clone()).unwrap();
+    let by_hand = Run::with_engine(ObjectiveRef::Borrowed(&sphere), space, hybrid, None, |s, p, b| {
+        Box::new(Sequence::new(
+            Method::Hho.start(s, p, b, false),
+            Method::Gwo(GwoLeaderRule::Authors),
+            0.5,
+        ))
+    })
+    .unwrap()
+    .run();
+    assert_eq!(by_hand, by_name);
+}
+
+#[test]
+fn builder_methods_refuse_out_of_range_values_by_name() {
+    use quadplan::optim::{CmaesParams, PsoParams};
+    let cfg = OptimizerConfig::new(Algorithm::HhoGwo);
+    for share in [0.0, 1.0, -0.5, f64::NAN] {
+        let err = cfg.clone().hho_share(share).unwrap_err().to_string();
+        assert!(err.contains("hho_share"), "{err}");
+    }
+    assert!(cfg.clone().hho_share(0.25).is_ok());
+    let negative_inertia = PsoParams {
+        w_start: -0.1,
+        ..PsoParams::default()
+    };
+    let err = cfg.clone().pso(negative_inertia).unwrap_err().to_string();
+    assert!(err.contains("pso.w_start"), "{err}");
+    let no_velocity = PsoParams {
+        v_max_fraction: 0.0,
+        ..PsoParams::default()
+    };
+    assert!(
+        cfg.clone()
+            .pso(no_velocity)
+            .unwrap_err()
+            .to_string()
+            .contains("pso.v_max_fraction")
+    );
+    let tiny = CmaesParams {
+        lambda0: Some(2),
+        ..CmaesParams::default()
+    };
+    assert!(
+        cfg.clone()
+            .cmaes(tiny)
+            .unwrap_err()
+            .to_string()
+            .contains("cmaes.lambda0")
+    );
+    let no_step = CmaesParams {
+        sigma0_fraction: 0.0,
+        ..CmaesParams::default()
+    };
+    assert!(
+        cfg.cmaes(no_step)
+            .unwrap_err()
+            .to_string()
+            .contains("cmaes.sigma0_fraction")
+    );
 }

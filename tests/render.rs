@@ -13,30 +13,33 @@ use quadplan::scene::compose::{path_frame, scene_frame};
 use quadplan::scene::{DrawData, OrbitCamera, map_extent};
 
 #[test]
-fn every_wgsl_file_validates_with_naga() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
-    let mut count = 0;
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().and_then(|e| e.to_str()) != Some("wgsl") {
-            continue;
-        }
-        let src = std::fs::read_to_string(&path).unwrap();
-        let module = naga::front::wgsl::parse_str(&src)
-            .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&src)));
+fn composed_shaders_validate_with_naga_and_share_one_prelude() {
+    use quadplan::render::renderer::{LINE_WGSL, PRELUDE_WGSL, SPHERE_WGSL};
+    for (name, src) in [("sphere", SPHERE_WGSL), ("line", LINE_WGSL)] {
+        assert!(src.starts_with(PRELUDE_WGSL), "{name}: the prelude comes first");
+        let module = naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(src)));
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
             .validate(&module)
-            .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+            .unwrap_or_else(|e| panic!("{name}: {e:?}"));
         for entry in ["vs_main", "fs_main"] {
             assert!(
                 module.entry_points.iter().any(|e| e.name == entry),
-                "{}: no {entry}",
-                path.display()
+                "{name}: no {entry}"
             );
         }
-        count += 1;
+        // The camera block and the sRGB encode exist once, in the prelude.
+        assert_eq!(src.matches("struct Camera").count(), 1, "{name}");
+        assert_eq!(src.matches("fn to_target").count(), 1, "{name}");
     }
-    assert!(count >= 2, "expected the sphere and line shaders, found {count}");
+    // Every .wgsl file in shaders/ is the prelude or one of the composed pipelines.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
+    let mut files: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".wgsl"))
+        .collect();
+    files.sort();
+    assert_eq!(files, ["line.wgsl", "prelude.wgsl", "sphere.wgsl"]);
 }
 
 fn render(draw: &DrawData, camera: &OrbitCamera, w: u32, h: u32) -> RgbaImage {

@@ -188,11 +188,11 @@ impl Session {
             self.shown = algos[0];
         }
         for algo in algos {
-            let mut config = OptimizerConfig::new(algo)
+            let config = OptimizerConfig::new(algo)
                 .agents(self.settings.agents)
                 .iterations(self.settings.iterations)
-                .seed(self.settings.seed);
-            config.parallel = false;
+                .seed(self.settings.seed)
+                .parallel(false);
             if let Err(e) = config.validate() {
                 self.status = format!("Cannot plan: {e}");
                 self.plan_jobs.clear();
@@ -373,7 +373,7 @@ impl Session {
             for msg in job.poll() {
                 let r = self.results.entry(job.algo).or_default();
                 match msg {
-                    PlanMsg::Progress(state) => r.state = Some(*state),
+                    PlanMsg::Progress(snapshot) => r.state = Some(State::from_snapshot(r.state.take(), *snapshot)),
                     PlanMsg::Done {
                         summary,
                         state,

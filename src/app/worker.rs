@@ -83,7 +83,7 @@ impl Drop for PlanJob {
 #[allow(clippy::too_many_arguments)]
 fn plan_thread(
     problem: PlanningProblem,
-    mut config: OptimizerConfig,
+    config: OptimizerConfig,
     initial: Option<Vec<Vec<f64>>>,
     pace_ms: u64,
     tx: Sender<PlanMsg>,
@@ -93,7 +93,7 @@ fn plan_thread(
     repaint: impl Fn(),
 ) {
     // One thread per run; several runs share the cores.
-    config.parallel = false;
+    let config = config.parallel(false);
     let t0 = Instant::now();
     let mut run = match planner::start(&problem, config, initial.as_deref()) {
         Ok(r) => r,
@@ -103,7 +103,8 @@ fn plan_thread(
             return;
         }
     };
-    let _ = tx.send(PlanMsg::Progress(Box::new(run.state().clone())));
+    let _ = tx.send(PlanMsg::Progress(Box::new(run.state().snapshot_since(0))));
+    let mut sent = run.state().history.len();
     repaint();
     let mut paused_ms = 0.0;
     loop {
@@ -121,7 +122,9 @@ fn plan_thread(
         if !run.step() {
             break;
         }
-        if tx.send(PlanMsg::Progress(Box::new(run.state().clone()))).is_err() {
+        let snapshot = run.state().snapshot_since(sent);
+        sent = run.state().history.len();
+        if tx.send(PlanMsg::Progress(Box::new(snapshot))).is_err() {
             return;
         }
         repaint();

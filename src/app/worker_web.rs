@@ -26,6 +26,8 @@ pub struct PlanJob {
     run: Option<Run<'static, PlanningProblem>>,
     failed: Option<String>,
     announced: bool,
+    /// History entries already sent.
+    sent: usize,
     paused: Cell<bool>,
     steps: Cell<usize>,
     pace_ms: u64,
@@ -38,12 +40,12 @@ impl PlanJob {
     /// here, the app repaints while a job is active.
     pub fn spawn(
         problem: PlanningProblem,
-        mut config: OptimizerConfig,
+        config: OptimizerConfig,
         initial: Option<Vec<Vec<f64>>>,
         pace_ms: u64,
         _repaint: impl Fn() + Send + 'static,
     ) -> Self {
-        config.parallel = false;
+        let config = config.parallel(false);
         let algo = config.algorithm;
         let problem = Arc::new(problem);
         let t0 = Instant::now();
@@ -57,6 +59,7 @@ impl PlanJob {
             run,
             failed,
             announced: false,
+            sent: 0,
             paused: Cell::new(false),
             steps: Cell::new(0),
             pace_ms,
@@ -76,7 +79,8 @@ impl PlanJob {
         let mut out = Vec::new();
         if !self.announced {
             self.announced = true;
-            out.push(PlanMsg::Progress(Box::new(run.state().clone())));
+            out.push(PlanMsg::Progress(Box::new(run.state().snapshot_since(0))));
+            self.sent = run.state().history.len();
         }
         let t0 = Instant::now();
         let mut progressed = false;
@@ -116,7 +120,8 @@ impl PlanJob {
                 elapsed_ms: self.busy_ms,
             });
         } else if progressed {
-            out.push(PlanMsg::Progress(Box::new(run.state().clone())));
+            out.push(PlanMsg::Progress(Box::new(run.state().snapshot_since(0))));
+            self.sent = run.state().history.len();
         }
         out
     }

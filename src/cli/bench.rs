@@ -8,7 +8,7 @@ use anyhow::Context;
 use glam::DVec3;
 use quadplan::control::SensorNoise;
 use quadplan::model::VehicleParams;
-use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::optim::{Algorithm, CmaesParams, OptimizerConfig};
 use quadplan::planning::map::BestKnown;
 use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanSummary, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
@@ -133,8 +133,7 @@ fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
     let mut times = Vec::with_capacity(runs);
     let mut evals = 0;
     for seed in 0..=runs as u64 {
-        let mut config = OptimizerConfig::new(algo).seed(seed);
-        config.parallel = false;
+        let config = OptimizerConfig::new(algo).seed(seed).parallel(false);
         let t0 = Instant::now();
         let out = plan(&problem, config, None)?;
         let ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -155,15 +154,18 @@ fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
 /// A local CMA-ES run from `x`: small steps, one population size, ten times
 /// the planning budget (compass search stalls on the penalty's ridges).
 fn polish(problem: &PlanningProblem, x: &[f64], seed: u64) -> Result<PlanOutcome> {
-    let mut config = OptimizerConfig::new(Algorithm::Cmaes)
+    let config = OptimizerConfig::new(Algorithm::Cmaes)
         .agents(2)
         .iterations(75_000)
-        .seed(seed);
-    config.parallel = false;
-    config.cmaes.sigma0_fraction = 0.03;
-    config.cmaes.lambda_growth = 1.0;
-    config.cmaes.tol_fun_rel = 1e-12;
-    config.cmaes.tol_x = 1e-10;
+        .seed(seed)
+        .parallel(false)
+        .cmaes(CmaesParams {
+            sigma0_fraction: 0.03,
+            lambda_growth: 1.0,
+            tol_fun_rel: 1e-12,
+            tol_x: 1e-10,
+            ..CmaesParams::default()
+        })?;
     Ok(plan(problem, config, Some(&[x.to_vec(), x.to_vec()]))?)
 }
 
@@ -174,8 +176,10 @@ fn best_known(problem: &PlanningProblem, starts: u64) -> Result<(BestKnown, Plan
     let runs = (1..=starts)
         .into_par_iter()
         .map(|seed| -> Result<PlanOutcome> {
-            let mut config = OptimizerConfig::new(Algorithm::RECOMMENDED).iterations(5009).seed(seed);
-            config.parallel = false;
+            let config = OptimizerConfig::new(Algorithm::RECOMMENDED)
+                .iterations(5009)
+                .seed(seed)
+                .parallel(false);
             Ok(plan(problem, config, None)?)
         })
         .collect::<Result<Vec<_>>>()?;
@@ -239,8 +243,7 @@ fn quality_runs(problem: &PlanningProblem, algo: Algorithm, seeds: u64) -> Resul
     let runs = (1..=seeds)
         .into_par_iter()
         .map(|seed| -> Result<(f64, bool)> {
-            let mut config = OptimizerConfig::new(algo).seed(seed);
-            config.parallel = false;
+            let config = OptimizerConfig::new(algo).seed(seed).parallel(false);
             let out = plan(problem, config, None)?;
             Ok((out.summary.length_m, out.summary.collision_free))
         })

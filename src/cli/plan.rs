@@ -96,13 +96,13 @@ impl PlanOptions {
             .iterations(self.iters)
             .seed(self.seed);
         if let Some(share) = self.hho_share {
-            c.hho_share = share;
+            c = c.hho_share(share).map_err(|e| anyhow::anyhow!("--hho-share: {e}"))?;
         }
         if self.gwo_leaders == Some(GwoLeadersArg::BestDistinct) {
-            c.gwo_leaders = GwoLeaderRule::BestDistinct;
+            c = c.gwo_leaders(GwoLeaderRule::BestDistinct);
         }
         if self.hho_paper_iterations {
-            c.hho_schedule = HhoSchedule::Iterations;
+            c = c.hho_schedule(HhoSchedule::Iterations);
         }
         Ok(c)
     }

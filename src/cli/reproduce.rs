@@ -150,11 +150,11 @@ pub fn plan_and_fly(
     agents: usize,
     iters: usize,
 ) -> Result<(PlanOutcome, f64, FlightReport)> {
-    let mut config = quadplan::optim::OptimizerConfig::new(algo)
+    let config = quadplan::optim::OptimizerConfig::new(algo)
         .agents(agents)
         .iterations(iters)
-        .seed(seed);
-    config.parallel = false;
+        .seed(seed)
+        .parallel(false);
     let (out, plan_ms) = timed_plan(problem, config)?;
     let flight = fly_seeded(problem, vehicle, &out.summary.waypoints_m, seed)?;
     Ok((out, plan_ms, flight))

@@ -35,8 +35,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::best::Best;
-use super::problem::{Evaluator, Objective, SearchSpace};
-use super::state::{Leaders, Population};
+use super::engine::{Engine, Step};
+use super::problem::SearchSpace;
+use super::state::Leaders;
 
 /// CMA-ES settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -298,22 +299,39 @@ impl Cmaes {
         }
     }
 
-    /// Leaders for drawing: the distribution's mean.
-    pub fn leaders(&self, space: &SearchSpace) -> Leaders {
+    fn restart(&mut self, space: &SearchSpace, rng: &mut ChaCha8Rng) {
+        let lambda = ((self.run.k.lambda as f64) * self.params.lambda_growth).round() as usize;
+        let mean = DVector::from_fn(space.dim(), |_, _| rng.random::<f64>());
+        self.run = Strategy::new(
+            mean,
+            self.params.sigma0_fraction,
+            lambda.max(self.run.k.lambda),
+            self.params.active,
+        );
+    }
+}
+
+impl Engine for Cmaes {
+    fn name(&self) -> &'static str {
+        "cma-es"
+    }
+
+    fn leaders(&self, _best: &Best, space: &SearchSpace) -> Leaders {
         Leaders::Mean(from_unit(space, &self.run.mean))
     }
 
     /// One generation: sample lambda points, evaluate them clamped into the
     /// box, update the distribution; restart with a larger population once
     /// the run has converged.
-    pub fn step<O: Objective + ?Sized>(
-        &mut self,
-        space: &SearchSpace,
-        pop: &mut Population,
-        best: &mut Best,
-        eval: &mut Evaluator<'_, O>,
-        rng: &mut ChaCha8Rng,
-    ) {
+    fn step(&mut self, step: Step<'_>) {
+        let Step {
+            space,
+            population: pop,
+            best,
+            eval,
+            rng,
+            progress: _,
+        } = step;
         if self.run.converged(&self.params) {
             self.restart(space, rng);
         }
@@ -357,17 +375,6 @@ impl Cmaes {
         self.run.recent_best.push(penalised[order[0]]);
         let ranked: Vec<&DVector<f64>> = order.iter().map(|&i| &steps[i]).collect();
         self.run.update(&ranked);
-    }
-
-    fn restart(&mut self, space: &SearchSpace, rng: &mut ChaCha8Rng) {
-        let lambda = ((self.run.k.lambda as f64) * self.params.lambda_growth).round() as usize;
-        let mean = DVector::from_fn(space.dim(), |_, _| rng.random::<f64>());
-        self.run = Strategy::new(
-            mean,
-            self.params.sigma0_fraction,
-            lambda.max(self.run.k.lambda),
-            self.params.active,
-        );
     }
 }
 

@@ -15,10 +15,10 @@
 //! keeps the three best distinct points seen instead.
 
 use rand::Rng;
-use rand_chacha::ChaCha8Rng;
 
 use super::best::Best;
-use super::problem::{Evaluator, Objective, SearchSpace};
+use super::engine::{Engine, Step};
+use super::problem::SearchSpace;
 use super::state::{Leaders, Population};
 
 /// How GWO updates alpha, beta and delta.
@@ -91,9 +91,14 @@ impl Gwo {
             }
         }
     }
+}
 
-    /// Leaders for drawing.
-    pub fn leaders(&self) -> Leaders {
+impl Engine for Gwo {
+    fn name(&self) -> &'static str {
+        "gwo"
+    }
+
+    fn leaders(&self, _best: &Best, _space: &SearchSpace) -> Leaders {
         Leaders::Wolves {
             alpha: self.leaders[0].position.clone(),
             beta: self.leaders[1].position.clone(),
@@ -102,15 +107,15 @@ impl Gwo {
     }
 
     /// One iteration; `progress` in [0, 1] of this phase drives `a` from 2 to 0.
-    pub fn step<O: Objective + ?Sized>(
-        &mut self,
-        space: &SearchSpace,
-        pop: &mut Population,
-        best: &mut Best,
-        eval: &mut Evaluator<'_, O>,
-        rng: &mut ChaCha8Rng,
-        progress: f64,
-    ) {
+    fn step(&mut self, step: Step<'_>) {
+        let Step {
+            space,
+            population: pop,
+            best,
+            eval,
+            rng,
+            progress,
+        } = step;
         let a = 2.0 * (1.0 - progress.clamp(0.0, 1.0));
         let mut candidates = pop.positions.clone();
         for x in &mut candidates {

@@ -31,8 +31,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::best::Best;
-use super::problem::{Evaluator, Objective, SearchSpace};
-use super::state::{Leaders, Population};
+use super::engine::{Engine, Step};
+use super::problem::SearchSpace;
+use super::state::Leaders;
 
 /// Mantegna's sigma_u for beta = 1.5:
 /// (Gamma(2.5) sin(0.75 pi) / (Gamma(1.25) 1.5 2^0.25))^(1 / 1.5).
@@ -64,22 +65,25 @@ enum Move {
     Dive { y: Vec<f64>, z: Vec<f64> },
 }
 
-impl Hho {
-    /// Leader for drawing.
-    pub fn leaders(&self, best: &Best) -> Leaders {
+impl Engine for Hho {
+    fn name(&self) -> &'static str {
+        "hho"
+    }
+
+    fn leaders(&self, best: &Best, _space: &SearchSpace) -> Leaders {
         Leaders::Rabbit(best.position.clone())
     }
 
     /// One iteration; `progress` in [0, 1] of this phase drives the escaping energy.
-    pub fn step<O: Objective + ?Sized>(
-        &mut self,
-        space: &SearchSpace,
-        pop: &mut Population,
-        best: &mut Best,
-        eval: &mut Evaluator<'_, O>,
-        rng: &mut ChaCha8Rng,
-        progress: f64,
-    ) {
+    fn step(&mut self, step: Step<'_>) {
+        let Step {
+            space,
+            population: pop,
+            best,
+            eval,
+            rng,
+            progress,
+        } = step;
         let n = pop.len();
         let dim = space.dim();
         let rabbit = best.position.clone();

@@ -27,6 +27,7 @@
 
 mod best;
 pub mod cmaes;
+pub mod engine;
 pub mod gwo;
 pub mod hho;
 pub mod problem;
@@ -34,13 +35,15 @@ pub mod pso;
 pub mod run;
 pub mod state;
 
+pub use best::Best;
 pub use cmaes::CmaesParams;
+pub use engine::{Engine, Method, Sequence, Step};
 pub use gwo::GwoLeaderRule;
 pub use hho::HhoSchedule;
-pub use problem::{Evaluator, Objective, SearchSpace};
+pub use problem::{Evaluate, Evaluator, Objective, SearchSpace};
 pub use pso::PsoParams;
 pub use run::{Algorithm, OptimizerConfig, Run};
-pub use state::{IterationRecord, Leaders, Population, State};
+pub use state::{IterationRecord, Leaders, Population, Snapshot, State};
 
 /// Minimises `objective` over `space` and returns the final state: best point
 /// and value, evaluations used, best value per iteration.

@@ -146,6 +146,10 @@ impl<'a, O: Objective + ?Sized> Evaluator<'a, O> {
 
     /// Evaluates the first `min(xs.len(), remaining)` points, in order.
     pub fn batch(&mut self, xs: &[Vec<f64>]) -> Vec<f64> {
+        self.evaluate_batch(xs)
+    }
+
+    fn evaluate_batch(&mut self, xs: &[Vec<f64>]) -> Vec<f64> {
         let n = xs.len().min(self.remaining());
         self.used += n;
         let objective: &O = &self.objective;
@@ -158,5 +162,28 @@ impl<'a, O: Objective + ?Sized> Evaluator<'a, O> {
         } else {
             xs[..n].iter().map(eval).collect()
         }
+    }
+}
+
+/// What an optimiser engine sees of the evaluator: counted, capped batches.
+/// Object-safe, so engines need not be generic over the objective.
+pub trait Evaluate {
+    /// Evaluates the first `min(xs.len(), remaining)` points, in order (NaN as +inf).
+    fn batch(&mut self, xs: &[Vec<f64>]) -> Vec<f64>;
+    /// Evaluations spent so far.
+    fn used(&self) -> usize;
+    /// The whole budget.
+    fn budget(&self) -> usize;
+}
+
+impl<O: Objective + ?Sized> Evaluate for Evaluator<'_, O> {
+    fn batch(&mut self, xs: &[Vec<f64>]) -> Vec<f64> {
+        self.evaluate_batch(xs)
+    }
+    fn used(&self) -> usize {
+        self.used
+    }
+    fn budget(&self) -> usize {
+        self.budget
     }
 }

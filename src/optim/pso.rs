@@ -11,10 +11,10 @@
 //! code the paper's formulation follows).
 
 use rand::Rng;
-use rand_chacha::ChaCha8Rng;
 
 use super::best::Best;
-use super::problem::{Evaluator, Objective, SearchSpace};
+use super::engine::{Engine, Step};
+use super::problem::SearchSpace;
 use super::state::{Leaders, Population};
 
 /// PSO coefficients.
@@ -67,22 +67,27 @@ impl Pso {
             pbest: pop.clone(),
         }
     }
+}
 
-    /// Leader for drawing.
-    pub fn leaders(&self, best: &Best) -> Leaders {
+impl Engine for Pso {
+    fn name(&self) -> &'static str {
+        "pso"
+    }
+
+    fn leaders(&self, best: &Best, _space: &SearchSpace) -> Leaders {
         Leaders::GlobalBest(best.position.clone())
     }
 
     /// One iteration; `progress` in [0, 1] drives the inertia schedule.
-    pub fn step<O: Objective + ?Sized>(
-        &mut self,
-        space: &SearchSpace,
-        pop: &mut Population,
-        best: &mut Best,
-        eval: &mut Evaluator<'_, O>,
-        rng: &mut ChaCha8Rng,
-        progress: f64,
-    ) {
+    fn step(&mut self, step: Step<'_>) {
+        let Step {
+            space,
+            population: pop,
+            best,
+            eval,
+            rng,
+            progress,
+        } = step;
         let p = self.params;
         let w = p.w_start + (p.w_end - p.w_start) * progress.clamp(0.0, 1.0);
         let mut candidates = pop.positions.clone();

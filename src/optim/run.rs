@@ -4,11 +4,12 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::best::Best;
-use super::cmaes::{Cmaes, CmaesParams};
-use super::gwo::{Gwo, GwoLeaderRule};
-use super::hho::{Hho, HhoSchedule};
+use super::cmaes::CmaesParams;
+use super::engine::{Engine, Method, Sequence, Step};
+use super::gwo::GwoLeaderRule;
+use super::hho::HhoSchedule;
 use super::problem::{Evaluator, Objective, ObjectiveRef, SearchSpace};
-use super::pso::{Pso, PsoParams};
+use super::pso::PsoParams;
 use super::state::{IterationRecord, Population, State};
 use crate::error::{Error, Result};
 
@@ -96,17 +97,17 @@ pub struct OptimizerConfig {
     /// Seed of the run's random generator.
     pub seed: u64,
     /// Hybrid only: share of the budget spent by HHO before GWO takes over.
-    pub hho_share: f64,
+    hho_share: f64,
     /// PSO coefficients.
-    pub pso: PsoParams,
+    pso: PsoParams,
     /// GWO (and the hybrid's GWO phase): how alpha, beta and delta are updated.
-    pub gwo_leaders: GwoLeaderRule,
+    gwo_leaders: GwoLeaderRule,
     /// HHO (and the hybrid's HHO phase): what drives the escaping energy and ends the run.
-    pub hho_schedule: HhoSchedule,
+    hho_schedule: HhoSchedule,
     /// CMA-ES settings.
-    pub cmaes: CmaesParams,
+    cmaes: CmaesParams,
     /// Evaluate each population in parallel (results do not depend on it).
-    pub parallel: bool,
+    parallel: bool,
 }
 
 impl OptimizerConfig {
@@ -144,6 +145,51 @@ impl OptimizerConfig {
         self
     }
 
+    /// Hybrid only: the share of the budget HHO spends before GWO takes over, in (0, 1).
+    pub fn hho_share(mut self, share: f64) -> Result<Self> {
+        check_hho_share(share)?;
+        self.hho_share = share;
+        Ok(self)
+    }
+
+    /// PSO's coefficients: finite and >= 0, a velocity limit > 0.
+    pub fn pso(mut self, params: PsoParams) -> Result<Self> {
+        check_pso(&params)?;
+        self.pso = params;
+        Ok(self)
+    }
+
+    /// CMA-ES's settings: sigma0 > 0, lambda growth >= 1, tolerances >= 0, a population of at least 4.
+    pub fn cmaes(mut self, params: CmaesParams) -> Result<Self> {
+        check_cmaes(&params)?;
+        self.cmaes = params;
+        Ok(self)
+    }
+
+    /// GWO's leader rule (also the hybrid's GWO phase).
+    pub fn gwo_leaders(mut self, rule: GwoLeaderRule) -> Self {
+        self.gwo_leaders = rule;
+        self
+    }
+
+    /// HHO's schedule (plain HHO only; the hybrid refuses the paper's iterations).
+    pub fn hho_schedule(mut self, schedule: HhoSchedule) -> Self {
+        self.hho_schedule = schedule;
+        self
+    }
+
+    /// Evaluates each population in parallel (default) or on the calling
+    /// thread; the results are the same either way.
+    pub fn parallel(mut self, parallel: bool) -> Self {
+        self.parallel = parallel;
+        self
+    }
+
+    /// The CMA-ES settings in use.
+    pub fn cmaes_params(&self) -> &CmaesParams {
+        &self.cmaes
+    }
+
     /// Total objective evaluations allowed: `agents * (iterations + 1)`, the
     /// same for every algorithm. Only HHO run the paper's way
     /// ([`HhoSchedule::Iterations`]) may spend more: its dives are not
@@ -174,12 +220,7 @@ impl OptimizerConfig {
                 format!("need 1..={MAX_ITERATIONS} iterations, got {}", self.iterations),
             ));
         }
-        if !(self.hho_share > 0.0 && self.hho_share < 1.0) {
-            return Err(Error::invalid(
-                "hho_share",
-                format!("must be in (0, 1), got {}", self.hho_share),
-            ));
-        }
+        check_hho_share(self.hho_share)?;
         if self.algorithm == Algorithm::HhoGwo && self.hho_schedule == HhoSchedule::Iterations {
             return Err(Error::invalid(
                 "hho_schedule",
@@ -187,38 +228,30 @@ impl OptimizerConfig {
             ));
         }
         if self.algorithm == Algorithm::Cmaes {
-            let c = &self.cmaes;
-            let finite_at_least = |v: f64, lo: f64| v.is_finite() && v >= lo;
-            let ok = finite_at_least(c.sigma0_fraction, 0.0)
-                && c.sigma0_fraction > 0.0
-                && finite_at_least(c.lambda_growth, 1.0)
-                && finite_at_least(c.tol_fun_rel, 0.0)
-                && finite_at_least(c.tol_x, 0.0);
-            if !ok {
-                return Err(Error::invalid(
-                    "cmaes",
-                    "sigma0_fraction must be > 0, lambda_growth >= 1 and the tolerances >= 0",
-                ));
-            }
-            if c.lambda0.is_some_and(|l| l < 4) {
-                return Err(Error::invalid(
-                    "cmaes.lambda0",
-                    "CMA-ES needs a population of at least 4",
-                ));
-            }
+            check_cmaes(&self.cmaes)?;
         }
-        let p = &self.pso;
-        if ![p.w_start, p.w_end, p.c1, p.c2, p.v_max_fraction]
-            .iter()
-            .all(|v| v.is_finite() && *v >= 0.0)
-            || p.v_max_fraction == 0.0
-        {
-            return Err(Error::invalid(
-                "pso",
-                "coefficients must be finite and >= 0, v_max_fraction > 0",
-            ));
-        }
+        check_pso(&self.pso)?;
         Ok(())
+    }
+
+    /// The single method of an algorithm (the hybrid's first phase for `HhoGwo`).
+    pub fn method(&self) -> Method {
+        match self.algorithm {
+            Algorithm::Pso => Method::Pso(self.pso),
+            Algorithm::Gwo => Method::Gwo(self.gwo_leaders),
+            Algorithm::Hho | Algorithm::HhoGwo => Method::Hho,
+            Algorithm::Cmaes => Method::Cmaes(self.cmaes),
+        }
+    }
+
+    /// The engine of this configuration, started from an evaluated
+    /// population: the hybrid is HHO, then GWO after `hho_share` of the budget.
+    pub fn engine(&self, space: &SearchSpace, population: &Population, best: &Best) -> Box<dyn Engine> {
+        let first = self.method().start(space, population, best, false);
+        match self.algorithm {
+            Algorithm::HhoGwo => Box::new(Sequence::new(first, Method::Gwo(self.gwo_leaders), self.hho_share)),
+            _ => first,
+        }
     }
 
     /// Rejects a budget too small for CMA-ES: after the initial population it
@@ -244,15 +277,6 @@ impl OptimizerConfig {
     }
 }
 
-#[derive(Clone, Debug)]
-enum Engine {
-    Pso(Pso),
-    Gwo(Gwo),
-    Hho(Hho),
-    // Boxed: its covariance and eigenbasis make it far larger than the others.
-    Cmaes(Box<Cmaes>),
-}
-
 /// A run in progress: call [`Run::step`] until it returns false, reading
 /// [`Run::state`] in between (to draw the swarm, for instance).
 pub struct Run<'a, O: Objective + ?Sized> {
@@ -260,11 +284,11 @@ pub struct Run<'a, O: Objective + ?Sized> {
     space: SearchSpace,
     eval: Evaluator<'a, O>,
     rng: ChaCha8Rng,
-    engine: Engine,
+    engine: Box<dyn Engine>,
     best: Best,
     state: State,
-    phase_start: usize,
-    phase_end: usize,
+    /// Evaluations spent by the initial population.
+    start_evaluations: usize,
 }
 
 impl<'a, O: Objective + ?Sized> Run<'a, O> {
@@ -287,6 +311,22 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         space: SearchSpace,
         config: OptimizerConfig,
         initial: Option<&[Vec<f64>]>,
+    ) -> Result<Self> {
+        let build = |space: &SearchSpace, pop: &Population, best: &Best| config.engine(space, pop, best);
+        Self::with_engine(objective, space, config.clone(), initial, build)
+    }
+
+    /// Like [`Run::with_ref`], with the engine built by `engine` from the
+    /// evaluated initial population and its best point: for compositions
+    /// other than the paper's hybrid, such as PSO then CMA-ES
+    /// (`Sequence::new(Method::Pso(p).start(..), Method::Cmaes(c), 0.3)`).
+    /// `config` still sets the population size, budget, seed and parallelism.
+    pub fn with_engine(
+        objective: ObjectiveRef<'a, O>,
+        space: SearchSpace,
+        config: OptimizerConfig,
+        initial: Option<&[Vec<f64>]>,
+        engine: impl FnOnce(&SearchSpace, &Population, &Best) -> Box<dyn Engine>,
     ) -> Result<Self> {
         let dim = space.dim();
         config.validate_for_dim(dim)?;
@@ -313,27 +353,15 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         for (x, f) in population.positions.iter().zip(&population.fitness) {
             best.consider(x, *f);
         }
-        let (engine, phase_end) = match config.algorithm {
-            Algorithm::Pso => (Engine::Pso(Pso::new(config.pso, &population)), config.budget()),
-            Algorithm::Gwo => (
-                Engine::Gwo(Gwo::new(config.gwo_leaders, &population, None)),
-                config.budget(),
-            ),
-            Algorithm::Hho => (Engine::Hho(Hho), config.budget()),
-            Algorithm::HhoGwo => (Engine::Hho(Hho), hybrid_switch(&config)),
-            Algorithm::Cmaes => (
-                Engine::Cmaes(Box::new(Cmaes::new(config.cmaes, &space, &best))),
-                config.budget(),
-            ),
-        };
-        let leaders = leaders_of(&engine, &best, &space);
+        let engine = engine(&space, &population, &best);
+        let leaders = engine.leaders(&best, &space);
         let state = State {
             iteration: 0,
             evaluations: eval.used(),
             budget: config.budget(),
             population,
             leaders,
-            phase: phase_name(&engine),
+            phase: engine.name(),
             best_position: best.position.clone(),
             best_fitness: best.fitness,
             history: vec![IterationRecord {
@@ -343,8 +371,7 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
             }],
         };
         Ok(Self {
-            phase_start: eval.used(),
-            phase_end,
+            start_evaluations: eval.used(),
             config,
             space,
             eval,
@@ -375,59 +402,26 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         if self.is_done() {
             return false;
         }
-        // The hybrid hands HHO's final population to GWO once HHO's share is spent.
-        if self.config.algorithm == Algorithm::HhoGwo
-            && matches!(self.engine, Engine::Hho(_))
-            && self.eval.used() >= self.phase_end
-        {
-            self.engine = Engine::Gwo(Gwo::new(
-                self.config.gwo_leaders,
-                &self.state.population,
-                Some(&self.best),
-            ));
-            self.phase_start = self.eval.used();
-            self.phase_end = self.config.budget();
-        }
         let progress = if self.config.uncounted_dives() {
             // HHO.m: E1 = 2 (1 - t / T) with t = 0, 1, ..., T - 1.
             self.state.iteration as f64 / self.config.iterations as f64
         } else {
-            let span = self.phase_end.saturating_sub(self.phase_start).max(1);
-            (self.eval.used() - self.phase_start) as f64 / span as f64
+            let span = self.config.budget().saturating_sub(self.start_evaluations).max(1);
+            (self.eval.used() - self.start_evaluations) as f64 / span as f64
         };
-        let pop = &mut self.state.population;
-        match &mut self.engine {
-            Engine::Pso(e) => e.step(
-                &self.space,
-                pop,
-                &mut self.best,
-                &mut self.eval,
-                &mut self.rng,
-                progress,
-            ),
-            Engine::Gwo(e) => e.step(
-                &self.space,
-                pop,
-                &mut self.best,
-                &mut self.eval,
-                &mut self.rng,
-                progress,
-            ),
-            Engine::Hho(e) => e.step(
-                &self.space,
-                pop,
-                &mut self.best,
-                &mut self.eval,
-                &mut self.rng,
-                progress,
-            ),
-            Engine::Cmaes(e) => e.step(&self.space, pop, &mut self.best, &mut self.eval, &mut self.rng),
-        }
+        self.engine.step(Step {
+            space: &self.space,
+            population: &mut self.state.population,
+            best: &mut self.best,
+            eval: &mut self.eval,
+            rng: &mut self.rng,
+            progress,
+        });
         let s = &mut self.state;
         s.iteration += 1;
         s.evaluations = self.eval.used();
-        s.leaders = leaders_of(&self.engine, &self.best, &self.space);
-        s.phase = phase_name(&self.engine);
+        s.leaders = self.engine.leaders(&self.best, &self.space);
+        s.phase = self.engine.name();
         s.best_position.clone_from(&self.best.position);
         s.best_fitness = self.best.fitness;
         s.history.push(IterationRecord {
@@ -452,26 +446,50 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
     }
 }
 
-/// Evaluation count at which the hybrid switches from HHO to GWO.
-fn hybrid_switch(config: &OptimizerConfig) -> usize {
-    let b = config.budget();
-    ((b as f64 * config.hho_share).round() as usize).clamp(config.agents, b)
-}
-
-fn leaders_of(engine: &Engine, best: &Best, space: &SearchSpace) -> super::state::Leaders {
-    match engine {
-        Engine::Pso(e) => e.leaders(best),
-        Engine::Gwo(e) => e.leaders(),
-        Engine::Hho(e) => e.leaders(best),
-        Engine::Cmaes(e) => e.leaders(space),
+fn check_hho_share(share: f64) -> Result<()> {
+    if share > 0.0 && share < 1.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid("hho_share", format!("must be in (0, 1), got {share}")))
     }
 }
 
-fn phase_name(engine: &Engine) -> &'static str {
-    match engine {
-        Engine::Pso(_) => "pso",
-        Engine::Gwo(_) => "gwo",
-        Engine::Hho(_) => "hho",
-        Engine::Cmaes(_) => "cma-es",
+fn check_pso(p: &PsoParams) -> Result<()> {
+    let named = [
+        ("pso.w_start", p.w_start),
+        ("pso.w_end", p.w_end),
+        ("pso.c1", p.c1),
+        ("pso.c2", p.c2),
+        ("pso.v_max_fraction", p.v_max_fraction),
+    ];
+    for (name, v) in named {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(Error::invalid(name, format!("must be finite and >= 0, got {v}")));
+        }
     }
+    if p.v_max_fraction == 0.0 {
+        return Err(Error::invalid("pso.v_max_fraction", "must be > 0"));
+    }
+    Ok(())
+}
+
+fn check_cmaes(c: &CmaesParams) -> Result<()> {
+    let named = [
+        ("cmaes.sigma0_fraction", c.sigma0_fraction, f64::MIN_POSITIVE),
+        ("cmaes.lambda_growth", c.lambda_growth, 1.0),
+        ("cmaes.tol_fun_rel", c.tol_fun_rel, 0.0),
+        ("cmaes.tol_x", c.tol_x, 0.0),
+    ];
+    for (name, v, lo) in named {
+        if !(v.is_finite() && v >= lo) {
+            return Err(Error::invalid(name, format!("must be finite and >= {lo}, got {v}")));
+        }
+    }
+    if c.lambda0.is_some_and(|l| l < 4) {
+        return Err(Error::invalid(
+            "cmaes.lambda0",
+            "CMA-ES needs a population of at least 4",
+        ));
+    }
+    Ok(())
 }

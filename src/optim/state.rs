@@ -102,3 +102,97 @@ impl State {
         }
     }
 }
+
+/// A state sent to a watcher (the app's worker sends one per iteration): the
+/// population, leaders and best point in full, and only the history entries
+/// added since the previous snapshot, so a run's messages cost time linear in
+/// its length.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    /// The state, its `history` holding only the new entries.
+    pub state: State,
+    /// Index in the full history of the first new entry.
+    pub history_start: usize,
+}
+
+impl State {
+    /// A snapshot with the history entries from `history_start` on.
+    pub fn snapshot_since(&self, history_start: usize) -> Snapshot {
+        let start = history_start.min(self.history.len());
+        Snapshot {
+            state: State {
+                iteration: self.iteration,
+                evaluations: self.evaluations,
+                budget: self.budget,
+                population: self.population.clone(),
+                leaders: self.leaders.clone(),
+                phase: self.phase,
+                best_position: self.best_position.clone(),
+                best_fitness: self.best_fitness,
+                history: self.history[start..].to_vec(),
+            },
+            history_start: start,
+        }
+    }
+
+    /// Rebuilds the watcher's copy of the state: `previous` (if any) keeps its
+    /// history up to the snapshot's start, the rest comes from the snapshot.
+    pub fn from_snapshot(previous: Option<State>, snapshot: Snapshot) -> State {
+        let Snapshot {
+            mut state,
+            history_start,
+        } = snapshot;
+        let mut history = previous.map(|p| p.history).unwrap_or_default();
+        history.truncate(history_start);
+        history.append(&mut state.history);
+        state.history = history;
+        state
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state_with(n: usize) -> State {
+        State {
+            iteration: n,
+            evaluations: 10 * n,
+            budget: 100,
+            population: Population::default(),
+            leaders: Leaders::Mean(vec![0.0]),
+            phase: "pso",
+            best_position: vec![n as f64],
+            best_fitness: 1.0 / (n as f64 + 1.0),
+            history: (0..=n)
+                .map(|k| IterationRecord {
+                    iteration: k,
+                    evaluations: 10 * k,
+                    best_fitness: 1.0 / (k as f64 + 1.0),
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn snapshots_rebuild_the_full_state_from_new_entries_only() {
+        let mut watched: Option<State> = None;
+        let mut sent = 0;
+        for n in 0..5 {
+            let full = state_with(n);
+            let snap = full.snapshot_since(sent);
+            assert_eq!(
+                snap.state.history.len(),
+                full.history.len() - sent,
+                "only new entries travel"
+            );
+            sent = full.history.len();
+            let rebuilt = State::from_snapshot(watched.take(), snap);
+            assert_eq!(rebuilt, full);
+            watched = Some(rebuilt);
+        }
+        // A new run starting from 0 replaces the old history.
+        let restart = state_with(1).snapshot_since(0);
+        assert_eq!(State::from_snapshot(watched, restart), state_with(1));
+    }
+}

@@ -11,6 +11,7 @@ use wgpu::util::DeviceExt;
 
 use super::mesh::icosphere;
 use crate::scene::glyphs::label_segments;
+use crate::scene::palette::linear_to_srgb;
 use crate::scene::{DrawData, LineSegment, OrbitCamera, SphereInstance};
 
 /// Depth format of every pass that uses this renderer.
@@ -90,10 +91,20 @@ pub struct SceneRenderer {
     encode_srgb: bool,
 }
 
-/// The WGSL sources, embedded.
-pub const SPHERE_WGSL: &str = include_str!("../../shaders/sphere.wgsl");
-/// See [`SPHERE_WGSL`].
-pub const LINE_WGSL: &str = include_str!("../../shaders/line.wgsl");
+/// The shared WGSL prelude: the camera uniform and the sRGB encode.
+pub const PRELUDE_WGSL: &str = include_str!("../../shaders/prelude.wgsl");
+/// The sphere pipeline's WGSL, the prelude included.
+pub const SPHERE_WGSL: &str = concat!(
+    include_str!("../../shaders/prelude.wgsl"),
+    "\n",
+    include_str!("../../shaders/sphere.wgsl")
+);
+/// The line pipeline's WGSL, the prelude included.
+pub const LINE_WGSL: &str = concat!(
+    include_str!("../../shaders/prelude.wgsl"),
+    "\n",
+    include_str!("../../shaders/line.wgsl")
+);
 
 impl SceneRenderer {
     /// Builds the pipelines for colour targets of `color_format` with `sample_count` samples.
@@ -319,16 +330,7 @@ impl SceneRenderer {
         translucent.sort_by(|a, b| d(b).total_cmp(&d(a)));
         self.translucent.upload(device, queue, &translucent);
         // The clear colour is stored as given: encode it for a non-sRGB target.
-        let enc = |c: f32| {
-            let c = f64::from(c);
-            if !self.encode_srgb {
-                c
-            } else if c <= 0.0031308 {
-                c * 12.92
-            } else {
-                1.055 * c.powf(1.0 / 2.4) - 0.055
-            }
-        };
+        let enc = |c: f32| f64::from(if self.encode_srgb { linear_to_srgb(c) } else { c });
         self.background = wgpu::Color {
             r: enc(bg[0]),
             g: enc(bg[1]),

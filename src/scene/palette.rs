@@ -1,15 +1,27 @@
 //! Scene colours (linear RGB), chosen to read well on white paper.
 
+/// The sRGB transfer curve (IEC 61966-2-1), decode: an sRGB value in [0, 1] to linear.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The sRGB transfer curve, encode: a linear value in [0, 1] to sRGB (the
+/// same curve as `to_target` in shaders/prelude.wgsl).
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.003_130_8 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
 /// Linear RGBA from sRGB bytes and an alpha.
 pub fn srgb(r: u8, g: u8, b: u8, a: f32) -> [f32; 4] {
-    let lin = |c: u8| {
-        let c = f32::from(c) / 255.0;
-        if c <= 0.04045 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    };
+    let lin = |c: u8| srgb_to_linear(f32::from(c) / 255.0);
     [lin(r), lin(g), lin(b), a]
 }
 

@@ -55,11 +55,11 @@ pub fn translation_rows(
         .map(|&(label, algo, offset, moved)| -> Result<TranslationRow> {
             let lengths = (1..=data.runs)
                 .map(|seed| -> Result<f64> {
-                    let mut config = OptimizerConfig::new(algo)
+                    let config = OptimizerConfig::new(algo)
                         .agents(data.agents)
                         .iterations(data.iterations)
-                        .seed(seed);
-                    config.parallel = false;
+                        .seed(seed)
+                        .parallel(false);
                     Ok(plan(moved, config, None)?.summary.length_m)
                 })
                 .collect::<Result<Vec<_>>>()?;
