@@ -14,7 +14,6 @@ use glam::DVec3;
 
 use quadplan::app::QuadplanApp;
 use quadplan::app::edit::Selection;
-use quadplan::app::view3d::pick_obstacle;
 use quadplan::optim::Algorithm;
 use quadplan::planning::collision::min_clearance_m;
 
@@ -189,7 +188,7 @@ fn dragging_an_obstacle_onto_the_path_replans_around_it() {
         .find_map(|k| {
             let cam = camera_seeing_both(map.obstacles[k].center_m, target);
             let (x, y) = cam.project_px(map.obstacles[k].center_m.as_vec3(), w, hgt)?;
-            (pick_obstacle(&map, &cam, x, y, w, hgt) == Some(k)).then_some((k, cam))
+            (cam.pick_obstacle(&map, x, y, w, hgt) == Some(k)).then_some((k, cam))
         })
         .expect("an obstacle visible at its centre");
     h.state_mut().camera = camera;

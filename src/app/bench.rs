@@ -127,3 +127,29 @@ mod tests {
         assert!(median_p95(&[]).is_none());
     }
 }
+
+impl super::QuadplanApp {
+    /// Turns on the frame-time benchmark: Plan is pressed on the first frame
+    /// and `frames` playback frames are recorded before the window closes.
+    pub fn with_frame_bench(mut self, frames: usize) -> Self {
+        self.bench = Some(FrameBench::new(frames));
+        self
+    }
+
+    pub(super) fn bench_frame(&mut self, ctx: &egui::Context, cpu_s: Option<f32>) {
+        let phase = if self.session.is_planning() {
+            Phase::Planning
+        } else if self.playback.playing {
+            Phase::Flying
+        } else {
+            Phase::Other
+        };
+        if let Some(b) = &mut self.bench {
+            b.frame(phase, cpu_s);
+        }
+        if self.session.results.is_empty() && !self.session.is_planning() {
+            self.plan();
+        }
+        ctx.request_repaint();
+    }
+}

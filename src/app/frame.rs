@@ -32,15 +32,54 @@ impl Default for ViewOptions {
     }
 }
 
+/// Everything the 3D view shows this frame, gathered from the session once:
+/// the map and results, the problem the live swarm is decoded on (the map as
+/// it was at the last Plan), and the playback time, selection and toggles.
+/// Each flight carries the airframe it flew with, so nothing is rebuilt per frame.
+pub struct ViewModel<'a> {
+    /// The model.
+    pub session: &'a Session,
+    /// The problem of the latest Plan.
+    pub problem: Option<&'a PlanningProblem>,
+    /// Playback time (s).
+    pub t_s: f64,
+    /// Selected obstacle or mission point.
+    pub selection: Option<Selection>,
+    /// View toggles.
+    pub opts: ViewOptions,
+    /// Physical pixels per point (line widths).
+    pub px_scale: f32,
+}
+
+impl<'a> ViewModel<'a> {
+    /// The view model of `session` at playback time `t_s`.
+    pub fn new(session: &'a Session, t_s: f64, selection: Option<Selection>, opts: ViewOptions, px_scale: f32) -> Self {
+        Self {
+            session,
+            problem: session.planned_problem(),
+            t_s,
+            selection,
+            opts,
+            px_scale,
+        }
+    }
+
+    /// The draw data.
+    pub fn draw_data(&self) -> DrawData {
+        view_frame(self)
+    }
+}
+
 /// The frame for the view.
-pub fn view_frame(
-    session: &Session,
-    problem: Option<&PlanningProblem>,
-    t_s: f64,
-    selection: Option<Selection>,
-    opts: ViewOptions,
-    px_scale: f32,
-) -> DrawData {
+fn view_frame(view: &ViewModel<'_>) -> DrawData {
+    let ViewModel {
+        session,
+        problem,
+        t_s,
+        selection,
+        opts,
+        px_scale,
+    } = *view;
     let mut b = SceneBuilder::new(px_scale);
     let style = MapStyle {
         safety_shell: opts.safety_shell,
@@ -65,8 +104,8 @@ pub fn view_frame(
             match (&r.flight, opts.show_flight && t_s > 0.0) {
                 (Some(f), true) => {
                     b.polyline(&s.reference_m, 2.0, palette::srgb(33, 102, 172, 0.35));
-                    if let Ok(v) = session.loaded_vehicle() {
-                        add_flight(&mut b, &v, f, t_s);
+                    if let Some(v) = &r.flight_vehicle {
+                        add_flight(&mut b, v, f, t_s);
                     }
                 }
                 _ => {

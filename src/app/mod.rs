@@ -8,11 +8,15 @@
 
 pub mod bench;
 pub mod edit;
+mod files;
 pub mod frame;
+#[cfg(not(target_arch = "wasm32"))]
+mod native;
 mod panel;
 pub mod plan_msg;
 mod results;
 pub mod session;
+mod view;
 pub mod view3d;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
@@ -26,10 +30,13 @@ use std::sync::Arc;
 
 use eframe::egui;
 
-use edit::{EditHistory, Selection, move_selection, selection_position};
-use frame::{ViewOptions, view_frame};
+use edit::{EditHistory, Selection};
+use frame::ViewOptions;
+#[cfg(not(target_arch = "wasm32"))]
+pub use native::{WindowOptions, run_native};
 use session::Session;
-use view3d::{Viewport3d, camera_input, drag_in_view_plane, pick_obstacle};
+use view::DragEdit;
+use view3d::Viewport3d;
 
 use crate::planning::Map;
 use crate::scene::{OrbitCamera, map_extent};
@@ -54,11 +61,6 @@ pub enum BottomTab {
     Tracking,
     /// Metrics table with the paper's figures.
     Metrics,
-}
-
-struct DragEdit {
-    sel: Selection,
-    before: Map,
 }
 
 /// The app.
@@ -279,176 +281,6 @@ impl QuadplanApp {
             .last()
             .map(|r| r.pos_m)
     }
-
-    fn shortcuts(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
-            return;
-        }
-        let (undo, redo, delete) = ctx.input_mut(|i| {
-            let redo = i.consume_key(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z)
-                || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
-            let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
-            let delete = i.consume_key(egui::Modifiers::NONE, egui::Key::Delete);
-            (undo, redo, delete)
-        });
-        if undo {
-            self.session.undo();
-        }
-        if redo {
-            self.session.redo();
-        }
-        if delete {
-            self.delete_selected();
-        }
-    }
-
-    fn delete_selected(&mut self) {
-        if let Some(Selection::Obstacle(i)) = self.selection
-            && i < self.session.map.obstacles.len()
-        {
-            let before = self.session.map.clone();
-            self.session.map.obstacles.remove(i);
-            self.selection = None;
-            self.session.commit_edit(before);
-        }
-    }
-
-    fn view_ui(&mut self, ui: &mut egui::Ui) {
-        let rect = ui.available_rect_before_wrap();
-        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-        self.view_rect = Some(rect);
-        let ppp = ui.ctx().pixels_per_point();
-        let size = [
-            (rect.width() * ppp).round() as u32,
-            (rect.height() * ppp).round() as u32,
-        ];
-        self.view_input(ui, &response, rect, ppp, size);
-        let mut draw = view_frame(
-            &self.session,
-            self.session.planned_problem(),
-            self.playback.t_s,
-            self.selection,
-            self.view_options,
-            ppp,
-        );
-        draw.sort_translucent(self.camera.eye_m());
-        let texture = self.view.as_mut().and_then(|v| v.render(&draw, &self.camera, size));
-        match texture {
-            Some(id) => {
-                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                ui.painter().image(id, rect, uv, egui::Color32::WHITE);
-            }
-            None => {
-                let msg = self.render_error.as_deref().unwrap_or("");
-                ui.painter().text(
-                    rect.center(),
-                    egui::Align2::CENTER_CENTER,
-                    msg,
-                    egui::FontId::proportional(14.0),
-                    ui.visuals().text_color(),
-                );
-            }
-        }
-        self.view_overlay(ui, rect);
-    }
-
-    fn view_overlay(&self, ui: &egui::Ui, rect: egui::Rect) {
-        let mut lines = vec![self.session.status.clone()];
-        if let Some(p) = &self.session.map_problem {
-            lines.push(format!("Invalid map: {p}"));
-        }
-        if let Some(r) = self.session.results.get(&self.session.shown)
-            && let Some(s) = &r.state
-        {
-            lines.push(format!(
-                "{} [{}] iteration {}  evaluations {}/{}  best J {:.3}",
-                self.session.shown, s.phase, s.iteration, s.evaluations, s.budget, s.best_fitness
-            ));
-        }
-        let color = if self.session.map_problem.is_some() {
-            egui::Color32::from_rgb(200, 30, 30)
-        } else {
-            egui::Color32::from_gray(40)
-        };
-        ui.painter().text(
-            rect.left_top() + egui::vec2(8.0, 6.0),
-            egui::Align2::LEFT_TOP,
-            lines.join("\n"),
-            egui::FontId::proportional(13.0),
-            color,
-        );
-    }
-
-    fn view_input(&mut self, ui: &egui::Ui, response: &egui::Response, rect: egui::Rect, ppp: f32, size: [u32; 2]) {
-        let to_px = |p: egui::Pos2| ((p.x - rect.min.x) * ppp, (p.y - rect.min.y) * ppp);
-        let shift = ui.input(|i| i.modifiers.shift);
-        if response.drag_started_by(egui::PointerButton::Primary)
-            && !shift
-            && let Some(origin) = ui.input(|i| i.pointer.press_origin())
-        {
-            let (x, y) = to_px(origin);
-            if let Some(sel) = self.pick(x, y, size) {
-                self.selection = Some(sel);
-                self.drag = Some(DragEdit {
-                    sel,
-                    before: self.session.map.clone(),
-                });
-            }
-        }
-        match &self.drag {
-            Some(d) if response.dragged_by(egui::PointerButton::Primary) => {
-                let sel = d.sel;
-                if let Some(p) = selection_position(&self.session.map, sel) {
-                    let delta = response.drag_delta() * ppp;
-                    let moved = drag_in_view_plane(&self.camera, p, delta, size[1]);
-                    move_selection(&mut self.session.map, sel, moved);
-                }
-            }
-            Some(_) => {}
-            None => {
-                if camera_input(ui, response, &mut self.camera, true) {
-                    self.follow &= !response.dragged_by(egui::PointerButton::Secondary);
-                }
-            }
-        }
-        if response.drag_stopped()
-            && let Some(d) = self.drag.take()
-        {
-            self.session.commit_edit(d.before);
-        }
-        if response.clicked()
-            && let Some(p) = response.interact_pointer_pos()
-        {
-            let (x, y) = to_px(p);
-            self.selection = self.pick(x, y, size);
-        }
-        if response.double_clicked() {
-            self.camera = default_camera(&self.session.map);
-        }
-    }
-
-    /// What is under pixel (x, y): the hold or release marker (within 14 px) or an obstacle.
-    fn pick(&self, x: f32, y: f32, size: [u32; 2]) -> Option<Selection> {
-        let m = &self.session.map.mission;
-        let near = |p: glam::DVec3| {
-            self.camera
-                .project_px(p.as_vec3(), size[0], size[1])
-                .map(|(px, py)| ((px - x).powi(2) + (py - y).powi(2)).sqrt())
-                .unwrap_or(f32::INFINITY)
-        };
-        let marks = [
-            (Selection::Hold, near(m.hold_m)),
-            (Selection::Release, near(m.release_m)),
-        ];
-        if let Some((sel, _)) = marks
-            .into_iter()
-            .filter(|(_, d)| *d < 14.0)
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-        {
-            return Some(sel);
-        }
-        pick_obstacle(&self.session.map, &self.camera, x, y, size[0], size[1]).map(Selection::Obstacle)
-    }
 }
 
 /// The default framing of a map.
@@ -488,78 +320,4 @@ impl eframe::App for QuadplanApp {
             }
         }
     }
-}
-
-impl QuadplanApp {
-    /// Turns on the frame-time benchmark: Plan is pressed on the first frame
-    /// and `frames` playback frames are recorded before the window closes.
-    pub fn with_frame_bench(mut self, frames: usize) -> Self {
-        self.bench = Some(bench::FrameBench::new(frames));
-        self
-    }
-
-    fn bench_frame(&mut self, ctx: &egui::Context, cpu_s: Option<f32>) {
-        let phase = if self.session.is_planning() {
-            bench::Phase::Planning
-        } else if self.playback.playing {
-            bench::Phase::Flying
-        } else {
-            bench::Phase::Other
-        };
-        if let Some(b) = &mut self.bench {
-            b.frame(phase, cpu_s);
-        }
-        if self.session.results.is_empty() && !self.session.is_planning() {
-            self.plan();
-        }
-        ctx.request_repaint();
-    }
-}
-
-/// How to open the window.
-#[cfg(not(target_arch = "wasm32"))]
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WindowOptions {
-    /// Inner size (points).
-    pub size: [f32; 2],
-    /// Press Plan on the first frame.
-    pub autoplan: bool,
-    /// Run the frame-time benchmark for this many playback frames, print, and close.
-    pub bench_frames: Option<usize>,
-}
-
-#[cfg(not(target_arch = "wasm32"))]
-impl Default for WindowOptions {
-    fn default() -> Self {
-        Self {
-            size: [1400.0, 900.0],
-            autoplan: false,
-            bench_frames: None,
-        }
-    }
-}
-
-/// Opens the window on map 1 (`cargo run --release`).
-#[cfg(not(target_arch = "wasm32"))]
-pub fn run_native(opts: WindowOptions) -> eframe::Result {
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_title("quadplan")
-            .with_inner_size(opts.size)
-            .with_min_inner_size([640.0, 480.0]),
-        renderer: eframe::Renderer::Wgpu,
-        ..Default::default()
-    };
-    eframe::run_native(
-        "quadplan",
-        options,
-        Box::new(move |cc| {
-            let mut app = QuadplanApp::new(cc);
-            app.autoplan = opts.autoplan;
-            Ok(Box::new(match opts.bench_frames {
-                Some(n) => app.with_frame_bench(n),
-                None => app,
-            }))
-        }),
-    )
 }

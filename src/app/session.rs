@@ -76,6 +76,8 @@ pub struct AlgoResult {
     pub plan_ms: Option<f64>,
     /// The flight through the plan.
     pub flight: Option<FlightReport>,
+    /// The loaded airframe that flew it (payload applied).
+    pub flight_vehicle: Option<VehicleParams>,
     /// Why planning or flying failed.
     pub error: Option<String>,
 }
@@ -403,6 +405,7 @@ impl Session {
                 match result {
                     Ok(f) => {
                         r.flight = Some(f);
+                        r.flight_vehicle = Some(job.vehicle.clone());
                         r.error = None;
                     }
                     Err(e) => r.error = Some(e),

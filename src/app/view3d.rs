@@ -1,17 +1,13 @@
 //! The 3D view inside egui: the scene renderer draws into a texture of the
 //! view's size (Rgba8Unorm, as egui's native textures must be), shown as an
-//! image; mouse input drives the orbit camera and obstacle picking.
+//! image; mouse input drives the orbit camera (picking and dragging live in
+//! `scene::OrbitCamera`).
 
-use eframe::egui;
-use eframe::egui_wgpu::{RenderState, wgpu};
-use glam::{DVec3, Vec3};
-use parry3d_f64::query::{Ray, RayCast};
-use parry3d_f64::shape::Ball;
-
-use crate::planning::Map;
 use crate::render::offscreen::target_texture;
 use crate::render::renderer::{DEPTH_FORMAT, SceneRenderer};
 use crate::scene::{DrawData, OrbitCamera};
+use eframe::egui;
+use eframe::egui_wgpu::{RenderState, wgpu};
 
 /// Colour format of the view texture (egui requires Rgba8Unorm; the shaders encode sRGB).
 const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -146,7 +142,7 @@ pub fn camera_input(ui: &egui::Ui, response: &egui::Response, camera: &mut Orbit
         || response.dragged_by(egui::PointerButton::Middle)
         || (response.dragged_by(egui::PointerButton::Primary) && shift);
     if panning && delta != egui::Vec2::ZERO {
-        let (right, up) = camera_axes(camera);
+        let (right, up) = camera.basis();
         let scale = camera.distance_m * 0.0015;
         camera.target_m += (-right * delta.x + up * delta.y) * scale;
         moved = true;
@@ -159,36 +155,4 @@ pub fn camera_input(ui: &egui::Ui, response: &egui::Response, camera: &mut Orbit
         }
     }
     moved
-}
-
-/// The camera's right and up unit vectors in the world.
-pub fn camera_axes(camera: &OrbitCamera) -> (Vec3, Vec3) {
-    let forward = (camera.target_m - camera.eye_m()).normalize_or(Vec3::X);
-    let right = forward.cross(Vec3::Z).normalize_or(Vec3::X);
-    (right, right.cross(forward))
-}
-
-/// The obstacle under pixel (`x`, `y`) of a `w` x `h` view: the nearest hit of
-/// the view ray with the obstacle balls (parry3d ray casts).
-pub fn pick_obstacle(map: &Map, camera: &OrbitCamera, x: f32, y: f32, w: u32, h: u32) -> Option<usize> {
-    let (origin, dir) = camera.ray_through_px(x, y, w, h);
-    let ray = Ray::new(origin.as_dvec3(), dir.as_dvec3());
-    map.obstacles
-        .iter()
-        .enumerate()
-        .filter_map(|(i, o)| {
-            let ball = Ball::new(o.radius_m);
-            let local = Ray::new(ray.origin - o.center_m, ray.dir);
-            ball.cast_local_ray(&local, 1e4, true).map(|toi| (i, toi))
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(i, _)| i)
-}
-
-/// Moves a point in the view plane by a drag of `delta` pixels in a view of height `h`.
-pub fn drag_in_view_plane(camera: &OrbitCamera, point: DVec3, delta: egui::Vec2, h: u32) -> DVec3 {
-    let (right, up) = camera_axes(camera);
-    let depth = (point.as_vec3() - camera.eye_m()).length();
-    let metres_per_px = 2.0 * depth * (0.5 * camera.fov_y_rad).tan() / h.max(1) as f32;
-    point + ((right * delta.x - up * delta.y) * metres_per_px).as_dvec3()
 }

@@ -149,6 +149,8 @@ fn plan_thread(
 pub struct FlightJob {
     /// Which plan it flies.
     pub algo: Algorithm,
+    /// The loaded airframe it flies with (drawn with the flight).
+    pub vehicle: VehicleParams,
     rx: Receiver<Result<FlightReport, String>>,
 }
 
@@ -163,12 +165,13 @@ impl FlightJob {
         repaint: impl Fn() + Send + 'static,
     ) -> Self {
         let (tx, rx) = channel();
+        let flown = vehicle.clone();
         std::thread::spawn(move || {
-            let r = fly_mission(&vehicle, &map, &plan.waypoints_m, &config).map_err(|e| e.to_string());
+            let r = fly_mission(&flown, &map, &plan.waypoints_m, &config).map_err(|e| e.to_string());
             let _ = tx.send(r);
             repaint();
         });
-        Self { algo, rx }
+        Self { algo, vehicle, rx }
     }
 
     /// The result, once there.

@@ -146,6 +146,8 @@ impl PlanJob {
 pub struct FlightJob {
     /// Which plan it flies.
     pub algo: Algorithm,
+    /// The loaded airframe it flies with (drawn with the flight).
+    pub vehicle: VehicleParams,
     input: Option<(VehicleParams, Map, PlanSummary, FlightConfig)>,
 }
 
@@ -161,6 +163,7 @@ impl FlightJob {
     ) -> Self {
         Self {
             algo,
+            vehicle: vehicle.clone(),
             input: Some((vehicle, map, plan, config)),
         }
     }

@@ -314,9 +314,7 @@ impl SceneRenderer {
         };
         queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
         self.opaque.upload(device, queue, &draw.opaque_spheres);
-        let forward = (camera.target_m - eye).normalize_or(glam::Vec3::X);
-        let right = forward.cross(glam::Vec3::Z).normalize_or(glam::Vec3::X);
-        let up = right.cross(forward);
+        let (right, up) = camera.basis();
         self.segments.upload(device, queue, &draw.lines);
         let labels: Vec<LineSegment> = draw
             .labels
@@ -325,10 +323,8 @@ impl SceneRenderer {
             .collect();
         self.label_segments.upload(device, queue, &labels);
         self.faint_segments.upload(device, queue, &draw.translucent_lines);
-        let mut translucent = draw.translucent_spheres.clone();
-        let d = |s: &SphereInstance| glam::Vec3::from_array(s.center_m).distance_squared(eye);
-        translucent.sort_by(|a, b| d(b).total_cmp(&d(a)));
-        self.translucent.upload(device, queue, &translucent);
+        self.translucent
+            .upload(device, queue, &draw.translucent_back_to_front(eye));
         // The clear colour is stored as given: encode it for a non-sRGB target.
         let enc = |c: f32| f64::from(if self.encode_srgb { linear_to_srgb(c) } else { c });
         self.background = wgpu::Color {

@@ -1,6 +1,12 @@
-//! The orbit camera: yaw, pitch and distance around a target, Z up.
+//! The orbit camera: yaw, pitch and distance around a target, Z up; its
+//! screen basis, pixel projection and rays, dragging a point in the view
+//! plane, and picking an obstacle under a pixel (parry3d ray casts).
 
-use glam::{Mat4, Vec3, Vec4Swizzles};
+use glam::{DVec3, Mat4, Vec3, Vec4Swizzles};
+use parry3d_f64::query::{Ray, RayCast};
+use parry3d_f64::shape::Ball;
+
+use crate::planning::Map;
 
 /// An orbit camera. Angles in radians; yaw 0 looks from +x, pitch > 0 from above.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,6 +81,42 @@ impl OrbitCamera {
         let far = inv.project_point3(Vec3::new(ndc_x, ndc_y, 1.0));
         (near, (far - near).normalize())
     }
+
+    /// The camera's right and up unit vectors in the world (the screen's x
+    /// and y directions; up has no roll, right is horizontal).
+    pub fn basis(&self) -> (Vec3, Vec3) {
+        let forward = (self.target_m - self.eye_m()).normalize_or(Vec3::X);
+        let right = forward.cross(Vec3::Z).normalize_or(Vec3::X);
+        (right, right.cross(forward))
+    }
+
+    /// Moves `point_m` in the plane facing the camera by a drag of
+    /// (`dx_px`, `dy_px`) pixels (y down) in a view `height_px` tall, so that
+    /// it stays under the pointer.
+    pub fn drag_in_view_plane(&self, point_m: DVec3, dx_px: f32, dy_px: f32, height_px: u32) -> DVec3 {
+        let (right, up) = self.basis();
+        let depth_m = (point_m.as_vec3() - self.eye_m()).length();
+        let metres_per_px = 2.0 * depth_m * (0.5 * self.fov_y_rad).tan() / height_px.max(1) as f32;
+        point_m + ((right * dx_px - up * dy_px) * metres_per_px).as_dvec3()
+    }
+
+    /// The obstacle of `map` under pixel (`x_px`, `y_px`) of a `width` x
+    /// `height` view: the nearest hit of the view ray with the obstacle balls.
+    pub fn pick_obstacle(&self, map: &Map, x_px: f32, y_px: f32, width: u32, height: u32) -> Option<usize> {
+        let (origin, dir) = self.ray_through_px(x_px, y_px, width, height);
+        let ray = Ray::new(origin.as_dvec3(), dir.as_dvec3());
+        map.obstacles
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| {
+                let local = Ray::new(ray.origin - o.center_m, ray.dir);
+                Ball::new(o.radius_m)
+                    .cast_local_ray(&local, 1e4, true)
+                    .map(|toi| (i, toi))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
 }
 
 #[cfg(test)]
@@ -92,5 +134,50 @@ mod tests {
         // Up in the world is up on the screen.
         let (_, y_up) = cam.project_px(cam.target_m + Vec3::Z, 800, 600).unwrap();
         assert!(y_up < 300.0);
+    }
+
+    #[test]
+    fn basis_is_orthonormal_and_matches_the_projection() {
+        let cam = OrbitCamera::framing(Vec3::ZERO, Vec3::new(10.0, 20.0, 5.0));
+        let (right, up) = cam.basis();
+        let forward = (cam.target_m - cam.eye_m()).normalize();
+        assert!((right.length() - 1.0).abs() < 1e-6 && (up.length() - 1.0).abs() < 1e-6);
+        assert!(right.dot(up).abs() < 1e-6 && right.dot(forward).abs() < 1e-6 && up.dot(forward).abs() < 1e-6);
+        assert!(right.z.abs() < 1e-6, "no roll");
+        let (cx, cy) = cam.project_px(cam.target_m, 800, 600).unwrap();
+        let (rx, ry) = cam.project_px(cam.target_m + right, 800, 600).unwrap();
+        let (ux, uy) = cam.project_px(cam.target_m + up, 800, 600).unwrap();
+        assert!(rx > cx && (ry - cy).abs() < 1e-3, "right is +x on screen");
+        assert!(uy < cy && (ux - cx).abs() < 1e-3, "up is -y on screen");
+    }
+
+    #[test]
+    fn a_dragged_point_follows_the_pointer() {
+        let cam = OrbitCamera::framing(Vec3::ZERO, Vec3::new(10.0, 10.0, 10.0));
+        let p = DVec3::new(4.0, 6.0, 5.0);
+        let (x0, y0) = cam.project_px(p.as_vec3(), 800, 600).unwrap();
+        let moved = cam.drag_in_view_plane(p, 40.0, -25.0, 600);
+        let (x1, y1) = cam.project_px(moved.as_vec3(), 800, 600).unwrap();
+        // Exact at the view centre; within a pixel here, 1 m off it.
+        assert!(
+            (x1 - x0 - 40.0).abs() < 1.0 && (y1 - y0 + 25.0).abs() < 1.0,
+            "{x0},{y0} -> {x1},{y1}"
+        );
+    }
+
+    #[test]
+    fn picking_takes_the_nearest_ball_on_the_ray() {
+        let mut map = Map::builtin(1, 0.0).unwrap();
+        let cam = OrbitCamera::framing(Vec3::ZERO, Vec3::new(10.0, 10.0, 10.0));
+        let (eye, target) = (cam.eye_m().as_dvec3(), cam.target_m.as_dvec3());
+        map.obstacles.truncate(2);
+        // Two balls on the line of sight through the centre: the near one wins.
+        map.obstacles[0].center_m = eye + 0.7 * (target - eye);
+        map.obstacles[1].center_m = eye + 0.4 * (target - eye);
+        for o in &mut map.obstacles {
+            o.radius_m = 0.5;
+        }
+        assert_eq!(cam.pick_obstacle(&map, 400.0, 300.0, 800, 600), Some(1));
+        assert_eq!(cam.pick_obstacle(&map, 5.0, 5.0, 800, 600), None);
     }
 }

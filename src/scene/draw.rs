@@ -70,9 +70,13 @@ pub struct DrawData {
 }
 
 impl DrawData {
-    /// Sorts the translucent spheres far to near for the eye at `eye_m`.
-    pub fn sort_translucent(&mut self, eye_m: glam::Vec3) {
+    /// The translucent spheres far to near for the eye at `eye_m`, the order
+    /// they must be blended in. The renderer calls it once per prepared frame;
+    /// nothing else sorts them.
+    pub fn translucent_back_to_front(&self, eye_m: glam::Vec3) -> Vec<SphereInstance> {
+        let mut sorted = self.translucent_spheres.clone();
         let d = |s: &SphereInstance| glam::Vec3::from_array(s.center_m).distance_squared(eye_m);
-        self.translucent_spheres.sort_by(|a, b| d(b).total_cmp(&d(a)));
+        sorted.sort_by(|a, b| d(b).total_cmp(&d(a)));
+        sorted
     }
 }

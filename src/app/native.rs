@@ -1,0 +1,51 @@
+//! Opening the native window (`cargo run --release`, `quadplan app`); the
+//! browser's start is in `web.rs`.
+
+use eframe::egui;
+
+use super::QuadplanApp;
+
+/// How to open the window.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowOptions {
+    /// Inner size (points).
+    pub size: [f32; 2],
+    /// Press Plan on the first frame.
+    pub autoplan: bool,
+    /// Run the frame-time benchmark for this many playback frames, print, and close.
+    pub bench_frames: Option<usize>,
+}
+
+impl Default for WindowOptions {
+    fn default() -> Self {
+        Self {
+            size: [1400.0, 900.0],
+            autoplan: false,
+            bench_frames: None,
+        }
+    }
+}
+
+/// Opens the window on map 1 (`cargo run --release`).
+pub fn run_native(opts: WindowOptions) -> eframe::Result {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("quadplan")
+            .with_inner_size(opts.size)
+            .with_min_inner_size([640.0, 480.0]),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "quadplan",
+        options,
+        Box::new(move |cc| {
+            let mut app = QuadplanApp::new(cc);
+            app.autoplan = opts.autoplan;
+            Ok(Box::new(match opts.bench_frames {
+                Some(n) => app.with_frame_bench(n),
+                None => app,
+            }))
+        }),
+    )
+}
