@@ -114,20 +114,6 @@ impl FrameBench {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn median_and_p95_of_known_samples() {
-        let v: Vec<f64> = (1..=100).map(f64::from).collect();
-        let (m, p) = median_p95(&v).unwrap();
-        // Linear interpolation between order statistics: 50.5 and 95.05.
-        assert!((m - 50.5).abs() < 1e-12 && (p - 95.05).abs() < 1e-9, "{m} {p}");
-        assert!(median_p95(&[]).is_none());
-    }
-}
-
 impl super::QuadplanApp {
     /// Turns on the frame-time benchmark: Plan is pressed on the first frame
     /// and `frames` playback frames are recorded before the window closes.
@@ -151,5 +137,19 @@ impl super::QuadplanApp {
             self.plan();
         }
         ctx.request_repaint();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_and_p95_of_known_samples() {
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        let (m, p) = median_p95(&v).unwrap();
+        // Linear interpolation between order statistics: 50.5 and 95.05.
+        assert!((m - 50.5).abs() < 1e-12 && (p - 95.05).abs() < 1e-9, "{m} {p}");
+        assert!(median_p95(&[]).is_none());
     }
 }
