@@ -253,6 +253,49 @@ mod tests {
     }
 
     #[test]
+    fn p_values_match_scipy() {
+        // Reference values from scipy.stats.wilcoxon (SciPy 1.17.1), written
+        // here, not recomputed: `wilcoxon(x, y, method='exact')`, and
+        // `wilcoxon(a, b, zero_method='wilcox', correction=True, method='approx')`.
+        // `statistic` is min(W+, W-).
+        // 1. SciPy's documentation example (Hollander and Wolfe's depression
+        //    scale), nine pairs, no ties: exact, W = 5, p = 0.0390625.
+        let x = [1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30];
+        let y = [0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29];
+        let w = wilcoxon_signed_rank(&x, &y).unwrap();
+        assert!(w.exact);
+        assert_eq!(w.w_plus.min(w.w_minus), 5.0);
+        assert!((w.p_value - 0.0390625).abs() < 1e-15, "{}", w.p_value);
+        // 2. Fifteen pairs, one zero difference (dropped) and many ties: the
+        //    normal approximation with tie and continuity corrections,
+        //    W = 13.5, p = 0.013328328780817546.
+        let a = [
+            3.1, 2.0, 4.5, 1.0, 2.0, 5.5, 3.3, 2.0, 6.1, 4.0, 1.5, 2.5, 3.0, 7.0, 2.2,
+        ];
+        let b = [
+            2.1, 3.0, 3.5, 1.0, 1.0, 3.5, 2.3, 3.0, 4.1, 2.0, 2.5, 1.5, 1.0, 4.0, 1.2,
+        ];
+        let w = wilcoxon_signed_rank(&a, &b).unwrap();
+        assert!(!w.exact);
+        assert_eq!((w.n, w.w_plus.min(w.w_minus)), (14, 13.5));
+        assert!((w.p_value - 0.013_328_328_780_817_546).abs() < 1e-12, "{}", w.p_value);
+        // 3. Sixty pairs against zero, no ties: past the exact limit, so the
+        //    normal approximation, W = 795, p = 0.3790155860994756.
+        let u = [
+            0.30123, 0.598746, 0.025862, -0.590592, -0.154671, -0.691647, 0.360144, 1.640215, -0.192207, -0.320475,
+            0.789842, 0.656887, 0.405414, -0.630468, 0.270748, 0.995303, -1.044215, -0.157616, -1.601223, -0.989538,
+            -1.541735, 0.064909, -0.967446, 0.571264, 0.456751, 0.113069, -2.21676, -0.238693, 0.251499, 0.413309,
+            -1.230136, -0.177753, -0.678519, -0.508837, 1.360899, -0.507535, 0.267478, 1.18439, -0.2836, 0.188298,
+            0.410464, 0.363782, -0.925056, 0.37614, 1.658823, -1.247145, 1.159383, 0.419354, -0.34147, 2.300417,
+            1.06226, -0.899289, 0.374516, 0.87669, 0.111218, 0.98291, 0.233483, 0.967248, 1.738523, -0.375662,
+        ];
+        let w = wilcoxon_signed_rank(&u, &[0.0; 60]).unwrap();
+        assert!(!w.exact);
+        assert_eq!(w.w_plus.min(w.w_minus), 795.0);
+        assert!((w.p_value - 0.379_015_586_099_475_6).abs() < 1e-12, "{}", w.p_value);
+    }
+
+    #[test]
     fn quantiles_interpolate() {
         let v = [4.0, 1.0, 3.0, 2.0];
         assert_eq!(median(&v), 2.5);

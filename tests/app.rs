@@ -311,6 +311,15 @@ fn selecting_an_obstacle_keeps_a_radius_outside_the_slider_range() {
 
 #[test]
 fn whole_window_snapshot() {
+    // egui_kittest writes a missing snapshot and fails; UPDATE_SNAPSHOTS
+    // rewrites them. Under CI=true the committed snapshot is the only truth.
+    let ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false");
+    assert!(
+        !(ci && std::env::var_os("UPDATE_SNAPSHOTS").is_some()),
+        "UPDATE_SNAPSHOTS is refused under CI=true: update snapshots locally and commit them"
+    );
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/app_map1_window.png");
+    assert!(path.exists() || !ci, "{} is missing: commit it", path.display());
     let mut h = harness();
     h.run_steps(3);
     // Default per-pixel threshold; lavapipe's rasteriser can flip a few

@@ -6,7 +6,6 @@
 use std::path::Path;
 use std::process::Command;
 
-use quadplan::stats::wilcoxon_signed_rank;
 use serde_json::Value;
 
 fn report(out: &Path) {
@@ -94,14 +93,17 @@ fn report_writes_tables_plots_and_consistent_statistics() {
             c["algo"].as_str().unwrap(),
             c["metric"].as_str().unwrap(),
         );
-        let w = wilcoxon_signed_rank(&column(map, algo, metric), &column(map, "hho-gwo", metric)).unwrap();
-        let p = c["test"]["p_value"].as_f64().unwrap();
-        assert!(
-            (w.p_value - p).abs() < 1e-12,
-            "{map} {algo} {metric}: {p} vs {}",
-            w.p_value
-        );
-        assert_eq!(w.w_plus, c["test"]["w_plus"].as_f64().unwrap());
+        // The p-value's arithmetic is checked against SciPy in stats.rs; here,
+        // that the report paired the right columns: W+ by a rank sum written
+        // in this test, and the p-value shown is the one stored.
+        let (w_plus, n) = signed_rank_sum(&column(map, algo, metric), &column(map, "hho-gwo", metric));
+        let t = &c["test"];
+        assert_eq!(t["w_plus"].as_f64().unwrap(), w_plus, "{map} {algo} {metric}");
+        assert_eq!(t["n"].as_u64().unwrap() as usize, n);
+        let w_minus = t["w_minus"].as_f64().unwrap();
+        assert_eq!(w_plus + w_minus, (n * (n + 1)) as f64 / 2.0);
+        let p = t["p_value"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&p), "{p}");
         assert!(md.contains(&format!("{:.4}", p)));
     }
     // The tracking summary in the table is the mean over seeds of results.json.
@@ -186,4 +188,19 @@ fn bad_arguments_are_refused_with_a_message() {
         .unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("agents"));
+}
+
+/// W+ of the paired differences a - b (zeros dropped, average ranks for ties)
+/// and the number of non-zero differences, by direct counting.
+fn signed_rank_sum(a: &[f64], b: &[f64]) -> (f64, usize) {
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).filter(|d| *d != 0.0).collect();
+    let rank = |v: f64| {
+        let below = d.iter().filter(|e| e.abs() < v.abs()).count() as f64;
+        let equal = d.iter().filter(|e| e.abs() == v.abs()).count() as f64;
+        below + (equal + 1.0) / 2.0
+    };
+    (
+        d.iter().filter(|v| **v > 0.0).map(|v| rank(*v)).sum::<f64>() + 0.0,
+        d.len(),
+    )
 }

@@ -38,6 +38,60 @@ fn screenshot_writes_a_png_of_the_requested_size() {
     assert_eq!((img.width(), img.height()), (320, 200));
 }
 
+#[test]
+fn path_screenshot_shows_the_obstacles_where_they_project_and_a_drawn_path() {
+    use quadplan::model::VehicleParams;
+    use quadplan::planning::Map;
+    use quadplan::scene::{OrbitCamera, map_extent};
+    let out = dir().join("path.png");
+    let (w, h) = (480u32, 300u32);
+    let o = quadplan(&[
+        "screenshot",
+        "--map",
+        "maps/map3.toml",
+        "--stage",
+        "path",
+        "--size",
+        "480x300",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&out).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (w, h));
+    let r_uav = VehicleParams::default().uav_radius_m();
+    let map = Map::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/map3.toml"),
+        r_uav,
+    )
+    .unwrap();
+    let (lo, hi) = map_extent(&map);
+    let cam = OrbitCamera::framing(lo, hi);
+    let px = |x: i32, y: i32| *img.get_pixel(x.clamp(0, w as i32 - 1) as u32, y.clamp(0, h as i32 - 1) as u32);
+    // The obstacles' colour (translucent red over the light background) at
+    // each obstacle's projected centre, within 3 pixels.
+    let reddish = |p: image::Rgba<u8>| i32::from(p[0]) - i32::from(p[1]) > 25 && i32::from(p[0]) - i32::from(p[2]) > 25;
+    for (i, ob) in map.obstacles.iter().enumerate() {
+        let (x, y) = cam
+            .project_px(ob.center_m.as_vec3(), w, h)
+            .expect("in front of the camera");
+        let (x, y) = (x.round() as i32, y.round() as i32);
+        let hit = (-3..=3).any(|dx| (-3..=3).any(|dy| reddish(px(x + dx, y + dy))));
+        assert!(hit, "obstacle {} at ({x},{y}) is {:?}", i + 1, px(x, y));
+    }
+    // The background in the corners, and the planned path drawn: a few
+    // hundred pixels of the path's blue, which nothing else in the scene uses.
+    for (x, y) in [(2, 2), (w as i32 - 3, 2)] {
+        let p = px(x, y);
+        assert!(p[0] >= 240 && p[1] >= 240 && p[2] >= 240, "corner ({x},{y}) is {p:?}");
+    }
+    let blue = img.pixels().filter(|p| i32::from(p[2]) - i32::from(p[0]) > 60).count();
+    assert!(
+        blue >= 250,
+        "only {blue} path-blue pixels (the scene without a path has about 70)"
+    );
+}
+
 fn fails_without_file(args: &[&str], out: &std::path::Path, needle: &str) {
     let mut all: Vec<&str> = args.to_vec();
     let out_s = out.to_str().unwrap().to_string();

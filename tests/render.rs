@@ -167,11 +167,22 @@ fn map1_scene_matches_its_golden_image() {
     let again = render(&draw, &cam, 480, 320);
     assert_eq!(img, again, "same inputs, same picture");
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/map1_scene.png");
-    if std::env::var_os("QUADPLAN_UPDATE_SNAPSHOTS").is_some() || !path.exists() && std::env::var_os("CI").is_none() {
+    // The golden image is committed. Updating it takes QUADPLAN_UPDATE_SNAPSHOTS=1
+    // and is refused under CI=true; a missing one is a failure, never written here.
+    if std::env::var_os("QUADPLAN_UPDATE_SNAPSHOTS").is_some() {
+        assert!(
+            std::env::var("CI").map_or(true, |v| v.is_empty() || v == "false"),
+            "QUADPLAN_UPDATE_SNAPSHOTS is refused under CI=true: update golden images locally and commit them"
+        );
         img.save(&path).unwrap();
     }
     let golden = image::open(&path)
-        .expect("golden image (regenerate with QUADPLAN_UPDATE_SNAPSHOTS=1)")
+        .unwrap_or_else(|e| {
+            panic!(
+                "golden image {}: {e}; create it with QUADPLAN_UPDATE_SNAPSHOTS=1 (not under CI) and commit it",
+                path.display()
+            )
+        })
         .to_rgba8();
     assert_eq!(golden.dimensions(), img.dimensions());
     let diff = differing(&golden, &img, 24);

@@ -333,3 +333,58 @@ impl Objective for PlanningProblem {
         self.terms(x).cost
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// The violation of Eq. 24-25 summed over every segment and every
+    /// obstacle, with no bounding-ball culling.
+    fn unpruned_violation(problem: &PlanningProblem, x: &[f64]) -> f64 {
+        let wps = problem.waypoints(x);
+        let inflate = problem.uav_radius_m + problem.weights.safety_margin_m;
+        let (mut length, mut weighted) = (0.0, 0.0);
+        for points in [&wps[..=HOLD_INDEX], &wps[HOLD_INDEX..]] {
+            let mut pos = Vec::new();
+            spline_raw_into(points, PER_SEGMENT, &mut |s| pos.push(s.pos_m));
+            for w in pos.windows(2) {
+                let ds = w[0].distance(w[1]);
+                length += ds;
+                for o in &problem.map.obstacles {
+                    weighted += penetration_depth_m(w[0], w[1], o, inflate) * ds / o.radius_m;
+                }
+                weighted += (-w[0].z.min(w[1].z)).max(0.0) * ds;
+            }
+        }
+        weighted / length
+    }
+
+    #[test]
+    fn pruned_violation_equals_the_unpruned_sum_on_random_paths() {
+        let v = VehicleParams::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut colliding = 0;
+        for map_number in 1..=3 {
+            let mut map = Map::builtin(map_number, v.uav_radius_m()).unwrap();
+            // Let some paths dip below the ground, to exercise that term too.
+            map.bounds.min_m.z = -3.0;
+            let problem = PlanningProblem::new(map, &v, 1.0, ObjectiveWeights::default()).unwrap();
+            let space = problem.space();
+            for _ in 0..300 {
+                let x = space.sample(&mut rng);
+                let pruned = problem.terms(&x).violation;
+                let full = unpruned_violation(&problem, &x);
+                assert!(
+                    (pruned - full).abs() <= 1e-12 * full.max(1e-300) + 1e-15,
+                    "map {map_number}: pruned {pruned} vs unpruned {full}"
+                );
+                colliding += usize::from(full > 0.0);
+            }
+        }
+        assert!(
+            colliding > 300,
+            "the random paths must hit obstacles: {colliding} of 900"
+        );
+    }
+}
