@@ -253,6 +253,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::approx_constant)] // 3.14 is a data value of SciPy's example
     fn p_values_match_scipy() {
         // Reference values from scipy.stats.wilcoxon (SciPy 1.17.1), written
         // here, not recomputed: `wilcoxon(x, y, method='exact')`, and
