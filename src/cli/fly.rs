@@ -49,6 +49,9 @@ pub struct FlyArgs {
     /// Turn sensor noise off.
     #[arg(long)]
     pub no_noise: bool,
+    /// Wind.
+    #[command(flatten)]
+    pub wind: super::wind::WindArgs,
     /// Write JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
@@ -70,6 +73,10 @@ impl FlyArgs {
             vehicle: None,
             noise_seed: 1,
             no_noise: false,
+            wind: super::wind::WindArgs {
+                wind: None,
+                wind_seed: 1,
+            },
             json: None,
         }
     }
@@ -156,6 +163,8 @@ pub fn flight_json(r: &FlightReport) -> serde_json::Value {
         "diverged": r.diverged,
         "hold_time_s": r.hold_time_s,
         "release_time_s": r.release_time_s,
+        "wind_mean_m_s": r.wind_mean_m_s,
+        "wind_max_m_s": r.wind_max_m_s,
         "trajectory": trajectory,
     })
 }
@@ -217,8 +226,11 @@ pub fn run(args: &FlyArgs) -> Result<()> {
                 )
             })?,
     };
+    let wind = args.wind.resolve(&map)?;
     let mut cfg = FlightConfig {
         seed: args.noise_seed,
+        wind: wind.clone(),
+        wind_seed: args.wind.wind_seed,
         ..FlightConfig::default()
     };
     if args.no_noise {
@@ -229,6 +241,7 @@ pub fn run(args: &FlyArgs) -> Result<()> {
         "uav_radius_m": vehicle.uav_radius_m(),
         "payload_kg": vehicle.mass.payload_kg,
         "waypoints": waypoints.iter().map(|w| w.to_array()).collect::<Vec<_>>(),
+        "wind": super::wind::wind_json(&wind, args.wind.wind_seed),
         "flight": flight_json(&report),
     });
     if let Some(p) = plan_value {
@@ -295,6 +308,10 @@ fn print_table(map: &Map, r: &FlightReport, uav_radius_m: f64) {
         ),
         ("payload held at (s)", format!("{:.2}", r.hold_time_s)),
         ("payload released at (s)", format!("{:.2}", r.release_time_s)),
+        (
+            "wind speed mean / max (m/s)",
+            format!("{:.2} / {:.2}", r.wind_mean_m_s, r.wind_max_m_s),
+        ),
     ];
     for (k, v) in rows {
         println!("  {k:<34} {v:>10}");

@@ -9,8 +9,10 @@ pub mod plan;
 #[cfg(feature = "report")]
 pub mod report;
 pub mod reproduce;
+pub mod robust;
 #[cfg(feature = "render")]
 pub mod screenshot;
+pub mod wind;
 
 use clap::{Parser, Subcommand};
 
@@ -33,6 +35,8 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Plan and fly every map x algorithm x seed, with statistics and the paper's figures.
     Reproduce(reproduce::ReproduceArgs),
+    /// Fly one plan under many noise and wind seeds: clearance spread, P(collision), the margin needed.
+    Robust(robust::RobustArgs),
     /// Render a stage off-screen to a PNG (software rendering works; no window needed).
     #[cfg(feature = "render")]
     Screenshot(screenshot::ScreenshotArgs),
@@ -52,6 +56,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Fly(args)) => fly::run(&args),
         Some(Command::Plan(args)) => plan::run(&args),
         Some(Command::Reproduce(args)) => reproduce::run(&args),
+        Some(Command::Robust(args)) => robust::run(&args),
         #[cfg(feature = "render")]
         Some(Command::Screenshot(args)) => screenshot::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),

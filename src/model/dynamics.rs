@@ -3,7 +3,8 @@
 //! Frames: the world frame is **Z up** (x east, y north, z up, metres), the body
 //! frame is x forward, y left, z up. The paper prints Eq. 3 for z down (gravity
 //! +g, thrust -u_1); converted once here, it reads
-//!   m a_world = R_world_from_body (0, 0, u_1) - K_d v_world - m g z_world.
+//!   m a_world = R_world_from_body (0, 0, u_1) - K_d (v_world - w_world) - m g z_world,
+//! with w the wind (zero in still air, see [`super::wind`]).
 //! Attitude is a unit quaternion (no gimbal lock); Euler angles (Z-Y-X: yaw,
 //! pitch, roll, Eq. 1) are derived for control and telemetry. Rotational
 //! dynamics are Euler's equations in the body frame with the rotor
@@ -105,6 +106,8 @@ pub struct Quadcopter {
     power: PowerModel,
     /// The constants the derivative reads, evaluated 4000 times per simulated second.
     k: RateConstants,
+    /// The air's velocity (world frame, m/s), held over a step: drag acts on v - w.
+    wind_world_m_s: DVec3,
 }
 
 /// What [`Quadcopter::rate`] derives from the parameters and the current mass,
@@ -135,6 +138,7 @@ impl Quadcopter {
             power: PowerModel::new(&params),
             mass,
             k,
+            wind_world_m_s: DVec3::ZERO,
             params,
         }
     }
@@ -156,6 +160,18 @@ impl Quadcopter {
         self.k.inv_inertia = self.mass.inertia_kg_m2.recip();
     }
 
+    /// Sets the air's velocity (world frame, m/s) for the next steps: the
+    /// translational drag of Eq. 3 acts on the airspeed v - w. Zero wind gives
+    /// bit for bit the still-air flight.
+    pub fn set_wind(&mut self, wind_world_m_s: DVec3) {
+        self.wind_world_m_s = wind_world_m_s;
+    }
+
+    /// The air's velocity now (world frame, m/s).
+    pub fn wind_world_m_s(&self) -> DVec3 {
+        self.wind_world_m_s
+    }
+
     /// Total electrical power at the given motor speeds (Eq. 21), W.
     pub fn power_w(&self, motor_rad_s: &[f64; 4]) -> f64 {
         self.power.motors_w(motor_rad_s)
@@ -165,7 +181,7 @@ impl Quadcopter {
     /// (thrust and drag over mass) in the body frame (m/s^2).
     pub fn specific_force_body_m_s2(&self, s: &VehicleState) -> DVec3 {
         let wrench = self.k.rotors.wrench_from_squared(&s.motor_rad_s.map(|w| w * w));
-        let drag_world = self.k.drag_n_s_per_m * s.vel_world_m_s;
+        let drag_world = self.k.drag_n_s_per_m * (s.vel_world_m_s - self.wind_world_m_s);
         let drag_body = s.world_from_body.inverse() * drag_world;
         (DVec3::new(0.0, 0.0, wrench.thrust_n) - drag_body) * self.k.inv_mass_per_kg
     }
@@ -187,7 +203,7 @@ impl Quadcopter {
             1.0 - 2.0 * (q.x * q.x + q.y * q.y),
         );
         let thrust_world = z_body * thrust_n;
-        let drag = k.drag_n_s_per_m * s.vel_world_m_s;
+        let drag = k.drag_n_s_per_m * (s.vel_world_m_s - self.wind_world_m_s);
         let acc = (thrust_world - drag) * k.inv_mass_per_kg - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
 
         let w = s.rates_body_rad_s;

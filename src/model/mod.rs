@@ -7,8 +7,10 @@ pub mod dynamics;
 pub mod params;
 pub mod power;
 pub mod rotors;
+pub mod wind;
 
 pub use dynamics::{Quadcopter, VehicleState};
 pub use params::{GRAVITY_M_S2, MassProperties, VehicleParams};
 pub use power::PowerModel;
 pub use rotors::Wrench;
+pub use wind::{WindConfig, WindField};

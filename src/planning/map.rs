@@ -127,6 +127,9 @@ pub struct Map {
     /// The best-known plan, if computed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub best_known: Option<BestKnown>,
+    /// The wind flights on this map meet unless told otherwise (`fly --wind` overrides it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<crate::model::WindConfig>,
 }
 
 /// The paper's three maps, embedded (the web build has no file system).
@@ -179,6 +182,9 @@ impl Map {
 
     /// Checks every field; the first problem is returned with its field name.
     pub fn validate(&self, uav_radius_m: f64) -> Result<()> {
+        if let Some(w) = &self.wind {
+            w.validate()?;
+        }
         if self.obstacles.len() > MAX_OBSTACLES {
             return Err(Error::invalid(
                 "obstacles",

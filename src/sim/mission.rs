@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use super::reference::{MissionReference, ReferenceParams};
 use crate::control::{ControllerGains, FlightController, SensorNoise, SensorRng, Sensors, Setpoint};
 use crate::error::{Error, Result};
-use crate::model::{Quadcopter, VehicleParams, VehicleState};
+use crate::model::{Quadcopter, VehicleParams, VehicleState, WindConfig, WindField};
 use crate::planning::Map;
 use crate::planning::collision::min_clearance_m;
 use crate::planning::path::{HOLD_INDEX, MISSION_WAYPOINTS};
@@ -74,6 +74,10 @@ pub struct FlightConfig {
     pub gains: ControllerGains,
     /// Physics steps between recorded telemetry rows (10 -> 100 Hz).
     pub record_every: u32,
+    /// The wind (calm by default).
+    pub wind: WindConfig,
+    /// Seed of the turbulence generator (apart from the sensor noise's `seed`).
+    pub wind_seed: u64,
 }
 
 impl Default for FlightConfig {
@@ -85,6 +89,8 @@ impl Default for FlightConfig {
             reference: ReferenceParams::default(),
             gains: ControllerGains::default(),
             record_every: 10,
+            wind: WindConfig::calm(),
+            wind_seed: 1,
         }
     }
 }
@@ -146,6 +152,10 @@ pub struct FlightReport {
     pub hold_time_s: f64,
     /// Time the payload was released (s).
     pub release_time_s: f64,
+    /// Mean wind speed met along the flight (m/s; 0 in still air).
+    pub wind_mean_m_s: f64,
+    /// Highest wind speed met (m/s).
+    pub wind_max_m_s: f64,
     /// Telemetry every `record_every` steps.
     #[serde(skip)]
     pub telemetry: Vec<TelemetryRow>,
@@ -305,8 +315,12 @@ pub fn fly_reference(
         diverged: None,
         hold_time_s: f64::NAN,
         release_time_s: f64::NAN,
+        wind_mean_m_s: 0.0,
+        wind_max_m_s: 0.0,
         telemetry: Vec::with_capacity(rows),
     };
+    let mut wind = (!cfg.wind.is_calm()).then(|| WindField::new(&cfg.wind, cfg.wind_seed));
+    let mut wind_sum = 0.0;
     let mut last_k = steps;
     let (mut err_sum, mut err2_sum) = (0.0, 0.0);
     let mut held = false;
@@ -385,6 +399,13 @@ pub fn fly_reference(
             last_k = k;
             break;
         }
+        if let Some(w) = wind.as_mut() {
+            let air = w.sample_and_step(t, state.pos_world_m.z, cfg.dt_s);
+            let speed = air.length();
+            wind_sum += speed;
+            r.wind_max_m_s = r.wind_max_m_s.max(speed);
+            quad.set_wind(air);
+        }
         let out = fc.step(&mut sensors, &quad, &state, &sp, cfg.dt_s);
         r.saturated_steps += u64::from(out.saturated);
         let next = quad.step_rk4(&state, &out.motor_rad_s, cfg.dt_s);
@@ -400,6 +421,7 @@ pub fn fly_reference(
         r.mission_time_s = last_k as f64 * cfg.dt_s; // ended early
     }
     r.mean_error_m = err_sum / n;
+    r.wind_mean_m_s = if last_k > 0 { wind_sum / last_k as f64 } else { 0.0 };
     r.rmse_m = (err2_sum / n).sqrt();
     let battery = params.energy.battery_energy_j;
     r.energy_efficiency_pct = (battery - r.energy_j) / battery * 100.0;

@@ -1,12 +1,15 @@
 //! Mission simulation: the timed reference and the closed-loop runner that
-//! measures a flight. Pure core: plain data in, plain data out.
+//! measures a flight, in still air or in wind, and the Monte-Carlo
+//! robustness study of a plan. Pure core: plain data in, plain data out.
 
 pub mod mission;
 pub mod reference;
+pub mod robust;
 pub mod vehicle_check;
 
 pub use mission::{
     Divergence, FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_reference,
 };
 pub use reference::{MissionReference, ReferenceParams};
+pub use robust::{FlightOutcome, Robustness, fly_many};
 pub use vehicle_check::check_closed_loop;

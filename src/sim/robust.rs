@@ -1,0 +1,269 @@
+//! Monte-Carlo robustness of a plan: the same waypoints flown under many
+//! independent sensor-noise and wind seeds, and what the spread says about the
+//! risk of a collision and the safety margin that would bound it.
+//!
+//! Flight `i` uses the noise seed `first_seed + i` and the wind seed
+//! `first_seed + i` of the turbulence generator (two different generators),
+//! and flights run in parallel (rayon) but are collected in index order, so
+//! the figures do not depend on the number of threads.
+
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::mission::{FlightConfig, fly_mission};
+use crate::error::{Error, Result};
+use crate::model::VehicleParams;
+use crate::planning::Map;
+use crate::stats::quantile;
+
+/// Most flights accepted in one study.
+pub const MAX_FLIGHTS: usize = 1_000_000;
+/// The collision probability the suggested margin is sized for.
+pub const TARGET_COLLISION_PROBABILITY: f64 = 0.01;
+
+/// One flight's figures.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlightOutcome {
+    /// Index of the flight (0-based).
+    pub flight: usize,
+    /// Sensor-noise seed.
+    pub noise_seed: u64,
+    /// Turbulence seed.
+    pub wind_seed: u64,
+    /// Smallest distance between the vehicle and an obstacle surface, UAV radius included (m).
+    pub min_clearance_m: f64,
+    /// The flight touched an obstacle or the ground, or diverged.
+    pub collided: bool,
+    /// Mean tracking error (m).
+    pub mean_error_m: f64,
+    /// Largest tracking error (m).
+    pub max_error_m: f64,
+    /// Energy drawn (J).
+    pub energy_j: f64,
+    /// Mean wind speed met (m/s).
+    pub wind_mean_m_s: f64,
+    /// Highest wind speed met (m/s).
+    pub wind_max_m_s: f64,
+}
+
+/// Flies `waypoints_m` `flights` times, flight i with seeds `first_seed + i`;
+/// `on_flight` is called after each flight (from any thread: a progress bar).
+pub fn fly_many(
+    vehicle: &VehicleParams,
+    map: &Map,
+    waypoints_m: &[DVec3],
+    base: &FlightConfig,
+    flights: usize,
+    first_seed: u64,
+    on_flight: &(dyn Fn() + Sync),
+) -> Result<Vec<FlightOutcome>> {
+    if !(1..=MAX_FLIGHTS).contains(&flights) {
+        return Err(Error::invalid(
+            "flights",
+            format!("need 1..={MAX_FLIGHTS} flights, got {flights}"),
+        ));
+    }
+    (0..flights)
+        .into_par_iter()
+        .map(|i| {
+            let seed = first_seed.wrapping_add(i as u64);
+            let cfg = FlightConfig {
+                seed,
+                wind_seed: seed,
+                ..base.clone()
+            };
+            let r = fly_mission(vehicle, map, waypoints_m, &cfg)?;
+            on_flight();
+            Ok(FlightOutcome {
+                flight: i,
+                noise_seed: seed,
+                wind_seed: seed,
+                min_clearance_m: r.min_clearance_m,
+                collided: r.collided || r.diverged.is_some(),
+                mean_error_m: r.mean_error_m,
+                max_error_m: r.max_error_m,
+                energy_j: r.energy_j,
+                wind_mean_m_s: r.wind_mean_m_s,
+                wind_max_m_s: r.wind_max_m_s,
+            })
+        })
+        .collect()
+}
+
+/// A proportion with its 95 % Wilson score interval.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Proportion {
+    /// Events.
+    pub count: usize,
+    /// Trials.
+    pub trials: usize,
+    /// count / trials.
+    pub estimate: f64,
+    /// Lower end of the 95 % Wilson interval.
+    pub ci95_lo: f64,
+    /// Upper end.
+    pub ci95_hi: f64,
+}
+
+impl Proportion {
+    /// `count` of `trials` with the Wilson score interval (z = 1.959964).
+    pub fn wilson(count: usize, trials: usize) -> Self {
+        let n = trials.max(1) as f64;
+        let p = count as f64 / n;
+        let z = 1.959_963_984_540_054;
+        let z2 = z * z;
+        let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+        let half = z / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+        Self {
+            count,
+            trials,
+            estimate: p,
+            // Exact ends where the interval touches them (no round-off residue).
+            ci95_lo: if count == 0 { 0.0 } else { (centre - half).max(0.0) },
+            ci95_hi: if count >= trials { 1.0 } else { (centre + half).min(1.0) },
+        }
+    }
+}
+
+/// Distribution figures of one quantity over the flights.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    /// Smallest.
+    pub min: f64,
+    /// 1st percentile.
+    pub p1: f64,
+    /// 5th percentile.
+    pub p5: f64,
+    /// Median.
+    pub median: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Largest.
+    pub max: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation (n - 1).
+    pub std: f64,
+}
+
+impl Spread {
+    /// The figures of `v` (finite values only; NaN everywhere when none).
+    pub fn of(v: impl IntoIterator<Item = f64>) -> Self {
+        let v: Vec<f64> = v.into_iter().filter(|x| x.is_finite()).collect();
+        let (mean, std) = crate::stats::mean_std(&v);
+        let q = |p| if v.is_empty() { f64::NAN } else { quantile(&v, p) };
+        Self {
+            min: q(0.0),
+            p1: q(0.01),
+            p5: q(0.05),
+            median: q(0.5),
+            p95: q(0.95),
+            max: q(1.0),
+            mean,
+            std,
+        }
+    }
+}
+
+/// What a robustness study found.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Robustness {
+    /// Flights flown.
+    pub flights: usize,
+    /// Clearance of the plan itself (m, the dense reference against the obstacles).
+    pub planned_clearance_m: f64,
+    /// Minimum clearance per flight (m).
+    pub min_clearance_m: Spread,
+    /// Flights that touched an obstacle or the ground, or diverged.
+    pub collision: Proportion,
+    /// Mean tracking error per flight (m).
+    pub mean_error_m: Spread,
+    /// Largest tracking error per flight (m).
+    pub max_error_m: Spread,
+    /// Energy per flight (J).
+    pub energy_j: Spread,
+    /// Mean wind speed per flight (m/s).
+    pub wind_mean_m_s: Spread,
+    /// How much clearance the flights lose against the plan: planned minus
+    /// flown minimum clearance, its 99th percentile (m). A plan whose own
+    /// clearance is at least this keeps P(collision) <= 1 % under the same
+    /// wind and noise.
+    pub margin_needed_m: f64,
+    /// A `safety_margin_m` for the planner's objective that asks for that
+    /// clearance: the margin needed rounded up to the next centimetre.
+    pub suggested_safety_margin_m: f64,
+}
+
+impl Robustness {
+    /// Summarises `outcomes` of a plan whose own clearance is `planned_clearance_m`.
+    pub fn of(outcomes: &[FlightOutcome], planned_clearance_m: f64) -> Self {
+        let n = outcomes.len();
+        let collided = outcomes.iter().filter(|o| o.collided).count();
+        let loss: Vec<f64> = outcomes
+            .iter()
+            .map(|o| planned_clearance_m - o.min_clearance_m)
+            .filter(|v| v.is_finite())
+            .collect();
+        let margin_needed_m = if loss.is_empty() {
+            f64::NAN
+        } else {
+            quantile(&loss, 1.0 - TARGET_COLLISION_PROBABILITY).max(0.0)
+        };
+        Self {
+            flights: n,
+            planned_clearance_m,
+            min_clearance_m: Spread::of(outcomes.iter().map(|o| o.min_clearance_m)),
+            collision: Proportion::wilson(collided, n),
+            mean_error_m: Spread::of(outcomes.iter().map(|o| o.mean_error_m)),
+            max_error_m: Spread::of(outcomes.iter().map(|o| o.max_error_m)),
+            energy_j: Spread::of(outcomes.iter().map(|o| o.energy_j)),
+            wind_mean_m_s: Spread::of(outcomes.iter().map(|o| o.wind_mean_m_s)),
+            margin_needed_m,
+            suggested_safety_margin_m: (margin_needed_m * 100.0).ceil() / 100.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_interval_matches_published_values() {
+        // Newcombe (1998), Statistics in Medicine 17:857, table I: 81/263 -> 0.2553 .. 0.3662;
+        // 0/10 -> 0 .. 0.2775 (method 3, the Wilson score interval without continuity correction).
+        let p = Proportion::wilson(81, 263);
+        assert!(
+            (p.ci95_lo - 0.2553).abs() < 5e-5 && (p.ci95_hi - 0.3662).abs() < 5e-5,
+            "{p:?}"
+        );
+        let z = Proportion::wilson(0, 10);
+        assert_eq!(z.ci95_lo, 0.0);
+        assert!((z.ci95_hi - 0.2775).abs() < 5e-5, "{z:?}");
+    }
+
+    #[test]
+    fn margin_needed_is_the_99th_percentile_of_the_clearance_lost() {
+        let outcomes: Vec<FlightOutcome> = (0..101)
+            .map(|i| FlightOutcome {
+                flight: i,
+                noise_seed: 0,
+                wind_seed: 0,
+                min_clearance_m: 0.5 - 0.001 * i as f64,
+                collided: false,
+                mean_error_m: 0.1,
+                max_error_m: 0.2,
+                energy_j: 1.0,
+                wind_mean_m_s: 0.0,
+                wind_max_m_s: 0.0,
+            })
+            .collect();
+        let r = Robustness::of(&outcomes, 0.5);
+        // Losses 0, 0.001, ..., 0.1: the 99th percentile is 0.099.
+        assert!((r.margin_needed_m - 0.099).abs() < 1e-12, "{}", r.margin_needed_m);
+        assert_eq!(r.suggested_safety_margin_m, 0.1);
+        assert_eq!(r.collision.count, 0);
+        assert!((r.min_clearance_m.min - 0.4).abs() < 1e-12);
+    }
+}
