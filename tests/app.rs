@@ -430,3 +430,41 @@ fn switching_maps_with_unsaved_edits_can_be_undone() {
     h.run_steps(2);
     assert_eq!(h.state().session.map.name, "Map 2");
 }
+
+#[test]
+fn wind_refly_and_robustness_study_run_in_the_background() {
+    let mut h = harness();
+    h.run_steps(2);
+    press_plan(&mut h);
+    run_until_idle(&mut h, Duration::from_secs(240));
+    let calm_error = h.state().session.results[&Algorithm::RECOMMENDED]
+        .flight
+        .as_ref()
+        .unwrap()
+        .mean_error_m;
+    // Choosing a wind re-flies the plan in it.
+    h.state_mut().session.settings.wind = "moderate".into();
+    h.state_mut().session.refly_all();
+    run_until_idle(&mut h, Duration::from_secs(120));
+    let windy = h.state().session.results[&Algorithm::RECOMMENDED]
+        .flight
+        .clone()
+        .unwrap();
+    assert!(windy.wind_mean_m_s > 10.0, "flew in the wind: {}", windy.wind_mean_m_s);
+    assert_ne!(windy.mean_error_m, calm_error);
+    // The robustness button starts a background study; the UI keeps stepping meanwhile.
+    h.get_by_label("Robustness (100 flights)").click();
+    h.step();
+    assert!(h.state().session.robustness_progress().is_some(), "a study is running");
+    assert_eq!(h.state().bottom_tab, quadplan::app::BottomTab::Robustness);
+    run_until_idle(&mut h, Duration::from_secs(240));
+    let (algo, result) = h.state().session.robustness.clone().expect("a finished study");
+    assert_eq!(algo, Algorithm::RECOMMENDED);
+    assert_eq!(result.outcomes.len(), 100);
+    let r = result.summary.expect("figures");
+    assert!(r.collision.ci95_lo <= r.collision.estimate && r.collision.estimate <= r.collision.ci95_hi);
+    assert!(
+        h.query_by_label_contains("P(collision)").is_some(),
+        "the tab shows the figures"
+    );
+}

@@ -8,7 +8,7 @@ use glam::DVec3;
 use super::edit::Selection;
 use super::session::Session;
 use crate::planning::PlanningProblem;
-use crate::scene::compose::{add_flight, add_swarm};
+use crate::scene::compose::{add_flight, add_swarm, add_wind_arrow};
 use crate::scene::{DrawData, MapStyle, SceneBuilder, SphereInstance, palette};
 
 /// View toggles from the panel.
@@ -86,6 +86,7 @@ fn view_frame(view: &ViewModel<'_>) -> DrawData {
         grid: true,
     };
     b.map(&session.map, session.vehicle.uav_radius_m(), style);
+    add_wind_arrow(&mut b, &session.map, glam::DVec3::from_array(session.wind().steady_m_s));
     let several = session.results.len() > 1;
     for (algo, r) in &session.results {
         if *algo == session.shown {

@@ -15,6 +15,8 @@ mod native;
 mod panel;
 pub mod plan_msg;
 mod results;
+pub mod robust_job;
+mod robust_view;
 pub mod session;
 mod view;
 pub mod view3d;
@@ -61,6 +63,8 @@ pub enum BottomTab {
     Tracking,
     /// Metrics table with the paper's figures.
     Metrics,
+    /// The robustness study: clearance histogram and P(collision).
+    Robustness,
 }
 
 /// The app.
@@ -191,7 +195,7 @@ impl QuadplanApp {
 
     /// True when nothing is running (no planning, no flight simulation).
     pub fn is_idle(&self) -> bool {
-        !self.session.is_planning() && !self.session.is_flying()
+        !self.session.is_planning() && !self.session.is_flying() && self.session.robustness_progress().is_none()
     }
 
     /// Undo and redo stacks (for the panel).
@@ -248,7 +252,7 @@ impl QuadplanApp {
         self.take_picked_file();
         let flown = self.session.poll();
         // Native jobs wake the UI from their threads; the web's are stepped by repainting.
-        if self.session.is_planning() || self.session.is_flying() {
+        if self.session.is_planning() || self.session.is_flying() || self.session.robustness_progress().is_some() {
             ctx.request_repaint();
         }
         if flown.contains(&self.session.shown) {

@@ -199,6 +199,25 @@ impl QuadplanApp {
         refly |= edit_finished(&r);
         let r = ui.add(egui::Slider::new(&mut s.cruise_speed_m_s, 0.3..=3.0).text("cruise speed (m/s)"));
         refly |= edit_finished(&r);
+        ui.horizontal(|ui| {
+            let label = ui.label("wind");
+            egui::ComboBox::from_id_salt("wind")
+                .selected_text(s.wind.as_str())
+                .show_ui(ui, |ui| {
+                    for p in crate::model::wind::PRESETS {
+                        refly |= ui.selectable_value(&mut s.wind, p.to_string(), p).changed();
+                    }
+                })
+                .response
+                .labelled_by(label.id)
+                .on_hover_text(
+                    "MIL-HDBK-1797 low-altitude turbulence (Dryden) with its mean wind along +x: \
+                     light 7.7 m/s, moderate 15.4 m/s, severe 23.1 m/s at 6 m",
+                );
+            let seed = ui.label("seed");
+            let r = ui.add(egui::DragValue::new(&mut s.wind_seed)).labelled_by(seed.id);
+            refly |= edit_finished(&r);
+        });
         if refly {
             self.session.refly_all();
         }
@@ -232,6 +251,28 @@ impl QuadplanApp {
         if self.session.is_flying() {
             ui.label("Simulating the flight...");
         }
+        let has_plan = self
+            .session
+            .results
+            .get(&self.session.shown)
+            .is_some_and(|r| r.summary.is_some());
+        ui.horizontal(|ui| {
+            let busy = self.session.robustness_progress().is_some();
+            let button = egui::Button::new(format!("Robustness ({} flights)", super::robust_job::FLIGHTS));
+            if ui
+                .add_enabled(has_plan && !busy, button)
+                .on_hover_text(
+                    "Fly the shown plan under independent noise and wind seeds; figures in the Robustness tab",
+                )
+                .clicked()
+            {
+                self.session.start_robustness();
+                self.bottom_tab = super::BottomTab::Robustness;
+            }
+            if let Some(done) = self.session.robustness_progress() {
+                ui.label(format!("{done}/{} flown", super::robust_job::FLIGHTS));
+            }
+        });
     }
 
     fn view_section(&mut self, ui: &mut egui::Ui) {

@@ -23,6 +23,7 @@ impl QuadplanApp {
             ui.selectable_value(&mut self.bottom_tab, BottomTab::Convergence, "Convergence");
             ui.selectable_value(&mut self.bottom_tab, BottomTab::Tracking, "Tracking");
             ui.selectable_value(&mut self.bottom_tab, BottomTab::Metrics, "Metrics");
+            ui.selectable_value(&mut self.bottom_tab, BottomTab::Robustness, "Robustness");
         });
         ui.separator();
         match self.bottom_tab {
@@ -31,6 +32,7 @@ impl QuadplanApp {
             BottomTab::Metrics => {
                 egui::ScrollArea::both().show(ui, |ui| self.metrics_table(ui));
             }
+            BottomTab::Robustness => self.robustness_panel(ui),
         }
     }
 

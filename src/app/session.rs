@@ -7,8 +7,9 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use super::edit::EditHistory;
+use super::robust_job::{RobustJob, RobustnessResult};
 use super::worker::{FlightJob, PlanJob, PlanMsg};
-use crate::model::VehicleParams;
+use crate::model::{VehicleParams, WindConfig};
 use crate::optim::{Algorithm, OptimizerConfig, State};
 use crate::planning::{Map, ObjectiveWeights, PlanSummary, PlanningProblem};
 use crate::sim::{FlightConfig, FlightReport, ReferenceParams};
@@ -49,6 +50,10 @@ pub struct Settings {
     pub cruise_speed_m_s: f64,
     /// Pause after each iteration so the swarm can be watched (ms); 0 = full speed.
     pub pace_ms: u64,
+    /// Wind preset of the flights (one of [`crate::model::wind::PRESETS`]).
+    pub wind: String,
+    /// Seed of the turbulence.
+    pub wind_seed: u64,
 }
 
 impl Default for Settings {
@@ -61,6 +66,8 @@ impl Default for Settings {
             payload_kg: 1.0,
             cruise_speed_m_s: ReferenceParams::default().cruise_speed_m_s,
             pace_ms: 4,
+            wind: "calm".into(),
+            wind_seed: 1,
         }
     }
 }
@@ -102,9 +109,12 @@ pub struct Session {
     pub shown: Algorithm,
     /// A short line for the status bar.
     pub status: String,
+    /// The latest robustness study: whose plan, and its flights and figures.
+    pub robustness: Option<(Algorithm, RobustnessResult)>,
     planned: Option<PlanningProblem>,
     plan_jobs: Vec<PlanJob>,
     flight_jobs: Vec<FlightJob>,
+    robust_job: Option<RobustJob>,
     repaint: Arc<dyn Fn() + Send + Sync>,
 }
 
@@ -121,9 +131,11 @@ impl Session {
             results: BTreeMap::new(),
             shown: Algorithm::RECOMMENDED,
             status: "Press Plan to run the optimiser.".into(),
+            robustness: None,
             planned: None,
             plan_jobs: Vec::new(),
             flight_jobs: Vec::new(),
+            robust_job: None,
             repaint,
         }
     }
@@ -251,6 +263,59 @@ impl Session {
     fn cancel_jobs(&mut self) {
         self.plan_jobs.clear();
         self.flight_jobs.clear();
+        self.robust_job = None;
+        self.robustness = None;
+    }
+
+    /// The wind of the panel's preset.
+    pub fn wind(&self) -> WindConfig {
+        WindConfig::preset(&self.settings.wind).unwrap_or_default()
+    }
+
+    /// How the app flies: the settings' noise seed, cruise speed and wind.
+    pub fn flight_config(&self) -> FlightConfig {
+        FlightConfig {
+            seed: self.settings.seed,
+            reference: ReferenceParams {
+                cruise_speed_m_s: self.settings.cruise_speed_m_s,
+                ..ReferenceParams::default()
+            },
+            wind: self.wind(),
+            wind_seed: self.settings.wind_seed,
+            ..FlightConfig::default()
+        }
+    }
+
+    /// True while a robustness study runs; with the flights done so far.
+    pub fn robustness_progress(&self) -> Option<usize> {
+        self.robust_job.as_ref().map(RobustJob::done)
+    }
+
+    /// Flies the shown plan [`super::robust_job::FLIGHTS`] times under the
+    /// panel's wind, on a background job.
+    pub fn start_robustness(&mut self) {
+        let algo = self.shown;
+        let Some(plan) = self.results.get(&algo).and_then(|r| r.summary.clone()) else {
+            self.status = "Plan first: the robustness study flies the shown plan.".into();
+            return;
+        };
+        let vehicle = match self.loaded_vehicle() {
+            Ok(v) => v,
+            Err(e) => {
+                self.status = format!("Cannot fly: {e}");
+                return;
+            }
+        };
+        let repaint = self.repaint.clone();
+        self.robustness = None;
+        self.robust_job = Some(RobustJob::spawn(
+            algo,
+            vehicle,
+            self.map.clone(),
+            plan,
+            self.flight_config(),
+            move || repaint(),
+        ));
     }
 
     /// Replaces the map (loaded or chosen), dropping results. The switch is
@@ -347,14 +412,7 @@ impl Session {
                 return;
             }
         };
-        let config = FlightConfig {
-            seed: self.settings.seed,
-            reference: ReferenceParams {
-                cruise_speed_m_s: self.settings.cruise_speed_m_s,
-                ..ReferenceParams::default()
-            },
-            ..FlightConfig::default()
-        };
+        let config = self.flight_config();
         self.flight_jobs.retain(|j| j.algo != algo);
         let repaint = self.repaint.clone();
         self.flight_jobs.push(FlightJob::spawn(
@@ -397,6 +455,25 @@ impl Session {
             .retain(|j| !finished_plans.contains(&j.algo) && !failed.contains(&j.algo));
         for a in &finished_plans {
             self.fly(*a);
+        }
+        if let Some(job) = self.robust_job.as_mut()
+            && let Some(result) = job.poll()
+        {
+            let algo = job.algo;
+            self.robust_job = None;
+            self.status = match (&result.summary, &result.error) {
+                (_, Some(e)) => format!("Robustness study failed: {e}"),
+                (Some(r), None) => format!(
+                    "{algo} under {} wind: P(collision) {:.2} (95 % {:.2}-{:.2}), margin needed {:.2} m",
+                    self.settings.wind,
+                    r.collision.estimate,
+                    r.collision.ci95_lo,
+                    r.collision.ci95_hi,
+                    r.margin_needed_m
+                ),
+                (None, None) => String::new(),
+            };
+            self.robustness = Some((algo, result));
         }
         let mut flown = Vec::new();
         self.flight_jobs.retain_mut(|job| match job.poll() {

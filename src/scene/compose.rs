@@ -130,3 +130,55 @@ pub fn add_flight(b: &mut SceneBuilder, vehicle: &VehicleParams, flight: &Flight
         b.quadcopter(vehicle, last.pos_m, last.world_from_body, held, QUAD_DRAW_SCALE);
     }
 }
+
+/// The wind arrow: just above the middle of what the map draws (its
+/// obstacles and mission points), pointing where the air goes, 0.5 m long
+/// per m/s (at least 1 m, at most 40 % of that extent's width),
+/// with a head in the horizontal plane. Nothing for still air. Returns the
+/// arrow's tail and tip (m).
+pub fn add_wind_arrow(b: &mut SceneBuilder, map: &Map, wind_world_m_s: DVec3) -> Option<(DVec3, DVec3)> {
+    let speed = wind_world_m_s.length();
+    if speed.is_nan() || speed <= 1e-6 {
+        return None;
+    }
+    let (lo, hi) = super::build::map_extent(map);
+    let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
+    let width = (hi - lo).truncate().length();
+    let length = (0.5 * speed).clamp(1.0, (0.4 * width).max(1.0));
+    let dir = wind_world_m_s / speed;
+    let centre = DVec3::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), hi.z + 1.5);
+    let (tail, tip) = (centre - 0.5 * length * dir, centre + 0.5 * length * dir);
+    let color = super::palette::wind();
+    b.polyline(&[tail, tip], 5.0, color);
+    // The head: two strokes 25 degrees off the shaft, a quarter of its length.
+    let side = dir.cross(DVec3::Z).try_normalize().unwrap_or(DVec3::Y);
+    let back = -dir * (0.25 * length * 25f64.to_radians().cos());
+    let across = side * (0.25 * length * 25f64.to_radians().sin());
+    b.polyline(&[tip + back + across, tip, tip + back - across], 5.0, color);
+    Some((tail, tip))
+}
+
+#[cfg(test)]
+mod wind_arrow_tests {
+    use super::*;
+
+    #[test]
+    fn the_wind_arrow_points_downwind_and_scales_with_speed() {
+        let map = Map::builtin(1, 0.3).unwrap();
+        let mut b = SceneBuilder::new(1.0);
+        assert!(
+            add_wind_arrow(&mut b, &map, DVec3::ZERO).is_none(),
+            "no arrow in still air"
+        );
+        let (tail, tip) = add_wind_arrow(&mut b, &map, DVec3::new(0.0, 6.0, 0.0)).unwrap();
+        let shaft = tip - tail;
+        assert!(
+            (shaft.normalize() - DVec3::Y).length() < 1e-12,
+            "points where the air goes"
+        );
+        assert!((shaft.length() - 3.0).abs() < 1e-12, "0.5 m per m/s");
+        let (_, hi) = crate::scene::map_extent(&map);
+        assert!(tail.z > f64::from(hi.z), "above the map");
+        assert_eq!(b.finish().lines.len(), 3, "a shaft and two head strokes");
+    }
+}

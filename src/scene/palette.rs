@@ -102,3 +102,8 @@ pub fn algorithm(a: crate::optim::Algorithm) -> [f32; 4] {
     let [r, g, b] = algorithm_rgb(a);
     srgb(r, g, b, 1.0)
 }
+
+/// The wind arrow: a dark grey, apart from the paths' and the trail's colours.
+pub fn wind() -> [f32; 4] {
+    srgb(70, 70, 78, 1.0)
+}

@@ -67,28 +67,42 @@ pub fn fly_many(
     (0..flights)
         .into_par_iter()
         .map(|i| {
-            let seed = first_seed.wrapping_add(i as u64);
-            let cfg = FlightConfig {
-                seed,
-                wind_seed: seed,
-                ..base.clone()
-            };
-            let r = fly_mission(vehicle, map, waypoints_m, &cfg)?;
+            let outcome = fly_one(vehicle, map, waypoints_m, base, i, first_seed);
             on_flight();
-            Ok(FlightOutcome {
-                flight: i,
-                noise_seed: seed,
-                wind_seed: seed,
-                min_clearance_m: r.min_clearance_m,
-                collided: r.collided || r.diverged.is_some(),
-                mean_error_m: r.mean_error_m,
-                max_error_m: r.max_error_m,
-                energy_j: r.energy_j,
-                wind_mean_m_s: r.wind_mean_m_s,
-                wind_max_m_s: r.wind_max_m_s,
-            })
+            outcome
         })
         .collect()
+}
+
+/// Flight `i` of a study whose first seed is `first_seed` (what [`fly_many`]
+/// runs for each index; the browser steps a study one flight at a time with it).
+pub fn fly_one(
+    vehicle: &VehicleParams,
+    map: &Map,
+    waypoints_m: &[DVec3],
+    base: &FlightConfig,
+    i: usize,
+    first_seed: u64,
+) -> Result<FlightOutcome> {
+    let seed = first_seed.wrapping_add(i as u64);
+    let cfg = FlightConfig {
+        seed,
+        wind_seed: seed,
+        ..base.clone()
+    };
+    let r = fly_mission(vehicle, map, waypoints_m, &cfg)?;
+    Ok(FlightOutcome {
+        flight: i,
+        noise_seed: seed,
+        wind_seed: seed,
+        min_clearance_m: r.min_clearance_m,
+        collided: r.collided || r.diverged.is_some(),
+        mean_error_m: r.mean_error_m,
+        max_error_m: r.max_error_m,
+        energy_j: r.energy_j,
+        wind_mean_m_s: r.wind_mean_m_s,
+        wind_max_m_s: r.wind_max_m_s,
+    })
 }
 
 /// A proportion with its 95 % Wilson score interval.
