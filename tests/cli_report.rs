@@ -10,7 +10,18 @@ use serde_json::Value;
 
 fn report(out: &Path) {
     let status = Command::new(env!("CARGO_BIN_EXE_quadplan"))
-        .args(["report", "--runs", "3", "--agents", "10", "--iters", "20", "--out"])
+        .args([
+            "report",
+            "--runs",
+            "3",
+            "--agents",
+            "10",
+            "--iters",
+            "20",
+            "--robust-flights",
+            "2",
+            "--out",
+        ])
         .arg(out)
         .output()
         .expect("run quadplan");
@@ -69,6 +80,25 @@ fn report_writes_tables_plots_and_consistent_statistics() {
         assert!(t["median_moved_m"].as_f64().unwrap() > 29.0, "{t}");
         let label = format!("| {} | {} |", t["map"].as_str().unwrap(), t["algo"].as_str().unwrap());
         assert!(md.contains(&label), "{label} in the translation table");
+    }
+    // The robustness section: every map x algorithm, 3 plans x 2 flights each, a CDF per map.
+    let robust = data["robustness"].as_array().unwrap();
+    assert_eq!(robust.len(), 3 * 5);
+    for r in robust {
+        assert_eq!(r["robustness"]["flights"], 6, "{r}");
+        assert_eq!(r["min_clearances_m"].as_array().unwrap().len(), 6);
+        let p = &r["robustness"]["collision"];
+        let cell = format!(
+            "{:.3} [{:.3}, {:.3}]",
+            p["estimate"].as_f64().unwrap(),
+            p["ci95_lo"].as_f64().unwrap(),
+            p["ci95_hi"].as_f64().unwrap()
+        );
+        assert!(md.contains(&cell), "{cell} in the tables");
+    }
+    assert!(md.contains("## Robustness under the moderate wind preset"));
+    for m in ["map1", "map2", "map3"] {
+        assert!(md.contains(&format!("robust_clearance_cdf_{m}.png")));
     }
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + results.len());

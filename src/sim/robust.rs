@@ -212,11 +212,20 @@ pub struct Robustness {
 impl Robustness {
     /// Summarises `outcomes` of a plan whose own clearance is `planned_clearance_m`.
     pub fn of(outcomes: &[FlightOutcome], planned_clearance_m: f64) -> Self {
-        let n = outcomes.len();
-        let collided = outcomes.iter().filter(|o| o.collided).count();
-        let loss: Vec<f64> = outcomes
+        Self::pooled(&[(planned_clearance_m, outcomes)])
+    }
+
+    /// Summarises the flights of several plans together (a report pools the
+    /// plans of every seed): each group is a plan's own clearance and its
+    /// flights; the clearance lost is taken against each flight's own plan.
+    /// `planned_clearance_m` is then the median of the plans' clearances.
+    pub fn pooled(groups: &[(f64, &[FlightOutcome])]) -> Self {
+        let all: Vec<&FlightOutcome> = groups.iter().flat_map(|(_, o)| o.iter()).collect();
+        let n = all.len();
+        let collided = all.iter().filter(|o| o.collided).count();
+        let loss: Vec<f64> = groups
             .iter()
-            .map(|o| planned_clearance_m - o.min_clearance_m)
+            .flat_map(|(planned, o)| o.iter().map(move |o| planned - o.min_clearance_m))
             .filter(|v| v.is_finite())
             .collect();
         let margin_needed_m = if loss.is_empty() {
@@ -224,15 +233,20 @@ impl Robustness {
         } else {
             quantile(&loss, 1.0 - TARGET_COLLISION_PROBABILITY).max(0.0)
         };
+        let planned: Vec<f64> = groups.iter().map(|g| g.0).filter(|v| v.is_finite()).collect();
         Self {
             flights: n,
-            planned_clearance_m,
-            min_clearance_m: Spread::of(outcomes.iter().map(|o| o.min_clearance_m)),
+            planned_clearance_m: if planned.is_empty() {
+                f64::NAN
+            } else {
+                quantile(&planned, 0.5)
+            },
+            min_clearance_m: Spread::of(all.iter().map(|o| o.min_clearance_m)),
             collision: Proportion::wilson(collided, n),
-            mean_error_m: Spread::of(outcomes.iter().map(|o| o.mean_error_m)),
-            max_error_m: Spread::of(outcomes.iter().map(|o| o.max_error_m)),
-            energy_j: Spread::of(outcomes.iter().map(|o| o.energy_j)),
-            wind_mean_m_s: Spread::of(outcomes.iter().map(|o| o.wind_mean_m_s)),
+            mean_error_m: Spread::of(all.iter().map(|o| o.mean_error_m)),
+            max_error_m: Spread::of(all.iter().map(|o| o.max_error_m)),
+            energy_j: Spread::of(all.iter().map(|o| o.energy_j)),
+            wind_mean_m_s: Spread::of(all.iter().map(|o| o.wind_mean_m_s)),
             margin_needed_m,
             suggested_safety_margin_m: (margin_needed_m * 100.0).ceil() / 100.0,
         }

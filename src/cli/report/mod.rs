@@ -8,6 +8,7 @@ mod doc;
 mod findings;
 mod plots;
 mod renders;
+mod robustness;
 
 use std::path::{Path, PathBuf};
 
@@ -48,6 +49,9 @@ pub struct ReportArgs {
     /// Map files (default: the paper's three maps).
     #[arg(long, num_args = 1..)]
     pub maps: Vec<PathBuf>,
+    /// Robustness section: flights of every plan under the moderate wind (0 leaves the section out).
+    #[arg(long, default_value_t = 20)]
+    pub robust_flights: usize,
 }
 
 /// One planned and flown run, as written to results.json and results.csv.
@@ -121,6 +125,9 @@ pub struct ReportData {
     pub comparisons: Vec<Comparison>,
     /// Every algorithm's median on each map and on the map moved as a whole.
     pub translation: Vec<findings::TranslationRow>,
+    /// Every map and algorithm under wind (empty with --robust-flights 0).
+    #[serde(default)]
+    pub robustness: Vec<robustness::RobustRow>,
 }
 
 fn run_one(
@@ -298,9 +305,15 @@ pub fn run(args: &ReportArgs) -> Result<()> {
         results,
         comparisons,
         translation: Vec::new(),
+        robustness: Vec::new(),
     };
     bar.set_message("translation test");
     data.translation = findings::translation_rows(&data, &maps, &vehicle)?;
+    if args.robust_flights > 0 {
+        bar.set_message("robustness flights");
+        data.robustness =
+            robustness::robustness_rows(&data, &maps, &vehicle.with_payload_kg(1.0)?, args.robust_flights)?;
+    }
     write_atomic(&args.out.join("results.json"), &serde_json::to_string_pretty(&data)?)?;
     write_atomic(&args.out.join("results.csv"), &csv(&data.results))?;
     let mut doc = Doc::default();
@@ -432,6 +445,7 @@ fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProbl
                     paper.map(|p| p.energy_efficiency_pct),
                     2,
                 ),
+                robustness::p_collision_cell(&data.robustness, label, a.name()),
             ]);
         }
     }
@@ -450,6 +464,7 @@ fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProbl
             "mission time s [paper]",
             "flown path m [paper]",
             "efficiency % [paper]",
+            "P(collision), moderate wind [95 % CI]",
         ],
         &rows,
     );
@@ -461,6 +476,10 @@ fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProbl
          polish, not from these runs.",
     );
     findings::write_findings(doc, data, maps);
+    if !data.robustness.is_empty() {
+        let per_plan = data.robustness[0].robustness.flights / data.robustness[0].plans.max(1);
+        robustness::write_section(doc, &data.robustness, per_plan);
+    }
     doc.heading(2, "Wilcoxon signed-rank tests against the hybrid (paired by seed)");
     if data.runs < 6 {
         doc.para(&format!(
@@ -562,6 +581,20 @@ fn make_images(
         "box_tracking_error.png".into(),
         "Mean tracking error per algorithm and map, across seeds".into(),
     ));
+    if !data.robustness.is_empty() {
+        for (label, _) in maps {
+            let file = format!("robust_clearance_cdf_{label}.png");
+            robustness::cdf_plot(&args.out.join(&file), &data.robustness, label)?;
+            images.push((
+                file,
+                format!(
+                    "Minimum clearance of every robustness flight on {label} under the {} wind (CDF per algorithm; \
+                     left of the black line: a collision)",
+                    robustness::PRESET
+                ),
+            ));
+        }
+    }
     // The best hybrid flight on the first map, flown again for its telemetry (deterministic).
     let (label, problem) = &maps[0];
     let hybrid = Algorithm::HhoGwo.name();

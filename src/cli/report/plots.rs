@@ -16,11 +16,11 @@ use quadplan::ticks::{log_ticks, plain_number};
 
 use super::{ReportData, RunResult, group};
 
-const W: u32 = 1200;
-const H: u32 = 700;
-const FONT: &str = "sans-serif";
+pub(super) const W: u32 = 1200;
+pub(super) const H: u32 = 700;
+pub(super) const FONT: &str = "sans-serif";
 
-fn color(a: Algorithm) -> RGBColor {
+pub(super) fn color(a: Algorithm) -> RGBColor {
     let [r, g, b] = algorithm_rgb(a);
     RGBColor(r, g, b)
 }
@@ -34,7 +34,7 @@ fn register_font() {
 }
 
 /// Draws with `draw` on a white W x H canvas and saves the PNG.
-fn save(
+pub(super) fn save(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<()>,
@@ -55,7 +55,7 @@ fn save(
 }
 
 /// The charts' one legend style: a white, black-framed box at `position`.
-fn legend<'a, CT: plotters::coord::CoordTranslate>(
+pub(super) fn legend<'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
     position: SeriesLabelPosition,
     font_px: u32,
@@ -71,7 +71,7 @@ fn legend<'a, CT: plotters::coord::CoordTranslate>(
     Ok(())
 }
 
-fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+pub(super) fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("plot: {e}")
 }
 
