@@ -201,3 +201,24 @@ fn robustness_figures_are_identical_on_one_and_two_threads() {
     let err = fly_many(&v, &map, &waypoints, &base, 0, 1, &|| {}).unwrap_err();
     assert!(err.to_string().contains("flights"), "{err}");
 }
+
+#[test]
+fn a_maps_wind_table_is_read_validated_and_written_back() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/maps/map1.toml")).unwrap();
+    let windy = format!(
+        "{text}\n[wind]\nsteady_m_s = [3.0, 0.0, 0.0]\nturbulence = {{ wind_at_6m_m_s = 7.7 }}\n\
+         gusts = [{{ peak_m_s = [0.0, 4.0, 0.0], start_s = 20.0, duration_s = 3.0 }}]\n"
+    );
+    let map = Map::from_toml(&windy, 0.377).unwrap();
+    let w = map.wind.clone().expect("a wind table");
+    assert_eq!(w.steady_m_s, [3.0, 0.0, 0.0]);
+    assert_eq!(w.gusts.len(), 1);
+    assert_eq!(
+        Map::from_toml(&map.to_toml().unwrap(), 0.377).unwrap(),
+        map,
+        "round trip"
+    );
+    let bad = windy.replace("duration_s = 3.0", "duration_s = -1.0");
+    let err = Map::from_toml(&bad, 0.377).unwrap_err().to_string();
+    assert!(err.contains("wind.gusts[0].duration_s"), "{err}");
+}
