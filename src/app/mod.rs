@@ -9,6 +9,7 @@
 pub mod bench;
 pub mod edit;
 mod files;
+mod flights;
 pub mod frame;
 #[cfg(not(target_arch = "wasm32"))]
 mod native;
@@ -18,6 +19,7 @@ mod results;
 pub mod robust_job;
 mod robust_view;
 pub mod session;
+pub mod settings;
 mod view;
 pub mod view3d;
 #[cfg(target_arch = "wasm32")]

@@ -8,69 +8,12 @@ use std::sync::Arc;
 
 use super::edit::EditHistory;
 use super::robust_job::{RobustJob, RobustnessResult};
+pub use super::settings::{AlgoChoice, Settings};
 use super::worker::{FlightJob, PlanJob, PlanMsg};
-use crate::model::{VehicleParams, WindConfig};
+use crate::model::VehicleParams;
 use crate::optim::{Algorithm, OptimizerConfig, State};
 use crate::planning::{Map, ObjectiveWeights, PlanSummary, PlanningProblem};
-use crate::sim::{FlightConfig, FlightReport, ReferenceParams};
-
-/// One algorithm or all four side by side.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AlgoChoice {
-    /// A single optimiser.
-    One(Algorithm),
-    /// All five (the recommended planner and the paper's four), run together on the same seed.
-    All,
-}
-
-impl AlgoChoice {
-    /// The algorithms this choice runs.
-    pub fn algorithms(self) -> Vec<Algorithm> {
-        match self {
-            AlgoChoice::One(a) => vec![a],
-            AlgoChoice::All => Algorithm::ALL.to_vec(),
-        }
-    }
-}
-
-/// What the user set in the panel.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
-    /// Which optimisers Plan runs.
-    pub algo: AlgoChoice,
-    /// Population size.
-    pub agents: usize,
-    /// Iterations (budget agents x (iterations + 1) evaluations for each).
-    pub iterations: usize,
-    /// Optimiser seed (also the sensor-noise seed of the flight).
-    pub seed: u64,
-    /// Payload picked up at the hold point (kg).
-    pub payload_kg: f64,
-    /// Cruise speed of the reference (m/s).
-    pub cruise_speed_m_s: f64,
-    /// Pause after each iteration so the swarm can be watched (ms); 0 = full speed.
-    pub pace_ms: u64,
-    /// Wind preset of the flights (one of [`crate::model::wind::PRESETS`]).
-    pub wind: String,
-    /// Seed of the turbulence.
-    pub wind_seed: u64,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Self {
-            algo: AlgoChoice::One(Algorithm::RECOMMENDED),
-            agents: 30,
-            iterations: 500,
-            seed: 1,
-            payload_kg: 1.0,
-            cruise_speed_m_s: ReferenceParams::default().cruise_speed_m_s,
-            pace_ms: 4,
-            wind: "calm".into(),
-            wind_seed: 1,
-        }
-    }
-}
+use crate::sim::FlightReport;
 
 /// Everything known about one algorithm's latest run on this map.
 #[derive(Clone, Debug, Default)]
@@ -111,11 +54,11 @@ pub struct Session {
     pub status: String,
     /// The latest robustness study: whose plan, and its flights and figures.
     pub robustness: Option<(Algorithm, RobustnessResult)>,
-    planned: Option<PlanningProblem>,
-    plan_jobs: Vec<PlanJob>,
-    flight_jobs: Vec<FlightJob>,
-    robust_job: Option<RobustJob>,
-    repaint: Arc<dyn Fn() + Send + Sync>,
+    pub(super) planned: Option<PlanningProblem>,
+    pub(super) plan_jobs: Vec<PlanJob>,
+    pub(super) flight_jobs: Vec<FlightJob>,
+    pub(super) robust_job: Option<RobustJob>,
+    pub(super) repaint: Arc<dyn Fn() + Send + Sync>,
 }
 
 impl Session {
@@ -267,57 +210,6 @@ impl Session {
         self.robustness = None;
     }
 
-    /// The wind of the panel's preset.
-    pub fn wind(&self) -> WindConfig {
-        WindConfig::preset(&self.settings.wind).unwrap_or_default()
-    }
-
-    /// How the app flies: the settings' noise seed, cruise speed and wind.
-    pub fn flight_config(&self) -> FlightConfig {
-        FlightConfig {
-            seed: self.settings.seed,
-            reference: ReferenceParams {
-                cruise_speed_m_s: self.settings.cruise_speed_m_s,
-                ..ReferenceParams::default()
-            },
-            wind: self.wind(),
-            wind_seed: self.settings.wind_seed,
-            ..FlightConfig::default()
-        }
-    }
-
-    /// True while a robustness study runs; with the flights done so far.
-    pub fn robustness_progress(&self) -> Option<usize> {
-        self.robust_job.as_ref().map(RobustJob::done)
-    }
-
-    /// Flies the shown plan [`super::robust_job::FLIGHTS`] times under the
-    /// panel's wind, on a background job.
-    pub fn start_robustness(&mut self) {
-        let algo = self.shown;
-        let Some(plan) = self.results.get(&algo).and_then(|r| r.summary.clone()) else {
-            self.status = "Plan first: the robustness study flies the shown plan.".into();
-            return;
-        };
-        let vehicle = match self.loaded_vehicle() {
-            Ok(v) => v,
-            Err(e) => {
-                self.status = format!("Cannot fly: {e}");
-                return;
-            }
-        };
-        let repaint = self.repaint.clone();
-        self.robustness = None;
-        self.robust_job = Some(RobustJob::spawn(
-            algo,
-            vehicle,
-            self.map.clone(),
-            plan,
-            self.flight_config(),
-            move || repaint(),
-        ));
-    }
-
     /// Replaces the map (loaded or chosen), dropping results. The switch is
     /// an edit like any other: Undo brings the previous map back, unsaved
     /// changes included.
@@ -386,45 +278,6 @@ impl Session {
         }
     }
 
-    /// Re-simulates every finished plan's flight (after payload or speed changed).
-    pub fn refly_all(&mut self) {
-        self.flight_jobs.clear();
-        let algos: Vec<Algorithm> = self
-            .results
-            .iter()
-            .filter(|(_, r)| r.summary.is_some())
-            .map(|(a, _)| *a)
-            .collect();
-        for a in algos {
-            self.fly(a);
-        }
-    }
-
-    /// Simulates the flight through `algo`'s plan.
-    pub fn fly(&mut self, algo: Algorithm) {
-        let Some(plan) = self.results.get(&algo).and_then(|r| r.summary.clone()) else {
-            return;
-        };
-        let vehicle = match self.loaded_vehicle() {
-            Ok(v) => v,
-            Err(e) => {
-                self.status = format!("Cannot fly: {e}");
-                return;
-            }
-        };
-        let config = self.flight_config();
-        self.flight_jobs.retain(|j| j.algo != algo);
-        let repaint = self.repaint.clone();
-        self.flight_jobs.push(FlightJob::spawn(
-            algo,
-            vehicle,
-            self.map.clone(),
-            plan,
-            config,
-            move || repaint(),
-        ));
-    }
-
     /// Drains the jobs' messages; returns the algorithms whose flight just arrived.
     pub fn poll(&mut self) -> Vec<Algorithm> {
         let mut finished_plans = Vec::new();
@@ -456,42 +309,8 @@ impl Session {
         for a in &finished_plans {
             self.fly(*a);
         }
-        if let Some(job) = self.robust_job.as_mut()
-            && let Some(result) = job.poll()
-        {
-            let algo = job.algo;
-            self.robust_job = None;
-            self.status = match (&result.summary, &result.error) {
-                (_, Some(e)) => format!("Robustness study failed: {e}"),
-                (Some(r), None) => format!(
-                    "{algo} under {} wind: P(collision) {:.2} (95 % {:.2}-{:.2}), margin needed {:.2} m",
-                    self.settings.wind,
-                    r.collision.estimate,
-                    r.collision.ci95_lo,
-                    r.collision.ci95_hi,
-                    r.margin_needed_m
-                ),
-                (None, None) => String::new(),
-            };
-            self.robustness = Some((algo, result));
-        }
-        let mut flown = Vec::new();
-        self.flight_jobs.retain_mut(|job| match job.poll() {
-            Some(result) => {
-                let r = self.results.entry(job.algo).or_default();
-                match result {
-                    Ok(f) => {
-                        r.flight = Some(f);
-                        r.flight_vehicle = Some(job.vehicle.clone());
-                        r.error = None;
-                    }
-                    Err(e) => r.error = Some(e),
-                }
-                flown.push(job.algo);
-                false
-            }
-            None => true,
-        });
+        self.poll_robustness();
+        let flown = self.poll_flights();
         if !finished_plans.is_empty() || !failed.is_empty() || !flown.is_empty() {
             self.status = self.summary_line();
         }

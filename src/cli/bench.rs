@@ -8,9 +8,9 @@ use anyhow::Context;
 use glam::DVec3;
 use quadplan::control::SensorNoise;
 use quadplan::model::VehicleParams;
-use quadplan::optim::{Algorithm, CmaesParams, OptimizerConfig};
+use quadplan::optim::{Algorithm, OptimizerConfig};
 use quadplan::planning::map::BestKnown;
-use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanSummary, PlanningProblem, plan};
+use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
 use rayon::prelude::*;
 
@@ -27,7 +27,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 100)]
     pub seeds: u64,
     /// Algorithms for `quality` (default: all five) and `plan` (default: cma-es and hho-gwo).
-    #[arg(long, num_args = 1.., value_parser = super::plan::parse_algorithm)]
+    #[arg(long, num_args = 1.., value_parser = super::common::parse_algorithm)]
     pub algos: Vec<Algorithm>,
     /// `quality` only: also run every map moved as a whole by DX,DY,DZ metres
     /// and print both medians (a translation-invariant method gives the same).
@@ -129,7 +129,7 @@ fn bench_plan(runs: usize, algos: &[Algorithm]) -> Result<()> {
 
 fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
     let vehicle = VehicleParams::default();
-    let problem = super::plan::problem_for(Map::builtin(1, vehicle.uav_radius_m())?, &vehicle)?;
+    let problem = super::common::problem_for(Map::builtin(1, vehicle.uav_radius_m())?, &vehicle)?;
     let mut times = Vec::with_capacity(runs);
     let mut evals = 0;
     for seed in 0..=runs as u64 {
@@ -151,71 +151,6 @@ fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
     Ok(())
 }
 
-/// A local CMA-ES run from `x`: small steps, one population size, ten times
-/// the planning budget (compass search stalls on the penalty's ridges).
-fn polish(problem: &PlanningProblem, x: &[f64], seed: u64) -> Result<PlanOutcome> {
-    let config = OptimizerConfig::new(Algorithm::Cmaes)
-        .agents(2)
-        .iterations(75_000)
-        .seed(seed)
-        .parallel(false)
-        .cmaes(CmaesParams {
-            sigma0_fraction: 0.03,
-            lambda_growth: 1.0,
-            tol_fun_rel: 1e-12,
-            tol_x: 1e-10,
-            ..CmaesParams::default()
-        })?;
-    Ok(plan(problem, config, Some(&[x.to_vec(), x.to_vec()]))?)
-}
-
-/// The best-known plan of `problem`: `starts` runs of the recommended
-/// planner at ten times the budget, the 8 lowest-cost ones polished, the
-/// shortest collision-free result kept.
-fn best_known(problem: &PlanningProblem, starts: u64) -> Result<(BestKnown, PlanSummary)> {
-    let runs = (1..=starts)
-        .into_par_iter()
-        .map(|seed| -> Result<PlanOutcome> {
-            let config = OptimizerConfig::new(Algorithm::RECOMMENDED)
-                .iterations(5009)
-                .seed(seed)
-                .parallel(false);
-            Ok(plan(problem, config, None)?)
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let mut order: Vec<&PlanOutcome> = runs.iter().filter(|r| r.summary.collision_free).collect();
-    order.sort_by(|a, b| a.state.best_fitness.total_cmp(&b.state.best_fitness));
-    let polished = order
-        .par_iter()
-        .take(8)
-        .enumerate()
-        .map(|(k, r)| polish(problem, &r.state.best_position, k as u64 + 1))
-        .collect::<Result<Vec<_>>>()?;
-    let best = polished
-        .iter()
-        .chain(order.iter().copied())
-        .filter(|r| r.summary.collision_free)
-        .min_by(|a, b| a.summary.length_m.total_cmp(&b.summary.length_m))
-        .context("no collision-free plan among the starts")?;
-    let s = best.summary.clone();
-    Ok((
-        BestKnown {
-            length_m: s.length_m,
-            cost: s.terms.cost,
-            min_clearance_m: s.min_clearance_m,
-            safety_margin_m: ObjectiveWeights::default().safety_margin_m,
-            uav_radius_m: problem.uav_radius_m(),
-            method: format!(
-                "quadplan bench best-known --starts {starts}: {starts} runs of cma-es (seeds 1-{starts}, 30 agents x \
-                 5009 iterations, ten times the planning budget), the 8 lowest-cost ones polished by a local CMA-ES \
-                 (sigma 3 % of the range, 150 000 evaluations); the shortest collision-free plan"
-            ),
-            waypoints_m: s.waypoints_m.to_vec(),
-        },
-        s,
-    ))
-}
-
 fn bench_best_known(starts: u64) -> Result<()> {
     anyhow::ensure!(
         (1..=10_000).contains(&starts),
@@ -223,9 +158,9 @@ fn bench_best_known(starts: u64) -> Result<()> {
     );
     let vehicle = VehicleParams::default();
     for n in 1..=3 {
-        let problem = super::plan::problem_for(Map::builtin(n, vehicle.uav_radius_m())?, &vehicle)?;
+        let problem = super::common::problem_for(Map::builtin(n, vehicle.uav_radius_m())?, &vehicle)?;
         let t0 = Instant::now();
-        let (b, _) = best_known(&problem, starts)?;
+        let (b, _) = quadplan::planning::best_known::compute(&problem, starts)?;
         println!("# maps/map{n}.toml ({:.1} s)", t0.elapsed().as_secs_f64());
         let table = toml::to_string(&BestKnownTable { best_known: b })?;
         println!("{table}");
@@ -301,9 +236,9 @@ fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -> Re
             .best_known_m(vehicle.uav_radius_m(), ObjectiveWeights::default().safety_margin_m)
             .with_context(|| format!("map {n} has no best-known plan for this airframe and margin"))?;
         let gap = |len: f64| (len / known - 1.0) * 100.0;
-        let problem = super::plan::problem_for(map.clone(), &vehicle)?;
+        let problem = super::common::problem_for(map.clone(), &vehicle)?;
         let moved = offset
-            .map(|d| super::plan::problem_for(map.translated(d), &vehicle))
+            .map(|d| super::common::problem_for(map.translated(d), &vehicle))
             .transpose()?;
         for &algo in algos {
             let (median, worst, free) = quality_runs(&problem, algo, seeds)?;
@@ -338,7 +273,7 @@ fn bench_render(runs: usize) -> Result<()> {
 
     let vehicle = VehicleParams::default();
     let map = Map::builtin(1, vehicle.uav_radius_m())?;
-    let problem = super::plan::problem_for(map.clone(), &vehicle)?;
+    let problem = super::common::problem_for(map.clone(), &vehicle)?;
     // Everything at once: map, 30-agent swarm with leaders, the plan, the quadcopter and its trail.
     let mut run = quadplan::planning::planner::start(&problem, OptimizerConfig::new(Algorithm::HhoGwo), None)?;
     while run.state().evaluations < run.state().budget / 4 && run.step() {}

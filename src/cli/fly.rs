@@ -1,14 +1,14 @@
 //! `quadplan fly`: fly nine waypoints on a map and report the mission figures.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use glam::DVec3;
 use serde_json::json;
 
-use quadplan::model::VehicleParams;
 use quadplan::planning::Map;
 use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
+
+use super::common::{load_map, load_vehicle, read_waypoints, write_json};
 
 /// Defaults of the planner options of `fly` (used only with `--algo`).
 const PLAN_SEED: u64 = 1;
@@ -26,7 +26,7 @@ pub struct FlyArgs {
     pub waypoints: Option<PathBuf>,
     /// Plan first, then fly the plan: `--algo` alone plans with the
     /// recommended cma-es; or name one of the paper's pso, gwo, hho, hho-gwo.
-    #[arg(long, value_parser = super::plan::parse_algorithm, num_args = 0..=1, default_missing_value = "cma-es")]
+    #[arg(long, value_parser = super::common::parse_algorithm, num_args = 0..=1, default_missing_value = "cma-es")]
     pub algo: Option<quadplan::optim::Algorithm>,
     /// Optimiser seed (with --algo).
     #[arg(long, default_value_t = PLAN_SEED)]
@@ -82,62 +82,6 @@ impl FlyArgs {
     }
 }
 
-/// Loads the vehicle (with the payload applied) from a file or the embedded default.
-pub fn load_vehicle(path: Option<&PathBuf>, payload_kg: f64) -> Result<VehicleParams> {
-    let base = match path {
-        Some(p) => VehicleParams::from_file(p)?,
-        None => VehicleParams::default(),
-    };
-    let vehicle = base
-        .with_payload_kg(payload_kg)
-        .with_context(|| format!("--payload-kg {payload_kg}"))?;
-    // A file's constants can each be plausible and still make a loop the
-    // controller cannot fly: check it in closed loop once, before the mission.
-    if let Some(p) = path {
-        quadplan::sim::check_closed_loop(&vehicle).with_context(|| format!("{}", p.display()))?;
-    }
-    Ok(vehicle)
-}
-
-/// Loads a map file. `maps/map1.toml` .. `maps/map3.toml` fall back to the
-/// embedded copies when run outside the repository (a note goes to stderr).
-pub fn load_map(path: &Path, uav_radius_m: f64) -> Result<Map> {
-    let builtin = (1..=3).find(|n| path == Path::new(&format!("maps/map{n}.toml")));
-    if let Some(n) = builtin
-        && !path.exists()
-    {
-        eprintln!("note: {} not found here, using the embedded map {n}", path.display());
-        return Ok(Map::builtin(n, uav_radius_m)?);
-    }
-    Ok(Map::load(path, uav_radius_m)?)
-}
-
-/// Reads a JSON array of [x, y, z] points.
-pub fn read_waypoints(path: &Path) -> Result<Vec<DVec3>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let value: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))?;
-    let Some(rows) = value.as_array() else {
-        bail!("{}: expected a JSON array of [x, y, z] points", path.display());
-    };
-    rows.iter()
-        .enumerate()
-        .map(|(i, row)| {
-            let xyz = row
-                .as_array()
-                .filter(|a| a.len() == 3)
-                .and_then(|a| a.iter().map(|v| v.as_f64()).collect::<Option<Vec<f64>>>())
-                .with_context(|| {
-                    format!(
-                        "{}: waypoints[{i}] must be [x, y, z] numbers, got {row}",
-                        path.display()
-                    )
-                })?;
-            Ok(DVec3::new(xyz[0], xyz[1], xyz[2]))
-        })
-        .collect()
-}
-
 /// The report as the `flight` JSON object (trajectory downsampled to <= 2000 rows).
 pub fn flight_json(r: &FlightReport) -> serde_json::Value {
     let stride = r.telemetry.len().div_ceil(2000).max(1);
@@ -169,16 +113,6 @@ pub fn flight_json(r: &FlightReport) -> serde_json::Value {
     })
 }
 
-/// Writes `value` to stdout (`-`) or a file, the file atomically.
-pub fn write_json(target: &str, value: &serde_json::Value) -> Result<()> {
-    let text = serde_json::to_string_pretty(value)?;
-    if target == "-" {
-        println!("{text}");
-        return Ok(());
-    }
-    quadplan::fsio::write_atomic(Path::new(target), text.as_bytes()).with_context(|| format!("cannot write {target}"))
-}
-
 /// Runs `fly`.
 pub fn run(args: &FlyArgs) -> Result<()> {
     let vehicle = load_vehicle(args.vehicle.as_ref(), args.payload_kg)?;
@@ -204,7 +138,7 @@ pub fn run(args: &FlyArgs) -> Result<()> {
                 iters: args.iters,
                 ..super::plan::PlanOptions::new(algo)
             };
-            let problem = super::plan::problem_for(map.clone(), &vehicle)?;
+            let problem = super::common::problem_for(map.clone(), &vehicle)?;
             let (out, ms) = super::plan::timed_plan(&problem, opts.config()?)?;
             plan_value = Some(super::plan::plan_json(
                 &args.map.display().to_string(),

@@ -8,10 +8,9 @@ use serde_json::json;
 
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, GwoLeaderRule, HhoSchedule, OptimizerConfig};
-use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanningProblem, plan};
-use quadplan::sim::ReferenceParams;
+use quadplan::planning::{PlanOutcome, PlanningProblem, plan};
 
-use super::fly::{load_map, write_json};
+use super::common::{load_map, parse_algorithm, problem_for, write_json};
 
 /// Options shared by every command that plans.
 ///
@@ -55,11 +54,6 @@ pub enum GwoLeadersArg {
     Authors,
     /// The three best distinct points seen so far.
     BestDistinct,
-}
-
-/// Parses an algorithm name for clap.
-pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
-    s.parse::<Algorithm>().map_err(|e| e.to_string())
 }
 
 impl PlanOptions {
@@ -127,16 +121,6 @@ pub struct PlanArgs {
     /// Write JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
-}
-
-/// The planning problem for a map with the default airframe and reference.
-pub fn problem_for(map: Map, vehicle: &VehicleParams) -> Result<PlanningProblem> {
-    Ok(PlanningProblem::new(
-        map,
-        vehicle,
-        ReferenceParams::default().cruise_speed_m_s,
-        ObjectiveWeights::default(),
-    )?)
 }
 
 /// Plans and measures the wall time (ms).

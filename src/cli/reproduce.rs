@@ -10,12 +10,11 @@ use serde::Serialize;
 
 use quadplan::model::VehicleParams;
 use quadplan::optim::Algorithm;
-use quadplan::planning::PlanOutcome;
 use quadplan::planning::{Map, PlanningProblem};
-use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
 
-use super::fly::{load_map, write_json};
-use super::plan::{parse_algorithm, problem_for, timed_plan};
+use super::common::plan_and_fly;
+use super::common::{load_map, write_json};
+use super::common::{parse_algorithm, problem_for};
 
 /// The most seeds `reproduce` and `report` accept (a larger count is a typo, not a study).
 pub const MAX_RUNS: u64 = 100_000;
@@ -121,44 +120,6 @@ pub struct Row {
 }
 
 pub use quadplan::stats::{mean_std, median};
-
-/// Flies `waypoints_m` on the problem's map with sensor-noise seed `seed`.
-pub fn fly_seeded(
-    problem: &PlanningProblem,
-    vehicle: &VehicleParams,
-    waypoints_m: &[glam::DVec3],
-    seed: u64,
-) -> Result<FlightReport> {
-    Ok(fly_mission(
-        vehicle,
-        problem.map(),
-        waypoints_m,
-        &FlightConfig {
-            seed,
-            ..FlightConfig::default()
-        },
-    )?)
-}
-
-/// Plans `algo` with `seed` on one thread (runs are parallel across seeds) and
-/// flies the plan with the same seed; returns the plan, its wall time (ms) and the flight.
-pub fn plan_and_fly(
-    problem: &PlanningProblem,
-    vehicle: &VehicleParams,
-    algo: Algorithm,
-    seed: u64,
-    agents: usize,
-    iters: usize,
-) -> Result<(PlanOutcome, f64, FlightReport)> {
-    let config = quadplan::optim::OptimizerConfig::new(algo)
-        .agents(agents)
-        .iterations(iters)
-        .seed(seed)
-        .parallel(false);
-    let (out, plan_ms) = timed_plan(problem, config)?;
-    let flight = fly_seeded(problem, vehicle, &out.summary.waypoints_m, seed)?;
-    Ok((out, plan_ms, flight))
-}
 
 /// Plans and flies one seed.
 pub fn one_run(

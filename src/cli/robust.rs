@@ -14,7 +14,7 @@ use quadplan::planning::path::planned_polyline;
 use quadplan::sim::robust::{MAX_FLIGHTS, Spread};
 use quadplan::sim::{FlightConfig, FlightOutcome, Robustness, fly_many};
 
-use super::fly::{load_map, load_vehicle, read_waypoints, write_json};
+use super::common::{load_map, load_vehicle, read_waypoints, write_json};
 use super::wind::{WindArgs, wind_json};
 
 /// Arguments of `robust`.
@@ -24,7 +24,7 @@ pub struct RobustArgs {
     #[arg(long, default_value = "maps/map1.toml")]
     pub map: PathBuf,
     /// Plan with this optimiser (default: the recommended cma-es).
-    #[arg(long, value_parser = super::plan::parse_algorithm, conflicts_with = "waypoints")]
+    #[arg(long, value_parser = super::common::parse_algorithm, conflicts_with = "waypoints")]
     pub algo: Option<Algorithm>,
     /// Optimiser seed.
     #[arg(long, default_value_t = 1, conflicts_with = "waypoints")]
@@ -68,7 +68,7 @@ pub fn run(args: &RobustArgs) -> Result<()> {
                 seed: args.seed,
                 ..super::plan::PlanOptions::new(algo)
             };
-            let problem = super::plan::problem_for(map.clone(), &vehicle)?;
+            let problem = super::common::problem_for(map.clone(), &vehicle)?;
             let (out, _) = super::plan::timed_plan(&problem, opts.config()?)?;
             (out.summary.waypoints_m.to_vec(), format!("{algo} seed {}", args.seed))
         }

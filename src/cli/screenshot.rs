@@ -12,8 +12,9 @@ use quadplan::scene::compose::{flight_frame, path_frame, scene_frame, swarm_fram
 use quadplan::scene::{DrawData, OrbitCamera, Stage, map_extent};
 use quadplan::sim::{FlightConfig, fly_mission};
 
-use super::fly::load_map;
-use super::plan::{PlanOptions, parse_algorithm, problem_for};
+use super::common::load_map;
+use super::common::{parse_algorithm, problem_for};
+use super::plan::PlanOptions;
 
 /// Arguments of `screenshot`.
 #[derive(Debug, Clone, clap::Args)]

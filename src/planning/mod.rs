@@ -1,6 +1,7 @@
 //! Planning: maps, the reference curve through waypoints, exact collision
 //! checks, the paper's objective and the planner that runs an optimiser on it.
 
+pub mod best_known;
 pub mod collision;
 pub mod map;
 pub mod objective;

@@ -12,7 +12,7 @@ use quadplan::stats::median;
 
 use super::doc::Doc;
 use super::{ReportData, group};
-use crate::cli::plan::problem_for;
+use crate::cli::common::problem_for;
 
 /// The moves of the translation test: far from the origin in every axis, and
 /// towards negative x and y with the ground kept.

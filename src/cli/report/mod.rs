@@ -6,11 +6,15 @@
 
 mod doc;
 mod findings;
+mod images;
+mod output;
 mod plots;
+mod plots_flight;
 mod renders;
 mod robustness;
+mod tables;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use glam::DVec3;
@@ -21,9 +25,9 @@ use serde::{Deserialize, Serialize};
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
 use quadplan::planning::PlanningProblem;
-use quadplan::stats::{mean_std, median, wilcoxon_signed_rank};
+use quadplan::stats::{median, wilcoxon_signed_rank};
 
-use super::reproduce::{fly_seeded, plan_and_fly};
+use super::common::plan_and_fly;
 use doc::Doc;
 
 /// Arguments of `report`.
@@ -234,11 +238,6 @@ pub fn comparisons(results: &[RunResult], maps: &[String]) -> Vec<Comparison> {
     out
 }
 
-fn pm(v: &[f64], digits: usize) -> String {
-    let (m, s) = mean_std(v);
-    format!("{m:.digits$} ± {s:.digits$}")
-}
-
 /// Runs `report`.
 pub fn run(args: &ReportArgs) -> Result<()> {
     anyhow::ensure!(
@@ -314,306 +313,24 @@ pub fn run(args: &ReportArgs) -> Result<()> {
         data.robustness =
             robustness::robustness_rows(&data, &maps, &vehicle.with_payload_kg(1.0)?, args.robust_flights)?;
     }
-    write_atomic(&args.out.join("results.json"), &serde_json::to_string_pretty(&data)?)?;
-    write_atomic(&args.out.join("results.csv"), &csv(&data.results))?;
+    output::write_atomic(&args.out.join("results.json"), &serde_json::to_string_pretty(&data)?)?;
+    output::write_atomic(&args.out.join("results.csv"), &output::csv(&data.results))?;
     let mut doc = Doc::default();
-    write_tables(&mut doc, &data, &maps);
-    let images = make_images(args, &data, &maps, &vehicle)?;
+    tables::write_tables(&mut doc, &data, &maps);
+    let images = images::make_images(args, &data, &maps, &vehicle)?;
     doc.heading(2, "Figures");
     for (file, caption) in &images {
         doc.image(file, caption);
     }
-    write_atomic(&args.out.join("index.md"), doc.markdown())?;
-    write_atomic(&args.out.join("index.html"), &doc.html_page("quadplan report"))?;
+    output::write_atomic(&args.out.join("index.md"), doc.markdown())?;
+    output::write_atomic(&args.out.join("index.html"), &doc.html_page("quadplan report"))?;
     bar.inc(1);
     bar.finish_and_clear();
-    move_into_place(staging, &target)?;
+    output::move_into_place(staging, &target)?;
     eprintln!(
         "wrote {} (index.md, index.html, results.json, results.csv, {} PNGs)",
         target.display(),
         images.len()
     );
     Ok(())
-}
-
-/// Renames the finished report folder to `target`, replacing an old one
-/// (moved aside first, removed after).
-fn move_into_place(staging: tempfile::TempDir, target: &Path) -> Result<()> {
-    let built = staging.keep();
-    let old = target.exists().then(|| {
-        let mut name = target.as_os_str().to_owned();
-        name.push(format!(".old-{}", std::process::id()));
-        PathBuf::from(name)
-    });
-    if let Some(old) = &old {
-        std::fs::rename(target, old).with_context(|| format!("cannot move the old {} aside", target.display()))?;
-    }
-    if let Err(e) = std::fs::rename(&built, target) {
-        if let Some(old) = &old {
-            let _ = std::fs::rename(old, target);
-        }
-        let _ = std::fs::remove_dir_all(&built);
-        return Err(e).with_context(|| format!("cannot move the report to {}", target.display()));
-    }
-    if let Some(old) = old {
-        let _ = std::fs::remove_dir_all(old);
-    }
-    Ok(())
-}
-
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    quadplan::fsio::write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
-}
-
-fn csv(results: &[RunResult]) -> String {
-    let mut s = String::from(
-        "map,algo,seed,evaluations,path_length_m,cost,min_clearance_m,success,mean_error_m,rmse_m,max_error_m,total_path_m,mission_time_s,energy_j,energy_efficiency_pct\n",
-    );
-    for r in results {
-        s += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.map,
-            r.algo,
-            r.seed,
-            r.evaluations,
-            r.path_length_m,
-            r.cost,
-            r.min_clearance_m,
-            r.success,
-            r.mean_error_m,
-            r.rmse_m,
-            r.max_error_m,
-            r.total_path_m,
-            r.mission_time_s,
-            r.energy_j,
-            r.energy_efficiency_pct
-        );
-    }
-    s
-}
-
-fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProblem)]) {
-    doc.heading(1, "quadplan report");
-    doc.para(&format!(
-        "{} seeds per map and algorithm; {} agents x {} iterations, so every algorithm gets {} objective evaluations. \
-         Success = the plan's exact clearance and the flight's clearance are both >= 0 with the UAV radius. \
-         Paper figures (single runs) in brackets, with our difference. Equal budgets: HHO's rapid dives and \
-         CMA-ES's smaller generations count against the same budget, so their iteration counts differ. \
-         cma-es is IPOP-CMA-ES, the recommended planner; it is not in the paper.",
-        data.runs,
-        data.agents,
-        data.iterations,
-        data.agents * (data.iterations + 1)
-    ));
-    doc.heading(2, "Summary (Tables 2-5, with spread across seeds)");
-    let mut rows = Vec::new();
-    for (label, problem) in maps {
-        for a in Algorithm::ALL {
-            let g = group(&data.results, label, a.name());
-            if g.is_empty() {
-                continue;
-            }
-            let col = |f: fn(&RunResult) -> f64| g.iter().map(|r| f(r)).collect::<Vec<_>>();
-            let paper = problem.map().paper_result(a.name());
-            let with_paper = |ours: f64, theirs: Option<f64>, d: usize| match theirs {
-                Some(t) => format!("{ours:.d$} [{t:.d$}, {:+.d$}]", ours - t),
-                None => format!("{ours:.d$}"),
-            };
-            let lengths = col(|r| r.path_length_m);
-            let ok = g.iter().filter(|r| r.success).count();
-            rows.push(vec![
-                label.clone(),
-                a.name().to_string(),
-                format!("{ok}/{}", g.len()),
-                g[0].evaluations.to_string(),
-                pm(&lengths, 2),
-                with_paper(median(&lengths), paper.map(|p| p.path_length_m), 2),
-                problem.best_known_m().map_or("-".into(), |k| {
-                    format!("{:+.2} %", (median(&lengths) / k - 1.0) * 100.0)
-                }),
-                pm(&col(|r| r.cost), 2),
-                with_paper(mean_std(&col(|r| r.mean_error_m)).0, paper.map(|p| p.rmse_m), 3),
-                pm(&col(|r| r.rmse_m), 3),
-                with_paper(
-                    mean_std(&col(|r| r.mission_time_s)).0,
-                    paper.map(|p| p.mission_time_s),
-                    1,
-                ),
-                with_paper(mean_std(&col(|r| r.total_path_m)).0, paper.map(|p| p.total_path_m), 2),
-                with_paper(
-                    mean_std(&col(|r| r.energy_efficiency_pct)).0,
-                    paper.map(|p| p.energy_efficiency_pct),
-                    2,
-                ),
-                robustness::p_collision_cell(&data.robustness, label, a.name()),
-            ]);
-        }
-    }
-    doc.table(
-        &[
-            "map",
-            "algo",
-            "success",
-            "evaluations",
-            "length m (mean ± std)",
-            "median length m [paper, diff]",
-            "median vs best known",
-            "cost J (mean ± std)",
-            "mean error m [paper 'RMSE']",
-            "RMSE m (mean ± std)",
-            "mission time s [paper]",
-            "flown path m [paper]",
-            "efficiency % [paper]",
-            "P(collision), moderate wind [95 % CI]",
-        ],
-        &rows,
-    );
-    doc.para(
-        "The paper's 'RMSE' is Eq. 52 as printed, a mean Euclidean error, so it is set beside our mean error; \
-         our true RMSE is its own column. The paper's own published waypoints cut into its obstacles \
-         (docs/paper-notes.md in the project), so shorter paper lengths are not feasible paths. \
-         The best-known path of each map is stored in the map file; it comes from 200 long runs and a local \
-         polish, not from these runs.",
-    );
-    findings::write_findings(doc, data, maps);
-    if !data.robustness.is_empty() {
-        let per_plan = data.robustness[0].robustness.flights / data.robustness[0].plans.max(1);
-        robustness::write_section(doc, &data.robustness, per_plan);
-    }
-    doc.heading(2, "Wilcoxon signed-rank tests against the hybrid (paired by seed)");
-    if data.runs < 6 {
-        doc.para(&format!(
-            "With {} seeds the smallest two-sided p-value the exact test can give is {:.3}, so no difference \
-             can reach p < 0.05: run more seeds (10 or more) before drawing conclusions.",
-            data.runs,
-            2.0 / 2f64.powi(data.runs as i32)
-        ));
-    }
-    let rows: Vec<Vec<String>> = data
-        .comparisons
-        .iter()
-        .map(|c| {
-            vec![
-                c.map.clone(),
-                c.algo.clone(),
-                c.metric.clone(),
-                format!("{:+.4}", c.median_difference),
-                format!("{} / {}", c.test.w_plus, c.test.w_minus),
-                format!("{:.4}", c.test.p_value),
-                if c.test.exact { "exact" } else { "normal" }.to_string(),
-                c.verdict.clone(),
-            ]
-        })
-        .collect();
-    doc.table(
-        &[
-            "map",
-            "algo",
-            "metric",
-            "median diff (algo - hybrid)",
-            "W+ / W-",
-            "p",
-            "p method",
-            "verdict",
-        ],
-        &rows,
-    );
-    for (label, problem) in maps {
-        doc.heading(2, &format!("Best waypoints on {label} ({})", problem.map().name));
-        let bests: Vec<(Algorithm, &RunResult)> = Algorithm::ALL
-            .into_iter()
-            .filter_map(|a| best(&group(&data.results, label, a.name())).map(|r| (a, r)))
-            .collect();
-        let mut header = vec!["waypoint".to_string()];
-        for (a, r) in &bests {
-            header.push(format!("{} (seed {}, {:.2} m)", a.name(), r.seed, r.path_length_m));
-        }
-        let rows: Vec<Vec<String>> = (0..9)
-            .map(|i| {
-                let mut row = vec![(i + 1).to_string()];
-                for (_, r) in &bests {
-                    let w = r.waypoints_m[i];
-                    row.push(format!("({:.2}, {:.2}, {:.2})", w.x, w.y, w.z));
-                }
-                row
-            })
-            .collect();
-        let header: Vec<&str> = header.iter().map(String::as_str).collect();
-        doc.table(&header, &rows);
-    }
-}
-
-fn make_images(
-    args: &ReportArgs,
-    data: &ReportData,
-    maps: &[(String, PlanningProblem)],
-    vehicle: &VehicleParams,
-) -> Result<Vec<(String, String)>> {
-    let mut images = Vec::new();
-    for (label, _) in maps {
-        let file = format!("convergence_{label}.png");
-        plots::convergence(&args.out.join(&file), data, label)?;
-        images.push((file, format!("Convergence on {label}: median best cost per evaluation across seeds, band = inter-quartile range (log axis)")));
-    }
-    let labels: Vec<String> = maps.iter().map(|(l, _)| l.clone()).collect();
-    let known: Vec<Option<f64>> = maps.iter().map(|(_, p)| p.best_known_m()).collect();
-    plots::boxes(
-        &args.out.join("box_path_length.png"),
-        data,
-        &labels,
-        "planned length (m)",
-        |r| r.path_length_m,
-        &known,
-    )?;
-    images.push((
-        "box_path_length.png".into(),
-        "Planned path length per algorithm and map, across seeds; dashed: the map's best-known path".into(),
-    ));
-    plots::boxes(
-        &args.out.join("box_tracking_error.png"),
-        data,
-        &labels,
-        "mean tracking error (m)",
-        |r| r.mean_error_m,
-        &[],
-    )?;
-    images.push((
-        "box_tracking_error.png".into(),
-        "Mean tracking error per algorithm and map, across seeds".into(),
-    ));
-    if !data.robustness.is_empty() {
-        for (label, _) in maps {
-            let file = format!("robust_clearance_cdf_{label}.png");
-            robustness::cdf_plot(&args.out.join(&file), &data.robustness, label)?;
-            images.push((
-                file,
-                format!(
-                    "Minimum clearance of every robustness flight on {label} under the {} wind (CDF per algorithm; \
-                     left of the black line: a collision)",
-                    robustness::PRESET
-                ),
-            ));
-        }
-    }
-    // The best hybrid flight on the first map, flown again for its telemetry (deterministic).
-    let (label, problem) = &maps[0];
-    let hybrid = Algorithm::HhoGwo.name();
-    if let Some(b) = best(&group(&data.results, label, hybrid)) {
-        let flight = fly_seeded(problem, vehicle, &b.waypoints_m, b.seed)?;
-        plots::tracking(&args.out.join("tracking_error.png"), &flight)?;
-        images.push((
-            "tracking_error.png".into(),
-            format!(
-                "Tracking error over time, best hybrid flight on {label} (seed {}); hold and release marked",
-                b.seed
-            ),
-        ));
-        plots::mass_energy(&args.out.join("mass_energy.png"), &flight)?;
-        images.push((
-            "mass_energy.png".into(),
-            format!("Mass and cumulative energy over time, the same flight on {label}"),
-        ));
-    }
-    images.extend(renders::render_all(args, data, maps, vehicle)?);
-    Ok(images)
 }

@@ -1,0 +1,132 @@
+//! Helpers every command shares: loading the vehicle, a map and waypoints,
+//! writing JSON, parsing an algorithm name, the planning problem of a map,
+//! and planning then flying one seed.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use glam::DVec3;
+
+use quadplan::model::VehicleParams;
+use quadplan::optim::Algorithm;
+use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanningProblem};
+use quadplan::sim::{FlightConfig, FlightReport, ReferenceParams, fly_mission};
+
+/// Loads the vehicle (with the payload applied) from a file or the embedded default.
+pub fn load_vehicle(path: Option<&PathBuf>, payload_kg: f64) -> Result<VehicleParams> {
+    let base = match path {
+        Some(p) => VehicleParams::from_file(p)?,
+        None => VehicleParams::default(),
+    };
+    let vehicle = base
+        .with_payload_kg(payload_kg)
+        .with_context(|| format!("--payload-kg {payload_kg}"))?;
+    // A file's constants can each be plausible and still make a loop the
+    // controller cannot fly: check it in closed loop once, before the mission.
+    if let Some(p) = path {
+        quadplan::sim::check_closed_loop(&vehicle).with_context(|| format!("{}", p.display()))?;
+    }
+    Ok(vehicle)
+}
+
+/// Loads a map file. `maps/map1.toml` .. `maps/map3.toml` fall back to the
+/// embedded copies when run outside the repository (a note goes to stderr).
+pub fn load_map(path: &Path, uav_radius_m: f64) -> Result<Map> {
+    let builtin = (1..=3).find(|n| path == Path::new(&format!("maps/map{n}.toml")));
+    if let Some(n) = builtin
+        && !path.exists()
+    {
+        eprintln!("note: {} not found here, using the embedded map {n}", path.display());
+        return Ok(Map::builtin(n, uav_radius_m)?);
+    }
+    Ok(Map::load(path, uav_radius_m)?)
+}
+
+/// Reads a JSON array of [x, y, z] points.
+pub fn read_waypoints(path: &Path) -> Result<Vec<DVec3>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))?;
+    let Some(rows) = value.as_array() else {
+        bail!("{}: expected a JSON array of [x, y, z] points", path.display());
+    };
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let xyz = row
+                .as_array()
+                .filter(|a| a.len() == 3)
+                .and_then(|a| a.iter().map(|v| v.as_f64()).collect::<Option<Vec<f64>>>())
+                .with_context(|| {
+                    format!(
+                        "{}: waypoints[{i}] must be [x, y, z] numbers, got {row}",
+                        path.display()
+                    )
+                })?;
+            Ok(DVec3::new(xyz[0], xyz[1], xyz[2]))
+        })
+        .collect()
+}
+
+/// Writes `value` to stdout (`-`) or a file, the file atomically.
+pub fn write_json(target: &str, value: &serde_json::Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(value)?;
+    if target == "-" {
+        println!("{text}");
+        return Ok(());
+    }
+    quadplan::fsio::write_atomic(Path::new(target), text.as_bytes()).with_context(|| format!("cannot write {target}"))
+}
+
+/// Parses an algorithm name for clap.
+pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
+    s.parse::<Algorithm>().map_err(|e| e.to_string())
+}
+
+/// The planning problem for a map with the default airframe and reference.
+pub fn problem_for(map: Map, vehicle: &VehicleParams) -> Result<PlanningProblem> {
+    Ok(PlanningProblem::new(
+        map,
+        vehicle,
+        ReferenceParams::default().cruise_speed_m_s,
+        ObjectiveWeights::default(),
+    )?)
+}
+
+/// Flies `waypoints_m` on the problem's map with sensor-noise seed `seed`.
+pub fn fly_seeded(
+    problem: &PlanningProblem,
+    vehicle: &VehicleParams,
+    waypoints_m: &[glam::DVec3],
+    seed: u64,
+) -> Result<FlightReport> {
+    Ok(fly_mission(
+        vehicle,
+        problem.map(),
+        waypoints_m,
+        &FlightConfig {
+            seed,
+            ..FlightConfig::default()
+        },
+    )?)
+}
+
+/// Plans `algo` with `seed` on one thread (runs are parallel across seeds) and
+/// flies the plan with the same seed; returns the plan, its wall time (ms) and the flight.
+pub fn plan_and_fly(
+    problem: &PlanningProblem,
+    vehicle: &VehicleParams,
+    algo: Algorithm,
+    seed: u64,
+    agents: usize,
+    iters: usize,
+) -> Result<(PlanOutcome, f64, FlightReport)> {
+    let config = quadplan::optim::OptimizerConfig::new(algo)
+        .agents(agents)
+        .iterations(iters)
+        .seed(seed)
+        .parallel(false);
+    let (out, plan_ms) = super::plan::timed_plan(problem, config)?;
+    let flight = fly_seeded(problem, vehicle, &out.summary.waypoints_m, seed)?;
+    Ok((out, plan_ms, flight))
+}
