@@ -6,6 +6,7 @@
 pub mod bench;
 pub mod common;
 pub mod fly;
+pub mod maps;
 pub mod plan;
 #[cfg(feature = "report")]
 pub mod report;
@@ -36,6 +37,9 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Plan and fly every map x algorithm x seed, with statistics and the paper's figures.
     Reproduce(reproduce::ReproduceArgs),
+    /// Map tools: `maps generate` writes seeded benchmark maps with measured difficulty.
+    #[command(subcommand)]
+    Maps(maps::MapsCommand),
     /// Fly one plan under many noise and wind seeds: clearance spread, P(collision), the margin needed.
     Robust(robust::RobustArgs),
     /// Render a stage off-screen to a PNG (software rendering works; no window needed).
@@ -58,6 +62,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Plan(args)) => plan::run(&args),
         Some(Command::Reproduce(args)) => reproduce::run(&args),
         Some(Command::Robust(args)) => robust::run(&args),
+        Some(Command::Maps(cmd)) => maps::run(&cmd),
         #[cfg(feature = "render")]
         Some(Command::Screenshot(args)) => screenshot::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),

@@ -130,6 +130,9 @@ pub struct Map {
     /// The wind flights on this map meet unless told otherwise (`fly --wind` overrides it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind: Option<crate::model::WindConfig>,
+    /// How a generated map was made and how hard it measured (`quadplan maps generate`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generated: Option<super::generate::Generated>,
 }
 
 /// The paper's three maps, embedded (the web build has no file system).
@@ -174,7 +177,7 @@ impl Map {
 
     /// Serialises to TOML (for saving an edited map).
     pub fn to_toml(&self) -> Result<String> {
-        toml::to_string_pretty(self).map_err(|e| Error::Parse {
+        toml::to_string(self).map_err(|e| Error::Parse {
             what: "map (serialising)".into(),
             message: e.to_string(),
         })

@@ -3,6 +3,7 @@
 
 pub mod best_known;
 pub mod collision;
+pub mod generate;
 pub mod map;
 pub mod objective;
 pub mod path;

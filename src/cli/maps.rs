@@ -1,0 +1,108 @@
+//! `quadplan maps generate`: seeded benchmark maps with measured difficulty.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use rayon::prelude::*;
+
+use quadplan::model::VehicleParams;
+use quadplan::planning::generate::{Difficulty, MAX_GENERATED_OBSTACLES, generate};
+
+/// Most maps one call may generate.
+pub const MAX_COUNT: usize = 1000;
+
+/// Map tools.
+#[derive(Debug, Clone, clap::Subcommand)]
+pub enum MapsCommand {
+    /// Write N seeded maps whose mission points are feasible by construction,
+    /// each with its measured difficulty and best path found.
+    Generate(GenerateArgs),
+}
+
+/// Arguments of `maps generate`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GenerateArgs {
+    /// Seed of the series.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Number of maps.
+    #[arg(long, default_value_t = 10)]
+    pub count: usize,
+    /// Obstacles per map.
+    #[arg(long, default_value_t = 8)]
+    pub obstacles: usize,
+    /// easy | medium | hard.
+    #[arg(long, default_value = "medium")]
+    pub difficulty: String,
+    /// Output folder (created; existing files of the same names are replaced).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `maps`.
+pub fn run(cmd: &MapsCommand) -> Result<()> {
+    match cmd {
+        MapsCommand::Generate(args) => generate_maps(args),
+    }
+}
+
+/// The file name of map `index` of a series.
+pub fn file_name(difficulty: Difficulty, index: usize) -> String {
+    format!("{}-{:02}.toml", difficulty.name(), index + 1)
+}
+
+fn generate_maps(args: &GenerateArgs) -> Result<()> {
+    let difficulty: Difficulty = args.difficulty.parse().context("--difficulty")?;
+    if !(1..=MAX_COUNT).contains(&args.count) {
+        bail!("--count {}: need 1..={MAX_COUNT}", args.count);
+    }
+    if !(1..=MAX_GENERATED_OBSTACLES).contains(&args.obstacles) {
+        bail!("--obstacles {}: need 1..={MAX_GENERATED_OBSTACLES}", args.obstacles);
+    }
+    let vehicle = VehicleParams::default();
+    // Everything is generated before anything is written: a request that
+    // cannot be met leaves no folder behind.
+    let maps = (0..args.count)
+        .into_par_iter()
+        .map(|i| generate(args.seed, i, args.obstacles, difficulty, &vehicle))
+        .collect::<quadplan::Result<Vec<_>>>()?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    for (i, map) in maps.iter().enumerate() {
+        let g = map.generated.as_ref().context("generated maps carry [generated]")?;
+        let text = format!(
+            "# {}: quadplan maps generate --seed {} --count {} --obstacles {} --difficulty {}\n\
+             # Measured: {:.1} % of the straight start-hold-release line blocked; best path found {:.3} x that line.\n\
+             # Schema: maps/README.md. Units: metres, world frame Z up.\n\n{}",
+            map.name,
+            args.seed,
+            args.count,
+            args.obstacles,
+            difficulty.name(),
+            100.0 * g.blocked_fraction,
+            g.detour_ratio,
+            map.to_toml()?
+        );
+        let path = args.out.join(file_name(difficulty, i));
+        quadplan::fsio::write_atomic(&path, text.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    let blocked: Vec<f64> = maps
+        .iter()
+        .filter_map(|m| m.generated.as_ref())
+        .map(|g| g.blocked_fraction)
+        .collect();
+    let detour: Vec<f64> = maps
+        .iter()
+        .filter_map(|m| m.generated.as_ref())
+        .map(|g| g.detour_ratio)
+        .collect();
+    eprintln!(
+        "wrote {} {} maps to {}: blocked share median {:.1} %, detour median {:.3}",
+        maps.len(),
+        difficulty.name(),
+        args.out.display(),
+        100.0 * quadplan::stats::median(&blocked),
+        quadplan::stats::median(&detour)
+    );
+    Ok(())
+}

@@ -1,0 +1,339 @@
+//! Seeded benchmark maps beyond the paper's three: spheres of seeded centres
+//! and radii in a 20 m box, and mission points that are feasible by
+//! construction. Every obstacle keeps the start, hold and release points, the
+//! take-off point and the vertical climb to the start outside its radius
+//! grown by the UAV radius and [`KEEP_OUT_M`]; obstacles do not overlap each
+//! other, so a box holds only so many, and asking for more is an error.
+//!
+//! The difficulty is chosen by name (radii, and the share of obstacles put on
+//! the straight start-hold-release line) and then **measured** and written
+//! into the map: the share of that straight line blocked by the inflated
+//! obstacles, and the detour of the best path found (the best of
+//! [`BEST_OF`] runs of the recommended planner, also stored as the map's
+//! `[best_known]`) over the straight line, its lower bound.
+
+use glam::DVec3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::map::{BestKnown, Bounds, Map, MissionPoints, Obstacle};
+use super::objective::{ObjectiveWeights, PlanningProblem};
+use super::planner::plan;
+use crate::error::{Error, Result};
+use crate::model::VehicleParams;
+use crate::optim::{Algorithm, OptimizerConfig};
+
+/// Side of the generated box (m).
+pub const BOX_M: f64 = 20.0;
+/// Clearance beyond the UAV radius kept around mission points and the climb (m):
+/// the planner's 0.2 m safety margin plus 0.1 m.
+pub const KEEP_OUT_M: f64 = 0.3;
+/// Runs of the recommended planner behind each map's best path.
+pub const BEST_OF: u64 = 4;
+/// Most obstacles a generated map may ask for.
+pub const MAX_GENERATED_OBSTACLES: usize = 64;
+/// Placement attempts per obstacle before the request is declared impossible.
+const TRIES_PER_OBSTACLE: usize = 2000;
+/// Maps drawn (with the next sub-seed) when a draw has no collision-free path.
+const REDRAWS: u64 = 20;
+
+/// How hard a generated map is meant to be.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Difficulty {
+    /// Radii 1-1.8 m, 20 % of the obstacles on the straight line.
+    Easy,
+    /// Radii 1.5-2.5 m, 50 % on the line.
+    Medium,
+    /// Radii 2-3 m, 80 % on the line (as many as fit there; the rest anywhere).
+    Hard,
+}
+
+impl Difficulty {
+    /// Name as written in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Difficulty::Easy => "easy",
+            Difficulty::Medium => "medium",
+            Difficulty::Hard => "hard",
+        }
+    }
+
+    fn radii_m(self) -> (f64, f64) {
+        match self {
+            Difficulty::Easy => (1.0, 1.8),
+            Difficulty::Medium => (1.5, 2.5),
+            Difficulty::Hard => (2.0, 3.0),
+        }
+    }
+
+    fn on_line_share(self) -> f64 {
+        match self {
+            Difficulty::Easy => 0.2,
+            Difficulty::Medium => 0.5,
+            Difficulty::Hard => 0.8,
+        }
+    }
+
+    fn code(self) -> u64 {
+        match self {
+            Difficulty::Easy => 1,
+            Difficulty::Medium => 2,
+            Difficulty::Hard => 3,
+        }
+    }
+}
+
+impl std::str::FromStr for Difficulty {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s.to_ascii_lowercase().as_str() {
+            "easy" => Ok(Difficulty::Easy),
+            "medium" => Ok(Difficulty::Medium),
+            "hard" => Ok(Difficulty::Hard),
+            _ => Err(Error::invalid(
+                "difficulty",
+                format!("unknown difficulty {s:?}; use easy, medium or hard"),
+            )),
+        }
+    }
+}
+
+/// How a generated map was made and how hard it measured; the `[generated]` table of its file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Generated {
+    /// The generator's seed.
+    pub seed: u64,
+    /// Index of the map in its series (0-based).
+    pub index: usize,
+    /// Sub-seed drawn (a draw without a collision-free path is replaced by the next).
+    pub draw: u64,
+    /// Requested difficulty.
+    pub difficulty: Difficulty,
+    /// Length of the straight start-hold-release line (m), the path's lower bound.
+    pub straight_length_m: f64,
+    /// Share of that line inside an obstacle grown by the UAV radius and the safety margin.
+    pub blocked_fraction: f64,
+    /// Best path found over the straight line (>= 1).
+    pub detour_ratio: f64,
+}
+
+fn round_mm(v: DVec3) -> DVec3 {
+    (v * 1000.0).round() / 1000.0
+}
+
+/// Distance from `p` to the segment `a`-`b`.
+fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + ab * t)
+}
+
+/// The share of the straight start-hold-release line inside an obstacle
+/// grown by `inflate_m`, sampled every 5 cm.
+pub fn blocked_fraction(map: &Map, inflate_m: f64) -> f64 {
+    let m = &map.mission;
+    let (mut inside, mut total) = (0usize, 0usize);
+    for (a, b) in [(m.start_m, m.hold_m), (m.hold_m, m.release_m)] {
+        let n = ((a.distance(b) / 0.05).ceil() as usize).max(1);
+        for k in 0..n {
+            let p = a.lerp(b, (k as f64 + 0.5) / n as f64);
+            total += 1;
+            inside += usize::from(
+                map.obstacles
+                    .iter()
+                    .any(|o| p.distance(o.center_m) < o.radius_m + inflate_m),
+            );
+        }
+    }
+    inside as f64 / total.max(1) as f64
+}
+
+/// Draws the obstacles and mission points of one map (no planning).
+fn draw_map(rng: &mut ChaCha8Rng, obstacles: usize, difficulty: Difficulty, uav_radius_m: f64) -> Result<Map> {
+    let mut point = |lo: [f64; 3], hi: [f64; 3]| {
+        round_mm(DVec3::new(
+            rng.random_range(lo[0]..hi[0]),
+            rng.random_range(lo[1]..hi[1]),
+            rng.random_range(lo[2]..hi[2]),
+        ))
+    };
+    let start = point([0.0, 0.0, 8.0], [3.0, 3.0, 16.0]);
+    let hold = point([8.0, 8.0, 0.0], [12.0, 12.0, 6.0]);
+    let release = point([15.0, 15.0, 8.0], [18.0, 18.0, 16.0]);
+    let mission = MissionPoints {
+        start_m: start,
+        hold_m: hold,
+        release_m: release,
+    };
+    let takeoff = mission.takeoff_m();
+    let keep_out = uav_radius_m + KEEP_OUT_M;
+    let (r_lo, r_hi) = difficulty.radii_m();
+    let on_line = (obstacles as f64 * difficulty.on_line_share()).round() as usize;
+    let mut placed: Vec<Obstacle> = Vec::with_capacity(obstacles);
+    for k in 0..obstacles {
+        let mut tries = 0;
+        loop {
+            tries += 1;
+            if tries > TRIES_PER_OBSTACLE {
+                return Err(Error::invalid(
+                    "obstacles",
+                    format!(
+                        "cannot fit {obstacles} {} obstacles (radius {r_lo}-{r_hi} m) in the {BOX_M} m box clear of \
+                         the mission: only {k} placed after {TRIES_PER_OBSTACLE} tries for the next; ask for fewer",
+                        difficulty.name()
+                    ),
+                ));
+            }
+            let radius_m = (rng.random_range(r_lo..r_hi) * 100.0).round() / 100.0;
+            // An obstacle meant for the line goes anywhere once the line is full.
+            let center = if k < on_line && tries <= TRIES_PER_OBSTACLE / 4 {
+                // On the straight line, jittered by up to half a radius.
+                let (a, b) = if rng.random::<bool>() {
+                    (start, hold)
+                } else {
+                    (hold, release)
+                };
+                let t: f64 = rng.random_range(0.15..0.85);
+                let jitter = DVec3::new(
+                    rng.random_range(-0.5..0.5),
+                    rng.random_range(-0.5..0.5),
+                    rng.random_range(-0.5..0.5),
+                ) * radius_m;
+                a.lerp(b, t) + jitter
+            } else {
+                DVec3::new(
+                    rng.random_range(radius_m..BOX_M - radius_m),
+                    rng.random_range(radius_m..BOX_M - radius_m),
+                    rng.random_range(radius_m..BOX_M - radius_m),
+                )
+            };
+            let center_m = round_mm(center);
+            let clear = [start, hold, release]
+                .iter()
+                .all(|p| p.distance(center_m) >= radius_m + keep_out)
+                && segment_distance(center_m, takeoff, start) >= radius_m + keep_out
+                && center_m.z - radius_m > 0.0
+                && placed
+                    .iter()
+                    .all(|o| o.center_m.distance(center_m) >= o.radius_m + radius_m);
+            if clear {
+                placed.push(Obstacle { center_m, radius_m });
+                break;
+            }
+        }
+    }
+    Ok(Map {
+        name: String::new(),
+        mission,
+        bounds: Bounds {
+            min_m: DVec3::new(-2.0, -2.0, 0.0),
+            max_m: DVec3::splat(BOX_M + 2.0),
+        },
+        obstacles: placed,
+        paper: Vec::new(),
+        best_known: None,
+        wind: None,
+        generated: None,
+    })
+}
+
+/// Map `index` of the series `seed` / `difficulty` with `obstacles`
+/// spheres, with its measured difficulty and its best path found.
+pub fn generate(
+    seed: u64,
+    index: usize,
+    obstacles: usize,
+    difficulty: Difficulty,
+    vehicle: &VehicleParams,
+) -> Result<Map> {
+    if !(1..=MAX_GENERATED_OBSTACLES).contains(&obstacles) {
+        return Err(Error::invalid(
+            "obstacles",
+            format!("need 1..={MAX_GENERATED_OBSTACLES} obstacles, got {obstacles}"),
+        ));
+    }
+    let uav_radius_m = vehicle.uav_radius_m();
+    let weights = ObjectiveWeights::default();
+    for draw in 0..REDRAWS {
+        let sub_seed = seed
+            .wrapping_mul(1_000_003)
+            .wrapping_add(difficulty.code() * 1_000_000 + index as u64 * 1000 + draw);
+        let mut rng = ChaCha8Rng::seed_from_u64(sub_seed);
+        let mut map = draw_map(&mut rng, obstacles, difficulty, uav_radius_m)?;
+        map.name = format!("Generated {} {:02} (seed {seed})", difficulty.name(), index + 1);
+        map.validate(uav_radius_m)?;
+        let problem = PlanningProblem::new(map.clone(), vehicle, 1.0, weights)?;
+        let best = (1..=BEST_OF)
+            .map(|s| {
+                plan(
+                    &problem,
+                    OptimizerConfig::new(Algorithm::RECOMMENDED).seed(s).parallel(false),
+                    None,
+                )
+            })
+            .collect::<Result<Vec<_>>>()?
+            .into_iter()
+            .filter(|o| o.summary.collision_free)
+            .min_by(|a, b| a.summary.length_m.total_cmp(&b.summary.length_m));
+        let Some(best) = best else { continue };
+        let m = &map.mission;
+        let straight = m.start_m.distance(m.hold_m) + m.hold_m.distance(m.release_m);
+        let s = &best.summary;
+        map.best_known = Some(BestKnown {
+            length_m: s.length_m,
+            cost: s.terms.cost,
+            min_clearance_m: s.min_clearance_m,
+            safety_margin_m: weights.safety_margin_m,
+            uav_radius_m,
+            method: format!(
+                "quadplan maps generate: the shortest collision-free plan of {BEST_OF} cma-es runs (seeds 1-{BEST_OF}, \
+                 30 agents x 500 iterations)"
+            ),
+            waypoints_m: s.waypoints_m.to_vec(),
+        });
+        map.generated = Some(Generated {
+            seed,
+            index,
+            draw,
+            difficulty,
+            straight_length_m: straight,
+            blocked_fraction: blocked_fraction(&map, uav_radius_m + weights.safety_margin_m),
+            detour_ratio: s.length_m / straight,
+        });
+        return Ok(map);
+    }
+    Err(Error::invalid(
+        "difficulty",
+        format!(
+            "no collision-free path found on {REDRAWS} draws of a {} map with {obstacles} obstacles; ask for fewer",
+            difficulty.name()
+        ),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocked_fraction_of_a_line_through_one_ball() {
+        let mut map = Map::builtin(1, 0.0).unwrap();
+        map.mission.start_m = DVec3::new(0.0, 0.0, 10.0);
+        map.mission.hold_m = DVec3::new(10.0, 0.0, 10.0);
+        map.mission.release_m = DVec3::new(20.0, 0.0, 10.0);
+        map.obstacles = vec![Obstacle {
+            center_m: DVec3::new(5.0, 0.0, 10.0),
+            radius_m: 1.0,
+        }];
+        // A 2 m chord (grown by 0.5 m: 3 m) of a 20 m line.
+        assert!((blocked_fraction(&map, 0.0) - 0.1).abs() < 0.005);
+        assert!((blocked_fraction(&map, 0.5) - 0.15).abs() < 0.005);
+    }
+}
