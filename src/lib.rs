@@ -27,6 +27,7 @@ pub mod fsio;
 pub mod model;
 pub mod optim;
 pub mod planning;
+pub mod ranking;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod scene;

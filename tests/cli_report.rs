@@ -234,3 +234,73 @@ fn signed_rank_sum(a: &[f64], b: &[f64]) -> (f64, usize) {
         d.len(),
     )
 }
+
+#[test]
+fn suite_report_ranks_the_algorithms_across_the_generated_maps() {
+    let out = tmp("suite");
+    let o = Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args([
+            "report",
+            "--suite",
+            "maps/suite",
+            "--runs",
+            "1",
+            "--agents",
+            "10",
+            "--iters",
+            "20",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let data: Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let maps = data["maps"].as_array().unwrap();
+    assert_eq!(maps.len(), 30);
+    // Mean ranks, recomputed here from the per-map ranks, and their sum k (k + 1) / 2.
+    let k = data["algorithms"].as_array().unwrap().len();
+    let mean_ranks: Vec<f64> = data["friedman"]["mean_ranks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    for (a, mean) in mean_ranks.iter().enumerate() {
+        let sum: f64 = maps.iter().map(|m| m["rank"][a].as_f64().unwrap()).sum();
+        assert!((sum / 30.0 - mean).abs() < 1e-12);
+    }
+    assert!((mean_ranks.iter().sum::<f64>() - (k * (k + 1)) as f64 / 2.0).abs() < 1e-9);
+    // Nemenyi's CD for k = 5, N = 30: 2.728 sqrt(30 / 180) (Demšar 2006, Table 5a).
+    let cd = data["critical_difference"].as_f64().unwrap();
+    assert!((cd - 2.728 * (30.0f64 / 180.0).sqrt()).abs() < 1e-9, "{cd}");
+    let p = data["friedman"]["p_value"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&p));
+    let md = std::fs::read_to_string(out.join("index.md")).unwrap();
+    assert!(md.contains("Friedman chi-square") && md.contains("cd_diagram.png"));
+    let img = image::open(out.join("cd_diagram.png")).unwrap().to_rgb8();
+    let mut colours: Vec<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    colours.sort();
+    colours.dedup();
+    assert!(colours.len() > 50, "the diagram is drawn");
+    // Fewer than two maps cannot be ranked, and nothing is written.
+    let one = tmp("suite-one");
+    std::fs::create_dir_all(&one).unwrap();
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/map1.toml"),
+        one.join("map1.toml"),
+    )
+    .unwrap();
+    let bad_out = tmp("suite-bad");
+    let o = Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(["report", "--suite"])
+        .arg(&one)
+        .arg("--out")
+        .arg(&bad_out)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("at least 2 map files"));
+    assert!(!bad_out.exists());
+}

@@ -12,11 +12,12 @@ mod plots;
 mod plots_flight;
 mod renders;
 mod robustness;
+mod suite;
 mod tables;
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use glam::DVec3;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -56,6 +57,11 @@ pub struct ReportArgs {
     /// Robustness section: flights of every plan under the moderate wind (0 leaves the section out).
     #[arg(long, default_value_t = 20)]
     pub robust_flights: usize,
+    /// Rank the algorithms across every map file in this folder instead (for
+    /// example maps/suite): mean ranks, Friedman's test, Nemenyi's critical
+    /// difference and its diagram; plans only, no flights.
+    #[arg(long, conflicts_with_all = ["maps", "robust_flights"])]
+    pub suite: Option<PathBuf>,
 }
 
 /// One planned and flown run, as written to results.json and results.csv.
@@ -238,8 +244,11 @@ pub fn comparisons(results: &[RunResult], maps: &[String]) -> Vec<Comparison> {
     out
 }
 
-/// Runs `report`.
+/// Runs `report` (or, with `--suite`, the cross-map ranking).
 pub fn run(args: &ReportArgs) -> Result<()> {
+    if let Some(dir) = &args.suite {
+        return suite::run_suite(args, dir);
+    }
     anyhow::ensure!(
         (1..=super::reproduce::MAX_RUNS).contains(&args.runs),
         "--runs must be 1..={}, got {}",
@@ -254,18 +263,7 @@ pub fn run(args: &ReportArgs) -> Result<()> {
             .validate_for_dim(quadplan::planning::objective::DECISION_DIM)?;
     }
     let target = args.out.clone();
-    if target.exists() && !args.force {
-        anyhow::bail!(
-            "--out {}: it exists; pass --force to replace it (nothing was written)",
-            target.display()
-        );
-    }
-    let parent = quadplan::fsio::parent_dir(&target);
-    std::fs::create_dir_all(&parent).with_context(|| format!("cannot create {}", parent.display()))?;
-    let staging = tempfile::Builder::new()
-        .prefix(".quadplan-report-")
-        .tempdir_in(&parent)
-        .with_context(|| format!("cannot create a temporary folder in {}", parent.display()))?;
+    let staging = output::staging_for(&target, args.force)?;
     let staged = ReportArgs {
         out: staging.path().to_path_buf(),
         ..args.clone()

@@ -62,3 +62,20 @@ pub fn csv(results: &[RunResult]) -> String {
     }
     s
 }
+
+/// A temporary folder beside `target` to build a report in, after checking
+/// that `target` may be replaced (it does not exist, or `force`).
+pub fn staging_for(target: &Path, force: bool) -> Result<tempfile::TempDir> {
+    if target.exists() && !force {
+        anyhow::bail!(
+            "--out {}: it exists; pass --force to replace it (nothing was written)",
+            target.display()
+        );
+    }
+    let parent = quadplan::fsio::parent_dir(target);
+    std::fs::create_dir_all(&parent).with_context(|| format!("cannot create {}", parent.display()))?;
+    tempfile::Builder::new()
+        .prefix(".quadplan-report-")
+        .tempdir_in(&parent)
+        .with_context(|| format!("cannot create a temporary folder in {}", parent.display()))
+}
