@@ -22,6 +22,7 @@
 pub mod app;
 pub mod control;
 pub mod error;
+pub mod experiment;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod fsio;
 pub mod model;

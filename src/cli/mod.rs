@@ -40,6 +40,8 @@ pub enum Command {
     /// Map tools: `maps generate` writes seeded benchmark maps with measured difficulty.
     #[command(subcommand)]
     Maps(maps::MapsCommand),
+    /// Join the records files of a sharded `reproduce` into the files one unsharded run writes.
+    Merge(reproduce::MergeArgs),
     /// Fly one plan under many noise and wind seeds: clearance spread, P(collision), the margin needed.
     Robust(robust::RobustArgs),
     /// Render a stage off-screen to a PNG (software rendering works; no window needed).
@@ -62,6 +64,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Plan(args)) => plan::run(&args),
         Some(Command::Reproduce(args)) => reproduce::run(&args),
         Some(Command::Robust(args)) => robust::run(&args),
+        Some(Command::Merge(args)) => reproduce::run_merge(&args),
         Some(Command::Maps(cmd)) => maps::run(&cmd),
         #[cfg(feature = "render")]
         Some(Command::Screenshot(args)) => screenshot::run(&args),

@@ -1,23 +1,23 @@
 //! `quadplan reproduce`: every map x algorithm x seed, planned and flown, in
-//! parallel, with the paper's figures beside ours.
+//! parallel, with the paper's figures beside ours; a thin view over
+//! `quadplan::experiment` (spec, numbered jobs, records, rows), which also
+//! splits a sweep into shards (`--shard K/N`) that `quadplan merge` joins.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use serde::Serialize;
 
+use quadplan::experiment::{Record, Row, Shard, Spec, records_jsonl, rows, run_job};
 use quadplan::model::VehicleParams;
 use quadplan::optim::Algorithm;
 use quadplan::planning::{Map, PlanningProblem};
 
-use super::common::plan_and_fly;
-use super::common::{load_map, write_json};
-use super::common::{parse_algorithm, problem_for};
+use super::common::{load_map, parse_algorithm, problem_for, write_json};
 
 /// The most seeds `reproduce` and `report` accept (a larger count is a typo, not a study).
-pub const MAX_RUNS: u64 = 100_000;
+pub const MAX_RUNS: u64 = quadplan::experiment::MAX_SEEDS;
 
 /// Arguments of `reproduce`.
 #[derive(Debug, Clone, clap::Args)]
@@ -28,7 +28,7 @@ pub struct ReproduceArgs {
     /// Map files (default: the paper's three maps).
     #[arg(long, num_args = 1..)]
     pub maps: Vec<PathBuf>,
-    /// Algorithms (default: all four).
+    /// Algorithms (default: all five).
     #[arg(long, num_args = 1.., value_parser = parse_algorithm)]
     pub algos: Vec<Algorithm>,
     /// Population size.
@@ -37,196 +37,68 @@ pub struct ReproduceArgs {
     /// Iterations.
     #[arg(long, default_value_t = 500)]
     pub iters: usize,
-    /// Write the rows as JSON to FILE, or to stdout with `-`.
+    /// Run the experiment of this spec file (TOML: maps, algorithms, seeds,
+    /// agents, iterations) instead of the options above.
+    #[arg(long, conflicts_with_all = ["maps", "algos"])]
+    pub spec: Option<PathBuf>,
+    /// Run only shard K of N (job j runs in shard j mod N); with --json FILE,
+    /// that shard's records file (JSON Lines with the spec and its hash).
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Without --shard: the rows as JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
     /// Write the rows as CSV to FILE.
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// Write records.csv, rows.json and rows.csv into this folder (what `merge` writes too).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
-/// One planned and flown run.
-#[derive(Clone, Debug, Serialize)]
-pub struct RunRecord {
-    /// Map label.
-    pub map: String,
-    /// Algorithm.
-    pub algo: String,
-    /// Seed.
-    pub seed: u64,
-    /// Evaluations used.
-    pub evaluations: usize,
-    /// Planned length (m).
-    pub path_length_m: f64,
-    /// Objective value.
-    pub cost: f64,
-    /// Exact clearance of the plan (m).
-    pub min_clearance_m: f64,
-    /// Plan clear of obstacles.
-    pub plan_collision_free: bool,
-    /// Flight clear of obstacles.
-    pub flight_collision_free: bool,
-    /// Mean tracking error, Eq. 52 (m).
-    pub mean_error_m: f64,
-    /// RMS tracking error (m).
-    pub rmse_m: f64,
-    /// Flown path incl. climb (m).
-    pub total_path_m: f64,
-    /// Mission time (s).
-    pub mission_time_s: f64,
-    /// Eq. 53 (%).
-    pub energy_efficiency_pct: f64,
-    /// Planning wall time on one thread (ms).
-    pub plan_ms: f64,
+/// Arguments of `merge`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MergeArgs {
+    /// The shards' records files.
+    #[arg(required = true, num_args = 1..)]
+    pub records: Vec<PathBuf>,
+    /// Output folder: records.csv, rows.json and rows.csv, as one unsharded run writes them.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
-/// Statistics of one map x algorithm.
-#[derive(Clone, Debug, Serialize)]
-pub struct Row {
-    /// Map label.
-    pub map: String,
-    /// Algorithm.
-    pub algo: String,
-    /// Seeds run.
-    pub runs: usize,
-    /// Evaluations per run.
-    pub evaluations: usize,
-    /// Fraction of runs whose plan and flight are collision-free.
-    pub success_rate: f64,
-    /// Planned length statistics (m).
-    pub path_length_mean_m: f64,
-    /// Sample standard deviation (m).
-    pub path_length_std_m: f64,
-    /// Shortest (m).
-    pub path_length_best_m: f64,
-    /// Longest (m).
-    pub path_length_worst_m: f64,
-    /// Median (m).
-    pub path_length_median_m: f64,
-    /// Objective mean.
-    pub cost_mean: f64,
-    /// Objective standard deviation.
-    pub cost_std: f64,
-    /// Mean of the flights' mean errors (m).
-    pub mean_error_mean_m: f64,
-    /// Mean of the flights' RMSE (m).
-    pub rmse_mean_m: f64,
-    /// Mean mission time (s).
-    pub mission_time_mean_s: f64,
-    /// Mean efficiency (%).
-    pub energy_efficiency_mean_pct: f64,
-    /// Median planning time (ms).
-    pub plan_ms_median: f64,
-}
-
-pub use quadplan::stats::{mean_std, median};
-
-/// Plans and flies one seed.
-pub fn one_run(
-    label: &str,
-    problem: &PlanningProblem,
-    vehicle: &VehicleParams,
-    algo: Algorithm,
-    seed: u64,
-    agents: usize,
-    iters: usize,
-) -> Result<RunRecord> {
-    let (out, plan_ms, flight) = plan_and_fly(problem, vehicle, algo, seed, agents, iters)?;
-    let s = &out.summary;
-    Ok(RunRecord {
-        map: label.to_string(),
-        algo: algo.name().to_string(),
-        seed,
-        evaluations: out.state.evaluations,
-        path_length_m: s.length_m,
-        cost: s.terms.cost,
-        min_clearance_m: s.min_clearance_m,
-        plan_collision_free: s.collision_free,
-        flight_collision_free: !flight.collided && flight.diverged.is_none(),
-        mean_error_m: flight.mean_error_m,
-        rmse_m: flight.rmse_m,
-        total_path_m: flight.total_path_m,
-        mission_time_s: flight.mission_time_s,
-        energy_efficiency_pct: flight.energy_efficiency_pct,
-        plan_ms,
-    })
-}
-
-/// Aggregates the records of one map x algorithm.
-pub fn aggregate(records: &[&RunRecord]) -> Row {
-    let col = |f: fn(&RunRecord) -> f64| records.iter().map(|r| f(r)).collect::<Vec<f64>>();
-    let lengths = col(|r| r.path_length_m);
-    let (lm, ls) = mean_std(&lengths);
-    let (cm, cs) = mean_std(&col(|r| r.cost));
-    let ok = records
-        .iter()
-        .filter(|r| r.plan_collision_free && r.flight_collision_free)
-        .count();
-    Row {
-        map: records[0].map.clone(),
-        algo: records[0].algo.clone(),
-        runs: records.len(),
-        evaluations: records[0].evaluations,
-        success_rate: ok as f64 / records.len() as f64,
-        path_length_mean_m: lm,
-        path_length_std_m: ls,
-        path_length_best_m: lengths.iter().cloned().fold(f64::INFINITY, f64::min),
-        path_length_worst_m: lengths.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-        path_length_median_m: median(&lengths),
-        cost_mean: cm,
-        cost_std: cs,
-        mean_error_mean_m: mean_std(&col(|r| r.mean_error_m)).0,
-        rmse_mean_m: mean_std(&col(|r| r.rmse_m)).0,
-        mission_time_mean_s: mean_std(&col(|r| r.mission_time_s)).0,
-        energy_efficiency_mean_pct: mean_std(&col(|r| r.energy_efficiency_pct)).0,
-        plan_ms_median: median(&col(|r| r.plan_ms)),
-    }
-}
-
-/// Runs every job in parallel with a progress bar; the result order is the job order.
-pub fn run_all(
-    maps: &[(String, PlanningProblem)],
-    algos: &[Algorithm],
-    runs: u64,
-    agents: usize,
-    iters: usize,
-    vehicle: &VehicleParams,
-) -> Result<Vec<RunRecord>> {
-    let jobs: Vec<(usize, Algorithm, u64)> = (0..maps.len())
-        .flat_map(|m| algos.iter().flat_map(move |&a| (1..=runs).map(move |s| (m, a, s))))
-        .collect();
-    let bar = ProgressBar::new(jobs.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    let records = jobs
-        .par_iter()
-        .map(|&(m, algo, seed)| {
-            let r = one_run(&maps[m].0, &maps[m].1, vehicle, algo, seed, agents, iters);
-            bar.inc(1);
-            r
-        })
-        .collect::<Result<Vec<_>>>()?;
-    bar.finish_and_clear();
-    Ok(records)
-}
-
-/// The rows, one per map x algorithm, in input order.
-pub fn rows(records: &[RunRecord], maps: &[(String, PlanningProblem)], algos: &[Algorithm]) -> Vec<Row> {
-    let mut out = Vec::new();
-    for (label, _) in maps {
-        for a in algos {
-            let group: Vec<&RunRecord> = records
-                .iter()
-                .filter(|r| &r.map == label && r.algo == a.name())
-                .collect();
-            if !group.is_empty() {
-                out.push(aggregate(&group));
-            }
+impl ReproduceArgs {
+    /// The experiment these options describe.
+    pub fn spec(&self) -> Result<Spec> {
+        if let Some(path) = &self.spec {
+            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            return Spec::from_toml(&text).with_context(|| format!("--spec {}", path.display()));
         }
+        anyhow::ensure!(
+            (1..=MAX_RUNS).contains(&self.runs),
+            "--runs must be 1..={MAX_RUNS}, got {}",
+            self.runs
+        );
+        let maps = if self.maps.is_empty() {
+            (1..=3).map(|n| format!("maps/map{n}.toml")).collect()
+        } else {
+            self.maps.iter().map(|p| p.display().to_string()).collect()
+        };
+        let algos = if self.algos.is_empty() {
+            Algorithm::ALL.to_vec()
+        } else {
+            self.algos.clone()
+        };
+        let spec = Spec {
+            maps,
+            algorithms: algos.iter().map(|a| a.name().to_string()).collect(),
+            seeds: self.runs,
+            agents: self.agents,
+            iterations: self.iters,
+        };
+        spec.validate().context("reproduce")?;
+        Ok(spec)
     }
-    out
 }
 
 /// Loads the maps named on the command line, or the three built-ins.
@@ -251,59 +123,123 @@ pub fn problems(paths: &[PathBuf], vehicle: &VehicleParams) -> Result<Vec<(Strin
         .collect()
 }
 
+/// The maps of a spec, loaded and labelled by file stem.
+pub fn spec_problems(spec: &Spec, vehicle: &VehicleParams) -> Result<Vec<(String, PlanningProblem)>> {
+    let paths: Vec<PathBuf> = spec.maps.iter().map(PathBuf::from).collect();
+    problems(&paths, vehicle)
+}
+
+/// Runs the jobs of `shard` in parallel with a progress bar; records in job order.
+pub fn run_spec(spec: &Spec, shard: Shard) -> Result<Vec<Record>> {
+    let vehicle = VehicleParams::default();
+    let maps = spec_problems(spec, &vehicle)?;
+    let jobs: Vec<_> = spec.jobs()?.into_iter().filter(|j| shard.contains(j)).collect();
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, {per_sec}, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let t0 = std::time::Instant::now();
+    let clock = move || t0.elapsed().as_secs_f64() * 1e3;
+    let records = jobs
+        .par_iter()
+        .map(|job| {
+            let (label, problem) = &maps[job.map];
+            let r = run_job(spec, label, problem, &vehicle, job, &clock);
+            bar.inc(1);
+            r
+        })
+        .collect::<quadplan::Result<Vec<_>>>()?;
+    bar.finish_and_clear();
+    Ok(records)
+}
+
 /// Runs `reproduce`.
 pub fn run(args: &ReproduceArgs) -> Result<()> {
-    anyhow::ensure!(
-        (1..=MAX_RUNS).contains(&args.runs),
-        "--runs must be 1..={MAX_RUNS}, got {}",
-        args.runs
-    );
-    let vehicle = VehicleParams::default();
-    let maps = problems(&args.maps, &vehicle)?;
-    let algos = if args.algos.is_empty() {
-        Algorithm::ALL.to_vec()
-    } else {
-        args.algos.clone()
+    let spec = args.spec()?;
+    let shard = match &args.shard {
+        Some(s) => s.parse::<Shard>().context("--shard")?,
+        None => Shard::ALL,
     };
-    quadplan::optim::OptimizerConfig::new(algos[0])
-        .agents(args.agents)
-        .iterations(args.iters)
-        .validate()?;
-    let records = run_all(&maps, &algos, args.runs, args.agents, args.iters, &vehicle)?;
-    let rows = rows(&records, &maps, &algos);
+    if args.shard.is_some() && args.json.is_none() {
+        anyhow::bail!("--shard writes its records file: add --json FILE");
+    }
+    let records = run_spec(&spec, shard)?;
+    if args.shard.is_some() {
+        let target = args.json.as_deref().unwrap_or("-");
+        let text = records_jsonl(&spec, shard, &records)?;
+        return write_text(target, &text);
+    }
+    let rows = rows(&records);
     if let Some(path) = &args.csv {
-        let mut text = String::from(
-            "map,algo,runs,evaluations,success_rate,path_length_mean_m,path_length_std_m,path_length_best_m,path_length_worst_m,path_length_median_m,cost_mean,cost_std,mean_error_mean_m,rmse_mean_m,mission_time_mean_s,energy_efficiency_mean_pct,plan_ms_median\n",
-        );
-        for r in &rows {
-            text += &format!(
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                r.map,
-                r.algo,
-                r.runs,
-                r.evaluations,
-                r.success_rate,
-                r.path_length_mean_m,
-                r.path_length_std_m,
-                r.path_length_best_m,
-                r.path_length_worst_m,
-                r.path_length_median_m,
-                r.cost_mean,
-                r.cost_std,
-                r.mean_error_mean_m,
-                r.rmse_mean_m,
-                r.mission_time_mean_s,
-                r.energy_efficiency_mean_pct,
-                r.plan_ms_median
-            );
-        }
-        std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
+        write_text(&path.display().to_string(), &rows_csv(&rows)?)?;
+    }
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &records, &rows)?;
     }
     match &args.json {
         Some(target) => write_json(target, &serde_json::json!({ "rows": rows }))?,
-        None => print_rows(&rows, &maps),
+        None if args.out.is_none() => {
+            let vehicle = VehicleParams::default();
+            print_rows(&rows, &spec_problems(&spec, &vehicle)?)
+        }
+        None => {}
     }
     Ok(())
+}
+
+/// Runs `merge`: checks the shards belong to one spec and cover every job once, then writes the outputs.
+pub fn run_merge(args: &MergeArgs) -> Result<()> {
+    let files = args
+        .records
+        .iter()
+        .map(|p| {
+            let name = p.display().to_string();
+            let text = std::fs::read_to_string(p).with_context(|| format!("cannot read {name}"))?;
+            let (header, records) = quadplan::experiment::parse_records(&name, &text)?;
+            Ok((name, header, records))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let (_, records) = quadplan::experiment::merge(files)?;
+    write_outputs(&args.out, &records, &rows(&records))?;
+    eprintln!("merged {} records into {}", records.len(), args.out.display());
+    Ok(())
+}
+
+/// records.csv, rows.json and rows.csv in `dir`: the same files for an unsharded run and a merge.
+fn write_outputs(dir: &Path, records: &[Record], rows: &[Row]) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in records {
+        w.serialize(r)?;
+    }
+    let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))?;
+    write_text(
+        &dir.join("records.csv").display().to_string(),
+        &String::from_utf8(bytes)?,
+    )?;
+    write_text(
+        &dir.join("rows.json").display().to_string(),
+        &serde_json::to_string_pretty(&serde_json::json!({ "rows": rows }))?,
+    )?;
+    write_text(&dir.join("rows.csv").display().to_string(), &rows_csv(rows)?)
+}
+
+fn rows_csv(rows: &[Row]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)?;
+    }
+    let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))?;
+    Ok(String::from_utf8(bytes)?)
+}
+
+fn write_text(target: &str, text: &str) -> Result<()> {
+    if target == "-" {
+        print!("{text}");
+        return Ok(());
+    }
+    quadplan::fsio::write_atomic(Path::new(target), text.as_bytes()).with_context(|| format!("cannot write {target}"))
 }
 
 fn print_rows(rows: &[Row], maps: &[(String, PlanningProblem)]) {
