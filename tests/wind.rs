@@ -7,7 +7,8 @@ use glam::DVec3;
 use quadplan::control::{SensorNoise, Setpoint};
 use quadplan::model::wind::{DrydenScales, Gust, Turbulence};
 use quadplan::model::{GRAVITY_M_S2, VehicleParams, WindConfig, WindField};
-use quadplan::planning::Map;
+use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, PayloadEvent, Reference, fly_many, fly_mission, fly_reference};
 
 struct Hover(DVec3, f64);
@@ -158,12 +159,14 @@ fn recommended_plans_fly_under_moderate_wind_with_small_mean_error() {
     let v = VehicleParams::default();
     for n in 1..=3 {
         let map = Map::builtin(n, v.uav_radius_m()).unwrap();
-        let waypoints = &map.best_known.as_ref().expect("stored best-known plan").waypoints_m;
+        // The recommended planner's plan (cma-es, seed 1, the default budget).
+        let problem = PlanningProblem::new(map.clone(), &v, 1.0, ObjectiveWeights::default()).unwrap();
+        let out = plan(&problem, OptimizerConfig::new(Algorithm::RECOMMENDED).seed(1), None).unwrap();
         let cfg = FlightConfig {
             wind: WindConfig::preset("moderate").unwrap(),
             ..FlightConfig::default()
         };
-        let r = fly_mission(&v.with_payload_kg(1.0).unwrap(), &map, waypoints, &cfg).unwrap();
+        let r = fly_mission(&v.with_payload_kg(1.0).unwrap(), &map, &out.summary.waypoints_m, &cfg).unwrap();
         assert!(r.diverged.is_none(), "map {n}");
         assert!(
             r.wind_mean_m_s > 10.0,
