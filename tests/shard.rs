@@ -132,6 +132,55 @@ fn three_shards_merged_equal_the_unsharded_run() {
         quadplan(&["merge", s[0], s[1], s[2], other.to_str().unwrap(), "--out", out_s]),
         "another experiment",
     );
+    // An interrupted shard (two complete records and half a line) resumes
+    // to the same merged result; resuming another shard's file is refused.
+    let text = std::fs::read_to_string(&shards[1]).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let cut = format!(
+        "{}\n{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        lines[2],
+        &lines[3][..lines[3].len() / 2]
+    );
+    let resumed = d.join("resumed.jsonl");
+    std::fs::write(&resumed, cut).unwrap();
+    let resume = |path: &Path, shard: &str| {
+        quadplan(&[
+            "reproduce",
+            "--spec",
+            spec_s,
+            "--shard",
+            shard,
+            "--json",
+            path.to_str().unwrap(),
+            "--resume",
+        ])
+    };
+    let o = resume(&resumed, "1/3");
+    ok(o.clone());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("2 records kept"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let again = d.join("merged-resumed");
+    ok(quadplan(&[
+        "merge",
+        s[0],
+        resumed.to_str().unwrap(),
+        s[2],
+        "--out",
+        again.to_str().unwrap(),
+    ]));
+    for file in ["records.csv", "rows.json", "rows.csv"] {
+        assert_eq!(
+            without_clock(&full.join(file)),
+            without_clock(&again.join(file)),
+            "{file} after --resume"
+        );
+    }
+    fails(resume(&resumed, "2/3"), "not shard 2/3");
     let truncated = d.join("truncated.jsonl");
     let text = std::fs::read_to_string(&shards[1]).unwrap();
     std::fs::write(&truncated, &text[..text.len() - 40]).unwrap();
@@ -151,4 +200,72 @@ fn bad_shard_specs_are_named_errors() {
         );
     }
     fails(quadplan(&["reproduce", "--runs", "1", "--shard", "0/2"]), "--json FILE");
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_between_jobs_and_leaves_a_file_that_resumes() {
+    let d = tmp("sigint");
+    let spec = d.join("spec.toml");
+    std::fs::write(
+        &spec,
+        "maps = [\"maps/map1.toml\"]\nalgorithms = [\"pso\"]\nseeds = 60\nagents = 30\niterations = 500\n",
+    )
+    .unwrap();
+    let file = d.join("shard.jsonl");
+    let args = [
+        "reproduce",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--shard",
+        "0/1",
+        "--json",
+        file.to_str().unwrap(),
+    ];
+    let child = Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for the first records, then interrupt.
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&file).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(t0.elapsed().as_secs() < 120, "no records appeared");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let text = std::fs::read_to_string(&file).unwrap();
+    let written = text.lines().count() - 1;
+    if out.status.success() {
+        // The sweep finished before the signal arrived: nothing to check.
+        assert_eq!(written, 60);
+        return;
+    }
+    assert!(err.contains("stopped by Ctrl-C"), "{err}");
+    assert!(written < 60, "stopped early: {written} records");
+    // Every line is a complete record, and --resume finishes the shard.
+    let mut resume: Vec<&str> = args.to_vec();
+    resume.push("--resume");
+    ok(quadplan(&resume));
+    let merged = d.join("merged");
+    ok(quadplan(&[
+        "merge",
+        file.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]));
+    assert_eq!(
+        std::fs::read_to_string(merged.join("records.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        61
+    );
 }

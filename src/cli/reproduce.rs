@@ -9,7 +9,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use quadplan::experiment::{Record, Row, Shard, Spec, records_jsonl, rows, run_job};
+use quadplan::experiment::{Record, Row, Shard, Spec, rows, run_job};
 use quadplan::model::VehicleParams;
 use quadplan::optim::Algorithm;
 use quadplan::planning::{Map, PlanningProblem};
@@ -54,6 +54,10 @@ pub struct ReproduceArgs {
     /// Write records.csv, rows.json and rows.csv into this folder (what `merge` writes too).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// With --shard: keep the records already in the --json file (of the same
+    /// spec and shard) and run only the jobs it lacks.
+    #[arg(long, requires = "shard")]
+    pub resume: bool,
 }
 
 /// Arguments of `merge`.
@@ -129,29 +133,125 @@ pub fn spec_problems(spec: &Spec, vehicle: &VehicleParams) -> Result<Vec<(String
     problems(&paths, vehicle)
 }
 
-/// Runs the jobs of `shard` in parallel with a progress bar; records in job order.
-pub fn run_spec(spec: &Spec, shard: Shard) -> Result<Vec<Record>> {
+/// Set by Ctrl-C (SIGINT): no new job starts, the ones running finish.
+static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+#[cfg(unix)]
+extern "C" fn on_sigint(_: libc::c_int) {
+    STOP.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Makes Ctrl-C stop a sweep between jobs (records written so far stay valid).
+fn stop_on_ctrl_c() {
+    #[cfg(unix)]
+    // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
+    unsafe {
+        libc::signal(
+            libc::SIGINT,
+            on_sigint as extern "C" fn(libc::c_int) as libc::sighandler_t,
+        );
+    }
+}
+
+/// Runs the jobs of `shard` not in `done` in parallel with a progress bar;
+/// each record is also handed to `sink` as it completes (a records file
+/// grows line by line). Returns the new records in job order.
+pub fn run_spec(
+    spec: &Spec,
+    shard: Shard,
+    done: &[usize],
+    sink: Option<&(dyn Fn(&Record) -> Result<()> + Sync)>,
+) -> Result<Vec<Record>> {
     let vehicle = VehicleParams::default();
     let maps = spec_problems(spec, &vehicle)?;
-    let jobs: Vec<_> = spec.jobs()?.into_iter().filter(|j| shard.contains(j)).collect();
+    let jobs: Vec<_> = spec
+        .jobs()?
+        .into_iter()
+        .filter(|j| shard.contains(j) && !done.contains(&j.index))
+        .collect();
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, {per_sec}, eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    stop_on_ctrl_c();
     let t0 = std::time::Instant::now();
     let clock = move || t0.elapsed().as_secs_f64() * 1e3;
     let records = jobs
         .par_iter()
+        .filter(|_| !STOP.load(std::sync::atomic::Ordering::Relaxed))
         .map(|job| {
             let (label, problem) = &maps[job.map];
-            let r = run_job(spec, label, problem, &vehicle, job, &clock);
+            let r = run_job(spec, label, problem, &vehicle, job, &clock)?;
+            if let Some(sink) = sink {
+                sink(&r)?;
+            }
             bar.inc(1);
-            r
+            Ok(r)
         })
-        .collect::<quadplan::Result<Vec<_>>>()?;
+        .collect::<Result<Vec<_>>>()?;
     bar.finish_and_clear();
+    if STOP.load(std::sync::atomic::Ordering::Relaxed) {
+        anyhow::bail!(
+            "stopped by Ctrl-C after {} of {} jobs; the records written so far are valid (rerun with --resume)",
+            records.len(),
+            jobs.len()
+        );
+    }
     Ok(records)
+}
+
+/// Runs one shard, appending each record to `path` as it completes; with
+/// `resume`, keeps the complete records already there (same spec and shard).
+fn run_shard(spec: &Spec, shard: Shard, path: &Path, resume: bool) -> Result<()> {
+    use std::io::Write as _;
+    let name = path.display().to_string();
+    let mut done = Vec::new();
+    let mut kept = String::new();
+    if resume && path.exists() {
+        let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {name}"))?;
+        // A line cut by an interruption is dropped; every complete one is kept.
+        let complete: String = match text.rfind('\n') {
+            Some(end) => text[..=end].to_string(),
+            None => String::new(),
+        };
+        if !complete.is_empty() {
+            let (header, records) = quadplan::experiment::parse_records(&name, &complete)?;
+            anyhow::ensure!(
+                header.spec_hash == spec.hash()? && header.shard == shard,
+                "--resume {name}: the file holds shard {}/{} of spec {}, not shard {}/{} of spec {}",
+                header.shard.k,
+                header.shard.n,
+                header.spec_hash,
+                shard.k,
+                shard.n,
+                spec.hash()?
+            );
+            done = records.iter().map(|r| r.job).collect();
+            kept = complete;
+        }
+    }
+    if kept.is_empty() {
+        kept = quadplan::experiment::records_jsonl(spec, shard, &[])?;
+    }
+    // Rewrite what is kept (atomically), then append new records line by line.
+    quadplan::fsio::write_atomic(path, kept.as_bytes()).with_context(|| format!("cannot write {name}"))?;
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .with_context(|| format!("cannot append to {name}"))?;
+    let file = std::sync::Mutex::new(file);
+    let sink = |r: &Record| -> Result<()> {
+        let mut line = serde_json::to_string(r)?;
+        line.push('\n');
+        let mut f = file.lock().map_err(|_| anyhow::anyhow!("records file lock poisoned"))?;
+        f.write_all(line.as_bytes())?;
+        f.flush()?;
+        Ok(())
+    };
+    let new = run_spec(spec, shard, &done, Some(&sink))?;
+    eprintln!("{name}: {} records kept, {} new", done.len(), new.len());
+    Ok(())
 }
 
 /// Runs `reproduce`.
@@ -161,15 +261,15 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         Some(s) => s.parse::<Shard>().context("--shard")?,
         None => Shard::ALL,
     };
-    if args.shard.is_some() && args.json.is_none() {
-        anyhow::bail!("--shard writes its records file: add --json FILE");
-    }
-    let records = run_spec(&spec, shard)?;
     if args.shard.is_some() {
-        let target = args.json.as_deref().unwrap_or("-");
-        let text = records_jsonl(&spec, shard, &records)?;
-        return write_text(target, &text);
+        let target = args
+            .json
+            .as_deref()
+            .filter(|t| *t != "-")
+            .context("--shard streams its records file: add --json FILE")?;
+        return run_shard(&spec, shard, Path::new(target), args.resume);
     }
+    let records = run_spec(&spec, shard, &[], None)?;
     let rows = rows(&records);
     if let Some(path) = &args.csv {
         write_text(&path.display().to_string(), &rows_csv(&rows)?)?;
