@@ -133,6 +133,9 @@ pub fn spec_problems(spec: &Spec, vehicle: &VehicleParams) -> Result<Vec<(String
     problems(&paths, vehicle)
 }
 
+/// Where each record goes as it completes (a records file that grows line by line).
+pub type RecordSink<'a> = &'a (dyn Fn(&Record) -> Result<()> + Sync);
+
 /// Set by Ctrl-C (SIGINT): no new job starts, the ones running finish.
 static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
@@ -160,7 +163,7 @@ pub fn run_spec(
     spec: &Spec,
     shard: Shard,
     done: &[usize],
-    sink: Option<&(dyn Fn(&Record) -> Result<()> + Sync)>,
+    sink: Option<RecordSink<'_>>,
 ) -> Result<Vec<Record>> {
     let vehicle = VehicleParams::default();
     let maps = spec_problems(spec, &vehicle)?;
