@@ -159,12 +159,7 @@ fn stop_on_ctrl_c() {
 /// Runs the jobs of `shard` not in `done` in parallel with a progress bar;
 /// each record is also handed to `sink` as it completes (a records file
 /// grows line by line). Returns the new records in job order.
-pub fn run_spec(
-    spec: &Spec,
-    shard: Shard,
-    done: &[usize],
-    sink: Option<RecordSink<'_>>,
-) -> Result<Vec<Record>> {
+pub fn run_spec(spec: &Spec, shard: Shard, done: &[usize], sink: Option<RecordSink<'_>>) -> Result<Vec<Record>> {
     let vehicle = VehicleParams::default();
     let maps = spec_problems(spec, &vehicle)?;
     let jobs: Vec<_> = spec
