@@ -244,23 +244,29 @@ pub fn comparisons(results: &[RunResult], maps: &[String]) -> Vec<Comparison> {
     out
 }
 
-/// Runs `report` (or, with `--suite`, the cross-map ranking).
-pub fn run(args: &ReportArgs) -> Result<()> {
-    if let Some(dir) = &args.suite {
-        return suite::run_suite(args, dir);
-    }
+/// Refuses a seed count out of range or a budget some algorithm cannot run
+/// with, before anything is written (the report and the suite ranking).
+fn check_runs_and_budget(args: &ReportArgs) -> Result<()> {
     anyhow::ensure!(
         (1..=super::reproduce::MAX_RUNS).contains(&args.runs),
         "--runs must be 1..={}, got {}",
         super::reproduce::MAX_RUNS,
         args.runs
     );
-    // Every algorithm must accept the budget, before anything is written.
     for a in Algorithm::ALL {
         OptimizerConfig::new(a)
             .agents(args.agents)
             .iterations(args.iters)
             .validate_for_dim(quadplan::planning::objective::DECISION_DIM)?;
+    }
+    Ok(())
+}
+
+/// Runs `report` (or, with `--suite`, the cross-map ranking).
+pub fn run(args: &ReportArgs) -> Result<()> {
+    check_runs_and_budget(args)?;
+    if let Some(dir) = &args.suite {
+        return suite::run_suite(args, dir);
     }
     let target = args.out.clone();
     let staging = output::staging_for(&target, args.force)?;

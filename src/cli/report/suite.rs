@@ -90,20 +90,8 @@ fn load_suite(dir: &Path, vehicle: &VehicleParams) -> Result<Vec<(String, Planni
         .collect()
 }
 
-/// Runs `report --suite DIR`.
+/// Runs `report --suite DIR` (the seed count and budget already checked by `report::run`).
 pub fn run_suite(args: &ReportArgs, dir: &Path) -> Result<()> {
-    anyhow::ensure!(
-        (1..=super::super::reproduce::MAX_RUNS).contains(&args.runs),
-        "--runs must be 1..={}, got {}",
-        super::super::reproduce::MAX_RUNS,
-        args.runs
-    );
-    for a in Algorithm::ALL {
-        OptimizerConfig::new(a)
-            .agents(args.agents)
-            .iterations(args.iters)
-            .validate_for_dim(quadplan::planning::objective::DECISION_DIM)?;
-    }
     let vehicle = VehicleParams::default();
     let maps = load_suite(dir, &vehicle)?;
     let staging = staging_for(&args.out, args.force)?;
