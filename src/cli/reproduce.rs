@@ -158,10 +158,16 @@ fn stop_on_ctrl_c() {
 
 /// Runs the jobs of `shard` not in `done` in parallel with a progress bar;
 /// each record is also handed to `sink` as it completes (a records file
-/// grows line by line). Returns the new records in job order.
-pub fn run_spec(spec: &Spec, shard: Shard, done: &[usize], sink: Option<RecordSink<'_>>) -> Result<Vec<Record>> {
+/// grows line by line). `maps` are the spec's maps ([`spec_problems`]).
+/// Returns the new records in job order.
+pub fn run_spec(
+    spec: &Spec,
+    maps: &[(String, PlanningProblem)],
+    shard: Shard,
+    done: &[usize],
+    sink: Option<RecordSink<'_>>,
+) -> Result<Vec<Record>> {
     let vehicle = VehicleParams::default();
-    let maps = spec_problems(spec, &vehicle)?;
     let jobs: Vec<_> = spec
         .jobs()?
         .into_iter()
@@ -247,7 +253,8 @@ fn run_shard(spec: &Spec, shard: Shard, path: &Path, resume: bool) -> Result<()>
         f.flush()?;
         Ok(())
     };
-    let new = run_spec(spec, shard, &done, Some(&sink))?;
+    let maps = spec_problems(spec, &VehicleParams::default())?;
+    let new = run_spec(spec, &maps, shard, &done, Some(&sink))?;
     eprintln!("{name}: {} records kept, {} new", done.len(), new.len());
     Ok(())
 }
@@ -267,7 +274,8 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
             .context("--shard streams its records file: add --json FILE")?;
         return run_shard(&spec, shard, Path::new(target), args.resume);
     }
-    let records = run_spec(&spec, shard, &[], None)?;
+    let maps = spec_problems(&spec, &VehicleParams::default())?;
+    let records = run_spec(&spec, &maps, shard, &[], None)?;
     let rows = rows(&records);
     if let Some(path) = &args.csv {
         write_text(&path.display().to_string(), &rows_csv(&rows)?)?;
@@ -277,10 +285,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     }
     match &args.json {
         Some(target) => write_json(target, &serde_json::json!({ "rows": rows }))?,
-        None if args.out.is_none() => {
-            let vehicle = VehicleParams::default();
-            print_rows(&rows, &spec_problems(&spec, &vehicle)?)
-        }
+        None if args.out.is_none() => print_rows(&rows, &maps),
         None => {}
     }
     Ok(())
