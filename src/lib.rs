@@ -32,6 +32,7 @@ pub mod ranking;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod scene;
+pub mod serde_inf;
 pub mod sim;
 pub mod stats;
 pub mod ticks;

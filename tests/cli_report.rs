@@ -109,7 +109,10 @@ fn report_writes_tables_plots_and_consistent_statistics() {
             .filter(|r| r["map"] == map && r["algo"] == algo)
             .collect();
         rows.sort_by_key(|r| r["seed"].as_u64());
-        rows.iter().map(|r| r[metric].as_f64().unwrap()).collect()
+        // Flight figures sit in each record's "flight" object.
+        rows.iter()
+            .map(|r| r[metric].as_f64().or_else(|| r["flight"][metric].as_f64()).unwrap())
+            .collect()
     };
     let comparisons = data["comparisons"].as_array().unwrap();
     assert_eq!(
@@ -143,22 +146,74 @@ fn report_writes_tables_plots_and_consistent_statistics() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
-#[test]
-fn same_seeds_give_the_same_report() {
-    let (a, b) = (tmp("b"), tmp("c"));
-    report(&a);
-    report(&b);
-    for f in ["results.json", "results.csv", "index.md"] {
-        assert_eq!(
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-            "{f} differs between two runs"
-        );
-    }
-    let _ = std::fs::remove_dir_all(&a);
-    let _ = std::fs::remove_dir_all(&b);
+fn quadplan(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(args)
+        .output()
+        .expect("run quadplan")
 }
 
+/// Every file of a folder, by name, with its bytes.
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| (e.file_name().into_string().unwrap(), std::fs::read(e.path()).unwrap()))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_report_in_two_shards_merged_is_the_same_report() {
+    let (a, b, d) = (tmp("b"), tmp("c"), tmp("shards"));
+    report(&a);
+    std::fs::create_dir_all(&d).unwrap();
+    let shard_files: Vec<String> = (0..2)
+        .map(|k| d.join(format!("{k}.jsonl")).display().to_string())
+        .collect();
+    for (k, file) in shard_files.iter().enumerate() {
+        let shard = format!("{k}/2");
+        let o = quadplan(&[
+            "report",
+            "--runs",
+            "3",
+            "--agents",
+            "10",
+            "--iters",
+            "20",
+            "--robust-flights",
+            "2",
+            "--shard",
+            &shard,
+            "--json",
+            file,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let o = quadplan(&["merge", &shard_files[0], &shard_files[1], "--out", b.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The report holds no clock readings: every file, the PNGs included, is identical.
+    let (fa, fb) = (files(&a), files(&b));
+    assert_eq!(
+        fa.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        fb.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    assert!(fa.iter().any(|f| f.0 == "records.jsonl"));
+    for ((name, x), (_, y)) in fa.iter().zip(&fb) {
+        assert!(
+            x == y,
+            "{name} differs between the unsharded report and the merged shards"
+        );
+    }
+    // Merging into the existing folder needs --force, like the report itself.
+    let again = quadplan(&["merge", &shard_files[0], &shard_files[1], "--out", b.to_str().unwrap()]);
+    assert!(!again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    for p in [&a, &b, &d] {
+        let _ = std::fs::remove_dir_all(p);
+    }
+}
 #[test]
 fn an_existing_report_is_replaced_only_with_force() {
     let out = tmp("e");

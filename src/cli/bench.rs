@@ -2,17 +2,16 @@
 
 use std::time::Instant;
 
-use anyhow::Result;
-
-use anyhow::Context;
+use super::sweep::{Options, run_jobs, spec_maps};
+use anyhow::{Context, Result};
 use glam::DVec3;
 use quadplan::control::SensorNoise;
+use quadplan::experiment::{Problems, Record, Shard, Spec, group};
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
 use quadplan::planning::map::BestKnown;
-use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem, plan};
+use quadplan::planning::{Map, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
-use rayon::prelude::*;
 
 /// Arguments of `bench`.
 #[derive(Debug, Clone, clap::Args)]
@@ -173,23 +172,15 @@ struct BestKnownTable {
     best_known: BestKnown,
 }
 
-/// Median planned length over `seeds` seeds, and how many were collision-free.
-fn quality_runs(problem: &PlanningProblem, algo: Algorithm, seeds: u64) -> Result<(f64, f64, usize)> {
-    let runs = (1..=seeds)
-        .into_par_iter()
-        .map(|seed| -> Result<(f64, bool)> {
-            let config = OptimizerConfig::new(algo).seed(seed).parallel(false);
-            let out = plan(problem, config, None)?;
-            Ok((out.summary.length_m, out.summary.collision_free))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let lengths: Vec<f64> = runs.iter().map(|r| r.0).collect();
+/// Median and worst planned length of `records`, and how many were collision-free.
+fn quality_of<'a>(records: impl Iterator<Item = &'a Record>) -> (f64, f64, usize) {
+    let (mut lengths, mut free) = (Vec::new(), 0);
+    for r in records {
+        lengths.push(r.path_length_m);
+        free += usize::from(r.plan_collision_free);
+    }
     let worst = lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Ok((
-        quadplan::stats::median(&lengths),
-        worst,
-        runs.iter().filter(|r| r.1).count(),
-    ))
+    (quadplan::stats::median(&lengths), worst, free)
 }
 
 /// Parses `DX,DY,DZ` (m).
@@ -211,6 +202,24 @@ fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -> Re
     let algos = if algos.is_empty() { &Algorithm::ALL[..] } else { algos };
     let offset = translate.map(parse_offset).transpose()?;
     let vehicle = VehicleParams::default();
+    // The benchmark is an experiment: plans only, the three paper maps (and
+    // their moved copies), every seed in parallel, one progress bar.
+    let mut spec = Spec::new(
+        (1..=3).map(|n| format!("maps/map{n}.toml")).collect(),
+        algos,
+        seeds,
+        30,
+        500,
+    );
+    spec.fly = false;
+    spec.translations_m = offset.iter().map(|d| d.to_array()).collect();
+    spec.validate().context("bench quality")?;
+    let problems = Problems::new(&spec, spec_maps(&spec, &vehicle)?)?;
+    let options = Options {
+        timed: false,
+        unit: "plans",
+    };
+    let records = run_jobs(&spec, &problems, Shard::ALL, &[], options, &|_| Ok(()))?;
     println!(
         "quality: median and worst planned length over seeds 1..={seeds} (30 agents x 500 iterations, 15 030 \
          evaluations each) against the best-known path stored in each map; same objective and 0.2 m margin"
@@ -230,22 +239,21 @@ fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -> Re
             "map", "algo", "median m", "vs known", "worst m", "vs known", "free", "known m"
         );
     }
-    for n in 1..=3 {
-        let map = Map::builtin(n, vehicle.uav_radius_m())?;
-        let known = map
-            .best_known_m(vehicle.uav_radius_m(), ObjectiveWeights::default().safety_margin_m)
-            .with_context(|| format!("map {n} has no best-known plan for this airframe and margin"))?;
+    for (label, problem) in problems.iter() {
+        let known = problem
+            .best_known_m()
+            .with_context(|| format!("{label} has no best-known plan for this airframe and margin"))?;
         let gap = |len: f64| (len / known - 1.0) * 100.0;
-        let problem = super::common::problem_for(map.clone(), &vehicle)?;
-        let moved = offset
-            .map(|d| super::common::problem_for(map.translated(d), &vehicle))
-            .transpose()?;
         for &algo in algos {
-            let (median, worst, free) = quality_runs(&problem, algo, seeds)?;
-            if let Some(moved) = &moved {
-                let (m2, _, free2) = quality_runs(moved, algo, seeds)?;
+            let (median, worst, free) = quality_of(group(&records, label, algo.name()).into_iter());
+            if offset.is_some() {
+                let (m2, _, free2) = quality_of(
+                    records
+                        .iter()
+                        .filter(|r| r.translation_m.is_some() && r.map == label && r.algo == algo.name()),
+                );
                 println!(
-                    "map{n:<3} {:<8} {median:>11.3} {:>8.2}% {m2:>13.3} {:>8.2}% {:>4}/{seeds}",
+                    "{label:<6} {:<8} {median:>11.3} {:>8.2}% {m2:>13.3} {:>8.2}% {:>4}/{seeds}",
                     algo.name(),
                     gap(median),
                     gap(m2),
@@ -253,7 +261,7 @@ fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -> Re
                 );
             } else {
                 println!(
-                    "map{n:<3} {:<8} {median:>10.3} {:>8.2}% {worst:>10.3} {:>8.2}% {free:>4}/{seeds} {known:>8.3}",
+                    "{label:<6} {:<8} {median:>10.3} {:>8.2}% {worst:>10.3} {:>8.2}% {free:>4}/{seeds} {known:>8.3}",
                     algo.name(),
                     gap(median),
                     gap(worst)

@@ -1,6 +1,6 @@
 //! Helpers every command shares: loading the vehicle, a map and waypoints,
 //! writing JSON, parsing an algorithm name, the planning problem of a map,
-//! and planning then flying one seed.
+//! and flying one seed.
 
 use std::path::{Path, PathBuf};
 
@@ -9,7 +9,7 @@ use glam::DVec3;
 
 use quadplan::model::VehicleParams;
 use quadplan::optim::Algorithm;
-use quadplan::planning::{Map, ObjectiveWeights, PlanOutcome, PlanningProblem};
+use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem};
 use quadplan::sim::{FlightConfig, FlightReport, ReferenceParams, fly_mission};
 
 /// Loads the vehicle (with the payload applied) from a file or the embedded default.
@@ -109,24 +109,4 @@ pub fn fly_seeded(
             ..FlightConfig::default()
         },
     )?)
-}
-
-/// Plans `algo` with `seed` on one thread (runs are parallel across seeds) and
-/// flies the plan with the same seed; returns the plan, its wall time (ms) and the flight.
-pub fn plan_and_fly(
-    problem: &PlanningProblem,
-    vehicle: &VehicleParams,
-    algo: Algorithm,
-    seed: u64,
-    agents: usize,
-    iters: usize,
-) -> Result<(PlanOutcome, f64, FlightReport)> {
-    let config = quadplan::optim::OptimizerConfig::new(algo)
-        .agents(agents)
-        .iterations(iters)
-        .seed(seed)
-        .parallel(false);
-    let (out, plan_ms) = super::plan::timed_plan(problem, config)?;
-    let flight = fly_seeded(problem, vehicle, &out.summary.waypoints_m, seed)?;
-    Ok((out, plan_ms, flight))
 }

@@ -14,6 +14,7 @@ pub mod reproduce;
 pub mod robust;
 #[cfg(feature = "render")]
 pub mod screenshot;
+pub mod sweep;
 pub mod wind;
 
 use clap::{Parser, Subcommand};
@@ -40,7 +41,7 @@ pub enum Command {
     /// Map tools: `maps generate` writes seeded benchmark maps with measured difficulty.
     #[command(subcommand)]
     Maps(maps::MapsCommand),
-    /// Join the records files of a sharded `reproduce` into the files one unsharded run writes.
+    /// Join the records files of a sharded `reproduce` or `report` into the files one unsharded run writes.
     Merge(reproduce::MergeArgs),
     /// Fly one plan under many noise and wind seeds: clearance spread, P(collision), the margin needed.
     Robust(robust::RobustArgs),

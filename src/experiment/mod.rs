@@ -1,26 +1,42 @@
-//! Experiments: a spec (maps x algorithms x seeds x budget, stored as TOML)
-//! expands deterministically into numbered jobs; each job plans and flies one
-//! seed and gives one [`Record`]. Jobs can be split into shards (job j runs in
-//! shard j mod N), each shard's records written as a self-describing JSON
-//! Lines file that carries the spec and its hash, and shards merged back:
-//! same spec, every job exactly once. The aggregation into rows is written
-//! once here, for `reproduce` and `merge` alike.
+//! Experiments: a spec (maps x algorithms x seeds x budget, plus what to do
+//! with each plan: fly it in still air or in wind, keep its convergence,
+//! plan the maps again moved as a whole, fly it many times under wind; stored
+//! as TOML) expands deterministically into numbered jobs; each job gives one
+//! [`Record`]. Jobs can be split into shards (job j runs in shard j mod N),
+//! each shard's records written as a self-describing JSON Lines file that
+//! carries the spec and its hash, and shards merged back: same spec, every
+//! job exactly once. The aggregation of records into rows, comparisons,
+//! translation and robustness figures is written once, in [`aggregate`], for
+//! `reproduce`, `report`, `bench quality` and `merge` alike.
+//!
+//! The core reads no files and no clock: the CLI hands the loaded maps in
+//! ([`Problems`]) and, where it wants planning times, a clock.
 
-use std::fmt::Write as _;
+mod aggregate;
+mod record;
+mod run;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::model::VehicleParams;
+use crate::model::WindConfig;
 use crate::optim::{Algorithm, OptimizerConfig};
-use crate::planning::{PlanningProblem, plan};
-use crate::sim::{FlightConfig, fly_mission};
-use crate::stats::{mean_std, median};
+
+pub use aggregate::{
+    Comparison, RobustRow, Row, TranslationRow, best, comparisons, group, robustness_rows, rows, translation_rows,
+};
+pub use record::{FlightFigures, Record, RecordsHeader, merge, parse_records, records_csv, records_jsonl};
+pub use run::{Problems, run, run_job};
 
 /// The most seeds per map and algorithm.
 pub const MAX_SEEDS: u64 = 100_000;
+/// The most robustness flights per plan (their seeds are 1000 s + 1 ..= 1000 s + flights).
+pub const MAX_ROBUST_FLIGHTS: usize = 1000;
+/// The most translations of the maps in one spec.
+pub const MAX_TRANSLATIONS: usize = 16;
 
-/// What to run: every map x algorithm x seed 1..=seeds at one budget.
+/// What to run: every map x algorithm x seed 1..=seeds at one budget, and
+/// what to do with each plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Spec {
@@ -34,15 +50,77 @@ pub struct Spec {
     pub agents: usize,
     /// Iterations (budget agents x (iterations + 1)).
     pub iterations: usize,
+    /// Fly each plan once, with the sensor-noise seed of its job (default
+    /// true); false plans only.
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub fly: bool,
+    /// The wind of that flight: a preset (calm, light, moderate, severe; default calm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<String>,
+    /// Keep each run's convergence (best J after each iteration) in its record.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub convergence: bool,
+    /// Plan every map again, moved as a whole by each offset (m): plans only,
+    /// the translation test of the paper's optimisers.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub translations_m: Vec<[f64; 3]>,
+    /// What `merge` writes from the records: reproduce's rows, or the report.
+    #[serde(default, skip_serializing_if = "Output::is_rows")]
+    pub output: Output,
+    /// Fly every plan (of the maps as they are) again, many times under wind.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robustness: Option<RobustSpec>,
+}
+
+/// The robustness flights of every plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustSpec {
+    /// Wind preset.
+    pub wind: String,
+    /// Flights per plan, each with its own noise and turbulence seed
+    /// (1000 s + 1, 1000 s + 2, ... for the plan of seed s).
+    pub flights: usize,
+}
+
+/// The files an experiment's records become.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Output {
+    /// records.jsonl, records.csv, rows.json and rows.csv (`reproduce --out`).
+    #[default]
+    Rows,
+    /// The report folder (`report`).
+    Report,
+}
+
+impl Output {
+    fn is_rows(&self) -> bool {
+        *self == Output::Rows
+    }
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 /// One numbered job.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Job {
-    /// Its number, 0-based, in expansion order (map, then algorithm, then seed).
+    /// Its number, 0-based, in expansion order (map, then translation, then algorithm, then seed).
     pub index: usize,
     /// Index into [`Spec::maps`].
     pub map: usize,
+    /// Index into [`Spec::translations_m`]; `None` for the map as it is.
+    pub translation: Option<usize>,
     /// Which algorithm.
     pub algo: Algorithm,
     /// Optimiser and sensor-noise seed.
@@ -50,6 +128,24 @@ pub struct Job {
 }
 
 impl Spec {
+    /// A spec of maps x algorithms x seeds that plans and flies each once in
+    /// still air, and nothing more.
+    pub fn new(maps: Vec<String>, algorithms: &[Algorithm], seeds: u64, agents: usize, iterations: usize) -> Self {
+        Self {
+            maps,
+            algorithms: algorithms.iter().map(|a| a.name().to_string()).collect(),
+            seeds,
+            agents,
+            iterations,
+            fly: true,
+            wind: None,
+            convergence: false,
+            translations_m: Vec::new(),
+            output: Output::Rows,
+            robustness: None,
+        }
+    }
+
     /// Parses and checks a spec file.
     pub fn from_toml(text: &str) -> Result<Self> {
         let spec: Spec = toml::from_str(text).map_err(|e| Error::invalid("spec", e.to_string()))?;
@@ -57,7 +153,9 @@ impl Spec {
         Ok(spec)
     }
 
-    /// The spec as TOML (the canonical text its hash is taken of).
+    /// The spec as TOML (the canonical text its hash is taken of; options
+    /// left at their defaults are not written, so adding an option keeps the
+    /// hash of the specs that do not use it).
     pub fn to_toml(&self) -> Result<String> {
         toml::to_string(self).map_err(|e| Error::invalid("spec", e.to_string()))
     }
@@ -77,7 +175,16 @@ impl Spec {
         self.algorithms.iter().map(|a| a.parse()).collect()
     }
 
-    /// Rejects empty lists, unknown algorithms and budgets no algorithm accepts.
+    /// The wind of the one flight per plan.
+    pub fn flight_wind(&self) -> Result<WindConfig> {
+        match &self.wind {
+            Some(w) => WindConfig::preset(w).map_err(|e| Error::invalid("spec.wind", e.to_string())),
+            None => Ok(WindConfig::calm()),
+        }
+    }
+
+    /// Rejects empty lists, unknown algorithms and presets, budgets no
+    /// algorithm accepts, and counts out of range.
     pub fn validate(&self) -> Result<()> {
         if self.maps.is_empty() {
             return Err(Error::invalid("spec.maps", "name at least one map file"));
@@ -98,22 +205,55 @@ impl Spec {
                 .iterations(self.iterations)
                 .validate_for_dim(crate::planning::objective::DECISION_DIM)?;
         }
+        self.flight_wind()?;
+        if self.wind.is_some() && !self.fly {
+            return Err(Error::invalid("spec.wind", "is the wind of the flight: set fly = true"));
+        }
+        if self.translations_m.len() > MAX_TRANSLATIONS {
+            return Err(Error::invalid(
+                "spec.translations_m",
+                format!("at most {MAX_TRANSLATIONS} offsets, got {}", self.translations_m.len()),
+            ));
+        }
+        for (i, t) in self.translations_m.iter().enumerate() {
+            if !t.iter().all(|v| v.is_finite() && v.abs() <= 1e6) {
+                return Err(Error::invalid(
+                    format!("spec.translations_m[{i}]"),
+                    format!("need three finite numbers within 1e6 m, got {t:?}"),
+                ));
+            }
+        }
+        if let Some(r) = &self.robustness {
+            WindConfig::preset(&r.wind).map_err(|e| Error::invalid("spec.robustness.wind", e.to_string()))?;
+            if !(1..=MAX_ROBUST_FLIGHTS).contains(&r.flights) {
+                return Err(Error::invalid(
+                    "spec.robustness.flights",
+                    format!("need 1..={MAX_ROBUST_FLIGHTS}, got {}", r.flights),
+                ));
+            }
+        }
         Ok(())
     }
 
     /// Every job, numbered in expansion order.
     pub fn jobs(&self) -> Result<Vec<Job>> {
         let algos = self.algorithms()?;
+        let translations: Vec<Option<usize>> = std::iter::once(None)
+            .chain((0..self.translations_m.len()).map(Some))
+            .collect();
         let mut out = Vec::new();
         for map in 0..self.maps.len() {
-            for &algo in &algos {
-                for seed in 1..=self.seeds {
-                    out.push(Job {
-                        index: out.len(),
-                        map,
-                        algo,
-                        seed,
-                    });
+            for &translation in &translations {
+                for &algo in &algos {
+                    for seed in 1..=self.seeds {
+                        out.push(Job {
+                            index: out.len(),
+                            map,
+                            translation,
+                            algo,
+                            seed,
+                        });
+                    }
                 }
             }
         }
@@ -156,282 +296,18 @@ impl std::str::FromStr for Shard {
     }
 }
 
-/// One planned and flown job.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Record {
-    /// Job number.
-    pub job: usize,
-    /// Map label (the file's stem).
-    pub map: String,
-    /// Algorithm.
-    pub algo: String,
-    /// Seed.
-    pub seed: u64,
-    /// Evaluations used.
-    pub evaluations: usize,
-    /// Planned length (m).
-    pub path_length_m: f64,
-    /// Objective value.
-    pub cost: f64,
-    /// Exact clearance of the plan (m).
-    pub min_clearance_m: f64,
-    /// Plan clear of obstacles.
-    pub plan_collision_free: bool,
-    /// Flight clear of obstacles and the ground, not diverged.
-    pub flight_collision_free: bool,
-    /// Mean tracking error, Eq. 52 (m).
-    pub mean_error_m: f64,
-    /// RMS tracking error (m).
-    pub rmse_m: f64,
-    /// Flown path incl. climb (m).
-    pub total_path_m: f64,
-    /// Mission time (s).
-    pub mission_time_s: f64,
-    /// Eq. 53 (%).
-    pub energy_efficiency_pct: f64,
-    /// Planning wall time on one thread (ms): the only field that varies between runs.
-    pub plan_ms: f64,
-}
-
-/// Plans and flies `job` on `problem` (labelled `label`); `clock_ms` reads
-/// the wall clock (ms) around the planning, injected so the core reads none.
-pub fn run_job(
-    spec: &Spec,
-    label: &str,
-    problem: &PlanningProblem,
-    vehicle: &VehicleParams,
-    job: &Job,
-    clock_ms: &dyn Fn() -> f64,
-) -> Result<Record> {
-    let config = OptimizerConfig::new(job.algo)
-        .agents(spec.agents)
-        .iterations(spec.iterations)
-        .seed(job.seed)
-        .parallel(false);
-    let t0 = clock_ms();
-    let out = plan(problem, config, None)?;
-    let plan_ms = clock_ms() - t0;
-    let s = &out.summary;
-    let flight = fly_mission(
-        vehicle,
-        problem.map(),
-        &s.waypoints_m,
-        &FlightConfig {
-            seed: job.seed,
-            ..FlightConfig::default()
-        },
-    )?;
-    Ok(Record {
-        job: job.index,
-        map: label.to_string(),
-        algo: job.algo.name().to_string(),
-        seed: job.seed,
-        evaluations: out.state.evaluations,
-        path_length_m: s.length_m,
-        cost: s.terms.cost,
-        min_clearance_m: s.min_clearance_m,
-        plan_collision_free: s.collision_free,
-        flight_collision_free: !flight.collided && flight.diverged.is_none(),
-        mean_error_m: flight.mean_error_m,
-        rmse_m: flight.rmse_m,
-        total_path_m: flight.total_path_m,
-        mission_time_s: flight.mission_time_s,
-        energy_efficiency_pct: flight.energy_efficiency_pct,
-        plan_ms,
-    })
-}
-
-/// The first line of a records file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RecordsHeader {
-    /// The experiment.
-    pub spec: Spec,
-    /// Its hash.
-    pub spec_hash: String,
-    /// Which shard these records are.
-    pub shard: Shard,
-}
-
-/// A records file: the header line, then one record per line (JSON Lines).
-pub fn records_jsonl(spec: &Spec, shard: Shard, records: &[Record]) -> Result<String> {
-    let header = RecordsHeader {
-        spec: spec.clone(),
-        spec_hash: spec.hash()?,
-        shard,
-    };
-    let mut out = serde_json::to_string(&header).map_err(|e| Error::invalid("records", e.to_string()))?;
-    out.push('\n');
-    for r in records {
-        out += &serde_json::to_string(r).map_err(|e| Error::invalid("records", e.to_string()))?;
-        out.push('\n');
-    }
-    Ok(out)
-}
-
-/// Parses a records file; `name` labels errors (a truncated line names its number).
-pub fn parse_records(name: &str, text: &str) -> Result<(RecordsHeader, Vec<Record>)> {
-    let mut lines = text.lines().enumerate();
-    let (_, first) = lines
-        .next()
-        .ok_or_else(|| Error::invalid(name.to_string(), "empty records file"))?;
-    let header: RecordsHeader = serde_json::from_str(first)
-        .map_err(|e| Error::invalid(format!("{name}:1"), format!("not a records header: {e}")))?;
-    let records = lines
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, l)| {
-            serde_json::from_str::<Record>(l)
-                .map_err(|e| Error::invalid(format!("{name}:{}", i + 1), format!("not a complete record: {e}")))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    Ok((header, records))
-}
-
-/// Merges shards: one spec (by hash), every job exactly once. Returns the
-/// spec and the records in job order.
-pub fn merge(files: Vec<(String, RecordsHeader, Vec<Record>)>) -> Result<(Spec, Vec<Record>)> {
-    let (first_name, first, _) = files
-        .first()
-        .ok_or_else(|| Error::invalid("records", "no records files given"))?;
-    let spec = first.spec.clone();
-    let hash = spec.hash()?;
-    let jobs = spec.jobs()?.len();
-    let mut slots: Vec<Option<Record>> = vec![None; jobs];
-    for (name, header, records) in &files {
-        if header.spec_hash != hash || header.spec.hash()? != hash {
-            return Err(Error::invalid(
-                name.clone(),
-                format!(
-                    "from another experiment (spec {}), not the one of {first_name} (spec {hash})",
-                    header.spec_hash
-                ),
-            ));
-        }
-        for r in records {
-            let slot = slots.get_mut(r.job).ok_or_else(|| {
-                Error::invalid(name.clone(), format!("job {} is outside the spec's {jobs} jobs", r.job))
-            })?;
-            if slot.is_some() {
-                return Err(Error::invalid(
-                    name.clone(),
-                    format!("job {} appears twice (a shard given twice?)", r.job),
-                ));
-            }
-            *slot = Some(r.clone());
-        }
-    }
-    let missing: Vec<usize> = (0..jobs).filter(|&j| slots[j].is_none()).collect();
-    if !missing.is_empty() {
-        let mut list = String::new();
-        for j in missing.iter().take(10) {
-            let _ = write!(list, "{j} ");
-        }
-        return Err(Error::invalid(
-            "records",
-            format!(
-                "{} of {jobs} jobs missing (a shard not given?): {}{}",
-                missing.len(),
-                list.trim_end(),
-                if missing.len() > 10 { " ..." } else { "" }
-            ),
-        ));
-    }
-    Ok((spec, slots.into_iter().flatten().collect()))
-}
-
-/// Statistics of one map x algorithm.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Row {
-    /// Map label.
-    pub map: String,
-    /// Algorithm.
-    pub algo: String,
-    /// Seeds run.
-    pub runs: usize,
-    /// Evaluations per run.
-    pub evaluations: usize,
-    /// Fraction of runs whose plan and flight are collision-free.
-    pub success_rate: f64,
-    /// Planned length mean (m).
-    pub path_length_mean_m: f64,
-    /// Sample standard deviation (m).
-    pub path_length_std_m: f64,
-    /// Shortest (m).
-    pub path_length_best_m: f64,
-    /// Longest (m).
-    pub path_length_worst_m: f64,
-    /// Median (m).
-    pub path_length_median_m: f64,
-    /// Objective mean.
-    pub cost_mean: f64,
-    /// Objective standard deviation.
-    pub cost_std: f64,
-    /// Mean of the flights' mean errors (m).
-    pub mean_error_mean_m: f64,
-    /// Mean of the flights' RMSE (m).
-    pub rmse_mean_m: f64,
-    /// Mean mission time (s).
-    pub mission_time_mean_s: f64,
-    /// Mean efficiency (%).
-    pub energy_efficiency_mean_pct: f64,
-    /// Median planning time (ms; wall clock).
-    pub plan_ms_median: f64,
-}
-
-/// One row per map x algorithm, in the order they first appear in `records`.
-pub fn rows(records: &[Record]) -> Vec<Row> {
-    let mut keys: Vec<(String, String)> = Vec::new();
-    for r in records {
-        let key = (r.map.clone(), r.algo.clone());
-        if !keys.contains(&key) {
-            keys.push(key);
-        }
-    }
-    keys.iter()
-        .map(|(map, algo)| {
-            let g: Vec<&Record> = records.iter().filter(|r| &r.map == map && &r.algo == algo).collect();
-            let col = |f: fn(&Record) -> f64| g.iter().map(|r| f(r)).collect::<Vec<f64>>();
-            let lengths = col(|r| r.path_length_m);
-            let (lm, ls) = mean_std(&lengths);
-            let (cm, cs) = mean_std(&col(|r| r.cost));
-            let ok = g
-                .iter()
-                .filter(|r| r.plan_collision_free && r.flight_collision_free)
-                .count();
-            Row {
-                map: map.clone(),
-                algo: algo.clone(),
-                runs: g.len(),
-                evaluations: g[0].evaluations,
-                success_rate: ok as f64 / g.len() as f64,
-                path_length_mean_m: lm,
-                path_length_std_m: ls,
-                path_length_best_m: lengths.iter().copied().fold(f64::INFINITY, f64::min),
-                path_length_worst_m: lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                path_length_median_m: median(&lengths),
-                cost_mean: cm,
-                cost_std: cs,
-                mean_error_mean_m: mean_std(&col(|r| r.mean_error_m)).0,
-                rmse_mean_m: mean_std(&col(|r| r.rmse_m)).0,
-                mission_time_mean_s: mean_std(&col(|r| r.mission_time_s)).0,
-                energy_efficiency_mean_pct: mean_std(&col(|r| r.energy_efficiency_pct)).0,
-                plan_ms_median: median(&col(|r| r.plan_ms)),
-            }
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn spec() -> Spec {
-        Spec {
-            maps: vec!["maps/map1.toml".into(), "maps/map2.toml".into()],
-            algorithms: vec!["pso".into(), "cma-es".into()],
-            seeds: 3,
-            agents: 10,
-            iterations: 20,
-        }
+        Spec::new(
+            vec!["maps/map1.toml".into(), "maps/map2.toml".into()],
+            &[Algorithm::Pso, Algorithm::Cmaes],
+            3,
+            10,
+            20,
+        )
     }
 
     #[test]
@@ -449,15 +325,59 @@ mod tests {
     }
 
     #[test]
-    fn the_hash_follows_the_spec() {
+    fn translations_come_after_the_map_as_it_is() {
+        let mut s = spec();
+        s.translations_m = vec![[200.0, 200.0, 200.0]];
+        let jobs = s.jobs().unwrap();
+        assert_eq!(jobs.len(), 2 * 2 * 2 * 3);
+        assert_eq!(jobs[5].translation, None);
+        assert_eq!((jobs[6].map, jobs[6].translation, jobs[6].seed), (0, Some(0), 1));
+        assert_eq!((jobs[12].map, jobs[12].translation), (1, None));
+    }
+
+    #[test]
+    fn the_hash_follows_the_spec_and_ignores_defaults() {
         let a = spec();
         let mut b = spec();
         assert_eq!(a.hash().unwrap(), b.hash().unwrap());
         b.seeds = 4;
         assert_ne!(a.hash().unwrap(), b.hash().unwrap());
         assert_eq!(Spec::from_toml(&a.to_toml().unwrap()).unwrap(), a);
+        // The canonical text of a plain spec holds only the five plain fields.
+        assert_eq!(a.to_toml().unwrap().lines().count(), 5, "{}", a.to_toml().unwrap());
+        let mut full = spec();
+        full.fly = true;
+        full.wind = Some("light".into());
+        full.convergence = true;
+        full.translations_m = vec![[1.0, 2.0, 3.0]];
+        full.output = Output::Report;
+        full.robustness = Some(RobustSpec {
+            wind: "moderate".into(),
+            flights: 5,
+        });
+        assert_eq!(Spec::from_toml(&full.to_toml().unwrap()).unwrap(), full);
+        assert_ne!(full.hash().unwrap(), a.hash().unwrap());
         assert!(
             Spec::from_toml("maps = []\nalgorithms = [\"pso\"]\nseeds = 1\nagents = 10\niterations = 20\n").is_err()
         );
+    }
+
+    #[test]
+    fn bad_options_name_their_field() {
+        let plain = "maps = [\"m\"]\nalgorithms = [\"pso\"]\nseeds = 1\nagents = 10\niterations = 20\n";
+        for (extra, field) in [
+            ("wind = \"gale\"\n", "spec.wind"),
+            ("fly = false\nwind = \"light\"\n", "spec.wind"),
+            ("translations_m = [[1e300, 0, 0]]\n", "spec.translations_m[0]"),
+            (
+                "[robustness]\nwind = \"moderate\"\nflights = 0\n",
+                "spec.robustness.flights",
+            ),
+            ("[robustness]\nwind = \"breeze\"\nflights = 3\n", "spec.robustness.wind"),
+            ("colour = 3\n", "unknown field"),
+        ] {
+            let e = Spec::from_toml(&format!("{plain}{extra}")).unwrap_err().to_string();
+            assert!(e.contains(field), "{extra:?}: {e}");
+        }
     }
 }

@@ -160,11 +160,7 @@ impl PlanningProblem {
             }
             None => cruise_speed_m_s / hover_w,
         };
-        let (lo, hi) = (map.bounds.min_m.to_array(), map.bounds.max_m.to_array());
-        let space = SearchSpace::new(
-            (0..FREE_WAYPOINTS).flat_map(|_| lo).collect(),
-            (0..FREE_WAYPOINTS).flat_map(|_| hi).collect(),
-        )?;
+        let space = search_space(&map)?;
         Ok(Self {
             mass_loaded_kg: params.mass_properties(true).mass_kg,
             map,
@@ -175,6 +171,18 @@ impl PlanningProblem {
             energy_weight_m_per_j,
             weights,
             space,
+        })
+    }
+
+    /// The same problem on the map moved as a whole by `offset_m` (the
+    /// translation test of the optimisers).
+    pub fn translated(&self, offset_m: DVec3) -> Result<Self> {
+        let map = self.map.translated(offset_m);
+        map.validate(self.uav_radius_m)?;
+        Ok(Self {
+            space: search_space(&map)?,
+            map,
+            ..self.clone()
         })
     }
 
@@ -326,6 +334,15 @@ impl PlanningProblem {
             reference_m,
         }
     }
+}
+
+/// The box of the six free waypoints: the map's bounds, six times over.
+fn search_space(map: &Map) -> Result<SearchSpace> {
+    let (lo, hi) = (map.bounds.min_m.to_array(), map.bounds.max_m.to_array());
+    SearchSpace::new(
+        (0..FREE_WAYPOINTS).flat_map(|_| lo).collect(),
+        (0..FREE_WAYPOINTS).flat_map(|_| hi).collect(),
+    )
 }
 
 impl Objective for PlanningProblem {

@@ -31,7 +31,9 @@ pub struct FlightOutcome {
     pub noise_seed: u64,
     /// Turbulence seed.
     pub wind_seed: u64,
-    /// Smallest distance between the vehicle and an obstacle surface, UAV radius included (m).
+    /// Smallest distance between the vehicle and an obstacle surface, UAV
+    /// radius included (m); +inf (JSON null) on a map without obstacles.
+    #[serde(with = "crate::serde_inf")]
     pub min_clearance_m: f64,
     /// The flight touched an obstacle or the ground, or diverged.
     pub collided: bool,

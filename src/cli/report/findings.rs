@@ -1,82 +1,16 @@
 //! The report's findings: what the paper claims, what we measure at equal
 //! budgets, and why (each algorithm on every map moved as a whole).
 
-use anyhow::Result;
-use glam::DVec3;
-use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
-
-use quadplan::optim::{Algorithm, OptimizerConfig};
-use quadplan::planning::{PlanningProblem, plan};
+use quadplan::optim::Algorithm;
+use quadplan::planning::PlanningProblem;
 use quadplan::stats::median;
 
 use super::doc::Doc;
 use super::{ReportData, group};
-use crate::cli::common::problem_for;
 
 /// The moves of the translation test: far from the origin in every axis, and
 /// towards negative x and y with the ground kept.
 pub const OFFSETS_M: [[f64; 3]; 2] = [[200.0, 200.0, 200.0], [-50.0, -50.0, 0.0]];
-
-/// One algorithm's median planned length on a map and on the same map moved.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct TranslationRow {
-    /// Map label.
-    pub map: String,
-    /// Algorithm.
-    pub algo: String,
-    /// The move (m).
-    pub offset_m: [f64; 3],
-    /// Median planned length on the map as it is (m).
-    pub median_m: f64,
-    /// Median planned length on the moved map (m).
-    pub median_moved_m: f64,
-}
-
-/// Plans every algorithm at seeds 1..=runs on every map moved by each of [`OFFSETS_M`].
-pub fn translation_rows(
-    data: &ReportData,
-    maps: &[(String, PlanningProblem)],
-    vehicle: &quadplan::model::VehicleParams,
-) -> Result<Vec<TranslationRow>> {
-    // Each moved map is built once; the jobs borrow it.
-    let mut moved_maps = Vec::new();
-    for offset in OFFSETS_M {
-        for (label, problem) in maps {
-            let moved = problem_for(problem.map().translated(DVec3::from_array(offset)), vehicle)?;
-            moved_maps.push((label, offset, moved));
-        }
-    }
-    let jobs: Vec<_> = moved_maps
-        .iter()
-        .flat_map(|(label, offset, moved)| Algorithm::ALL.map(|algo| (*label, algo, offset, moved)))
-        .collect();
-    jobs.par_iter()
-        .map(|&(label, algo, offset, moved)| -> Result<TranslationRow> {
-            let lengths = (1..=data.runs)
-                .map(|seed| -> Result<f64> {
-                    let config = OptimizerConfig::new(algo)
-                        .agents(data.agents)
-                        .iterations(data.iterations)
-                        .seed(seed)
-                        .parallel(false);
-                    Ok(plan(moved, config, None)?.summary.length_m)
-                })
-                .collect::<Result<Vec<_>>>()?;
-            let original: Vec<f64> = group(&data.results, label, algo.name())
-                .iter()
-                .map(|r| r.path_length_m)
-                .collect();
-            Ok(TranslationRow {
-                map: label.clone(),
-                algo: algo.name().to_string(),
-                offset_m: *offset,
-                median_m: median(&original),
-                median_moved_m: median(&lengths),
-            })
-        })
-        .collect()
-}
 
 /// Writes the findings section and the translation table.
 pub fn write_findings(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningProblem)]) {

@@ -7,11 +7,11 @@ use quadplan::model::VehicleParams;
 use quadplan::optim::Algorithm;
 use quadplan::planning::PlanningProblem;
 
-use super::{ReportArgs, ReportData, best, group, plots, plots_flight, renders, robustness};
+use super::{ReportData, best, group, plots, plots_flight, renders, robustness};
 use crate::cli::common::fly_seeded;
 
 pub fn make_images(
-    args: &ReportArgs,
+    out: &std::path::Path,
     data: &ReportData,
     maps: &[(String, PlanningProblem)],
     vehicle: &VehicleParams,
@@ -19,13 +19,13 @@ pub fn make_images(
     let mut images = Vec::new();
     for (label, _) in maps {
         let file = format!("convergence_{label}.png");
-        plots::convergence(&args.out.join(&file), data, label)?;
+        plots::convergence(&out.join(&file), data, label)?;
         images.push((file, format!("Convergence on {label}: median best cost per evaluation across seeds, band = inter-quartile range (log axis)")));
     }
     let labels: Vec<String> = maps.iter().map(|(l, _)| l.clone()).collect();
     let known: Vec<Option<f64>> = maps.iter().map(|(_, p)| p.best_known_m()).collect();
     plots::boxes(
-        &args.out.join("box_path_length.png"),
+        &out.join("box_path_length.png"),
         data,
         &labels,
         "planned length (m)",
@@ -37,11 +37,11 @@ pub fn make_images(
         "Planned path length per algorithm and map, across seeds; dashed: the map's best-known path".into(),
     ));
     plots::boxes(
-        &args.out.join("box_tracking_error.png"),
+        &out.join("box_tracking_error.png"),
         data,
         &labels,
         "mean tracking error (m)",
-        |r| r.mean_error_m,
+        |r| r.flown().mean_error_m,
         &[],
     )?;
     images.push((
@@ -51,7 +51,7 @@ pub fn make_images(
     if !data.robustness.is_empty() {
         for (label, _) in maps {
             let file = format!("robust_clearance_cdf_{label}.png");
-            robustness::cdf_plot(&args.out.join(&file), &data.robustness, label)?;
+            robustness::cdf_plot(&out.join(&file), &data.robustness, label)?;
             images.push((
                 file,
                 format!(
@@ -66,8 +66,8 @@ pub fn make_images(
     let (label, problem) = &maps[0];
     let hybrid = Algorithm::HhoGwo.name();
     if let Some(b) = best(&group(&data.results, label, hybrid)) {
-        let flight = fly_seeded(problem, vehicle, &b.waypoints_m, b.seed)?;
-        plots_flight::tracking(&args.out.join("tracking_error.png"), &flight)?;
+        let flight = fly_seeded(problem, vehicle, &b.waypoints(), b.seed)?;
+        plots_flight::tracking(&out.join("tracking_error.png"), &flight)?;
         images.push((
             "tracking_error.png".into(),
             format!(
@@ -75,12 +75,12 @@ pub fn make_images(
                 b.seed
             ),
         ));
-        plots_flight::mass_energy(&args.out.join("mass_energy.png"), &flight)?;
+        plots_flight::mass_energy(&out.join("mass_energy.png"), &flight)?;
         images.push((
             "mass_energy.png".into(),
             format!("Mass and cumulative energy over time, the same flight on {label}"),
         ));
     }
-    images.extend(renders::render_all(args, data, maps, vehicle)?);
+    images.extend(renders::render_all(out, data, maps, vehicle)?);
     Ok(images)
 }

@@ -15,21 +15,23 @@ mod robustness;
 mod suite;
 mod tables;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use anyhow::Result;
-use glam::DVec3;
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
+use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
+use quadplan::experiment::{
+    Comparison, Output, Problems, Record, RobustRow, RobustSpec, Shard, Spec, TranslationRow, comparisons, records_csv,
+    records_jsonl, robustness_rows, translation_rows,
+};
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
 use quadplan::planning::PlanningProblem;
-use quadplan::stats::{median, wilcoxon_signed_rank};
 
-use super::common::plan_and_fly;
+use super::sweep::{Options, run_jobs, run_to_file, spec_maps};
 use doc::Doc;
+
+pub use quadplan::experiment::{best, group};
 
 /// Arguments of `report`.
 #[derive(Debug, Clone, clap::Args)]
@@ -60,64 +62,20 @@ pub struct ReportArgs {
     /// Rank the algorithms across every map file in this folder instead (for
     /// example maps/suite): mean ranks, Friedman's test, Nemenyi's critical
     /// difference and its diagram; plans only, no flights.
-    #[arg(long, conflicts_with_all = ["maps", "robust_flights"])]
+    #[arg(long, conflicts_with_all = ["maps", "robust_flights", "shard"])]
     pub suite: Option<PathBuf>,
-}
-
-/// One planned and flown run, as written to results.json and results.csv.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct RunResult {
-    /// Map label.
-    pub map: String,
-    /// Algorithm.
-    pub algo: String,
-    /// Seed (optimiser and sensor noise).
-    pub seed: u64,
-    /// Objective evaluations used.
-    pub evaluations: usize,
-    /// Planned length, waypoint 1 to 9 (m).
-    pub path_length_m: f64,
-    /// Objective value J.
-    pub cost: f64,
-    /// Exact clearance of the plan (m).
-    pub min_clearance_m: f64,
-    /// Plan and flight both clear of every obstacle.
-    pub success: bool,
-    /// Mean tracking error, Eq. 52 (m).
-    pub mean_error_m: f64,
-    /// RMS tracking error (m).
-    pub rmse_m: f64,
-    /// Largest tracking error (m).
-    pub max_error_m: f64,
-    /// Flown path incl. climb (m).
-    pub total_path_m: f64,
-    /// Mission time (s).
-    pub mission_time_s: f64,
-    /// Energy (J).
-    pub energy_j: f64,
-    /// Eq. 53 (%).
-    pub energy_efficiency_pct: f64,
-    /// The nine waypoints (m).
-    pub waypoints_m: Vec<DVec3>,
-    /// Best cost after each iteration: (evaluations, best J).
-    pub convergence: Vec<(usize, f64)>,
-}
-
-/// A Wilcoxon comparison of one algorithm against the hybrid on one map.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct Comparison {
-    /// Map label.
-    pub map: String,
-    /// The algorithm compared with the hybrid.
-    pub algo: String,
-    /// `path_length_m` or `cost`.
-    pub metric: String,
-    /// Median of (algo - hybrid) over seeds.
-    pub median_difference: f64,
-    /// The test.
-    pub test: quadplan::stats::Wilcoxon,
-    /// Plain words.
-    pub verdict: String,
+    /// Run only shard K of N of the report's jobs (job j runs in shard j mod
+    /// N) into the records file --json FILE; `quadplan merge` joins the
+    /// shards' files into the report.
+    #[arg(long, requires = "json")]
+    pub shard: Option<String>,
+    /// With --shard: the shard's records file (JSON Lines with the spec and its hash).
+    #[arg(long, requires = "shard")]
+    pub json: Option<PathBuf>,
+    /// With --shard: keep the complete records already in the --json file
+    /// (same spec and shard) and run only the jobs it lacks.
+    #[arg(long, requires = "shard")]
+    pub resume: bool,
 }
 
 /// What results.json holds.
@@ -129,119 +87,15 @@ pub struct ReportData {
     pub agents: usize,
     /// Iterations (budget agents x (iterations + 1)).
     pub iterations: usize,
-    /// Every run.
-    pub results: Vec<RunResult>,
+    /// Every run on the maps as they are.
+    pub results: Vec<Record>,
     /// Every test against the hybrid.
     pub comparisons: Vec<Comparison>,
     /// Every algorithm's median on each map and on the map moved as a whole.
-    pub translation: Vec<findings::TranslationRow>,
+    pub translation: Vec<TranslationRow>,
     /// Every map and algorithm under wind (empty with --robust-flights 0).
     #[serde(default)]
-    pub robustness: Vec<robustness::RobustRow>,
-}
-
-fn run_one(
-    label: &str,
-    problem: &PlanningProblem,
-    vehicle: &VehicleParams,
-    algo: Algorithm,
-    seed: u64,
-    args: &ReportArgs,
-) -> Result<RunResult> {
-    // The wall time is dropped: the report holds no clock readings.
-    let (out, _, flight) = plan_and_fly(problem, vehicle, algo, seed, args.agents, args.iters)?;
-    let s = &out.summary;
-    Ok(RunResult {
-        map: label.to_string(),
-        algo: algo.name().to_string(),
-        seed,
-        evaluations: out.state.evaluations,
-        path_length_m: s.length_m,
-        cost: s.terms.cost,
-        min_clearance_m: s.min_clearance_m,
-        success: s.collision_free && !flight.collided && flight.diverged.is_none(),
-        mean_error_m: flight.mean_error_m,
-        rmse_m: flight.rmse_m,
-        max_error_m: flight.max_error_m,
-        total_path_m: flight.total_path_m,
-        mission_time_s: flight.mission_time_s,
-        energy_j: flight.energy_j,
-        energy_efficiency_pct: flight.energy_efficiency_pct,
-        waypoints_m: s.waypoints_m.to_vec(),
-        convergence: out
-            .state
-            .history
-            .iter()
-            .map(|h| (h.evaluations, h.best_fitness))
-            .collect(),
-    })
-}
-
-/// The results of `algo` on `map`, in seed order.
-pub fn group<'a>(results: &'a [RunResult], map: &str, algo: &str) -> Vec<&'a RunResult> {
-    let mut g: Vec<&RunResult> = results.iter().filter(|r| r.map == map && r.algo == algo).collect();
-    g.sort_by_key(|r| r.seed);
-    g
-}
-
-/// The best run: the shortest successful one (or the shortest, if none succeeded).
-pub fn best<'a>(g: &[&'a RunResult]) -> Option<&'a RunResult> {
-    let pick = |ok: bool| {
-        g.iter()
-            .filter(|r| !ok || r.success)
-            .min_by(|a, b| a.path_length_m.total_cmp(&b.path_length_m))
-            .copied()
-    };
-    pick(true).or_else(|| pick(false))
-}
-
-/// Wilcoxon signed-rank tests of each algorithm against the hybrid, paired by seed.
-pub fn comparisons(results: &[RunResult], maps: &[String]) -> Vec<Comparison> {
-    let hybrid = Algorithm::HhoGwo.name();
-    let mut out = Vec::new();
-    for map in maps {
-        let h = group(results, map, hybrid);
-        for algo in Algorithm::ALL.iter().filter(|a| a.name() != hybrid) {
-            let g = group(results, map, algo.name());
-            if g.len() != h.len() || g.is_empty() {
-                continue;
-            }
-            for metric in ["path_length_m", "cost"] {
-                let value = |r: &RunResult| if metric == "cost" { r.cost } else { r.path_length_m };
-                let a: Vec<f64> = g.iter().map(|r| value(r)).collect();
-                let b: Vec<f64> = h.iter().map(|r| value(r)).collect();
-                let Some(test) = wilcoxon_signed_rank(&a, &b) else {
-                    continue;
-                };
-                let diffs: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
-                let md = median(&diffs);
-                let what = if metric == "cost" { "cost" } else { "planned length" };
-                let verdict = if test.p_value < 0.05 {
-                    format!(
-                        "{} is {} than the hybrid on {what} (p = {:.4}, median difference {md:+.3})",
-                        algo.name(),
-                        if md < 0.0 { "better (lower)" } else { "worse (higher)" },
-                        test.p_value
-                    )
-                } else {
-                    format!(
-                        "no significant difference between {} and the hybrid on {what} (p = {:.4})",
-                        algo.name(),
-                        test.p_value
-                    )
-                };
-                out.push(Comparison {
-                    map: map.clone(),
-                    algo: algo.name().to_string(),
-                    metric: metric.to_string(),
-                    median_difference: md,
-                    test,
-                    verdict,
-                });
-            }
-        }
-    }
-    out
+    pub robustness: Vec<RobustRow>,
 }
 
 /// Refuses a seed count out of range or a budget some algorithm cannot run
@@ -262,79 +116,104 @@ fn check_runs_and_budget(args: &ReportArgs) -> Result<()> {
     Ok(())
 }
 
-/// Runs `report` (or, with `--suite`, the cross-map ranking).
+/// The experiment a report runs: every algorithm on every map, planned and
+/// flown with its convergence kept, planned again on the maps moved as a
+/// whole, and flown again under wind.
+pub fn report_spec(args: &ReportArgs) -> Result<Spec> {
+    let maps = if args.maps.is_empty() {
+        (1..=3).map(|n| format!("maps/map{n}.toml")).collect()
+    } else {
+        args.maps.iter().map(|p| p.display().to_string()).collect()
+    };
+    let mut spec = Spec::new(maps, &Algorithm::ALL, args.runs, args.agents, args.iters);
+    spec.convergence = true;
+    spec.translations_m = findings::OFFSETS_M.to_vec();
+    spec.output = Output::Report;
+    if args.robust_flights > 0 {
+        spec.robustness = Some(RobustSpec {
+            wind: robustness::PRESET.to_string(),
+            flights: args.robust_flights,
+        });
+    }
+    spec.validate().context("report")?;
+    Ok(spec)
+}
+
+/// Runs `report` (or, with `--suite`, the cross-map ranking; with
+/// `--shard`, one shard's records).
 pub fn run(args: &ReportArgs) -> Result<()> {
     check_runs_and_budget(args)?;
     if let Some(dir) = &args.suite {
         return suite::run_suite(args, dir);
     }
-    let target = args.out.clone();
-    let staging = output::staging_for(&target, args.force)?;
-    let staged = ReportArgs {
-        out: staging.path().to_path_buf(),
-        ..args.clone()
-    };
-    let args = &staged;
+    let spec = report_spec(args)?;
     let vehicle = VehicleParams::default();
-    let maps = super::reproduce::problems(&args.maps, &vehicle)?;
-    let jobs: Vec<(usize, Algorithm, u64)> = (0..maps.len())
-        .flat_map(|m| {
-            Algorithm::ALL
-                .into_iter()
-                .flat_map(move |a| (1..=args.runs).map(move |s| (m, a, s)))
-        })
-        .collect();
-    let bar = ProgressBar::new(jobs.len() as u64 + 1);
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}, eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_message("runs");
-    let results: Vec<RunResult> = jobs
-        .par_iter()
-        .map(|&(m, algo, seed)| {
-            let r = run_one(&maps[m].0, &maps[m].1, &vehicle, algo, seed, args);
-            bar.inc(1);
-            r
-        })
-        .collect::<Result<_>>()?;
-    bar.set_message("plots and renders");
-    let labels: Vec<String> = maps.iter().map(|(l, _)| l.clone()).collect();
-    let comparisons = comparisons(&results, &labels);
-    let mut data = ReportData {
-        runs: args.runs,
-        agents: args.agents,
-        iterations: args.iters,
-        results,
-        comparisons,
-        translation: Vec::new(),
-        robustness: Vec::new(),
+    let maps = spec_maps(&spec, &vehicle)?;
+    let problems = Problems::new(&spec, maps.clone())?;
+    // The report holds no clock readings: same seeds, same files.
+    let options = Options {
+        timed: false,
+        unit: "runs",
     };
-    bar.set_message("translation test");
-    data.translation = findings::translation_rows(&data, &maps, &vehicle)?;
-    if args.robust_flights > 0 {
-        bar.set_message("robustness flights");
-        data.robustness =
-            robustness::robustness_rows(&data, &maps, &vehicle.with_payload_kg(1.0)?, args.robust_flights)?;
+    if let Some(shard) = &args.shard {
+        let shard: Shard = shard.parse().context("--shard")?;
+        let path = args.json.as_deref().context("--shard needs --json FILE")?;
+        run_to_file(&spec, &problems, shard, path, args.resume, options)?;
+        return Ok(());
     }
-    output::write_atomic(&args.out.join("results.json"), &serde_json::to_string_pretty(&data)?)?;
-    output::write_atomic(&args.out.join("results.csv"), &output::csv(&data.results))?;
+    // Refuse an existing folder (without --force) before the runs.
+    let staging = output::staging_for(&args.out, args.force)?;
+    let records = run_jobs(&spec, &problems, Shard::ALL, &[], options, &|_| Ok(()))?;
+    let images = write_into(staging.path(), &spec, &records, &maps, &vehicle)?;
+    output::move_into_place(staging, &args.out)?;
+    eprintln!(
+        "wrote {} (index.md, index.html, results.json, results.csv, records.jsonl, {images} PNGs)",
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Writes the report of `records` (every job of `spec`) into `out`,
+/// replacing an existing folder only with `force`: what `merge` does with a
+/// report's shards.
+pub fn write_report(spec: &Spec, records: &[Record], out: &Path, force: bool) -> Result<()> {
+    let vehicle = VehicleParams::default();
+    let maps = spec_maps(spec, &vehicle)?;
+    let staging = output::staging_for(out, force)?;
+    write_into(staging.path(), spec, records, &maps, &vehicle)?;
+    output::move_into_place(staging, out)
+}
+
+/// The report's files in `out`; returns the number of images.
+fn write_into(
+    out: &Path,
+    spec: &Spec,
+    records: &[Record],
+    maps: &[(String, PlanningProblem)],
+    vehicle: &VehicleParams,
+) -> Result<usize> {
+    let labels: Vec<String> = maps.iter().map(|(l, _)| l.clone()).collect();
+    let results: Vec<Record> = records.iter().filter(|r| r.translation_m.is_none()).cloned().collect();
+    let data = ReportData {
+        runs: spec.seeds,
+        agents: spec.agents,
+        iterations: spec.iterations,
+        comparisons: comparisons(&results, &labels),
+        translation: translation_rows(records, &spec.translations_m),
+        robustness: robustness_rows(records),
+        results,
+    };
+    output::write_atomic(&out.join("records.jsonl"), &records_jsonl(spec, Shard::ALL, records)?)?;
+    output::write_atomic(&out.join("results.json"), &serde_json::to_string_pretty(&data)?)?;
+    output::write_atomic(&out.join("results.csv"), &records_csv(&data.results)?)?;
     let mut doc = Doc::default();
-    tables::write_tables(&mut doc, &data, &maps);
-    let images = images::make_images(args, &data, &maps, &vehicle)?;
+    tables::write_tables(&mut doc, &data, maps);
+    let images = images::make_images(out, &data, maps, vehicle)?;
     doc.heading(2, "Figures");
     for (file, caption) in &images {
         doc.image(file, caption);
     }
-    output::write_atomic(&args.out.join("index.md"), doc.markdown())?;
-    output::write_atomic(&args.out.join("index.html"), &doc.html_page("quadplan report"))?;
-    bar.inc(1);
-    bar.finish_and_clear();
-    output::move_into_place(staging, &target)?;
-    eprintln!(
-        "wrote {} (index.md, index.html, results.json, results.csv, {} PNGs)",
-        target.display(),
-        images.len()
-    );
-    Ok(())
+    output::write_atomic(&out.join("index.md"), doc.markdown())?;
+    output::write_atomic(&out.join("index.html"), &doc.html_page("quadplan report"))?;
+    Ok(images.len())
 }

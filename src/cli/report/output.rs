@@ -1,11 +1,9 @@
-//! Writing the report: each file atomically, results.csv, and the finished
-//! folder renamed into place.
+//! Writing the report: each file atomically, and the finished folder
+//! renamed into place.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-
-use super::RunResult;
 
 /// Renames the finished report folder to `target`, replacing an old one
 /// (moved aside first, removed after).
@@ -34,33 +32,6 @@ pub fn move_into_place(staging: tempfile::TempDir, target: &Path) -> Result<()> 
 
 pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
     quadplan::fsio::write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
-}
-
-pub fn csv(results: &[RunResult]) -> String {
-    let mut s = String::from(
-        "map,algo,seed,evaluations,path_length_m,cost,min_clearance_m,success,mean_error_m,rmse_m,max_error_m,total_path_m,mission_time_s,energy_j,energy_efficiency_pct\n",
-    );
-    for r in results {
-        s += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.map,
-            r.algo,
-            r.seed,
-            r.evaluations,
-            r.path_length_m,
-            r.cost,
-            r.min_clearance_m,
-            r.success,
-            r.mean_error_m,
-            r.rmse_m,
-            r.max_error_m,
-            r.total_path_m,
-            r.mission_time_s,
-            r.energy_j,
-            r.energy_efficiency_pct
-        );
-    }
-    s
 }
 
 /// A temporary folder beside `target` to build a report in, after checking

@@ -13,7 +13,7 @@ use quadplan::scene::palette::algorithm_rgb;
 use quadplan::stats::{BoxStats, quantile};
 use quadplan::ticks::{log_ticks, plain_number};
 
-use super::{ReportData, RunResult, group};
+use super::{Record, ReportData, group};
 
 pub(super) const W: u32 = 1200;
 pub(super) const H: u32 = 700;
@@ -210,7 +210,7 @@ pub fn boxes(
     data: &ReportData,
     maps: &[String],
     what: &str,
-    value: fn(&RunResult) -> f64,
+    value: fn(&Record) -> f64,
     reference: &[Option<f64>],
 ) -> Result<()> {
     const HALF_W: f64 = 0.22;

@@ -13,13 +13,13 @@ use quadplan::render::renderer::SceneRenderer;
 use quadplan::scene::compose::{add_swarm, scene_frame};
 use quadplan::scene::{OrbitCamera, map_extent, palette};
 
-use super::{ReportArgs, ReportData, best, group};
+use super::{ReportData, best, group};
 
 const SIZE: (u32, u32) = (1280, 720);
 
 /// Renders every picture; returns (file, caption) pairs.
 pub fn render_all(
-    args: &ReportArgs,
+    out_dir: &std::path::Path,
     data: &ReportData,
     maps: &[(String, PlanningProblem)],
     vehicle: &VehicleParams,
@@ -36,7 +36,7 @@ pub fn render_all(
         let mut b = scene_frame(problem.map(), vehicle.uav_radius_m(), 1.0);
         for a in Algorithm::ALL {
             if let Some(r) = best(&group(&data.results, label, a.name())) {
-                let wps: [DVec3; 9] = std::array::from_fn(|i| r.waypoints_m[i]);
+                let wps: [DVec3; 9] = std::array::from_fn(|i| DVec3::from_array(r.waypoints_m[i]));
                 let x = PlanningProblem::decision_vector(&wps);
                 let s = problem.summarize(&x);
                 b.polyline(&s.reference_m, 3.5, palette::algorithm(a));
@@ -46,7 +46,7 @@ pub fn render_all(
         let file = format!("render_{label}_paths.png");
         let (mut img, _) = target.render(&ctx, &mut renderer, &b.finish(), &OrbitCamera::framing(lo, hi))?;
         super::plots::legend_onto(&mut img, &legend)?;
-        save_png(&img, &args.out.join(&file))?;
+        save_png(&img, &out_dir.join(&file))?;
         out.push((
             file,
             format!("{label}: best path of each algorithm (legend: algorithm and colour)"),
@@ -55,8 +55,8 @@ pub fn render_all(
     // The hybrid's swarm on the first map at a quarter of its budget, seed 1.
     let (label, problem) = &maps[0];
     let config = OptimizerConfig::new(Algorithm::HhoGwo)
-        .agents(args.agents)
-        .iterations(args.iters)
+        .agents(data.agents)
+        .iterations(data.iterations)
         .seed(1);
     let mut run = planner::start(problem, config, None)?;
     let budget = run.state().budget;
@@ -66,7 +66,7 @@ pub fn render_all(
     let (lo, hi) = map_extent(problem.map());
     let (img, _) = target.render(&ctx, &mut renderer, &b.finish(), &OrbitCamera::framing(lo, hi))?;
     let file = format!("render_{label}_swarm.png");
-    save_png(&img, &args.out.join(&file))?;
+    save_png(&img, &out_dir.join(&file))?;
     out.push((
         file,
         format!(

@@ -8,87 +8,15 @@ use std::path::Path;
 
 use anyhow::Result;
 use plotters::prelude::*;
-use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
-use quadplan::model::{VehicleParams, WindConfig};
+use quadplan::experiment::RobustRow;
 use quadplan::optim::Algorithm;
-use quadplan::planning::PlanningProblem;
-use quadplan::sim::{FlightConfig, FlightOutcome, Robustness, fly_many};
 
 use super::doc::Doc;
 use super::plots::{FONT, H, W, color, err, legend, save};
-use super::{ReportData, group};
 
 /// The wind of the section.
 pub const PRESET: &str = "moderate";
-
-/// One map and algorithm under wind.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct RobustRow {
-    /// Map label.
-    pub map: String,
-    /// Algorithm.
-    pub algo: String,
-    /// Plans flown (one per seed).
-    pub plans: usize,
-    /// The pooled figures of every flight of those plans.
-    pub robustness: Robustness,
-    /// Every flight's minimum clearance (m), sorted (the CDF).
-    pub min_clearances_m: Vec<f64>,
-}
-
-/// Flies every plan of `data` `flights_per_plan` times under [`PRESET`]; the
-/// flights of the plan of seed s use the seeds 1000 s + 1, 1000 s + 2, ...
-pub fn robustness_rows(
-    data: &ReportData,
-    maps: &[(String, PlanningProblem)],
-    vehicle: &VehicleParams,
-    flights_per_plan: usize,
-) -> Result<Vec<RobustRow>> {
-    let base = FlightConfig {
-        wind: WindConfig::preset(PRESET)?,
-        ..FlightConfig::default()
-    };
-    let cells: Vec<(&str, &PlanningProblem, Algorithm)> = maps
-        .iter()
-        .flat_map(|(label, p)| Algorithm::ALL.into_iter().map(move |a| (label.as_str(), p, a)))
-        .collect();
-    cells
-        .par_iter()
-        .map(|&(label, problem, algo)| {
-            let runs = group(&data.results, label, algo.name());
-            let flown: Vec<(f64, Vec<FlightOutcome>)> = runs
-                .iter()
-                .map(|r| {
-                    let outcomes = fly_many(
-                        vehicle,
-                        problem.map(),
-                        &r.waypoints_m,
-                        &base,
-                        flights_per_plan,
-                        1000 * r.seed + 1,
-                        &|| {},
-                    )?;
-                    Ok((r.min_clearance_m, outcomes))
-                })
-                .collect::<Result<_>>()?;
-            let groups: Vec<(f64, &[FlightOutcome])> = flown.iter().map(|(c, o)| (*c, o.as_slice())).collect();
-            let mut min_clearances_m: Vec<f64> = flown
-                .iter()
-                .flat_map(|(_, o)| o.iter().map(|o| o.min_clearance_m))
-                .collect();
-            min_clearances_m.sort_by(f64::total_cmp);
-            Ok(RobustRow {
-                map: label.to_string(),
-                algo: algo.name().to_string(),
-                plans: runs.len(),
-                robustness: Robustness::pooled(&groups),
-                min_clearances_m,
-            })
-        })
-        .collect()
-}
 
 /// The row of `map` and `algo`, if flown.
 pub fn row<'a>(rows: &'a [RobustRow], map: &str, algo: &str) -> Option<&'a RobustRow> {

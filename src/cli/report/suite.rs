@@ -8,14 +8,12 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
-use rayon::prelude::*;
 use serde::Serialize;
 
+use quadplan::experiment::{Problems, Shard, Spec};
 use quadplan::model::VehicleParams;
-use quadplan::optim::{Algorithm, OptimizerConfig};
-use quadplan::planning::{PlanningProblem, plan};
+use quadplan::optim::Algorithm;
 use quadplan::ranking::{Friedman, friedman, nemenyi_cd, ranks};
 use quadplan::stats::median;
 
@@ -23,6 +21,7 @@ use super::ReportArgs;
 use super::doc::Doc;
 use super::output::{move_into_place, staging_for, write_atomic};
 use super::plots::{FONT, color, err, save};
+use crate::cli::sweep::{Options, run_jobs, spec_maps};
 
 /// Stands in for the length of a map whose median plan collides (ranks last, ties shared).
 const FAILED_M: f64 = 1e12;
@@ -65,7 +64,8 @@ pub struct SuiteData {
     pub critical_difference: f64,
 }
 
-fn load_suite(dir: &Path, vehicle: &VehicleParams) -> Result<Vec<(String, PlanningProblem)>> {
+/// The map files of the folder, sorted (at least two).
+fn suite_files(dir: &Path) -> Result<Vec<String>> {
     let mut files: Vec<_> = std::fs::read_dir(dir)
         .with_context(|| format!("--suite {}: cannot read the folder", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -78,54 +78,36 @@ fn load_suite(dir: &Path, vehicle: &VehicleParams) -> Result<Vec<(String, Planni
         dir.display(),
         files.len()
     );
-    files
-        .iter()
-        .map(|p| {
-            let map = super::super::common::load_map(p, vehicle.uav_radius_m())?;
-            let label = p
-                .file_stem()
-                .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-            Ok((label, super::super::common::problem_for(map, vehicle)?))
-        })
-        .collect()
+    Ok(files.iter().map(|p| p.display().to_string()).collect())
 }
 
-/// Runs `report --suite DIR` (the seed count and budget already checked by `report::run`).
+/// Runs `report --suite DIR` (the seed count and budget already checked by
+/// `report::run`): plans only, as an experiment over the folder's maps.
 pub fn run_suite(args: &ReportArgs, dir: &Path) -> Result<()> {
     let vehicle = VehicleParams::default();
-    let maps = load_suite(dir, &vehicle)?;
+    let mut spec = Spec::new(suite_files(dir)?, &Algorithm::ALL, args.runs, args.agents, args.iters);
+    spec.fly = false;
+    spec.validate().context("report --suite")?;
+    let maps = spec_maps(&spec, &vehicle)?;
+    let problems = Problems::new(&spec, maps.clone())?;
     let staging = staging_for(&args.out, args.force)?;
     let out = staging.path().to_path_buf();
-    let jobs: Vec<(usize, Algorithm, u64)> = (0..maps.len())
-        .flat_map(|m| {
-            Algorithm::ALL
-                .into_iter()
-                .flat_map(move |a| (1..=args.runs).map(move |s| (m, a, s)))
-        })
-        .collect();
-    let bar = ProgressBar::new(jobs.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} plans, {per_sec}, eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    let lengths: Vec<f64> = jobs
-        .par_iter()
-        .map(|&(m, algo, seed)| {
-            let config = OptimizerConfig::new(algo)
-                .agents(args.agents)
-                .iterations(args.iters)
-                .seed(seed)
-                .parallel(false);
-            let o = plan(&maps[m].1, config, None)?;
-            bar.inc(1);
-            Ok(if o.summary.collision_free {
-                o.summary.length_m
+    let options = Options {
+        timed: false,
+        unit: "plans",
+    };
+    let records = run_jobs(&spec, &problems, Shard::ALL, &[], options, &|_| Ok(()))?;
+    // Jobs run map, then algorithm, then seed: each cell is a run of `runs` records.
+    let lengths: Vec<f64> = records
+        .iter()
+        .map(|r| {
+            if r.plan_collision_free {
+                r.path_length_m
             } else {
                 f64::INFINITY
-            })
+            }
         })
-        .collect::<Result<_>>()?;
-    bar.finish_and_clear();
+        .collect();
     let per_cell = args.runs as usize;
     let k = Algorithm::ALL.len();
     let mut suite_maps = Vec::new();

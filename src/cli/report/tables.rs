@@ -6,7 +6,7 @@ use quadplan::planning::PlanningProblem;
 use quadplan::stats::{mean_std, median};
 
 use super::doc::Doc;
-use super::{ReportData, RunResult, best, findings, group, robustness};
+use super::{Record, ReportData, best, findings, group, robustness};
 
 fn pm(v: &[f64], digits: usize) -> String {
     let (m, s) = mean_std(v);
@@ -34,14 +34,14 @@ pub fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningP
             if g.is_empty() {
                 continue;
             }
-            let col = |f: fn(&RunResult) -> f64| g.iter().map(|r| f(r)).collect::<Vec<_>>();
+            let col = |f: fn(&Record) -> f64| g.iter().map(|r| f(r)).collect::<Vec<_>>();
             let paper = problem.map().paper_result(a.name());
             let with_paper = |ours: f64, theirs: Option<f64>, d: usize| match theirs {
                 Some(t) => format!("{ours:.d$} [{t:.d$}, {:+.d$}]", ours - t),
                 None => format!("{ours:.d$}"),
             };
             let lengths = col(|r| r.path_length_m);
-            let ok = g.iter().filter(|r| r.success).count();
+            let ok = g.iter().filter(|r| r.success()).count();
             rows.push(vec![
                 label.clone(),
                 a.name().to_string(),
@@ -53,16 +53,20 @@ pub fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningP
                     format!("{:+.2} %", (median(&lengths) / k - 1.0) * 100.0)
                 }),
                 pm(&col(|r| r.cost), 2),
-                with_paper(mean_std(&col(|r| r.mean_error_m)).0, paper.map(|p| p.rmse_m), 3),
-                pm(&col(|r| r.rmse_m), 3),
+                with_paper(mean_std(&col(|r| r.flown().mean_error_m)).0, paper.map(|p| p.rmse_m), 3),
+                pm(&col(|r| r.flown().rmse_m), 3),
                 with_paper(
-                    mean_std(&col(|r| r.mission_time_s)).0,
+                    mean_std(&col(|r| r.flown().mission_time_s)).0,
                     paper.map(|p| p.mission_time_s),
                     1,
                 ),
-                with_paper(mean_std(&col(|r| r.total_path_m)).0, paper.map(|p| p.total_path_m), 2),
                 with_paper(
-                    mean_std(&col(|r| r.energy_efficiency_pct)).0,
+                    mean_std(&col(|r| r.flown().total_path_m)).0,
+                    paper.map(|p| p.total_path_m),
+                    2,
+                ),
+                with_paper(
+                    mean_std(&col(|r| r.flown().energy_efficiency_pct)).0,
                     paper.map(|p| p.energy_efficiency_pct),
                     2,
                 ),
@@ -141,7 +145,7 @@ pub fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningP
     );
     for (label, problem) in maps {
         doc.heading(2, &format!("Best waypoints on {label} ({})", problem.map().name));
-        let bests: Vec<(Algorithm, &RunResult)> = Algorithm::ALL
+        let bests: Vec<(Algorithm, &Record)> = Algorithm::ALL
             .into_iter()
             .filter_map(|a| best(&group(&data.results, label, a.name())).map(|r| (a, r)))
             .collect();
@@ -153,7 +157,7 @@ pub fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningP
             .map(|i| {
                 let mut row = vec![(i + 1).to_string()];
                 for (_, r) in &bests {
-                    let w = r.waypoints_m[i];
+                    let w = glam::DVec3::from_array(r.waypoints_m[i]);
                     row.push(format!("({:.2}, {:.2}, {:.2})", w.x, w.y, w.z));
                 }
                 row
