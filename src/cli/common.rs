@@ -93,7 +93,8 @@ pub fn problem_for(map: Map, vehicle: &VehicleParams) -> Result<PlanningProblem>
     )?)
 }
 
-/// Flies `waypoints_m` on the problem's map with sensor-noise seed `seed`.
+/// Flies `waypoints_m` on the problem's map with sensor-noise seed `seed` (the report's telemetry flight).
+#[cfg(feature = "report")]
 pub fn fly_seeded(
     problem: &PlanningProblem,
     vehicle: &VehicleParams,
