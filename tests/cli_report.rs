@@ -8,20 +8,23 @@ use std::process::Command;
 
 use serde_json::Value;
 
+/// The small report every test here runs: 3 seeds, a 10 x 20 budget, 2 robustness flights per plan.
+const SMALL_REPORT: [&str; 9] = [
+    "report",
+    "--runs",
+    "3",
+    "--agents",
+    "10",
+    "--iters",
+    "20",
+    "--robust-flights",
+    "2",
+];
+
 fn report(out: &Path) {
     let status = Command::new(env!("CARGO_BIN_EXE_quadplan"))
-        .args([
-            "report",
-            "--runs",
-            "3",
-            "--agents",
-            "10",
-            "--iters",
-            "20",
-            "--robust-flights",
-            "2",
-            "--out",
-        ])
+        .args(SMALL_REPORT)
+        .arg("--out")
         .arg(out)
         .output()
         .expect("run quadplan");
@@ -174,21 +177,9 @@ fn a_report_in_two_shards_merged_is_the_same_report() {
         .collect();
     for (k, file) in shard_files.iter().enumerate() {
         let shard = format!("{k}/2");
-        let o = quadplan(&[
-            "report",
-            "--runs",
-            "3",
-            "--agents",
-            "10",
-            "--iters",
-            "20",
-            "--robust-flights",
-            "2",
-            "--shard",
-            &shard,
-            "--json",
-            file,
-        ]);
+        let mut args = SMALL_REPORT.to_vec();
+        args.extend(["--shard", &shard, "--json", file]);
+        let o = quadplan(&args);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
     let o = quadplan(&["merge", &shard_files[0], &shard_files[1], "--out", b.to_str().unwrap()]);
