@@ -39,7 +39,20 @@ fn composed_shaders_validate_with_naga_and_share_one_prelude() {
         .filter(|n| n.ends_with(".wgsl"))
         .collect();
     files.sort();
-    assert_eq!(files, ["line.wgsl", "prelude.wgsl", "sphere.wgsl"]);
+    assert_eq!(files, ["compose.wgsl", "line.wgsl", "prelude.wgsl", "sphere.wgsl"]);
+    // The app's compositing shader stands alone (no camera, no prelude).
+    let src = include_str!("../shaders/compose.wgsl");
+    let module = naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("compose: {}", e.emit_to_string(src)));
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("compose: {e:?}"));
+    for entry in ["vs_main", "fs_copy", "fs_copy_decode", "fs_fill"] {
+        assert!(
+            module.entry_points.iter().any(|e| e.name == entry),
+            "compose: no {entry}"
+        );
+    }
+    assert!(!src.contains("struct Camera"), "compose needs no camera");
 }
 
 fn render(draw: &DrawData, camera: &OrbitCamera, w: u32, h: u32) -> RgbaImage {

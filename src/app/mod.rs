@@ -7,6 +7,7 @@
 //! data and widgets.
 
 pub mod bench;
+mod compose;
 pub mod edit;
 mod files;
 mod flights;
@@ -304,13 +305,25 @@ impl eframe::App for QuadplanApp {
         }
         self.advance(&ctx);
         self.shortcuts(&ctx);
+        // With the 3D view's pipelines at hand, the panels' background is one
+        // cheap fill behind transparent panels (see `compose`).
+        let panel_frame = egui::Frame::side_top_panel(&ctx.global_style());
+        let panel_frame = if self.view.is_some() {
+            ui.painter()
+                .add(compose::background_fill(ctx.content_rect(), panel_frame.fill));
+            panel_frame.fill(egui::Color32::TRANSPARENT)
+        } else {
+            panel_frame
+        };
         egui::Panel::left("controls")
+            .frame(panel_frame)
             .resizable(true)
             .default_size(300.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
             });
         egui::Panel::bottom("results")
+            .frame(panel_frame)
             .resizable(true)
             .default_size(260.0)
             .show(ui, |ui| self.results_panel(ui));

@@ -62,13 +62,12 @@ impl QuadplanApp {
         ];
         self.view_input(ui, &response, rect, ppp, size);
         let draw = ViewModel::new(&self.session, self.playback.t_s, self.selection, self.view_options, ppp).draw_data();
-        let texture = self.view.as_mut().and_then(|v| v.render(&draw, &self.camera, size));
-        match texture {
-            Some(id) => {
-                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                ui.painter().image(id, rect, uv, egui::Color32::WHITE);
+        let drawn = self.view.as_mut().is_some_and(|v| v.render(&draw, &self.camera, size));
+        match drawn {
+            true => {
+                ui.painter().add(super::compose::view_copy(rect));
             }
-            None => {
+            false => {
                 let msg = self.render_error.as_deref().unwrap_or("");
                 ui.painter().text(
                     rect.center(),

@@ -1,15 +1,16 @@
 //! The 3D view inside egui: the scene renderer draws into a texture of the
-//! view's size (Rgba8Unorm, as egui's native textures must be), shown as an
-//! image; mouse input drives the orbit camera (picking and dragging live in
+//! view's size (Rgba8Unorm, sRGB-encoded by the shaders), which
+//! [`super::compose`] copies into the view's rectangle in egui's pass; mouse
+//! input drives the orbit camera (picking and dragging live in
 //! `scene::OrbitCamera`).
 
-use crate::render::offscreen::target_texture;
 use crate::render::renderer::{DEPTH_FORMAT, SceneRenderer};
+use crate::render::target::{draw_into, target_texture};
 use crate::scene::{DrawData, OrbitCamera};
 use eframe::egui;
 use eframe::egui_wgpu::{RenderState, wgpu};
 
-/// Colour format of the view texture (egui requires Rgba8Unorm; the shaders encode sRGB).
+/// Colour format of the view texture (the shaders encode sRGB; the copy decodes it for sRGB targets).
 const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 struct Targets {
@@ -19,13 +20,12 @@ struct Targets {
     depth: wgpu::TextureView,
 }
 
-/// Renderer, targets and the egui texture id of the 3D view.
+/// Renderer and targets of the 3D view.
 pub struct Viewport3d {
     rs: RenderState,
     renderer: SceneRenderer,
     samples: u32,
     targets: Option<Targets>,
-    texture_id: Option<egui::TextureId>,
     /// What the texture holds now: egui repaints on every pointer move over
     /// the panel, and on a software rasteriser a redraw of an unchanged scene
     /// costs tens of milliseconds, so an equal frame is not drawn again.
@@ -44,12 +44,12 @@ impl Viewport3d {
         } else {
             1
         };
+        super::compose::install(rs);
         Self {
             rs: rs.clone(),
             renderer: SceneRenderer::new(&rs.device, VIEW_FORMAT, samples),
             samples,
             targets: None,
-            texture_id: None,
             drawn: None,
         }
     }
@@ -76,16 +76,7 @@ impl Viewport3d {
         );
         let msaa = (self.samples > 1).then(|| make(VIEW_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT));
         let depth = make(DEPTH_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        let mut egui_renderer = rs.renderer.write();
-        match self.texture_id {
-            Some(id) => {
-                egui_renderer.update_egui_texture_from_wgpu_texture(&rs.device, &color, wgpu::FilterMode::Linear, id)
-            }
-            None => {
-                self.texture_id =
-                    Some(egui_renderer.register_native_texture(&rs.device, &color, wgpu::FilterMode::Linear))
-            }
-        }
+        super::compose::set_view_texture(&rs, &color);
         self.targets = Some(Targets {
             size,
             color,
@@ -99,19 +90,22 @@ impl Viewport3d {
         self.targets.as_ref().map(|t| t.size)
     }
 
-    /// Draws `draw` for `camera` into a `size` texture and returns its egui id.
-    /// A zero-sized view (minimised window) draws nothing.
-    pub fn render(&mut self, draw: &DrawData, camera: &OrbitCamera, size: [u32; 2]) -> Option<egui::TextureId> {
+    /// Draws `draw` for `camera` into a `size` texture; true when the texture
+    /// holds the frame, to be shown with [`super::compose::view_copy`]. A
+    /// zero-sized view (minimised window) draws nothing.
+    pub fn render(&mut self, draw: &DrawData, camera: &OrbitCamera, size: [u32; 2]) -> bool {
         if size[0] == 0 || size[1] == 0 {
-            return None;
+            return false;
         }
         let rs = self.rs.clone();
         let max = rs.device.limits().max_texture_dimension_2d;
         let size = [size[0].min(max), size[1].min(max)];
         self.ensure_targets(size);
-        let t = self.targets.as_ref()?;
+        let Some(t) = self.targets.as_ref() else {
+            return false;
+        };
         if self.drawn.as_ref().is_some_and(|(d, c)| d == draw && c == camera) {
-            return self.texture_id;
+            return true;
         }
         self.renderer
             .prepare(&rs.device, &rs.queue, draw, camera, size[0], size[1]);
@@ -120,10 +114,10 @@ impl Viewport3d {
             Some(m) => (m, Some(&t.color)),
             None => (&t.color, None),
         };
-        crate::render::offscreen::draw_into(&mut encoder, &self.renderer, view, resolve, &t.depth);
+        draw_into(&mut encoder, &self.renderer, view, resolve, &t.depth);
         rs.queue.submit([encoder.finish()]);
         self.drawn = Some((draw.clone(), *camera));
-        self.texture_id
+        true
     }
 }
 

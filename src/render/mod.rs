@@ -1,11 +1,13 @@
 //! The wgpu renderer (feature `render`): a headless context, the scene
 //! renderer that draws [`crate::scene::DrawData`] into a pass the caller owns,
-//! and off-screen targets that read images back.
+//! the render targets every view draws into, and off-screen targets that read
+//! images back.
 
 pub mod context;
 pub mod mesh;
 pub mod offscreen;
 pub mod renderer;
+pub mod target;
 
 pub use context::{GpuContext, RenderError};
 #[cfg(not(target_arch = "wasm32"))]

@@ -79,7 +79,12 @@ pub struct SceneRenderer {
     labels: wgpu::RenderPipeline,
     mesh_vertices: wgpu::Buffer,
     mesh_indices: wgpu::Buffer,
-    mesh_index_count: u32,
+    /// Index ranges of the icosphere levels in `mesh_indices`, coarse to fine.
+    mesh_lods: [std::ops::Range<u32>; SPHERE_LEVELS.len()],
+    /// Instance runs of one level each: opaque spheres grouped by level,
+    /// translucent ones in their back-to-front order.
+    opaque_runs: Vec<(usize, std::ops::Range<u32>)>,
+    translucent_runs: Vec<(usize, std::ops::Range<u32>)>,
     camera_buffer: wgpu::Buffer,
     camera_bind_group: wgpu::BindGroup,
     opaque: InstanceBuffer,
@@ -89,6 +94,38 @@ pub struct SceneRenderer {
     label_segments: InstanceBuffer,
     background: wgpu::Color,
     encode_srgb: bool,
+}
+
+/// Icosphere subdivision levels of the sphere meshes, coarse to fine
+/// (80, 320 and 1280 triangles).
+const SPHERE_LEVELS: [u32; 3] = [1, 2, 3];
+/// Largest on-screen radius (px) drawn with each level but the finest. A
+/// level's silhouette is a polygon whose edges subtend about 1.1 / 2^level
+/// rad, so it departs from the circle by r θ² / 8: half a pixel at 12 px for
+/// level 1, 50 px for level 2 and 200 px for level 3. On a software
+/// rasteriser every triangle costs its setup, so small markers and far
+/// obstacles no longer pay for 1280 triangles each.
+const LEVEL_MAX_RADIUS_PX: [f32; SPHERE_LEVELS.len() - 1] = [12.0, 50.0];
+
+/// The mesh level for a sphere `radius_px` across on screen.
+fn sphere_level(radius_px: f32) -> usize {
+    LEVEL_MAX_RADIUS_PX
+        .iter()
+        .position(|&max| radius_px <= max)
+        .unwrap_or(SPHERE_LEVELS.len() - 1)
+}
+
+/// Consecutive runs of equal `level` over `items`, as instance ranges.
+fn level_runs<T>(items: &[T], level: impl Fn(&T) -> usize) -> Vec<(usize, std::ops::Range<u32>)> {
+    let mut runs: Vec<(usize, std::ops::Range<u32>)> = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let (l, i) = (level(item), i as u32);
+        match runs.last_mut() {
+            Some((last, range)) if *last == l => range.end = i + 1,
+            _ => runs.push((l, i..i + 1)),
+        }
+    }
+    runs
 }
 
 /// The shared WGSL prelude: the camera uniform and the sRGB encode.
@@ -247,7 +284,16 @@ impl SceneRenderer {
         let lines_translucent = line_pipeline("lines (translucent)", false, wgpu::CompareFunction::LessEqual);
         // Labels are drawn last and on top, so a number behind a translucent obstacle stays readable.
         let labels = line_pipeline("labels (on top)", false, wgpu::CompareFunction::Always);
-        let (verts, indices) = icosphere(3);
+        // Every level in one vertex and one index buffer; indices are offset
+        // to their level's vertices (no base vertex: WebGL2 lacks it).
+        let (mut verts, mut indices) = (Vec::new(), Vec::new());
+        let mesh_lods = SPHERE_LEVELS.map(|level| {
+            let (v, i) = icosphere(level);
+            let (first_vertex, first_index) = (verts.len() as u32, indices.len() as u32);
+            verts.extend(v);
+            indices.extend(i.iter().map(|k| k + first_vertex));
+            first_index..indices.len() as u32
+        });
         let mesh_vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("icosphere vertices"),
             contents: bytemuck::cast_slice(&verts),
@@ -266,7 +312,9 @@ impl SceneRenderer {
             labels,
             mesh_vertices,
             mesh_indices,
-            mesh_index_count: indices.len() as u32,
+            mesh_lods,
+            opaque_runs: Vec::new(),
+            translucent_runs: Vec::new(),
             camera_buffer,
             camera_bind_group,
             opaque: InstanceBuffer::new(device, "opaque spheres"),
@@ -313,7 +361,14 @@ impl SceneRenderer {
             background: bg,
         };
         queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
-        self.opaque.upload(device, queue, &draw.opaque_spheres);
+        let height_px = height.max(1);
+        let level = |s: &SphereInstance| {
+            sphere_level(camera.projected_radius_px(glam::Vec3::from(s.center_m), s.radius_m, height_px))
+        };
+        let mut opaque = draw.opaque_spheres.clone();
+        opaque.sort_by_key(level);
+        self.opaque_runs = level_runs(&opaque, level);
+        self.opaque.upload(device, queue, &opaque);
         let (right, up) = camera.basis();
         self.segments.upload(device, queue, &draw.lines);
         let labels: Vec<LineSegment> = draw
@@ -323,8 +378,9 @@ impl SceneRenderer {
             .collect();
         self.label_segments.upload(device, queue, &labels);
         self.faint_segments.upload(device, queue, &draw.translucent_lines);
-        self.translucent
-            .upload(device, queue, &draw.translucent_back_to_front(eye));
+        let translucent = draw.translucent_back_to_front(eye);
+        self.translucent_runs = level_runs(&translucent, level);
+        self.translucent.upload(device, queue, &translucent);
         // The clear colour is stored as given: encode it for a non-sRGB target.
         let enc = |c: f32| f64::from(if self.encode_srgb { linear_to_srgb(c) } else { c });
         self.background = wgpu::Color {
@@ -344,7 +400,9 @@ impl SceneRenderer {
         if self.opaque.count > 0 {
             pass.set_pipeline(&self.sphere_opaque);
             pass.set_vertex_buffer(1, self.opaque.buffer.slice(..));
-            pass.draw_indexed(0..self.mesh_index_count, 0, 0..self.opaque.count);
+            for (level, instances) in &self.opaque_runs {
+                pass.draw_indexed(self.mesh_lods[*level].clone(), 0, instances.clone());
+            }
         }
         if self.segments.count > 0 {
             pass.set_pipeline(&self.lines);
@@ -360,12 +418,42 @@ impl SceneRenderer {
             pass.set_pipeline(&self.sphere_translucent);
             pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
             pass.set_vertex_buffer(1, self.translucent.buffer.slice(..));
-            pass.draw_indexed(0..self.mesh_index_count, 0, 0..self.translucent.count);
+            for (level, instances) in &self.translucent_runs {
+                pass.draw_indexed(self.mesh_lods[*level].clone(), 0, instances.clone());
+            }
         }
         if self.label_segments.count > 0 {
             pass.set_pipeline(&self.labels);
             pass.set_vertex_buffer(0, self.label_segments.buffer.slice(..));
             pass.draw(0..6, 0..self.label_segments.count);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_level_keeps_the_silhouette_within_half_a_pixel() {
+        assert_eq!(sphere_level(3.0), 0);
+        assert_eq!(sphere_level(12.0), 0);
+        assert_eq!(sphere_level(12.5), 1);
+        assert_eq!(sphere_level(50.0), 1);
+        assert_eq!(sphere_level(51.0), 2);
+        assert_eq!(sphere_level(f32::INFINITY), 2);
+        // The thresholds: r θ^2 / 8 at most half a pixel, θ = 1.107 / 2^level.
+        for (i, max) in LEVEL_MAX_RADIUS_PX.iter().enumerate() {
+            let theta = 1.107f32 / (1u32 << SPHERE_LEVELS[i]) as f32;
+            let sagitta = max * theta * theta / 8.0;
+            assert!(sagitta <= 0.5, "level {}: {sagitta} px", SPHERE_LEVELS[i]);
+        }
+    }
+
+    #[test]
+    fn level_runs_group_consecutive_equal_levels() {
+        let runs = level_runs(&[0, 0, 2, 2, 2, 1, 0], |&l| l);
+        assert_eq!(runs, vec![(0, 0..2), (2, 2..5), (1, 5..6), (0, 6..7)]);
+        assert!(level_runs(&[] as &[usize], |&l| l).is_empty());
     }
 }

@@ -16,6 +16,10 @@ const PATH_PX: f32 = 4.0;
 const GRID_PX: f32 = 1.0;
 const AXIS_PX: f32 = 2.5;
 const MARKER_PX: f32 = 3.0;
+/// Shortest segment of a drawn trail (m): about two pixels in a map-sized
+/// view (a 25 m map across 1000 px is 2.5 cm per pixel); a chord that long
+/// leaves a 1 m turn by 0.3 mm, far below a pixel.
+pub const TRAIL_STEP_M: f64 = 0.05;
 
 fn f3(v: DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
@@ -213,15 +217,28 @@ impl SceneBuilder {
     }
 
     /// The flown trail, coloured by tracking error (blue 0 -> red at `max_error_m`).
+    /// Telemetry comes at 100 Hz, a few millimetres apart, far below a pixel;
+    /// the trail keeps a point only once it is [`TRAIL_STEP_M`] from the last
+    /// kept one (and always the last point), so a minute of flight is a few
+    /// hundred segments instead of thousands of sub-pixel ones.
     pub fn trail(&mut self, points_m: &[DVec3], errors_m: &[f64], max_error_m: f64) {
-        for (w, e) in points_m.windows(2).zip(errors_m.windows(2)) {
-            self.line(
-                w[0],
-                w[1],
-                3.0,
-                palette::error_color(e[0], max_error_m),
-                palette::error_color(e[1], max_error_m),
-            );
+        let n = points_m.len().min(errors_m.len());
+        if n < 2 {
+            return;
+        }
+        let mut last = 0;
+        for k in 1..n {
+            let far = points_m[k].distance_squared(points_m[last]) >= TRAIL_STEP_M * TRAIL_STEP_M;
+            if far || k == n - 1 {
+                self.line(
+                    points_m[last],
+                    points_m[k],
+                    3.0,
+                    palette::error_color(errors_m[last], max_error_m),
+                    palette::error_color(errors_m[k], max_error_m),
+                );
+                last = k;
+            }
         }
     }
 
@@ -280,4 +297,34 @@ pub fn map_extent(map: &Map) -> (Vec3, Vec3) {
         hi = hi.max(o.center_m + DVec3::splat(o.radius_m));
     }
     (lo.as_vec3(), hi.as_vec3())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trail_keeps_its_ends_and_drops_sub_pixel_steps() {
+        // 1001 points 1/64 m apart (exact in binary): every fourth is 6.25 cm on.
+        let points: Vec<DVec3> = (0..=1000).map(|k| DVec3::new(k as f64 / 64.0, 0.0, 1.0)).collect();
+        let errors: Vec<f64> = (0..=1000).map(|k| k as f64 * 1e-3).collect();
+        let mut b = SceneBuilder::new(1.0);
+        b.trail(&points, &errors, 1.0);
+        let lines = b.finish().lines;
+        // 15.6 m of trail in 6.25 cm steps: 250 segments, not 1000.
+        assert_eq!(lines.len(), 250, "{}", lines.len());
+        assert_eq!(lines[0].a_m, f3(points[0]));
+        assert_eq!(lines.last().unwrap().b_m, f3(points[1000]));
+        // A continuous chain, every step at least TRAIL_STEP_M but the last.
+        for w in lines.windows(2) {
+            assert_eq!(w[0].b_m, w[1].a_m);
+            assert_eq!(w[0].color_b, w[1].color_a);
+        }
+        for l in &lines[..lines.len() - 1] {
+            let d = glam::Vec3::from(l.a_m).distance(glam::Vec3::from(l.b_m));
+            assert!(d >= TRAIL_STEP_M as f32 * 0.999 && d < 0.07, "{d}");
+        }
+        // The colour at the far end is the last point's error.
+        assert_eq!(lines.last().unwrap().color_b, palette::error_color(1.0, 1.0));
+    }
 }

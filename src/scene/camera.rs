@@ -90,6 +90,21 @@ impl OrbitCamera {
         (right, right.cross(forward))
     }
 
+    /// Radius (px) of the disc a ball of `radius_m` at `center_m` covers in a
+    /// view `height_px` tall, measured on the view axis: the focal length in
+    /// pixels times the tangent of the ball's angular radius. Off the axis a
+    /// perspective view draws it larger, by up to about 1.5 in the corners of
+    /// a 16:9 view at 40 degrees. Infinite when the eye is inside the ball.
+    pub fn projected_radius_px(&self, center_m: Vec3, radius_m: f32, height_px: u32) -> f32 {
+        let d = self.eye_m().distance(center_m);
+        if d <= radius_m {
+            return f32::INFINITY;
+        }
+        let focal_px = 0.5 * height_px.max(1) as f32 / (0.5 * self.fov_y_rad).tan();
+        let s = radius_m / d;
+        focal_px * s / (1.0 - s * s).sqrt()
+    }
+
     /// Moves `point_m` in the plane facing the camera by a drag of
     /// (`dx_px`, `dy_px`) pixels (y down) in a view `height_px` tall, so that
     /// it stays under the pointer.
@@ -122,6 +137,30 @@ impl OrbitCamera {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn projected_radius_matches_a_projected_tangent_point() {
+        let cam = OrbitCamera::framing(Vec3::ZERO, Vec3::new(10.0, 10.0, 10.0));
+        let (right, _) = cam.basis();
+        for r in [0.05f32, 0.5, 2.0] {
+            let (cx, cy) = cam.project_px(cam.target_m, 1280, 720).unwrap();
+            // The silhouette's edge seen from the eye: the tangent point, whose
+            // projection is at tan(angular radius) from the centre.
+            let d = cam.distance_m;
+            let edge = cam.target_m + right * (r * d / (d * d - r * r).sqrt());
+            let (ex, ey) = cam.project_px(edge, 1280, 720).unwrap();
+            let projected = (ex - cx).hypot(ey - cy);
+            let ours = cam.projected_radius_px(cam.target_m, r, 720);
+            assert!(
+                (ours - projected).abs() < 1e-3 * projected.max(1.0),
+                "r {r}: {ours} vs {projected}"
+            );
+        }
+        // Twice as tall a view, twice the pixels; inside the ball, unbounded.
+        let a = cam.projected_radius_px(cam.target_m, 1.0, 720);
+        assert!((cam.projected_radius_px(cam.target_m, 1.0, 1440) - 2.0 * a).abs() < 1e-3 * a);
+        assert_eq!(cam.projected_radius_px(cam.eye_m(), 0.1, 720), f32::INFINITY);
+    }
 
     #[test]
     fn target_projects_to_the_centre_and_rays_come_back() {
