@@ -41,14 +41,10 @@ fn fs_copy_decode(in: Out) -> @location(0) vec4<f32> {
     return vec4<f32>(linear_from_srgb(c.rgb), c.a);
 }
 
-struct Fill {
-    color: vec4<f32>,
-};
-
-@group(0) @binding(2) var<uniform> fill: Fill;
-
-// The colour is written as the target stores it (encoded for non-sRGB targets, linear for sRGB).
+// A flat fill: the pipeline's blend takes the colour from the blend constant,
+// which the paint callback sets (encoded for non-sRGB targets, linear for
+// sRGB ones), so every fill in a frame has its own colour without a buffer.
 @fragment
 fn fs_fill(in: Out) -> @location(0) vec4<f32> {
-    return fill.color;
+    return vec4<f32>(1.0);
 }

@@ -10,7 +10,8 @@
 //! pixel as drawing the scene: measured on the 2-core host, an egui window
 //! whose only content is one filled 900 x 500 rectangle takes 60 ms a frame,
 //! against 10 ms without it. The copy and the fill here are a few
-//! instructions per pixel with no blending.
+//! instructions per pixel; the copy does not blend, and the fill's blend
+//! only puts its constant colour in place (so each fill needs no buffer).
 
 use eframe::egui;
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, RenderState, wgpu};
@@ -24,8 +25,6 @@ struct Compositor {
     fill: wgpu::RenderPipeline,
     copy_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
-    fill_buffer: wgpu::Buffer,
-    fill_bind_group: wgpu::BindGroup,
     /// The view texture's bind group, set whenever the texture is (re)allocated.
     view: Option<wgpu::BindGroup>,
     /// The target encodes sRGB on store: colours are written linear.
@@ -60,21 +59,11 @@ pub fn install(rs: &RenderState) {
             entry(1, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
         ],
     });
-    let fill_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("background fill"),
-        entries: &[entry(
-            2,
-            wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-        )],
-    });
-    let pipeline = |label: &str, layout: &wgpu::BindGroupLayout, fragment: &str| {
+    let pipeline = |label: &str, layout: Option<&wgpu::BindGroupLayout>, fragment: &str, blend| {
+        let layouts: Vec<Option<&wgpu::BindGroupLayout>> = layout.into_iter().map(Some).collect();
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some(label),
-            bind_group_layouts: &[Some(layout)],
+            bind_group_layouts: &layouts,
             immediate_size: 0,
         });
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -95,7 +84,7 @@ pub fn install(rs: &RenderState) {
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: rs.target_format,
-                    blend: None,
+                    blend,
                     write_mask: wgpu::ColorWrites::ALL,
                 })],
             }),
@@ -104,22 +93,22 @@ pub fn install(rs: &RenderState) {
         })
     };
     let copy_entry = if srgb_target { "fs_copy_decode" } else { "fs_copy" };
-    let copy = pipeline("view copy", &copy_layout, copy_entry);
-    let fill = pipeline("background fill", &fill_layout, "fs_fill");
-    let fill_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("background fill"),
-        size: 16,
-        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let fill_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("background fill"),
-        layout: &fill_layout,
-        entries: &[wgpu::BindGroupEntry {
-            binding: 2,
-            resource: fill_buffer.as_entire_binding(),
-        }],
-    });
+    let copy = pipeline("view copy", Some(&copy_layout), copy_entry, None);
+    // colour = 1 x constant + 0 x destination: the blend constant, written as is.
+    let constant = wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::Constant,
+        dst_factor: wgpu::BlendFactor::Zero,
+        operation: wgpu::BlendOperation::Add,
+    };
+    let fill = pipeline(
+        "background fill",
+        None,
+        "fs_fill",
+        Some(wgpu::BlendState {
+            color: constant,
+            alpha: constant,
+        }),
+    );
     // The texture is drawn at the view's physical size: nearest is a 1:1 copy.
     let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("view copy"),
@@ -130,8 +119,6 @@ pub fn install(rs: &RenderState) {
         fill,
         copy_layout,
         sampler,
-        fill_buffer,
-        fill_bind_group,
         view: None,
         srgb_target,
     });
@@ -190,25 +177,6 @@ impl CallbackTrait for ViewCopy {
 struct BackgroundFill(egui::Color32);
 
 impl CallbackTrait for BackgroundFill {
-    fn prepare(
-        &self,
-        _device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        _screen: &egui_wgpu::ScreenDescriptor,
-        _encoder: &mut wgpu::CommandEncoder,
-        resources: &mut CallbackResources,
-    ) -> Vec<wgpu::CommandBuffer> {
-        if let Some(c) = resources.get::<Compositor>() {
-            let color = if c.srgb_target {
-                egui::Rgba::from(self.0).to_array()
-            } else {
-                self.0.to_normalized_gamma_f32()
-            };
-            queue.write_buffer(&c.fill_buffer, 0, bytemuck::cast_slice(&color));
-        }
-        Vec::new()
-    }
-
     fn paint(
         &self,
         _info: egui::PaintCallbackInfo,
@@ -216,8 +184,19 @@ impl CallbackTrait for BackgroundFill {
         resources: &CallbackResources,
     ) {
         if let Some(c) = resources.get::<Compositor>() {
+            let [r, g, b, a] = if c.srgb_target {
+                egui::Rgba::from(self.0).to_array()
+            } else {
+                self.0.to_normalized_gamma_f32()
+            };
+            let f = f64::from;
             pass.set_pipeline(&c.fill);
-            pass.set_bind_group(0, &c.fill_bind_group, &[]);
+            pass.set_blend_constant(wgpu::Color {
+                r: f(r),
+                g: f(g),
+                b: f(b),
+                a: f(a),
+            });
             pass.draw(0..3, 0..1);
         }
     }

@@ -3,7 +3,9 @@
 //! table with the paper's figures beside ours.
 
 use eframe::egui;
-use egui_plot::{GridInput, GridMark, HoverPosition, Legend, Line, Plot, PlotPoints, VLine, log_grid_spacer};
+use egui_plot::{
+    GridInput, GridMark, HoverPosition, Legend, Line, Plot, PlotPoints, PlotResponse, PlotUi, VLine, log_grid_spacer,
+};
 
 use super::panel::algo_label;
 use super::{BottomTab, QuadplanApp};
@@ -11,6 +13,37 @@ use crate::optim::Algorithm;
 use crate::planning::ObjectiveWeights;
 use crate::sim::{FlightReport, TelemetryRow};
 use crate::ticks::{is_labelled_log_value, log_ticks, significant};
+
+/// Shows `plot`; with `cheap_background` its background is drawn by
+/// [`super::compose::background_fill`] instead of egui's shader (egui
+/// still draws the frame line), which on a software rasteriser saves about
+/// as much as drawing the plot's area again.
+pub(super) fn show_plot<'a, R>(
+    ui: &mut egui::Ui,
+    cheap_background: bool,
+    plot: Plot<'a>,
+    build: impl FnOnce(&mut PlotUi<'a>) -> R + 'a,
+) -> PlotResponse<R> {
+    if !cheap_background {
+        return plot.show(ui, build);
+    }
+    let (fill_slot, frame_slot) = (ui.painter().add(egui::Shape::Noop), ui.painter().add(egui::Shape::Noop));
+    let visuals = ui.visuals().clone();
+    let response = plot.show_background(false).show(ui, build);
+    let rect = response.response.rect;
+    ui.painter().set(
+        fill_slot,
+        super::compose::background_fill(rect, visuals.extreme_bg_color),
+    );
+    let frame = egui::epaint::RectShape::stroke(
+        rect,
+        2,
+        visuals.widgets.noninteractive.bg_stroke,
+        egui::StrokeKind::Inside,
+    );
+    ui.painter().set(frame_slot, frame);
+    response
+}
 
 fn color(a: Algorithm) -> egui::Color32 {
     let [r, g, b] = crate::scene::palette::algorithm_rgb(a);
@@ -45,7 +78,8 @@ impl QuadplanApp {
             // Before any run: the budget on x and 10..1000 J on y, not egui's unit square.
             plot = plot.include_x(0.0).include_x(budget).include_y(1.0).include_y(3.0);
         }
-        let response = plot
+        let cheap = self.view.is_some();
+        let plot = plot
             .legend(Legend::default())
             .x_axis_label("evaluations")
             .y_axis_label("best cost J (log)")
@@ -68,19 +102,19 @@ impl QuadplanApp {
                     10f64.powf(position.y)
                 )),
                 HoverPosition::Elsewhere { .. } => None,
-            })
-            .show(ui, |plot| {
-                for (algo, r) in &self.session.results {
-                    let Some(s) = &r.state else { continue };
-                    let pts: PlotPoints = s
-                        .history
-                        .iter()
-                        .filter(|h| h.best_fitness.is_finite() && h.best_fitness > 0.0)
-                        .map(|h| [h.evaluations as f64, h.best_fitness.log10()])
-                        .collect();
-                    plot.line(Line::new(algo_label(*algo), pts).color(color(*algo)).width(2.0));
-                }
             });
+        let response = show_plot(ui, cheap, plot, |plot| {
+            for (algo, r) in &self.session.results {
+                let Some(s) = &r.state else { continue };
+                let pts: PlotPoints = s
+                    .history
+                    .iter()
+                    .filter(|h| h.best_fitness.is_finite() && h.best_fitness > 0.0)
+                    .map(|h| [h.evaluations as f64, h.best_fitness.log10()])
+                    .collect();
+                plot.line(Line::new(algo_label(*algo), pts).color(color(*algo)).width(2.0));
+            }
+        });
         if empty {
             ui.painter().text(
                 response.response.rect.center(),
@@ -103,6 +137,7 @@ impl QuadplanApp {
             return;
         };
         let t_now = self.playback.t_s;
+        let cheap = self.view.is_some();
         let plots: [(&str, &str, &[&str], Series); 5] = [
             ("position error", "m", &["error"], &|r| vec![r.pos_m.distance(r.ref_m)]),
             ("altitude", "m", &["flown", "reference"], &|r| {
@@ -124,22 +159,20 @@ impl QuadplanApp {
             for (name, unit, labels, series) in plots {
                 ui.vertical(|ui| {
                     ui.label(format!("{name} ({unit})"));
-                    Plot::new(name)
+                    let plot = Plot::new(name)
                         .width(width)
                         .height(height - 20.0)
                         .link_axis(link, [true, false])
                         .link_cursor(link, [true, false])
-                        .show_axes([true, true])
-                        .show(ui, |plot| {
-                            for (pts, label) in split_series(f, series).into_iter().zip(labels) {
-                                plot.line(Line::new(*label, PlotPoints::from(pts)).width(1.5));
-                            }
-                            plot.vline(VLine::new("hold", f.hold_time_s).color(egui::Color32::from_rgb(0, 140, 70)));
-                            plot.vline(
-                                VLine::new("release", f.release_time_s).color(egui::Color32::from_rgb(200, 60, 0)),
-                            );
-                            plot.vline(VLine::new("now", t_now).color(egui::Color32::GRAY));
-                        });
+                        .show_axes([true, true]);
+                    show_plot(ui, cheap, plot, |plot| {
+                        for (pts, label) in split_series(f, series).into_iter().zip(labels) {
+                            plot.line(Line::new(*label, PlotPoints::from(pts)).width(1.5));
+                        }
+                        plot.vline(VLine::new("hold", f.hold_time_s).color(egui::Color32::from_rgb(0, 140, 70)));
+                        plot.vline(VLine::new("release", f.release_time_s).color(egui::Color32::from_rgb(200, 60, 0)));
+                        plot.vline(VLine::new("now", t_now).color(egui::Color32::GRAY));
+                    });
                 });
             }
         });

@@ -67,15 +67,15 @@ impl QuadplanApp {
                 }
             })
             .collect();
-        Plot::new("robustness")
+        let plot = Plot::new("robustness")
             .x_axis_label("minimum clearance per flight (m)")
             .y_axis_label("flights")
             .include_x(0.0)
-            .include_y(0.0)
-            .show(ui, |p| {
-                p.bar_chart(BarChart::new("flights", bars));
-                p.vline(VLine::new("collision (0 m)", 0.0).color(egui::Color32::from_rgb(200, 40, 40)));
-                p.vline(VLine::new("planned clearance", r.planned_clearance_m).color(egui::Color32::GRAY));
-            });
+            .include_y(0.0);
+        super::results::show_plot(ui, self.view.is_some(), plot, |p| {
+            p.bar_chart(BarChart::new("flights", bars));
+            p.vline(VLine::new("collision (0 m)", 0.0).color(egui::Color32::from_rgb(200, 40, 40)));
+            p.vline(VLine::new("planned clearance", r.planned_clearance_m).color(egui::Color32::GRAY));
+        });
     }
 }
