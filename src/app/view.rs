@@ -62,21 +62,17 @@ impl QuadplanApp {
         ];
         self.view_input(ui, &response, rect, ppp, size);
         let draw = ViewModel::new(&self.session, self.playback.t_s, self.selection, self.view_options, ppp).draw_data();
-        let drawn = self.view.as_mut().is_some_and(|v| v.render(&draw, &self.camera, size));
-        match drawn {
-            true => {
-                ui.painter().add(super::compose::view_copy(rect));
-            }
-            false => {
-                let msg = self.render_error.as_deref().unwrap_or("");
-                ui.painter().text(
-                    rect.center(),
-                    egui::Align2::CENTER_CENTER,
-                    msg,
-                    egui::FontId::proportional(14.0),
-                    ui.visuals().text_color(),
-                );
-            }
+        if self.view.as_mut().is_some_and(|v| v.render(&draw, &self.camera, size)) {
+            ui.painter().add(super::compose::view_copy(rect));
+        } else {
+            let msg = self.render_error.as_deref().unwrap_or("");
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                msg,
+                egui::FontId::proportional(14.0),
+                ui.visuals().text_color(),
+            );
         }
         self.view_overlay(ui, rect);
     }
