@@ -252,9 +252,18 @@ fn hho_paper_schedule_runs_fixed_iterations_with_uncounted_dives() {
 
 #[test]
 fn cmaes_restarts_with_a_larger_population_and_keeps_the_budget() {
-    // Rastrigin has many local minima, so runs converge and IPOP restarts them.
+    // Rastrigin has many local minima, so runs converge and CMA-ES restarts
+    // them; with IPOP's growth (not the default) each restart doubles the population.
     let space = SearchSpace::uniform(5, -5.12, 5.12).unwrap();
-    let cfg = OptimizerConfig::new(Algorithm::Cmaes).agents(10).iterations(999);
+    let ipop = quadplan::optim::CmaesParams {
+        lambda_growth: 2.0,
+        ..Default::default()
+    };
+    let cfg = OptimizerConfig::new(Algorithm::Cmaes)
+        .agents(10)
+        .iterations(999)
+        .cmaes(ipop)
+        .unwrap();
     let mut run = Run::new(&rastrigin, space.clone(), cfg.clone(), None).unwrap();
     let mut sizes = vec![];
     while run.step() {
@@ -376,4 +385,50 @@ fn builder_methods_refuse_out_of_range_values_by_name() {
             .to_string()
             .contains("cmaes.sigma0_fraction")
     );
+}
+
+#[test]
+fn groups_and_points_of_a_search_space_are_checked() {
+    let space = SearchSpace::uniform(6, -1.0, 1.0).unwrap();
+    let groups = space.clone().with_groups(&[3, 3]).unwrap();
+    assert_eq!(groups.groups(), vec![0..3, 3..6]);
+    assert_eq!(space.groups(), vec![0..6], "no groups: one group of all");
+    for bad in [&[3, 2][..], &[6, 0], &[2, 2, 3]] {
+        let err = space.clone().with_groups(bad).unwrap_err().to_string();
+        assert!(err.contains("groups"), "{bad:?}: {err}");
+    }
+    assert_eq!(groups.clone().with_point_dim(3).unwrap().point_dim(), Some(3));
+    let err = groups.with_point_dim(2).unwrap_err().to_string();
+    assert!(err.contains("point_dim") && err.contains("whole points"), "{err}");
+}
+
+#[test]
+fn cooperative_cmaes_moves_one_group_at_a_time_and_solves_a_separable_function() {
+    // Two groups of 4: every candidate of a generation differs from the best
+    // point found before it only inside one group, and the groups alternate.
+    let space = SearchSpace::uniform(8, -5.0, 5.0)
+        .unwrap()
+        .with_groups(&[4, 4])
+        .unwrap();
+    let shifted = |x: &[f64]| x.iter().map(|v| (v - 1.5).powi(2)).sum::<f64>();
+    let cfg = OptimizerConfig::new(Algorithm::Cmaes).agents(10).iterations(400);
+    let mut run = Run::new(&shifted, space.clone(), cfg, None).unwrap();
+    let mut moved_groups = Vec::new();
+    for _ in 0..6 {
+        let before = run.state().best_position.clone();
+        run.step();
+        let groups: std::collections::BTreeSet<usize> = run
+            .state()
+            .population
+            .positions
+            .iter()
+            .flat_map(|x| (0..8).filter(|&j| x[j] != before[j]).map(|j| j / 4).collect::<Vec<_>>())
+            .collect();
+        assert_eq!(groups.len(), 1, "one group per generation: {groups:?}");
+        moved_groups.extend(groups);
+    }
+    assert_eq!(moved_groups, [0, 1, 0, 1, 0, 1]);
+    let end = run.run();
+    assert_eq!(end.evaluations, 10 * 401);
+    assert!(end.best_fitness < 1e-8, "{}", end.best_fitness);
 }

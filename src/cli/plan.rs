@@ -21,7 +21,7 @@ use super::common::{load_map, parse_algorithm, problem_for, write_json};
 /// `--hho-paper-iterations` lifts the rule, for plain HHO.
 #[derive(Debug, Clone, clap::Args)]
 pub struct PlanOptions {
-    /// Optimiser: cma-es (recommended: IPOP-CMA-ES, not in the paper), or the
+    /// Optimiser: cma-es (recommended: cooperative CMA-ES with restarts, not in the paper), or the
     /// paper's pso, gwo, hho, hho-gwo.
     #[arg(long, default_value = "cma-es", value_parser = parse_algorithm)]
     pub algo: Algorithm,
@@ -29,7 +29,7 @@ pub struct PlanOptions {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Population size (for cma-es: the evaluated start population; its own
-    /// generations start at 4 + 3 ln(18) = 12 and double at each restart).
+    /// generations are 4 + 3 ln(9) = 10 points, one leg at a time).
     #[arg(long, default_value_t = 30)]
     pub agents: usize,
     /// Iterations: the evaluation budget is agents x (iterations + 1) for every algorithm.
@@ -106,7 +106,7 @@ impl PlanOptions {
 pub const PLAN_NOTES: &str = "Equal budgets: every algorithm gets agents x (iterations + 1) objective evaluations, \
 the initial population included, and stops when they are spent; HHO's rapid dives and CMA-ES's generations count \
 against the same budget, so their iteration counts differ. Only --hho-paper-iterations lifts the rule, for plain HHO. \
-cma-es (IPOP-CMA-ES) is the recommended planner and is not in the paper; pso, gwo, hho and hho-gwo are the paper's \
+cma-es (cooperative CMA-ES with restarts) is the recommended planner and is not in the paper; pso, gwo, hho and hho-gwo are the paper's \
 algorithms as their authors define them.";
 
 /// Arguments of `plan`.

@@ -1,26 +1,52 @@
-//! CMA-ES with increasing-population restarts (IPOP-CMA-ES): the recommended planner.
+//! Cooperative CMA-ES with restarts: the recommended planner.
 //!
 //! The covariance matrix adaptation evolution strategy of Hansen and
 //! Ostermeier (2001), with the default parameters and update equations of
-//! Hansen, "The CMA Evolution Strategy: A Tutorial" (arXiv:1604.00772, 2016),
-//! and the restart rule of Auger and Hansen, "A restart CMA evolution strategy
-//! with increasing population size" (IEEE CEC 2005): when a run has
-//! converged (no progress in its best values, or a step size too small to
-//! move), it starts again with twice the population, until the evaluation
-//! budget is spent. The best point of all runs is kept.
+//! Hansen, "The CMA Evolution Strategy: A Tutorial" (arXiv:1604.00772, 2016)
+//! and its active covariance update (Jastrebski and Arnold 2006), run
+//! - **cooperatively** over the search space's groups of coordinates
+//!   ([`SearchSpace::with_groups`]; the planner's two legs), after Potter
+//!   and De Jong, "A cooperative coevolutionary approach to function
+//!   optimization" (PPSN 1994), with CMA-ES as the optimiser of each group
+//!   as in Mei, Omidvar, Li and Yao, "A competitive divide-and-conquer
+//!   algorithm for unconstrained large-scale black-box optimization" (ACM
+//!   TOMS 2016): one run per group, the groups taking turns a generation
+//!   each, every candidate completed with the best point found so far;
+//! - with **restarts** (Auger and Hansen, CEC 2005; Hansen, "Benchmarking a
+//!   BI-population CMA-ES", GECCO 2009): when a group's run has converged it
+//!   starts again elsewhere, here in the small-population regime of
+//!   BIPOP-CMA-ES (the default population, a smaller first step), so a
+//!   budget of 15 030 evaluations holds a dozen restarts per group;
+//! - and a last **local phase**: over the final share of the budget each
+//!   group restarts once more from the best point with small steps (a run
+//!   that holds the best point goes on instead).
+//!
+//! Without groups it is one CMA-ES run with the same restarts and local
+//! phase.
 //!
 //! Why this method: CMA-ES is invariant under translations, rotations and
 //! rescalings of the search space and under order-preserving transformations
 //! of the objective, so it has none of the pull towards the origin of the
 //! coordinates that the original GWO and HHO update rules carry. It works in
 //! the box's own coordinates u = (x - lower) / (upper - lower), so moving a
-//! map as a whole changes none of its decisions.
+//! map as a whole changes none of its decisions. On the planning maps the
+//! gap to the best-known path is a matter of which way around the obstacles
+//! each leg goes; the legs hardly interact (with both clear, J is one term
+//! per leg), so searching them apart finds the right way for each leg far
+//! more often than searching the 18 numbers at once. Restarts put every
+//! waypoint of the group at one random point of the box (a leg bent once,
+//! when the space is a list of points, [`SearchSpace::with_point_dim`]):
+//! three independent random waypoints make zigzags that the largest basin
+//! swallows, while a bend at a random point tries the ways around the
+//! obstacles evenly. The measured effect of each choice is in
+//! `docs/paper-notes.md`.
 //!
-//! Choices:
+//! Other choices:
 //! - the first run starts at the best point of the evaluated initial
 //!   population (for planning, the straight-line start every algorithm
-//!   gets); each restart starts at a uniform random point of the box, as in
-//!   Auger and Hansen (2005), with the same initial step size;
+//!   gets), with `sigma0_fraction`; restarts use `restart_sigma_fraction`;
+//! - a run still `stall_gap_rel` above the best point after
+//!   `stall_generations` generations is given up as a worse basin;
 //! - the box is handled by evaluating the point clamped into it and adding a
 //!   quadratic penalty on the distance clamped away (a simple form of the
 //!   boundary handling in Hansen's tutorial, Appendix B); the population
@@ -42,11 +68,13 @@ use super::state::Leaders;
 /// CMA-ES settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CmaesParams {
-    /// Initial step size, as a fraction of each dimension's range.
+    /// Initial step size of the first run, as a fraction of each dimension's range.
     pub sigma0_fraction: f64,
-    /// Population size of the first run; `None` = 4 + floor(3 ln n), the tutorial's default.
+    /// Population size of the first run; `None` = 4 + floor(3 ln n), the
+    /// tutorial's default (n: the group's dimension).
     pub lambda0: Option<usize>,
-    /// Factor by which each restart grows the population (2 in IPOP-CMA-ES).
+    /// Factor by which each restart grows the population (1: BIPOP's small
+    /// regime, the default; 2: IPOP-CMA-ES).
     pub lambda_growth: f64,
     /// A run has converged when its best values over the last generations
     /// differ by less than this, relative to their magnitude.
@@ -57,26 +85,49 @@ pub struct CmaesParams {
     /// Active covariance update: the worst half of each generation shrinks
     /// the covariance along its directions (the tutorial's default weights).
     pub active: bool,
+    /// One run per group of the search space, taking turns (cooperative
+    /// coevolution); without groups, or when false, one run over all coordinates.
+    pub cooperative: bool,
+    /// Initial step size of each restart, as a fraction of the range.
+    pub restart_sigma_fraction: f64,
+    /// Restart with every point of the group at one random point of the box
+    /// (only when the space is a list of points); otherwise, and when false,
+    /// at a uniform random point of the box.
+    pub collapsed_restarts: bool,
+    /// A run is given up after this many generations if its best value
+    /// is still `stall_gap_rel` (relative) above the best point; 0: never.
+    pub stall_generations: usize,
+    /// See [`CmaesParams::stall_generations`].
+    pub stall_gap_rel: f64,
+    /// Share of the budget, at the end, spent by one local run per group
+    /// from the best point (0: none).
+    pub refine_share: f64,
+    /// Initial step size of the local runs, as a fraction of the range.
+    pub refine_sigma_fraction: f64,
 }
 
 impl Default for CmaesParams {
-    /// sigma0 = 0.3 of the range, lambda0 from the tutorial, doubling
-    /// population; a run is over once its best values stall within 0.1 %
-    /// (relative to their magnitude, so an objective with a large constant
-    /// offset restarts early) or its steps fall below 1e-9 of the range. A
-    /// tight value tolerance (the tutorial's 1e-11) leaves a
-    /// 15 030-evaluation budget to the first run alone: on the planning maps
-    /// it then creeps along the obstacles' penalty ridges and never restarts,
-    /// and its median plan is longer (measured over 20 seeds: +2.9 % above
-    /// the best-known path on map 1, against +1.6 % with 0.1 %).
+    /// First step 0.3 of the range, restarts at 0.15 with the tutorial's
+    /// population, the last 30 % of the budget local at 0.02; a run is over
+    /// once its best values stall within 1 % (relative to their magnitude)
+    /// or its steps fall below 1e-9 of the range; a run 2 % above the
+    /// best after 80 generations is given up (the local runs excepted). Measured on the three maps
+    /// (bench quality, 100 seeds) against other settings in `docs/paper-notes.md`.
     fn default() -> Self {
         Self {
             sigma0_fraction: 0.3,
             lambda0: None,
-            lambda_growth: 2.0,
-            tol_fun_rel: 1e-3,
+            lambda_growth: 1.0,
+            tol_fun_rel: 1e-2,
             tol_x: 1e-9,
             active: true,
+            cooperative: true,
+            restart_sigma_fraction: 0.15,
+            collapsed_restarts: true,
+            stall_generations: 80,
+            stall_gap_rel: 0.02,
+            refine_share: 0.3,
+            refine_sigma_fraction: 0.02,
         }
     }
 }
@@ -281,33 +332,91 @@ impl Strategy {
     }
 }
 
-/// IPOP-CMA-ES's state beside the population.
+/// One group of coordinates and the CMA-ES run that moves it.
+#[derive(Clone, Debug)]
+struct Block {
+    range: std::ops::Range<usize>,
+    run: Strategy,
+    /// The run is the local phase's (it restarts only from the best point).
+    local: bool,
+}
+
+impl Block {
+    /// The run's best value so far.
+    fn run_best(&self) -> f64 {
+        self.run.recent_best.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The method's state beside the population: one run per group of
+/// coordinates (one group unless the space is grouped and `cooperative`).
 #[derive(Clone, Debug)]
 pub struct Cmaes {
     params: CmaesParams,
-    run: Strategy,
+    blocks: Vec<Block>,
+    /// The block the next generation moves.
+    active: usize,
+    /// Coordinates per point of the space, for collapsed restarts.
+    point_dim: Option<usize>,
 }
 
 impl Cmaes {
-    /// Starts the first run at the best point of an evaluated population.
+    /// Starts the first run of each group at the best point of an evaluated population.
     pub fn new(params: CmaesParams, space: &SearchSpace, best: &Best) -> Self {
         let mean = to_unit(space, &best.position);
-        let lambda = params.first_lambda(space.dim());
+        let ranges = if params.cooperative {
+            space.groups()
+        } else {
+            vec![0..space.dim()]
+        };
+        let blocks = ranges
+            .into_iter()
+            .map(|range| Block {
+                run: Strategy::new(
+                    mean.rows(range.start, range.len()).into_owned(),
+                    params.sigma0_fraction,
+                    params.first_lambda(range.len()),
+                    params.active,
+                ),
+                range,
+                local: false,
+            })
+            .collect();
         Self {
             params,
-            run: Strategy::new(mean, params.sigma0_fraction, lambda, params.active),
+            blocks,
+            active: 0,
+            point_dim: space.point_dim().filter(|_| params.collapsed_restarts),
         }
     }
 
-    fn restart(&mut self, space: &SearchSpace, rng: &mut ChaCha8Rng) {
-        let lambda = ((self.run.k.lambda as f64) * self.params.lambda_growth).round() as usize;
-        let mean = DVector::from_fn(space.dim(), |_, _| rng.random::<f64>());
-        self.run = Strategy::new(
+    /// A new run of the active block at a random start, `lambda_growth` times the population.
+    fn restart(&mut self, rng: &mut ChaCha8Rng) {
+        let p = self.params;
+        let block = &mut self.blocks[self.active];
+        let n = block.range.len();
+        let mut mean = DVector::from_fn(n, |_, _| rng.random::<f64>());
+        if let Some(k) = self.point_dim {
+            let first: Vec<f64> = mean.rows(0, k).iter().copied().collect();
+            mean = DVector::from_fn(n, |j, _| first[j % k]);
+        }
+        let old = block.run.k.lambda;
+        let lambda = ((old as f64) * p.lambda_growth).round() as usize;
+        block.run = Strategy::new(mean, p.restart_sigma_fraction, lambda.max(old), p.active);
+    }
+
+    /// A local run of the active block from the best point.
+    fn restart_local(&mut self, best_unit: &DVector<f64>) {
+        let p = self.params;
+        let block = &mut self.blocks[self.active];
+        let mean = best_unit.rows(block.range.start, block.range.len()).into_owned();
+        block.run = Strategy::new(
             mean,
-            self.params.sigma0_fraction,
-            lambda.max(self.run.k.lambda),
-            self.params.active,
+            p.refine_sigma_fraction,
+            p.first_lambda(block.range.len()),
+            p.active,
         );
+        block.local = true;
     }
 }
 
@@ -316,13 +425,19 @@ impl Engine for Cmaes {
         "cma-es"
     }
 
-    fn leaders(&self, _best: &Best, space: &SearchSpace) -> Leaders {
-        Leaders::Mean(from_unit(space, &self.run.mean))
+    /// The distributions' means, each group's inside the best point found.
+    fn leaders(&self, best: &Best, space: &SearchSpace) -> Leaders {
+        let mut u = to_unit(space, &best.position);
+        for b in &self.blocks {
+            u.rows_mut(b.range.start, b.range.len()).copy_from(&b.run.mean);
+        }
+        Leaders::Mean(from_unit(space, &u))
     }
 
-    /// One generation: sample lambda points, evaluate them clamped into the
-    /// box, update the distribution; restart with a larger population once
-    /// the run has converged.
+    /// One generation of the active group: sample lambda points (the other
+    /// groups' coordinates taken from the best point so far), evaluate them
+    /// clamped into the box, update the group's distribution; restart it when
+    /// its run has converged or stalled, or for the local phase. Groups take turns.
     fn step(&mut self, step: Step<'_>) {
         let Step {
             space,
@@ -332,18 +447,33 @@ impl Engine for Cmaes {
             rng,
             progress: _,
         } = step;
-        if self.run.converged(&self.params) {
-            self.restart(space, rng);
+        let context = to_unit(space, &best.position);
+        let left = eval.budget().saturating_sub(eval.used()) as f64 / eval.budget().max(1) as f64;
+        let block = &self.blocks[self.active];
+        let stalled = self.params.stall_generations > 0
+            && block.run.generation >= self.params.stall_generations
+            && block.run_best() - best.fitness > self.params.stall_gap_rel * best.fitness.abs();
+        let converged = block.run.converged(&self.params);
+        if !block.local && left < self.params.refine_share && block.run_best() <= best.fitness {
+            // The run holding the best point goes on as the local run.
+            self.blocks[self.active].local = true;
+        } else if (!block.local && left < self.params.refine_share) || (block.local && converged) {
+            self.restart_local(&context);
+        } else if !block.local && (converged || stalled) {
+            self.restart(rng);
         }
-        let steps = self.run.sample(rng);
+        let block = &mut self.blocks[self.active];
+        let steps = block.run.sample(rng);
         let mut excess_sq = Vec::with_capacity(steps.len());
         let candidates: Vec<Vec<f64>> = steps
             .iter()
             .map(|y| {
-                let u: DVector<f64> = &self.run.mean + self.run.sigma * y;
-                let clamped = u.map(|v| if v.is_nan() { 0.5 } else { v.clamp(0.0, 1.0) });
-                excess_sq.push((&u - &clamped).norm_squared());
-                from_unit(space, &clamped)
+                let moved: DVector<f64> = &block.run.mean + block.run.sigma * y;
+                let clamped = moved.map(|v| if v.is_nan() { 0.5 } else { v.clamp(0.0, 1.0) });
+                excess_sq.push((&moved - &clamped).norm_squared());
+                let mut u = context.clone();
+                u.rows_mut(block.range.start, block.range.len()).copy_from(&clamped);
+                from_unit(space, &u)
             })
             .collect();
         let fitness = eval.batch(&candidates);
@@ -372,9 +502,10 @@ impl Engine for Cmaes {
             .collect();
         let mut order: Vec<usize> = (0..steps.len()).collect();
         order.sort_by(|&a, &b| penalised[a].total_cmp(&penalised[b]));
-        self.run.recent_best.push(penalised[order[0]]);
+        block.run.recent_best.push(penalised[order[0]]);
         let ranked: Vec<&DVector<f64>> = order.iter().map(|&i| &steps[i]).collect();
-        self.run.update(&ranked);
+        block.run.update(&ranked);
+        self.active = (self.active + 1) % self.blocks.len();
     }
 }
 

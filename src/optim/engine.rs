@@ -57,7 +57,7 @@ pub enum Method {
     Gwo(GwoLeaderRule),
     /// Harris hawks optimisation.
     Hho,
-    /// IPOP-CMA-ES.
+    /// Cooperative CMA-ES with restarts.
     Cmaes(CmaesParams),
 }
 

@@ -1,5 +1,5 @@
 //! Population-based optimisers: the paper's PSO, GWO, HHO and hybrid HHO -> GWO,
-//! and the recommended planner, IPOP-CMA-ES; generic over any objective,
+//! and the recommended planner, cooperative CMA-ES with restarts; generic over any objective,
 //! seeded, steppable.
 //!
 //! A [`Run`] is created from an objective, a [`SearchSpace`] and an

@@ -27,6 +27,12 @@ impl<F: Fn(&[f64]) -> f64 + Sync> Objective for F {
 pub struct SearchSpace {
     lower: Vec<f64>,
     upper: Vec<f64>,
+    /// Consecutive groups of coordinates that interact mostly among
+    /// themselves (empty: one group of all), see [`SearchSpace::with_groups`].
+    groups: Vec<std::ops::Range<usize>>,
+    /// The decision vector is a list of points of this many coordinates
+    /// (waypoints: 3), see [`SearchSpace::with_point_dim`].
+    point_dim: Option<usize>,
 }
 
 impl SearchSpace {
@@ -50,7 +56,69 @@ impl SearchSpace {
                 ));
             }
         }
-        Ok(Self { lower, upper })
+        Ok(Self {
+            lower,
+            upper,
+            groups: Vec::new(),
+            point_dim: None,
+        })
+    }
+
+    /// The same box with its coordinates split into consecutive groups of
+    /// the given sizes, which must add up to the dimension: a hint that the
+    /// objective is close to a sum of one term per group (the two legs of a
+    /// mission, for instance). Cooperative CMA-ES optimises one group at a
+    /// time; the other methods ignore it.
+    pub fn with_groups(mut self, sizes: &[usize]) -> Result<Self> {
+        if sizes.contains(&0) || sizes.iter().sum::<usize>() != self.dim() {
+            return Err(Error::invalid(
+                "groups",
+                format!(
+                    "group sizes must be > 0 and add up to the dimension {}, got {sizes:?}",
+                    self.dim()
+                ),
+            ));
+        }
+        let mut start = 0;
+        self.groups = sizes
+            .iter()
+            .map(|n| {
+                start += n;
+                start - n..start
+            })
+            .collect();
+        Ok(self)
+    }
+
+    /// The same box read as a list of points of `point_dim` coordinates each
+    /// (every group holding whole points): cooperative CMA-ES then restarts a
+    /// group with all its points at one random point of the box.
+    pub fn with_point_dim(mut self, point_dim: usize) -> Result<Self> {
+        if point_dim == 0 || self.groups().iter().any(|g| g.len() % point_dim != 0) {
+            return Err(Error::invalid(
+                "point_dim",
+                format!(
+                    "every group must hold whole points of {point_dim} coordinates; groups {:?}",
+                    self.groups()
+                ),
+            ));
+        }
+        self.point_dim = Some(point_dim);
+        Ok(self)
+    }
+
+    /// Coordinates per point, if the vector is a list of points.
+    pub fn point_dim(&self) -> Option<usize> {
+        self.point_dim
+    }
+
+    /// The groups of coordinates: one group of all unless set by [`SearchSpace::with_groups`].
+    pub fn groups(&self) -> Vec<std::ops::Range<usize>> {
+        if self.groups.is_empty() {
+            vec![0..self.dim()]
+        } else {
+            self.groups.clone()
+        }
     }
 
     /// The same interval on every one of `dim` dimensions.

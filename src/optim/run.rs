@@ -24,7 +24,7 @@ pub enum Algorithm {
     Hho,
     /// HHO, then GWO from HHO's final population (the paper's Algorithm 4).
     HhoGwo,
-    /// IPOP-CMA-ES (Auger and Hansen 2005): the recommended planner, not in the paper.
+    /// Cooperative CMA-ES with restarts ([`super::cmaes`]): the recommended planner, not in the paper.
     Cmaes,
 }
 
@@ -159,7 +159,8 @@ impl OptimizerConfig {
         Ok(self)
     }
 
-    /// CMA-ES's settings: sigma0 > 0, lambda growth >= 1, tolerances >= 0, a population of at least 4.
+    /// CMA-ES's settings: step sizes > 0, lambda growth >= 1, tolerances and
+    /// the stall gap >= 0, a local share in [0, 1), a population of at least 4.
     pub fn cmaes(mut self, params: CmaesParams) -> Result<Self> {
         check_cmaes(&params)?;
         self.cmaes = params;
@@ -479,11 +480,32 @@ fn check_cmaes(c: &CmaesParams) -> Result<()> {
         ("cmaes.lambda_growth", c.lambda_growth, 1.0),
         ("cmaes.tol_fun_rel", c.tol_fun_rel, 0.0),
         ("cmaes.tol_x", c.tol_x, 0.0),
+        (
+            "cmaes.restart_sigma_fraction",
+            c.restart_sigma_fraction,
+            f64::MIN_POSITIVE,
+        ),
+        (
+            "cmaes.refine_sigma_fraction",
+            c.refine_sigma_fraction,
+            f64::MIN_POSITIVE,
+        ),
+        ("cmaes.stall_gap_rel", c.stall_gap_rel, 0.0),
+        ("cmaes.refine_share", c.refine_share, 0.0),
     ];
     for (name, v, lo) in named {
         if !(v.is_finite() && v >= lo) {
             return Err(Error::invalid(name, format!("must be finite and >= {lo}, got {v}")));
         }
+    }
+    if c.refine_share >= 1.0 {
+        return Err(Error::invalid(
+            "cmaes.refine_share",
+            format!(
+                "must be below 1 (the local phase's share of the budget), got {}",
+                c.refine_share
+            ),
+        ));
     }
     if c.lambda0.is_some_and(|l| l < 4) {
         return Err(Error::invalid(

@@ -25,6 +25,11 @@ pub fn polish(problem: &PlanningProblem, x: &[f64], seed: u64) -> Result<PlanOut
             lambda_growth: 1.0,
             tol_fun_rel: 1e-12,
             tol_x: 1e-10,
+            cooperative: false,
+            restart_sigma_fraction: 0.03,
+            collapsed_restarts: false,
+            stall_generations: 0,
+            refine_share: 0.0,
             ..CmaesParams::default()
         })?;
     plan(problem, config, Some(&[x.to_vec(), x.to_vec()]))

@@ -336,13 +336,17 @@ impl PlanningProblem {
     }
 }
 
-/// The box of the six free waypoints: the map's bounds, six times over.
+/// The box of the six free waypoints: the map's bounds, six times over,
+/// grouped by leg (waypoints 2-4, then 6-8; with both legs clear of the
+/// obstacles, J is the sum of one term per leg), read as 3-D points.
 fn search_space(map: &Map) -> Result<SearchSpace> {
     let (lo, hi) = (map.bounds.min_m.to_array(), map.bounds.max_m.to_array());
     SearchSpace::new(
         (0..FREE_WAYPOINTS).flat_map(|_| lo).collect(),
         (0..FREE_WAYPOINTS).flat_map(|_| hi).collect(),
-    )
+    )?
+    .with_groups(&[DECISION_DIM / 2, DECISION_DIM / 2])?
+    .with_point_dim(3)
 }
 
 impl Objective for PlanningProblem {
