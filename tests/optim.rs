@@ -392,7 +392,11 @@ fn groups_and_points_of_a_search_space_are_checked() {
     let space = SearchSpace::uniform(6, -1.0, 1.0).unwrap();
     let groups = space.clone().with_groups(&[3, 3]).unwrap();
     assert_eq!(groups.groups(), vec![0..3, 3..6]);
-    assert_eq!(space.groups(), vec![0..6], "no groups: one group of all");
+    assert_eq!(
+        space.groups(),
+        std::iter::once(0..6).collect::<Vec<_>>(),
+        "no groups: one group of all"
+    );
     for bad in [&[3, 2][..], &[6, 0], &[2, 2, 3]] {
         let err = space.clone().with_groups(bad).unwrap_err().to_string();
         assert!(err.contains("groups"), "{bad:?}: {err}");

@@ -367,7 +367,7 @@ impl Cmaes {
         let ranges = if params.cooperative {
             space.groups()
         } else {
-            vec![0..space.dim()]
+            std::iter::once(0..space.dim()).collect()
         };
         let blocks = ranges
             .into_iter()

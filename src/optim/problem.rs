@@ -115,7 +115,7 @@ impl SearchSpace {
     /// The groups of coordinates: one group of all unless set by [`SearchSpace::with_groups`].
     pub fn groups(&self) -> Vec<std::ops::Range<usize>> {
         if self.groups.is_empty() {
-            vec![0..self.dim()]
+            std::iter::once(0..self.dim()).collect()
         } else {
             self.groups.clone()
         }
