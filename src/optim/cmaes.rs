@@ -238,6 +238,13 @@ impl Strategy {
         }
     }
 
+    /// A first run of a group: mean at the group's coordinates of the unit
+    /// point `u`, the given step, the first population size.
+    fn at(u: &DVector<f64>, range: &std::ops::Range<usize>, sigma: f64, p: &CmaesParams) -> Self {
+        let mean = u.rows(range.start, range.len()).into_owned();
+        Self::new(mean, sigma, p.first_lambda(range.len()), p.active)
+    }
+
     /// Steps y = B D z of one generation, drawn from `rng`.
     fn sample(&self, rng: &mut ChaCha8Rng) -> Vec<DVector<f64>> {
         let n = self.mean.len();
@@ -372,12 +379,7 @@ impl Cmaes {
         let blocks = ranges
             .into_iter()
             .map(|range| Block {
-                run: Strategy::new(
-                    mean.rows(range.start, range.len()).into_owned(),
-                    params.sigma0_fraction,
-                    params.first_lambda(range.len()),
-                    params.active,
-                ),
+                run: Strategy::at(&mean, &range, params.sigma0_fraction, &params),
                 range,
                 local: false,
             })
@@ -409,13 +411,7 @@ impl Cmaes {
     fn restart_local(&mut self, best_unit: &DVector<f64>) {
         let p = self.params;
         let block = &mut self.blocks[self.active];
-        let mean = best_unit.rows(block.range.start, block.range.len()).into_owned();
-        block.run = Strategy::new(
-            mean,
-            p.refine_sigma_fraction,
-            p.first_lambda(block.range.len()),
-            p.active,
-        );
+        block.run = Strategy::at(best_unit, &block.range, p.refine_sigma_fraction, &p);
         block.local = true;
     }
 }
