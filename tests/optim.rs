@@ -436,3 +436,56 @@ fn cooperative_cmaes_moves_one_group_at_a_time_and_solves_a_separable_function()
     assert_eq!(end.evaluations, 10 * 401);
     assert!(end.best_fitness < 1e-8, "{}", end.best_fitness);
 }
+
+#[test]
+fn starts_of_a_search_space_are_checked() {
+    let space = SearchSpace::uniform(3, -1.0, 1.0).unwrap();
+    assert!(space.starts().is_empty());
+    let ok = space.clone().with_starts(vec![vec![0.5, -1.0, 1.0]]).unwrap();
+    assert_eq!(ok.starts(), &[vec![0.5, -1.0, 1.0]]);
+    for (bad, why) in [
+        (vec![0.0, 0.0], "coordinates"),
+        (vec![0.0, 2.0, 0.0], "outside"),
+        (vec![0.0, f64::NAN, 0.0], "outside"),
+    ] {
+        let err = space
+            .clone()
+            .with_starts(vec![vec![0.0; 3], bad.clone()])
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("starts[1]") && err.contains(why), "{bad:?}: {err}");
+    }
+}
+
+#[test]
+fn cmaes_restarts_from_the_space_starts_first() {
+    // A wide shallow bowl with a narrow deep well far from it: runs started
+    // at random fall into the bowl; a start inside the well finds the well.
+    let well = [3.7, -4.1, 2.9, 4.4];
+    let f = |x: &[f64]| {
+        let bowl: f64 = x.iter().map(|v| v * v).sum::<f64>() * 0.01;
+        let d2: f64 = x.iter().zip(&well).map(|(a, b)| (a - b).powi(2)).sum();
+        bowl - 10.0 * (-d2 / 0.02).exp()
+    };
+    let space = SearchSpace::uniform(4, -5.0, 5.0).unwrap();
+    let cfg = OptimizerConfig::new(Algorithm::Cmaes).agents(10).iterations(1000);
+    let plain = Run::new(&f, space.clone(), cfg.clone(), None).unwrap().run();
+    assert!(
+        plain.best_fitness > -1.0,
+        "without starts the well is missed here: {}",
+        plain.best_fitness
+    );
+    let near = well.iter().map(|v| v - 0.05).collect();
+    let seeded = space.clone().with_starts(vec![near]).unwrap();
+    let found = Run::new(&f, seeded.clone(), cfg.clone(), None).unwrap().run();
+    assert!(found.best_fitness < -9.0, "{}", found.best_fitness);
+    // `space_starts: false` ignores them.
+    let off = cfg
+        .cmaes(quadplan::optim::CmaesParams {
+            space_starts: false,
+            ..Default::default()
+        })
+        .unwrap();
+    let ignored = Run::new(&f, seeded, off, None).unwrap().run();
+    assert_eq!(ignored.best_fitness, plain.best_fitness);
+}

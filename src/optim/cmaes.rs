@@ -104,6 +104,12 @@ pub struct CmaesParams {
     pub refine_share: f64,
     /// Initial step size of the local runs, as a fraction of the range.
     pub refine_sigma_fraction: f64,
+    /// Restarts take the space's starts ([`SearchSpace::with_starts`])
+    /// before random points.
+    pub space_starts: bool,
+    /// Initial step size of a restart from one of the space's starts, as a
+    /// fraction of the range.
+    pub start_sigma_fraction: f64,
 }
 
 impl Default for CmaesParams {
@@ -128,6 +134,8 @@ impl Default for CmaesParams {
             stall_gap_rel: 0.02,
             refine_share: 0.3,
             refine_sigma_fraction: 0.02,
+            space_starts: true,
+            start_sigma_fraction: 0.02,
         }
     }
 }
@@ -346,6 +354,8 @@ struct Block {
     run: Strategy,
     /// The run is the local phase's (it restarts only from the best point).
     local: bool,
+    /// How many of the space's starts this group's restarts have taken.
+    starts_taken: usize,
 }
 
 impl Block {
@@ -365,6 +375,8 @@ pub struct Cmaes {
     active: usize,
     /// Coordinates per point of the space, for collapsed restarts.
     point_dim: Option<usize>,
+    /// The space's starts in unit coordinates, taken by restarts first.
+    starts: Vec<DVector<f64>>,
 }
 
 impl Cmaes {
@@ -382,6 +394,7 @@ impl Cmaes {
                 run: Strategy::at(&mean, &range, params.sigma0_fraction, &params),
                 range,
                 local: false,
+                starts_taken: 0,
             })
             .collect();
         Self {
@@ -389,13 +402,24 @@ impl Cmaes {
             blocks,
             active: 0,
             point_dim: space.point_dim().filter(|_| params.collapsed_restarts),
+            starts: if params.space_starts {
+                space.starts().iter().map(|x| to_unit(space, x)).collect()
+            } else {
+                Vec::new()
+            },
         }
     }
 
-    /// A new run of the active block at a random start, `lambda_growth` times the population.
+    /// A new run of the active block at the next of the space's starts, or
+    /// at a random start, `lambda_growth` times the population.
     fn restart(&mut self, rng: &mut ChaCha8Rng) {
         let p = self.params;
         let block = &mut self.blocks[self.active];
+        if let Some(start) = self.starts.get(block.starts_taken) {
+            block.starts_taken += 1;
+            block.run = Strategy::at(start, &block.range, p.start_sigma_fraction, &p);
+            return;
+        }
         let n = block.range.len();
         let mut mean = DVector::from_fn(n, |_, _| rng.random::<f64>());
         if let Some(k) = self.point_dim {

@@ -14,6 +14,16 @@ use crate::error::{Error, Result};
 pub trait Objective: Sync {
     /// The objective value at `x` (lower is better). NaN counts as +inf.
     fn evaluate(&self, x: &[f64]) -> f64;
+
+    /// The values at several points, in order, into `out` (as long as
+    /// `xs`). An objective made of parts that candidates can share (the
+    /// planner's two legs) overrides it to measure a shared part once; the
+    /// values must equal [`Objective::evaluate`]'s bit for bit.
+    fn evaluate_batch(&self, xs: &[Vec<f64>], out: &mut [f64]) {
+        for (x, f) in xs.iter().zip(out) {
+            *f = self.evaluate(x);
+        }
+    }
 }
 
 impl<F: Fn(&[f64]) -> f64 + Sync> Objective for F {
@@ -33,6 +43,8 @@ pub struct SearchSpace {
     /// The decision vector is a list of points of this many coordinates
     /// (waypoints: 3), see [`SearchSpace::with_point_dim`].
     point_dim: Option<usize>,
+    /// Points worth starting from, see [`SearchSpace::with_starts`].
+    starts: Vec<Vec<f64>>,
 }
 
 impl SearchSpace {
@@ -61,6 +73,7 @@ impl SearchSpace {
             upper,
             groups: Vec::new(),
             point_dim: None,
+            starts: Vec::new(),
         })
     }
 
@@ -105,6 +118,39 @@ impl SearchSpace {
         }
         self.point_dim = Some(point_dim);
         Ok(self)
+    }
+
+    /// The same box with points that a problem-specific heuristic thinks
+    /// worth starting from (for planning: the routes of a roadmap, see
+    /// `planning::roadmap`). Cooperative CMA-ES's restarts take them, in
+    /// order, before random points; the paper's methods ignore them. Each
+    /// must have the box's dimension and lie inside it.
+    pub fn with_starts(mut self, starts: Vec<Vec<f64>>) -> Result<Self> {
+        for (k, x) in starts.iter().enumerate() {
+            if x.len() != self.dim() {
+                return Err(Error::invalid(
+                    format!("starts[{k}]"),
+                    format!("has {} coordinates, the box {}", x.len(), self.dim()),
+                ));
+            }
+            let inside = x
+                .iter()
+                .zip(self.lower.iter().zip(&self.upper))
+                .all(|(v, (lo, hi))| (lo..=hi).contains(&v));
+            if !inside {
+                return Err(Error::invalid(
+                    format!("starts[{k}]"),
+                    "lies outside the box (or is not finite)",
+                ));
+            }
+        }
+        self.starts = starts;
+        Ok(self)
+    }
+
+    /// The points set by [`SearchSpace::with_starts`] (none by default).
+    pub fn starts(&self) -> &[Vec<f64>] {
+        &self.starts
     }
 
     /// Coordinates per point, if the vector is a list of points.
@@ -221,15 +267,22 @@ impl<'a, O: Objective + ?Sized> Evaluator<'a, O> {
         let n = xs.len().min(self.remaining());
         self.used += n;
         let objective: &O = &self.objective;
-        let eval = |x: &Vec<f64>| {
-            let f = objective.evaluate(x);
-            if f.is_nan() { f64::INFINITY } else { f }
-        };
+        let mut out = vec![0.0; n];
         if self.parallel && n > 1 {
-            xs[..n].par_iter().map(eval).collect()
+            // One contiguous chunk per thread, so a chunk's candidates can share parts.
+            let chunk = n.div_ceil(rayon::current_num_threads().max(1));
+            out.par_chunks_mut(chunk)
+                .zip(xs[..n].par_chunks(chunk))
+                .for_each(|(out, xs)| objective.evaluate_batch(xs, out));
         } else {
-            xs[..n].iter().map(eval).collect()
+            objective.evaluate_batch(&xs[..n], &mut out);
         }
+        for f in &mut out {
+            if f.is_nan() {
+                *f = f64::INFINITY;
+            }
+        }
+        out
     }
 }
 

@@ -490,6 +490,7 @@ fn check_cmaes(c: &CmaesParams) -> Result<()> {
             c.refine_sigma_fraction,
             f64::MIN_POSITIVE,
         ),
+        ("cmaes.start_sigma_fraction", c.start_sigma_fraction, f64::MIN_POSITIVE),
         ("cmaes.stall_gap_rel", c.stall_gap_rel, 0.0),
         ("cmaes.refine_share", c.refine_share, 0.0),
     ];

@@ -30,6 +30,7 @@ pub fn polish(problem: &PlanningProblem, x: &[f64], seed: u64) -> Result<PlanOut
             collapsed_restarts: false,
             stall_generations: 0,
             refine_share: 0.0,
+            space_starts: false,
             ..CmaesParams::default()
         })?;
     plan(problem, config, Some(&[x.to_vec(), x.to_vec()]))

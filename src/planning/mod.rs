@@ -8,6 +8,7 @@ pub mod map;
 pub mod objective;
 pub mod path;
 pub mod planner;
+pub mod roadmap;
 
 pub use map::{Bounds, Map, MissionPoints, Obstacle};
 pub use objective::{CostTerms, ObjectiveWeights, PlanSummary, PlanningProblem};

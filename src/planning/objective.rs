@@ -53,8 +53,22 @@ pub const FREE_WAYPOINTS: usize = 6;
 /// See [`FREE_WAYPOINTS`]: three coordinates each.
 pub const DECISION_DIM: usize = 3 * FREE_WAYPOINTS;
 
+/// Waypoints of one planned leg (stop, three free, stop).
+const LEG_POINTS: usize = HOLD_INDEX + 1;
 /// Samples of one planned leg (five waypoints, four spline segments).
 const LEG_SAMPLES: usize = HOLD_INDEX * PER_SEGMENT + 1;
+
+/// One leg's share of J's sums; J adds the two legs' and combines them, so a
+/// leg that several candidates share is measured once ([`Objective::evaluate_batch`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LegSums {
+    /// Length of the sampled leg (m).
+    length_m: f64,
+    /// Energy times the cruise speed (J m/s): the sum of power times segment length.
+    energy_x_speed: f64,
+    /// Violation times length: depth / obstacle radius, plus depth below ground, per segment length (m).
+    weighted_violation: f64,
+}
 
 /// Weights of the objective.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -196,6 +210,11 @@ impl PlanningProblem {
         self.uav_radius_m
     }
 
+    /// How far every obstacle is inflated for the objective: UAV radius plus safety margin (m).
+    pub fn inflate_m(&self) -> f64 {
+        self.uav_radius_m + self.weights.safety_margin_m
+    }
+
     /// Extra clearance demanded on top of the UAV radius (m).
     pub fn safety_margin_m(&self) -> f64 {
         self.weights.safety_margin_m
@@ -240,74 +259,26 @@ impl PlanningProblem {
     /// J and its terms at `x`.
     pub fn terms(&self, x: &[f64]) -> CostTerms {
         let wps = self.waypoints(x);
-        let inflate = self.uav_radius_m + self.weights.safety_margin_m;
-        let v = self.cruise_speed_m_s;
-        let (mut length, mut energy_x_v, mut weighted_violation) = (0.0, 0.0, 0.0);
-        let legs: [(&[DVec3], f64); 2] = [
-            (&wps[..=HOLD_INDEX], self.mass_empty_kg),
-            (&wps[HOLD_INDEX..], self.mass_loaded_kg),
-        ];
-        // Per sample k: position, squared thrust; per segment k (samples k-1, k): length, midpoint.
-        let mut pos = [DVec3::ZERO; LEG_SAMPLES];
-        let mut thrust_sq = [0.0; LEG_SAMPLES];
-        let mut ds = [0.0; LEG_SAMPLES];
-        let mut mid = [DVec3::ZERO; LEG_SAMPLES];
-        for (points, mass_kg) in legs {
-            // Pass 1: sample the leg; the thrust for the curve's centripetal
-            // acceleration at the cruise speed (a cusp has no tangent: hover thrust).
-            let mut n = 0;
-            spline_raw_into(points, PER_SEGMENT, &mut |s| {
-                let (vel, acc) = match s.tangent_curvature() {
-                    Some((tangent, curvature)) => (tangent * v, curvature * (v * v)),
-                    None => (DVec3::ZERO, DVec3::ZERO),
-                };
-                pos[n] = s.pos_m;
-                thrust_sq[n] = self.power.required_thrust_n(mass_kg, vel, acc).length_squared();
-                n += 1;
-            });
-            // Pass 2: length and energy (Eq. 22-23), independent per sample so the square roots overlap.
-            for k in 1..n {
-                ds[k] = pos[k - 1].distance(pos[k]);
-                mid[k] = 0.5 * (pos[k - 1] + pos[k]);
-            }
-            for k in 1..n {
-                length += ds[k];
-                energy_x_v += self.power.shared_thrust_w(thrust_sq[k]) * ds[k];
-            }
-            // Pass 3: violation. A segment lies within half its length of its
-            // midpoint; a spline segment's chunk of samples, of arc length L
-            // between ends a and b, lies in the ball of radius L/2 around
-            // (a + b)/2 (|p - a| + |p - b| <= L). Only pairs that these balls
-            // cannot rule out are measured exactly.
-            let mut start = 0;
-            while start + 1 < n {
-                let end = (start + PER_SEGMENT).min(n - 1);
-                let chunk_half_m = 0.5 * ds[start + 1..=end].iter().sum::<f64>();
-                let chunk_mid = 0.5 * (pos[start] + pos[end]);
-                for o in &self.map.obstacles {
-                    let reach = o.radius_m + inflate;
-                    let far = reach + chunk_half_m;
-                    if chunk_mid.distance_squared(o.center_m) >= far * far {
-                        continue;
-                    }
-                    let mut depth_x_len = 0.0;
-                    for k in start + 1..=end {
-                        let far = reach + 0.5 * ds[k];
-                        if mid[k].distance_squared(o.center_m) < far * far {
-                            depth_x_len += penetration_depth_m(pos[k - 1], pos[k], o, inflate) * ds[k];
-                        }
-                    }
-                    weighted_violation += depth_x_len / o.radius_m;
-                }
-                if chunk_mid.z - chunk_half_m < 0.0 {
-                    for k in start + 1..=end {
-                        weighted_violation += (-pos[k - 1].z.min(pos[k].z)).max(0.0) * ds[k];
-                    }
-                }
-                start = end;
-            }
-        }
-        let energy = energy_x_v / v;
+        let [a, b] = self.leg_points(&wps);
+        self.combine(
+            &self.leg_sums(&a, self.mass_empty_kg),
+            &self.leg_sums(&b, self.mass_loaded_kg),
+        )
+    }
+
+    /// The two legs' five points each: waypoints 1-5 and 5-9.
+    fn leg_points(&self, wps: &[DVec3; MISSION_WAYPOINTS]) -> [[DVec3; LEG_POINTS]; 2] {
+        let mut legs = [[DVec3::ZERO; LEG_POINTS]; 2];
+        legs[0].copy_from_slice(&wps[..=HOLD_INDEX]);
+        legs[1].copy_from_slice(&wps[HOLD_INDEX..]);
+        legs
+    }
+
+    /// J from the two legs' sums: the legs add, then Eq. 22-29 combine them.
+    fn combine(&self, a: &LegSums, b: &LegSums) -> CostTerms {
+        let length = a.length_m + b.length_m;
+        let energy = (a.energy_x_speed + b.energy_x_speed) / self.cruise_speed_m_s;
+        let weighted_violation = a.weighted_violation + b.weighted_violation;
         let violation = if length > 0.0 { weighted_violation / length } else { 0.0 };
         let cost = (length + self.energy_weight_m_per_j * energy) * (1.0 + self.weights.zeta * violation);
         CostTerms {
@@ -315,6 +286,77 @@ impl PlanningProblem {
             energy_j: energy,
             violation,
             cost,
+        }
+    }
+
+    /// Length, energy and weighted violation of one leg through `points`,
+    /// flown with `mass_kg` on board.
+    fn leg_sums(&self, points: &[DVec3; LEG_POINTS], mass_kg: f64) -> LegSums {
+        let inflate = self.uav_radius_m + self.weights.safety_margin_m;
+        let v = self.cruise_speed_m_s;
+        let (mut length, mut energy_x_v, mut weighted_violation) = (0.0, 0.0, 0.0);
+        // Per sample k: position, squared thrust; per segment k (samples k-1, k): length, midpoint.
+        let mut pos = [DVec3::ZERO; LEG_SAMPLES];
+        let mut thrust_sq = [0.0; LEG_SAMPLES];
+        let mut ds = [0.0; LEG_SAMPLES];
+        let mut mid = [DVec3::ZERO; LEG_SAMPLES];
+        // Pass 1: sample the leg; the thrust for the curve's centripetal
+        // acceleration at the cruise speed (a cusp has no tangent: hover thrust).
+        let mut n = 0;
+        spline_raw_into(points, PER_SEGMENT, &mut |s| {
+            let (vel, acc) = match s.tangent_curvature() {
+                Some((tangent, curvature)) => (tangent * v, curvature * (v * v)),
+                None => (DVec3::ZERO, DVec3::ZERO),
+            };
+            pos[n] = s.pos_m;
+            thrust_sq[n] = self.power.required_thrust_n(mass_kg, vel, acc).length_squared();
+            n += 1;
+        });
+        // Pass 2: length and energy (Eq. 22-23), independent per sample so the square roots overlap.
+        for k in 1..n {
+            ds[k] = pos[k - 1].distance(pos[k]);
+            mid[k] = 0.5 * (pos[k - 1] + pos[k]);
+        }
+        for k in 1..n {
+            length += ds[k];
+            energy_x_v += self.power.shared_thrust_w(thrust_sq[k]) * ds[k];
+        }
+        // Pass 3: violation. A segment lies within half its length of its
+        // midpoint; a spline segment's chunk of samples, of arc length L
+        // between ends a and b, lies in the ball of radius L/2 around
+        // (a + b)/2 (|p - a| + |p - b| <= L). Only pairs that these balls
+        // cannot rule out are measured exactly.
+        let mut start = 0;
+        while start + 1 < n {
+            let end = (start + PER_SEGMENT).min(n - 1);
+            let chunk_half_m = 0.5 * ds[start + 1..=end].iter().sum::<f64>();
+            let chunk_mid = 0.5 * (pos[start] + pos[end]);
+            for o in &self.map.obstacles {
+                let reach = o.radius_m + inflate;
+                let far = reach + chunk_half_m;
+                if chunk_mid.distance_squared(o.center_m) >= far * far {
+                    continue;
+                }
+                let mut depth_x_len = 0.0;
+                for k in start + 1..=end {
+                    let far = reach + 0.5 * ds[k];
+                    if mid[k].distance_squared(o.center_m) < far * far {
+                        depth_x_len += penetration_depth_m(pos[k - 1], pos[k], o, inflate) * ds[k];
+                    }
+                }
+                weighted_violation += depth_x_len / o.radius_m;
+            }
+            if chunk_mid.z - chunk_half_m < 0.0 {
+                for k in start + 1..=end {
+                    weighted_violation += (-pos[k - 1].z.min(pos[k].z)).max(0.0) * ds[k];
+                }
+            }
+            start = end;
+        }
+        LegSums {
+            length_m: length,
+            energy_x_speed: energy_x_v,
+            weighted_violation,
         }
     }
 
@@ -353,6 +395,37 @@ impl Objective for PlanningProblem {
     fn evaluate(&self, x: &[f64]) -> f64 {
         self.terms(x).cost
     }
+
+    /// Each leg is measured once for a run of candidates that share it (the
+    /// cooperative planner moves one leg at a time, so a batch shares the
+    /// other); the values equal [`Self::evaluate`]'s bit for bit.
+    fn evaluate_batch(&self, xs: &[Vec<f64>], out: &mut [f64]) {
+        let masses = [self.mass_empty_kg, self.mass_loaded_kg];
+        let mut last: [Option<([DVec3; LEG_POINTS], LegSums)>; 2] = [None, None];
+        for (x, f) in xs.iter().zip(out) {
+            let legs = self.leg_points(&self.waypoints(x));
+            let sums: [LegSums; 2] = std::array::from_fn(|i| match &last[i] {
+                Some((points, sums)) if same_points(points, &legs[i]) => *sums,
+                _ => {
+                    let sums = self.leg_sums(&legs[i], masses[i]);
+                    last[i] = Some((legs[i], sums));
+                    sums
+                }
+            });
+            *f = self.combine(&sums[0], &sums[1]).cost;
+        }
+    }
+}
+
+/// Bit-for-bit equal points (so a shared leg's sums are reused only when
+/// measuring it again would give the very same numbers).
+fn same_points(a: &[DVec3; LEG_POINTS], b: &[DVec3; LEG_POINTS]) -> bool {
+    a.iter().zip(b).all(|(p, q)| {
+        p.to_array()
+            .iter()
+            .zip(q.to_array())
+            .all(|(u, v)| u.to_bits() == v.to_bits())
+    })
 }
 
 #[cfg(test)]
@@ -379,6 +452,34 @@ mod tests {
             }
         }
         weighted / length
+    }
+
+    #[test]
+    fn a_batch_sharing_legs_gives_the_values_of_single_evaluations_bit_for_bit() {
+        let v = VehicleParams::default();
+        let map = Map::builtin(2, v.uav_radius_m()).unwrap();
+        let problem = PlanningProblem::new(map, &v, 1.0, ObjectiveWeights::default()).unwrap();
+        let space = problem.space();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        // Candidates as the cooperative planner makes them (one leg moved,
+        // the other shared), then independent ones, then repeats.
+        let base = space.sample(&mut rng);
+        let mut xs = Vec::new();
+        for k in 0..12 {
+            let mut x = base.clone();
+            let moved = space.sample(&mut rng);
+            let leg = if k < 6 { 0..9 } else { 9..18 };
+            x[leg.clone()].copy_from_slice(&moved[leg]);
+            xs.push(x);
+        }
+        xs.extend((0..4).map(|_| space.sample(&mut rng)));
+        xs.push(base.clone());
+        xs.push(base);
+        let mut batch = vec![0.0; xs.len()];
+        problem.evaluate_batch(&xs, &mut batch);
+        for (x, f) in xs.iter().zip(&batch) {
+            assert_eq!(f.to_bits(), problem.evaluate(x).to_bits());
+        }
     }
 
     #[test]

@@ -1,9 +1,10 @@
 //! Running an optimiser on the planning problem.
 
 use super::objective::{PlanSummary, PlanningProblem};
+use super::roadmap::{RoadmapParams, roadmap_starts};
 use crate::error::Result;
 use crate::optim::problem::ObjectiveRef;
-use crate::optim::{OptimizerConfig, Run, State};
+use crate::optim::{Algorithm, OptimizerConfig, Run, SearchSpace, State};
 
 /// A finished plan: the checked result and the optimiser's final state.
 #[derive(Clone, Debug)]
@@ -33,7 +34,8 @@ pub fn start<'a>(
     initial: Option<&[Vec<f64>]>,
 ) -> Result<Run<'a, PlanningProblem>> {
     let initial = initial_or_default(problem, &config, initial);
-    Run::new(problem, problem.space(), config, Some(&initial))
+    let space = space_for(problem, &config)?;
+    Run::new(problem, space, config, Some(&initial))
 }
 
 /// Like [`start`], on a shared problem: the run owns its share and can be
@@ -44,8 +46,25 @@ pub fn start_shared(
     initial: Option<&[Vec<f64>]>,
 ) -> Result<Run<'static, PlanningProblem>> {
     let initial = initial_or_default(&problem, &config, initial);
-    let space = problem.space();
+    let space = space_for(&problem, &config)?;
     Run::with_ref(ObjectiveRef::Shared(problem), space, config, Some(&initial))
+}
+
+/// The problem's box, with the routes of the run's roadmaps as starts
+/// when the method takes them (the recommended planner; the paper's
+/// methods search the plain box).
+fn space_for(problem: &PlanningProblem, config: &OptimizerConfig) -> Result<SearchSpace> {
+    let space = problem.space();
+    if config.algorithm != Algorithm::Cmaes || !config.cmaes_params().space_starts {
+        return Ok(space);
+    }
+    let starts = roadmap_starts(
+        problem.map(),
+        problem.inflate_m(),
+        &RoadmapParams::default(),
+        config.seed,
+    );
+    space.with_starts(starts)
 }
 
 fn initial_or_default(
