@@ -21,8 +21,8 @@ use super::common::{load_map, parse_algorithm, problem_for, write_json};
 /// `--hho-paper-iterations` lifts the rule, for plain HHO.
 #[derive(Debug, Clone, clap::Args)]
 pub struct PlanOptions {
-    /// Optimiser: cma-es (recommended: cooperative CMA-ES with restarts, not in the paper), or the
-    /// paper's pso, gwo, hho, hho-gwo.
+    /// Optimiser: cma-es (recommended: cooperative CMA-ES restarted from roadmap routes, not in the
+    /// paper), or the paper's pso, gwo, hho, hho-gwo.
     #[arg(long, default_value = "cma-es", value_parser = parse_algorithm)]
     pub algo: Algorithm,
     /// Seed of the optimiser.
@@ -106,7 +106,8 @@ impl PlanOptions {
 pub const PLAN_NOTES: &str = "Equal budgets: every algorithm gets agents x (iterations + 1) objective evaluations, \
 the initial population included, and stops when they are spent; HHO's rapid dives and CMA-ES's generations count \
 against the same budget, so their iteration counts differ. Only --hho-paper-iterations lifts the rule, for plain HHO. \
-cma-es (cooperative CMA-ES with restarts) is the recommended planner and is not in the paper; pso, gwo, hho and hho-gwo are the paper's \
+cma-es (cooperative CMA-ES with restarts, the first from the routes of probabilistic roadmaps on the map, which cost no \
+evaluations) is the recommended planner and is not in the paper; pso, gwo, hho and hho-gwo are the paper's \
 algorithms as their authors define them.";
 
 /// Arguments of `plan`.

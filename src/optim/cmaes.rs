@@ -16,7 +16,11 @@
 //!   BI-population CMA-ES", GECCO 2009): when a group's run has converged it
 //!   starts again elsewhere, here in the small-population regime of
 //!   BIPOP-CMA-ES (the default population, a smaller first step), so a
-//!   budget of 15 030 evaluations holds a dozen restarts per group;
+//!   budget of 15 030 evaluations holds a dozen restarts per group; the
+//!   first restarts of each group start from the search space's starts
+//!   ([`SearchSpace::with_starts`]: for planning, the routes of
+//!   probabilistic roadmaps, `planning::roadmap`) with small steps, the
+//!   later ones at random points;
 //! - and a last **local phase**: over the final share of the budget each
 //!   group restarts once more from the best point with small steps (a run
 //!   that holds the best point goes on instead).
@@ -38,7 +42,10 @@
 //! when the space is a list of points, [`SearchSpace::with_point_dim`]):
 //! three independent random waypoints make zigzags that the largest basin
 //! swallows, while a bend at a random point tries the ways around the
-//! obstacles evenly. The measured effect of each choice is in
+//! obstacles evenly. Some ways are too narrow for random restarts to find
+//! (map 2's second leg climbs the crease where two obstacles overlap): a
+//! roadmap built on the map's geometry finds them, and its routes, given as
+//! starts, are polished first. The measured effect of each choice is in
 //! `docs/paper-notes.md`.
 //!
 //! Other choices:

@@ -105,7 +105,8 @@ impl SearchSpace {
 
     /// The same box read as a list of points of `point_dim` coordinates each
     /// (every group holding whole points): cooperative CMA-ES then restarts a
-    /// group with all its points at one random point of the box.
+    /// group (once the space's starts are used) with all its points at one
+    /// random point of the box.
     pub fn with_point_dim(mut self, point_dim: usize) -> Result<Self> {
         if point_dim == 0 || self.groups().iter().any(|g| g.len() % point_dim != 0) {
             return Err(Error::invalid(

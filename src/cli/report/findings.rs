@@ -45,8 +45,9 @@ pub fn write_findings(doc: &mut Doc, data: &ReportData, maps: &[(String, Plannin
          corner holds the ground, so their free waypoints collect near z = 0. The table below plans every \
          algorithm on each map and on the same map moved as a whole (obstacles, mission points, bounds). \
          A translation-invariant method (PSO, CMA-ES) gives the same medians up to seed noise; GWO and HHO \
-         change. The recommended planner, cooperative CMA-ES with restarts, is not one of the paper's \
-         algorithms: it is a published method without this bias, and the default of the program.",
+         change. The recommended planner, cooperative CMA-ES restarted first from the routes of \
+         probabilistic roadmaps, is not one of the paper's algorithms: it is built from published methods \
+         without this bias, and it is the default of the program.",
     );
     let rows: Vec<Vec<String>> = data
         .translation

@@ -20,7 +20,8 @@ pub fn write_tables(doc: &mut Doc, data: &ReportData, maps: &[(String, PlanningP
          Success = the plan's exact clearance and the flight's clearance are both >= 0 with the UAV radius. \
          Paper figures (single runs) in brackets, with our difference. Equal budgets: HHO's rapid dives and \
          CMA-ES's smaller generations count against the same budget, so their iteration counts differ. \
-         cma-es is cooperative CMA-ES with restarts, the recommended planner; it is not in the paper.",
+         cma-es is cooperative CMA-ES with restarts (the first from roadmap routes), the recommended planner; \
+         it is not in the paper.",
         data.runs,
         data.agents,
         data.iterations,
