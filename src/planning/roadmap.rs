@@ -32,7 +32,6 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use super::collision::penetration_depth_m;
 use super::map::{Bounds, Map, Obstacle};
 
 /// Roadmap sizes: small enough that the starts of a map cost a few
@@ -210,12 +209,19 @@ impl<'a> Roadmap<'a> {
         })
     }
 
+    /// True when the segment keeps out of every inflated obstacle (the
+    /// closest point of the segment to each centre, in closed form).
     fn segment_free(&self, a: DVec3, b: DVec3) -> bool {
-        // A segment lies within half its length of its midpoint: far pairs skip the exact test.
-        let (mid, half) = (0.5 * (a + b), 0.5 * a.distance(b));
+        let ab = b - a;
+        let len2 = ab.length_squared();
         self.obstacles.iter().all(|o| {
-            let far = o.radius_m + self.inflate_m + half;
-            mid.distance_squared(o.center_m) >= far * far || penetration_depth_m(a, b, o, self.inflate_m) == 0.0
+            let reach = o.radius_m + self.inflate_m;
+            let t = if len2 > 0.0 {
+                ((o.center_m - a).dot(ab) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (a + t * ab).distance_squared(o.center_m) >= reach * reach
         })
     }
 
@@ -223,19 +229,24 @@ impl<'a> Roadmap<'a> {
     fn join(&mut self, k: usize) {
         let n = self.nodes.len();
         self.edges = vec![Vec::new(); n];
-        let mut near: Vec<(f64, usize)> = Vec::with_capacity(n);
+        if k == 0 {
+            return;
+        }
+        // The k nearest so far, nearest first (k is small: insertion beats a full selection).
+        let mut near: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
         for i in 0..n {
             near.clear();
-            near.extend(
-                (0..n)
-                    .filter(|&j| j != i)
-                    .map(|j| (self.nodes[i].distance_squared(self.nodes[j]), j)),
-            );
-            let k = k.min(near.len());
-            if k < near.len() {
-                near.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0));
+            let p = self.nodes[i];
+            for (j, q) in self.nodes.iter().enumerate() {
+                let d2 = p.distance_squared(*q);
+                if j == i || (near.len() == k && d2 >= near[k - 1].0) {
+                    continue;
+                }
+                let at = near.partition_point(|&(e, _)| e <= d2);
+                near.insert(at, (d2, j));
+                near.truncate(k);
             }
-            for &(_, j) in &near[..k] {
+            for &(_, j) in &near {
                 // Each pair once: j's list may hold i too.
                 if self.edges[i].iter().any(|&(e, _)| e == j) {
                     continue;
