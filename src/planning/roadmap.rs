@@ -42,7 +42,9 @@ pub struct RoadmapParams {
     pub roadmaps: usize,
     /// Nodes drawn uniformly in the free space, per roadmap.
     pub uniform_nodes: usize,
-    /// Nodes drawn by the bridge test, per roadmap.
+    /// Nodes drawn by the bridge test, per roadmap, at most: the tries are
+    /// bounded (50 per node asked for), and on maps of large overlapping
+    /// spheres most tries fail (map 1: 5-17 of 100).
     pub bridge_nodes: usize,
     /// Nearest neighbours each node tries to join.
     pub neighbours: usize,
