@@ -292,7 +292,7 @@ impl PlanningProblem {
     /// Length, energy and weighted violation of one leg through `points`,
     /// flown with `mass_kg` on board.
     fn leg_sums(&self, points: &[DVec3; LEG_POINTS], mass_kg: f64) -> LegSums {
-        let inflate = self.uav_radius_m + self.weights.safety_margin_m;
+        let inflate = self.inflate_m();
         let v = self.cruise_speed_m_s;
         let (mut length, mut energy_x_v, mut weighted_violation) = (0.0, 0.0, 0.0);
         // Per sample k: position, squared thrust; per segment k (samples k-1, k): length, midpoint.

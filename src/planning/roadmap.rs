@@ -32,7 +32,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+use super::PlanningProblem;
+use super::collision::penetration_depth_m;
 use super::map::{Bounds, Map, Obstacle};
+use super::path::{HOLD_INDEX, MISSION_WAYPOINTS};
 
 /// Roadmap sizes: small enough that the starts of a map cost a few
 /// milliseconds, large enough that map 2's crease route is found.
@@ -80,6 +83,9 @@ impl Default for RoadmapParams {
 /// lies in the box.
 pub fn roadmap_starts(map: &Map, inflate_m: f64, params: &RoadmapParams, seed: u64) -> Vec<Vec<f64>> {
     let m = &map.mission;
+    let stops = [m.start_m, m.hold_m, m.release_m];
+    // The creases are the map's, the same in every roadmap.
+    let creases = crease_nodes(&map.bounds, &map.obstacles, inflate_m, params);
     (0..params.roadmaps)
         .map(|r| {
             let stream = seed ^ 0x0b0a_d4a9_5eed_0000;
@@ -88,13 +94,15 @@ pub fn roadmap_starts(map: &Map, inflate_m: f64, params: &RoadmapParams, seed: u
                 &map.bounds,
                 &map.obstacles,
                 inflate_m,
-                [m.start_m, m.hold_m, m.release_m],
+                stops,
+                &creases,
                 params,
                 &mut rng,
             );
-            let mut x = Vec::with_capacity(18);
-            for (from, to) in [(0, 1), (1, 2)] {
-                let (a, b) = (graph.nodes[from], graph.nodes[to]);
+            // decision_vector reads only the free waypoints (the stops stay zero here).
+            let mut waypoints_m = [DVec3::ZERO; MISSION_WAYPOINTS];
+            for (leg, (from, to)) in [(0, 1), (1, 2)].into_iter().enumerate() {
+                let (a, b) = (stops[from], stops[to]);
                 let route = graph.shortest(from, to).map(|r| graph.shortcut(&r));
                 for q in 1..=3 {
                     let f = q as f64 / 4.0;
@@ -102,10 +110,10 @@ pub fn roadmap_starts(map: &Map, inflate_m: f64, params: &RoadmapParams, seed: u
                         Some(route) => point_at_fraction(route, f),
                         None => a.lerp(b, f),
                     };
-                    x.extend(p.clamp(map.bounds.min_m, map.bounds.max_m).to_array());
+                    waypoints_m[leg * HOLD_INDEX + q] = p.clamp(map.bounds.min_m, map.bounds.max_m);
                 }
             }
-            x
+            PlanningProblem::decision_vector(&waypoints_m)
         })
         .collect()
 }
@@ -124,16 +132,16 @@ impl<'a> Roadmap<'a> {
         obstacles: &'a [Obstacle],
         inflate_m: f64,
         stops: [DVec3; 3],
+        creases: &[DVec3],
         params: &RoadmapParams,
         rng: &mut ChaCha8Rng,
     ) -> Self {
         let mut map = Self {
-            nodes: stops.to_vec(),
+            nodes: [&stops[..], creases].concat(),
             edges: Vec::new(),
             obstacles,
             inflate_m,
         };
-        map.add_crease_nodes(bounds, params);
         let span = bounds.max_m - bounds.min_m;
         let uniform = |rng: &mut ChaCha8Rng| bounds.min_m + span * DVec3::new(rng.random(), rng.random(), rng.random());
         // Bounded tries: a map with no obstacles (or all of them outside the box) has no bridges.
@@ -172,58 +180,16 @@ impl<'a> Roadmap<'a> {
         map
     }
 
-    /// Nodes around every circle where two inflated obstacles meet, pushed
-    /// `crease_offset_m` outside both, kept where free and in the box: the
-    /// shortest way past two overlapping obstacles runs along that crease,
-    /// which uniform samples reach only by luck.
-    fn add_crease_nodes(&mut self, bounds: &Bounds, params: &RoadmapParams) {
-        let grown = |o: &Obstacle| o.radius_m + self.inflate_m + params.crease_offset_m;
-        let mut found = Vec::new();
-        for (i, a) in self.obstacles.iter().enumerate() {
-            for b in &self.obstacles[i + 1..] {
-                let (ra, rb) = (grown(a), grown(b));
-                let d = a.center_m.distance(b.center_m);
-                if d >= ra + rb || d <= (ra - rb).abs() {
-                    continue;
-                }
-                // The circle's plane is `along` from a's centre on the line of centres.
-                let axis = (b.center_m - a.center_m) / d;
-                let along = (d * d + ra * ra - rb * rb) / (2.0 * d);
-                let radius = (ra * ra - along * along).max(0.0).sqrt();
-                let centre = a.center_m + axis * along;
-                let (u, v) = axis.any_orthonormal_pair();
-                for k in 0..params.crease_nodes {
-                    let angle = std::f64::consts::TAU * k as f64 / params.crease_nodes as f64;
-                    let p = centre + radius * (angle.cos() * u + angle.sin() * v);
-                    if bounds.contains(p) && self.point_free(p) {
-                        found.push(p);
-                    }
-                }
-            }
-        }
-        self.nodes.extend(found);
-    }
-
     fn point_free(&self, p: DVec3) -> bool {
-        self.obstacles.iter().all(|o| {
-            let reach = o.radius_m + self.inflate_m;
-            p.distance_squared(o.center_m) >= reach * reach
-        })
+        point_free(self.obstacles, self.inflate_m, p)
     }
 
-    /// True when the segment keeps out of every inflated obstacle (the
-    /// closest point of the segment to each centre, in closed form).
     fn segment_free(&self, a: DVec3, b: DVec3) -> bool {
-        let ab = b - a;
-        let len2 = ab.length_squared();
+        // A segment lies within half its length of its midpoint: far pairs skip the exact test.
+        let (mid, half) = (0.5 * (a + b), 0.5 * a.distance(b));
         self.obstacles.iter().all(|o| {
-            let reach = o.radius_m + self.inflate_m;
-            let t = if len2 > 0.0 {
-                ((o.center_m - a).dot(ab) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (a + t * ab).distance_squared(o.center_m) >= reach * reach
+            let far = o.radius_m + self.inflate_m + half;
+            mid.distance_squared(o.center_m) >= far * far || penetration_depth_m(a, b, o, self.inflate_m) == 0.0
         })
     }
 
@@ -313,6 +279,46 @@ impl<'a> Roadmap<'a> {
     }
 }
 
+/// True when `p` lies outside every obstacle inflated by `inflate_m`.
+fn point_free(obstacles: &[Obstacle], inflate_m: f64, p: DVec3) -> bool {
+    obstacles.iter().all(|o| {
+        let reach = o.radius_m + inflate_m;
+        p.distance_squared(o.center_m) >= reach * reach
+    })
+}
+
+/// Nodes around every circle where two inflated obstacles meet, pushed
+/// `crease_offset_m` outside both, kept where free and in the box: the
+/// shortest way past two overlapping obstacles runs along that crease,
+/// which uniform samples reach only by luck.
+fn crease_nodes(bounds: &Bounds, obstacles: &[Obstacle], inflate_m: f64, params: &RoadmapParams) -> Vec<DVec3> {
+    let grown = |o: &Obstacle| o.radius_m + inflate_m + params.crease_offset_m;
+    let mut found = Vec::new();
+    for (i, a) in obstacles.iter().enumerate() {
+        for b in &obstacles[i + 1..] {
+            let (ra, rb) = (grown(a), grown(b));
+            let d = a.center_m.distance(b.center_m);
+            if d >= ra + rb || d <= (ra - rb).abs() {
+                continue;
+            }
+            // The circle's plane is `along` from a's centre on the line of centres.
+            let axis = (b.center_m - a.center_m) / d;
+            let along = (d * d + ra * ra - rb * rb) / (2.0 * d);
+            let radius = (ra * ra - along * along).max(0.0).sqrt();
+            let centre = a.center_m + axis * along;
+            let (u, v) = axis.any_orthonormal_pair();
+            for k in 0..params.crease_nodes {
+                let angle = std::f64::consts::TAU * k as f64 / params.crease_nodes as f64;
+                let p = centre + radius * (angle.cos() * u + angle.sin() * v);
+                if bounds.contains(p) && point_free(obstacles, inflate_m, p) {
+                    found.push(p);
+                }
+            }
+        }
+    }
+    found
+}
+
 /// A queue entry of Dijkstra's search: nearest first.
 struct Queued(f64, usize);
 
@@ -379,7 +385,15 @@ mod tests {
             bridge_nodes: 400,
             ..RoadmapParams::default()
         };
-        let graph = Roadmap::build(&bounds, &obstacles, 0.0, stops, &params, &mut rng);
+        let graph = Roadmap::build(
+            &bounds,
+            &obstacles,
+            0.0,
+            stops,
+            &crease_nodes(&bounds, &obstacles, 0.0, &params),
+            &params,
+            &mut rng,
+        );
         let route = graph.shortcut(&graph.shortest(0, 1).expect("the gap joins the two sides"));
         assert!(route.windows(2).all(|w| graph.segment_free(w[0], w[1])));
         let crossing = route
@@ -409,7 +423,15 @@ mod tests {
             DVec3::new(9.0, 9.0, 9.0),
         ];
         let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let graph = Roadmap::build(&bounds, &obstacles, 0.5, stops, &RoadmapParams::default(), &mut rng);
+        let graph = Roadmap::build(
+            &bounds,
+            &obstacles,
+            0.5,
+            stops,
+            &[],
+            &RoadmapParams::default(),
+            &mut rng,
+        );
         assert!(graph.shortest(0, 1).is_none());
         assert!(graph.shortest(0, 2).is_some());
         assert_eq!(
