@@ -10,7 +10,9 @@ use glam::DVec3;
 use quadplan::model::VehicleParams;
 use quadplan::optim::Algorithm;
 use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem};
-use quadplan::sim::{FlightConfig, FlightReport, ReferenceParams, fly_mission};
+use quadplan::sim::ReferenceParams;
+#[cfg(feature = "report")]
+use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
 
 /// Loads the vehicle (with the payload applied) from a file or the embedded default.
 pub fn load_vehicle(path: Option<&PathBuf>, payload_kg: f64) -> Result<VehicleParams> {

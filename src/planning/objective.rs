@@ -30,11 +30,10 @@
 
 use glam::DVec3;
 
-use super::collision::{min_clearance_m, penetration_depth_m};
+use super::collision::min_clearance_m;
+use super::leg_sums::{LEG_POINTS, LegScorer, LegSums};
 use super::map::Map;
-use super::path::{
-    HOLD_INDEX, MISSION_WAYPOINTS, OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, planned_polyline, spline_raw_into,
-};
+use super::path::{HOLD_INDEX, MISSION_WAYPOINTS, planned_polyline};
 use crate::error::{Error, Result};
 use crate::model::{PowerModel, VehicleParams};
 use crate::optim::{Objective, SearchSpace};
@@ -52,23 +51,6 @@ pub const PLAN_GROUND_TOLERANCE_M: f64 = 0.05;
 pub const FREE_WAYPOINTS: usize = 6;
 /// See [`FREE_WAYPOINTS`]: three coordinates each.
 pub const DECISION_DIM: usize = 3 * FREE_WAYPOINTS;
-
-/// Waypoints of one planned leg (stop, three free, stop).
-const LEG_POINTS: usize = HOLD_INDEX + 1;
-/// Samples of one planned leg (five waypoints, four spline segments).
-const LEG_SAMPLES: usize = HOLD_INDEX * PER_SEGMENT + 1;
-
-/// One leg's share of J's sums; J adds the two legs' and combines them, so a
-/// leg that several candidates share is measured once ([`Objective::evaluate_batch`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct LegSums {
-    /// Length of the sampled leg (m).
-    length_m: f64,
-    /// Energy times the cruise speed (J m/s): the sum of power times segment length.
-    energy_x_speed: f64,
-    /// Violation times length: depth / obstacle radius, plus depth below ground, per segment length (m).
-    weighted_violation: f64,
-}
 
 /// Weights of the objective.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -292,72 +274,13 @@ impl PlanningProblem {
     /// Length, energy and weighted violation of one leg through `points`,
     /// flown with `mass_kg` on board.
     fn leg_sums(&self, points: &[DVec3; LEG_POINTS], mass_kg: f64) -> LegSums {
-        let inflate = self.inflate_m();
-        let v = self.cruise_speed_m_s;
-        let (mut length, mut energy_x_v, mut weighted_violation) = (0.0, 0.0, 0.0);
-        // Per sample k: position, squared thrust; per segment k (samples k-1, k): length, midpoint.
-        let mut pos = [DVec3::ZERO; LEG_SAMPLES];
-        let mut thrust_sq = [0.0; LEG_SAMPLES];
-        let mut ds = [0.0; LEG_SAMPLES];
-        let mut mid = [DVec3::ZERO; LEG_SAMPLES];
-        // Pass 1: sample the leg; the thrust for the curve's centripetal
-        // acceleration at the cruise speed (a cusp has no tangent: hover thrust).
-        let mut n = 0;
-        spline_raw_into(points, PER_SEGMENT, &mut |s| {
-            let (vel, acc) = match s.tangent_curvature() {
-                Some((tangent, curvature)) => (tangent * v, curvature * (v * v)),
-                None => (DVec3::ZERO, DVec3::ZERO),
-            };
-            pos[n] = s.pos_m;
-            thrust_sq[n] = self.power.required_thrust_n(mass_kg, vel, acc).length_squared();
-            n += 1;
-        });
-        // Pass 2: length and energy (Eq. 22-23), independent per sample so the square roots overlap.
-        for k in 1..n {
-            ds[k] = pos[k - 1].distance(pos[k]);
-            mid[k] = 0.5 * (pos[k - 1] + pos[k]);
+        LegScorer {
+            power: &self.power,
+            obstacles: &self.map.obstacles,
+            inflate_m: self.inflate_m(),
+            cruise_speed_m_s: self.cruise_speed_m_s,
         }
-        for k in 1..n {
-            length += ds[k];
-            energy_x_v += self.power.shared_thrust_w(thrust_sq[k]) * ds[k];
-        }
-        // Pass 3: violation. A segment lies within half its length of its
-        // midpoint; a spline segment's chunk of samples, of arc length L
-        // between ends a and b, lies in the ball of radius L/2 around
-        // (a + b)/2 (|p - a| + |p - b| <= L). Only pairs that these balls
-        // cannot rule out are measured exactly.
-        let mut start = 0;
-        while start + 1 < n {
-            let end = (start + PER_SEGMENT).min(n - 1);
-            let chunk_half_m = 0.5 * ds[start + 1..=end].iter().sum::<f64>();
-            let chunk_mid = 0.5 * (pos[start] + pos[end]);
-            for o in &self.map.obstacles {
-                let reach = o.radius_m + inflate;
-                let far = reach + chunk_half_m;
-                if chunk_mid.distance_squared(o.center_m) >= far * far {
-                    continue;
-                }
-                let mut depth_x_len = 0.0;
-                for k in start + 1..=end {
-                    let far = reach + 0.5 * ds[k];
-                    if mid[k].distance_squared(o.center_m) < far * far {
-                        depth_x_len += penetration_depth_m(pos[k - 1], pos[k], o, inflate) * ds[k];
-                    }
-                }
-                weighted_violation += depth_x_len / o.radius_m;
-            }
-            if chunk_mid.z - chunk_half_m < 0.0 {
-                for k in start + 1..=end {
-                    weighted_violation += (-pos[k - 1].z.min(pos[k].z)).max(0.0) * ds[k];
-                }
-            }
-            start = end;
-        }
-        LegSums {
-            length_m: length,
-            energy_x_speed: energy_x_v,
-            weighted_violation,
-        }
+        .sums(points, mass_kg)
     }
 
     /// Decodes `x`, builds the flown reference and checks it exactly.
@@ -430,6 +353,8 @@ fn same_points(a: &[DVec3; LEG_POINTS], b: &[DVec3; LEG_POINTS]) -> bool {
 
 #[cfg(test)]
 mod tests {
+    use super::super::collision::penetration_depth_m;
+    use super::super::path::{OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, spline_raw_into};
     use super::*;
     use rand::SeedableRng;
 
@@ -479,6 +404,36 @@ mod tests {
         problem.evaluate_batch(&xs, &mut batch);
         for (x, f) in xs.iter().zip(&batch) {
             assert_eq!(f.to_bits(), problem.evaluate(x).to_bits());
+        }
+    }
+
+    /// J on 2000 random decision vectors per built-in map, folded into one
+    /// hash of the values' bits. The hashes were recorded at commit 1a61937,
+    /// before the leg's arithmetic was laid out as arrays for SIMD; any
+    /// change to the order or kind of J's floating-point operations changes
+    /// them. Update them only when J is meant to change, and say so.
+    #[test]
+    fn objective_values_are_those_recorded_to_the_bit() {
+        let expected: [(u64, u64); 3] = [
+            (0x40d7_b044_f631_4874, 0x2a48_282b_f74c_2edb),
+            (0x40d4_210d_a47f_c542, 0x584d_0caa_2bb3_60d7),
+            (0x40ca_cd63_e826_f14b, 0xd12e_5646_08b0_cbb8),
+        ];
+        let v = VehicleParams::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2026);
+        for (map_number, (first, hash)) in (1..=3).zip(expected) {
+            let map = Map::builtin(map_number, v.uav_radius_m()).unwrap();
+            let problem = PlanningProblem::new(map, &v, 1.0, ObjectiveWeights::default()).unwrap();
+            let space = problem.space();
+            let values: Vec<f64> = (0..2000).map(|_| problem.evaluate(&space.sample(&mut rng))).collect();
+            let folded = values.iter().fold(0u64, |h, f| h.rotate_left(7) ^ f.to_bits());
+            assert_eq!(
+                values[0].to_bits(),
+                first,
+                "map {map_number}: first value {}",
+                values[0]
+            );
+            assert_eq!(folded, hash, "map {map_number}: hash {folded:#018x}");
         }
     }
 
