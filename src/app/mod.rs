@@ -21,6 +21,7 @@ pub mod robust_job;
 mod robust_view;
 pub mod session;
 pub mod settings;
+mod tabs;
 mod view;
 pub mod view3d;
 #[cfg(target_arch = "wasm32")]
@@ -40,6 +41,7 @@ use frame::ViewOptions;
 #[cfg(not(target_arch = "wasm32"))]
 pub use native::{WindowOptions, run_native};
 use session::Session;
+pub use tabs::BottomTab;
 use view::DragEdit;
 use view3d::Viewport3d;
 
@@ -55,19 +57,6 @@ pub struct Playback {
     pub playing: bool,
     /// Simulated seconds per real second.
     pub speed: f64,
-}
-
-/// Which tab of the bottom panel is open.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BottomTab {
-    /// Best cost per iteration.
-    Convergence,
-    /// Tracking over time.
-    Tracking,
-    /// Metrics table with the paper's figures.
-    Metrics,
-    /// The robustness study: clearance histogram and P(collision).
-    Robustness,
 }
 
 /// The app.

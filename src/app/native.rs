@@ -14,6 +14,8 @@ pub struct WindowOptions {
     pub autoplan: bool,
     /// Run the frame-time benchmark for this many playback frames, print, and close.
     pub bench_frames: Option<usize>,
+    /// The bottom panel's tab at start.
+    pub tab: super::BottomTab,
 }
 
 impl Default for WindowOptions {
@@ -22,6 +24,7 @@ impl Default for WindowOptions {
             size: [1400.0, 900.0],
             autoplan: false,
             bench_frames: None,
+            tab: super::BottomTab::Convergence,
         }
     }
 }
@@ -42,6 +45,7 @@ pub fn run_native(opts: WindowOptions) -> eframe::Result {
         Box::new(move |cc| {
             let mut app = QuadplanApp::new(cc);
             app.autoplan = opts.autoplan;
+            app.bottom_tab = opts.tab;
             Ok(Box::new(match opts.bench_frames {
                 Some(n) => app.with_frame_bench(n),
                 None => app,

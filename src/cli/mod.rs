@@ -79,6 +79,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             size: "1400x900".into(),
             autoplan: false,
             bench_frames: None,
+            tab: "convergence".into(),
         }),
         #[cfg(not(feature = "app"))]
         None => fly::run(&fly::FlyArgs::default_demo()),
@@ -99,6 +100,9 @@ pub struct AppArgs {
     /// frames, print medians and 95th percentiles, and close.
     #[arg(long)]
     pub bench_frames: Option<usize>,
+    /// The bottom panel's tab at start: convergence, tracking, metrics or robustness.
+    #[arg(long, default_value = "convergence")]
+    pub tab: String,
 }
 
 #[cfg(feature = "app")]
@@ -108,6 +112,7 @@ fn open_window(args: &AppArgs) -> anyhow::Result<()> {
         size: [w as f32, h as f32],
         autoplan: args.autoplan,
         bench_frames: args.bench_frames,
+        tab: quadplan::app::BottomTab::from_name(&args.tab).map_err(|e| anyhow::anyhow!("--tab: {e}"))?,
     })
     .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
 }
