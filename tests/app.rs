@@ -468,3 +468,17 @@ fn wind_refly_and_robustness_study_run_in_the_background() {
         "the tab shows the figures"
     );
 }
+
+#[test]
+fn an_unknown_tab_is_refused_before_a_window_opens() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(["app", "--tab", "plots"])
+        .output()
+        .expect("binary runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "exit status {:?}", out.status);
+    assert!(
+        err.contains("--tab") && err.contains("\"plots\"") && err.contains("tracking"),
+        "{err}"
+    );
+}

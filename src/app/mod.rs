@@ -100,13 +100,21 @@ pub struct QuadplanApp {
 
 impl QuadplanApp {
     /// Builds the app on eframe's wgpu device, showing map 1. On the web, the
-    /// page's query may hold `autoplan` (press Plan at once) and `pace=MS`.
+    /// page's query may hold `autoplan` (press Plan at once), `pace=MS` and
+    /// `tab=NAME` (the bottom panel's tab, as `app --tab`).
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         #[allow(unused_mut)]
         let mut app = Self::build(cc);
         #[cfg(target_arch = "wasm32")]
-        if let Some(pace) = web::query_value("pace").and_then(|v| v.parse().ok()) {
-            app.session.settings.pace_ms = pace;
+        {
+            if let Some(pace) = web::query_value("pace").and_then(|v| v.parse().ok()) {
+                app.session.settings.pace_ms = pace;
+            }
+            match web::query_value("tab").map(|name| BottomTab::from_name(&name)) {
+                Some(Ok(tab)) => app.bottom_tab = tab,
+                Some(Err(e)) => log::error!("quadplan: ?tab: {e}"),
+                None => {}
+            }
         }
         app
     }
