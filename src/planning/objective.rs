@@ -362,7 +362,7 @@ mod tests {
     /// obstacle, with no bounding-ball culling.
     fn unpruned_violation(problem: &PlanningProblem, x: &[f64]) -> f64 {
         let wps = problem.waypoints(x);
-        let inflate = problem.uav_radius_m + problem.weights.safety_margin_m;
+        let inflate = problem.inflate_m();
         let (mut length, mut weighted) = (0.0, 0.0);
         for points in [&wps[..=HOLD_INDEX], &wps[HOLD_INDEX..]] {
             let mut pos = Vec::new();
@@ -409,9 +409,9 @@ mod tests {
 
     /// J on 2000 random decision vectors per built-in map, folded into one
     /// hash of the values' bits. The hashes were recorded at commit 1a61937,
-    /// before the leg's arithmetic was laid out as arrays for SIMD; any
-    /// change to the order or kind of J's floating-point operations changes
-    /// them. Update them only when J is meant to change, and say so.
+    /// before the leg's sums moved to `leg_sums.rs`; any change to the order
+    /// or kind of J's floating-point operations changes them. Update them
+    /// only when J is meant to change, and say so.
     #[test]
     fn objective_values_are_those_recorded_to_the_bit() {
         let expected: [(u64, u64); 3] = [
