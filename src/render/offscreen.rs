@@ -1,5 +1,6 @@
-//! Off-screen rendering: an MSAA colour target resolved into an sRGB texture,
-//! read back into an RGBA image (for PNGs, tests and benchmarks).
+//! Off-screen rendering: an MSAA colour target resolved into an 8-bit
+//! texture holding sRGB-encoded colour, read back into an RGBA image (for
+//! PNGs, tests and benchmarks).
 
 use std::time::{Duration, Instant};
 
@@ -8,8 +9,16 @@ use super::renderer::{DEPTH_FORMAT, SceneRenderer};
 use super::target::{draw_into, target_texture};
 use crate::scene::{DrawData, OrbitCamera};
 
-/// Colour format of off-screen images: 8-bit sRGB, so shader output (linear) is encoded on store.
-pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// Colour format of off-screen images: `Rgba8Unorm`, with the shaders
+/// encoding sRGB themselves, the same as the app's 3D view
+/// (`app::view3d`). So translucent spheres blend in the same (encoded) space
+/// in a screenshot as in the window, and a PNG shows what the window shows.
+/// It is also cheaper on a software rasteriser: with an `Rgba8UnormSrgb`
+/// target lavapipe decodes and re-encodes every blended pixel, and
+/// `bench render` (1x MSAA) took 7-10 % longer, and the whole
+/// `bench render --runs 2` ran 20 % more instructions (callgrind, the
+/// rasteriser on one thread: 3565M against 2965M).
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Largest side accepted for an off-screen image (px).
 pub const MAX_SIDE_PX: u32 = 8192;
 
