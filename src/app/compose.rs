@@ -12,6 +12,8 @@
 //! against 10 ms without it. The copy and the fill here are a few
 //! instructions per pixel; the copy does not blend, and the fill's blend
 //! only puts its constant colour in place (so each fill needs no buffer).
+//! On a software adapter the widgets also get square corners
+//! ([`square_corners`]), which saves about a seventh of a frame.
 
 use eframe::egui;
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, RenderState, wgpu};
@@ -29,6 +31,28 @@ struct Compositor {
     view: Option<wgpu::BindGroup>,
     /// The target encodes sRGB on store: colours are written linear.
     srgb_target: bool,
+}
+
+/// Square corners for every widget and window, for a software rasteriser:
+/// egui draws a rounded corner as a fan of thin triangles with an
+/// anti-aliasing fringe, and on llvmpipe each small triangle costs about as
+/// much as a large one. Measured under Xvfb at 1280x720 while planning:
+/// 50.0-51.7 ms a frame with rounded corners, 43.6-43.9 ms with square ones.
+pub fn square_corners(ctx: &egui::Context) {
+    ctx.all_styles_mut(|style| {
+        let w = &mut style.visuals.widgets;
+        for v in [
+            &mut w.noninteractive,
+            &mut w.inactive,
+            &mut w.hovered,
+            &mut w.active,
+            &mut w.open,
+        ] {
+            v.corner_radius = egui::CornerRadius::ZERO;
+        }
+        style.visuals.window_corner_radius = egui::CornerRadius::ZERO;
+        style.visuals.menu_corner_radius = egui::CornerRadius::ZERO;
+    });
 }
 
 /// Builds the pipelines for eframe's target and keeps them in its renderer.

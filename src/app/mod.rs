@@ -126,7 +126,12 @@ impl QuadplanApp {
         // The built-in maps are embedded and checked by the tests.
         let map = Map::builtin(1, vehicle.uav_radius_m()).expect("built-in map 1 is valid");
         let (view, render_error) = match cc.wgpu_render_state.as_ref() {
-            Some(rs) => (Some(Viewport3d::new(rs)), None),
+            Some(rs) => {
+                if rs.adapter.get_info().device_type == eframe::egui_wgpu::wgpu::DeviceType::Cpu {
+                    compose::square_corners(&cc.egui_ctx);
+                }
+                (Some(Viewport3d::new(rs)), None)
+            }
             None => (
                 None,
                 Some("no wgpu render state: the 3D view is unavailable".to_string()),
