@@ -1,6 +1,7 @@
 // The app's compositing onto egui's target, drawn in egui's own render pass
 // through paint callbacks (app::compose): the 3D view's texture copied 1:1
-// into the view's rectangle, and a flat fill behind the panels. Both replace
+// into the view's rectangle, the side panel's cached pixels copied in place,
+// and a flat fill behind the panels. Both replace
 // egui's textured, blended quads, which on a software rasteriser cost about
 // as much per pixel as drawing the scene. No camera, no prelude.
 
@@ -26,6 +27,13 @@ fn vs_main(@builtin(vertex_index) i: u32) -> Out {
 @fragment
 fn fs_copy(in: Out) -> @location(0) vec4<f32> {
     return textureSample(view_texture, view_sampler, in.uv);
+}
+
+// A texture of the target's size and format, copied pixel for pixel (the
+// side panel's cache): each fragment reads the texel at its own position.
+@fragment
+fn fs_copy_pixel(in: Out) -> @location(0) vec4<f32> {
+    return textureLoad(view_texture, vec2<i32>(in.clip.xy), 0);
 }
 
 fn linear_from_srgb(c: vec3<f32>) -> vec3<f32> {

@@ -1,6 +1,7 @@
 //! Compositing onto egui's target with our own two cheap pipelines, drawn in
 //! egui's render pass through paint callbacks: the 3D view's texture copied
-//! 1:1 into the view's rectangle, and a flat fill of the whole window behind
+//! 1:1 into the view's rectangle, the side panel's cached pixels copied in
+//! place ([`super::panel_cache`]), and a flat fill of the whole window behind
 //! the (transparent) panels.
 //!
 //! Why: egui draws every pixel of an image or a panel background with its
@@ -24,11 +25,15 @@ pub const COMPOSE_WGSL: &str = include_str!("../../shaders/compose.wgsl");
 /// Pipelines and bindings, kept in egui's callback resources.
 struct Compositor {
     copy: wgpu::RenderPipeline,
+    /// Copies a texture of the target's size and format in place (the panel cache).
+    copy_as_is: wgpu::RenderPipeline,
     fill: wgpu::RenderPipeline,
     copy_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     /// The view texture's bind group, set whenever the texture is (re)allocated.
     view: Option<wgpu::BindGroup>,
+    /// The side panel cache's bind group ([`super::panel_cache`]).
+    panel: Option<wgpu::BindGroup>,
     /// The target encodes sRGB on store: colours are written linear.
     srgb_target: bool,
 }
@@ -118,6 +123,9 @@ pub fn install(rs: &RenderState) {
     };
     let copy_entry = if srgb_target { "fs_copy_decode" } else { "fs_copy" };
     let copy = pipeline("view copy", Some(&copy_layout), copy_entry, None);
+    // The panel cache has the target's format and size: each pixel is loaded
+    // from its own position (loading decodes what storing re-encodes).
+    let copy_as_is = pipeline("panel copy", Some(&copy_layout), "fs_copy_pixel", None);
     // colour = 1 x constant + 0 x destination: the blend constant, written as is.
     let constant = wgpu::BlendComponent {
         src_factor: wgpu::BlendFactor::Constant,
@@ -140,20 +148,35 @@ pub fn install(rs: &RenderState) {
     });
     rs.renderer.write().callback_resources.insert(Compositor {
         copy,
+        copy_as_is,
         fill,
         copy_layout,
         sampler,
         view: None,
+        panel: None,
         srgb_target,
     });
 }
 
 /// Points the view copy at `texture` (call whenever it is reallocated).
 pub fn set_view_texture(rs: &RenderState, texture: &wgpu::TextureView) {
+    set_texture(rs, texture, |c| &mut c.view);
+}
+
+/// Points the panel copy at `texture`, which has the target's format and size.
+pub fn set_panel_texture(rs: &RenderState, texture: &wgpu::TextureView) {
+    set_texture(rs, texture, |c| &mut c.panel);
+}
+
+fn set_texture(
+    rs: &RenderState,
+    texture: &wgpu::TextureView,
+    slot: impl Fn(&mut Compositor) -> &mut Option<wgpu::BindGroup>,
+) {
     let mut renderer = rs.renderer.write();
     if let Some(c) = renderer.callback_resources.get_mut::<Compositor>() {
-        c.view = Some(rs.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("view copy"),
+        let group = rs.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("texture copy"),
             layout: &c.copy_layout,
             entries: &[
                 wgpu::BindGroupEntry {
@@ -165,13 +188,39 @@ pub fn set_view_texture(rs: &RenderState, texture: &wgpu::TextureView) {
                     resource: wgpu::BindingResource::Sampler(&c.sampler),
                 },
             ],
-        }));
+        });
+        *slot(c) = Some(group);
     }
 }
 
 /// The view texture copied into `rect` (which must match its size in physical pixels).
 pub fn view_copy(rect: egui::Rect) -> egui::Shape {
-    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, ViewCopy))
+    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, TextureCopy::View))
+}
+
+/// The panel cache's pixels inside `rect` copied in place.
+pub fn panel_copy(rect: egui::Rect) -> egui::Shape {
+    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, TextureCopy::Panel))
+}
+
+/// The panels' fill colour as the target stores it (encoded for non-sRGB targets, linear for sRGB ones).
+pub fn target_color(rs: &RenderState, color: egui::Color32) -> wgpu::Color {
+    encoded(color, rs.target_format.is_srgb())
+}
+
+fn encoded(color: egui::Color32, srgb_target: bool) -> wgpu::Color {
+    let [r, g, b, a] = if srgb_target {
+        egui::Rgba::from(color).to_array()
+    } else {
+        color.to_normalized_gamma_f32()
+    };
+    let f = f64::from;
+    wgpu::Color {
+        r: f(r),
+        g: f(g),
+        b: f(b),
+        a: f(a),
+    }
 }
 
 /// `rect` filled with `color`, without egui's shader.
@@ -179,20 +228,29 @@ pub fn background_fill(rect: egui::Rect, color: egui::Color32) -> egui::Shape {
     egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, BackgroundFill(color)))
 }
 
-struct ViewCopy;
+/// Which texture a copy draws.
+enum TextureCopy {
+    View,
+    Panel,
+}
 
-impl CallbackTrait for ViewCopy {
+impl CallbackTrait for TextureCopy {
     fn paint(
         &self,
         _info: egui::PaintCallbackInfo,
         pass: &mut wgpu::RenderPass<'static>,
         resources: &CallbackResources,
     ) {
-        if let Some(c) = resources.get::<Compositor>()
-            && let Some(view) = &c.view
-        {
-            pass.set_pipeline(&c.copy);
-            pass.set_bind_group(0, view, &[]);
+        let Some(c) = resources.get::<Compositor>() else {
+            return;
+        };
+        let (pipeline, group) = match self {
+            Self::View => (&c.copy, &c.view),
+            Self::Panel => (&c.copy_as_is, &c.panel),
+        };
+        if let Some(group) = group {
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, group, &[]);
             pass.draw(0..3, 0..1);
         }
     }
@@ -208,19 +266,8 @@ impl CallbackTrait for BackgroundFill {
         resources: &CallbackResources,
     ) {
         if let Some(c) = resources.get::<Compositor>() {
-            let [r, g, b, a] = if c.srgb_target {
-                egui::Rgba::from(self.0).to_array()
-            } else {
-                self.0.to_normalized_gamma_f32()
-            };
-            let f = f64::from;
             pass.set_pipeline(&c.fill);
-            pass.set_blend_constant(wgpu::Color {
-                r: f(r),
-                g: f(g),
-                b: f(b),
-                a: f(a),
-            });
+            pass.set_blend_constant(encoded(self.0, c.srgb_target));
             pass.draw(0..3, 0..1);
         }
     }

@@ -15,6 +15,7 @@ pub mod frame;
 #[cfg(not(target_arch = "wasm32"))]
 mod native;
 mod panel;
+mod panel_cache;
 pub mod plan_msg;
 mod results;
 pub mod robust_job;
@@ -78,6 +79,8 @@ pub struct QuadplanApp {
     /// The 3D view's rectangle last frame (points), for tests and picking.
     pub view_rect: Option<egui::Rect>,
     view: Option<Viewport3d>,
+    /// On a software adapter, the side panel's pixels between changes.
+    panel_cache: Option<panel_cache::PanelCache>,
     render_error: Option<String>,
     drag: Option<DragEdit>,
     /// The panel's file field (the path Open and Save use).
@@ -125,14 +128,17 @@ impl QuadplanApp {
         let vehicle = crate::model::VehicleParams::default();
         // The built-in maps are embedded and checked by the tests.
         let map = Map::builtin(1, vehicle.uav_radius_m()).expect("built-in map 1 is valid");
-        let (view, render_error) = match cc.wgpu_render_state.as_ref() {
+        let (view, panel_cache, render_error) = match cc.wgpu_render_state.as_ref() {
             Some(rs) => {
-                if rs.adapter.get_info().device_type == eframe::egui_wgpu::wgpu::DeviceType::Cpu {
+                let software = rs.adapter.get_info().device_type == eframe::egui_wgpu::wgpu::DeviceType::Cpu;
+                if software {
                     compose::square_corners(&cc.egui_ctx);
                 }
-                (Some(Viewport3d::new(rs)), None)
+                let view = Viewport3d::new(rs);
+                (Some(view), software.then(|| panel_cache::PanelCache::new(rs)), None)
             }
             None => (
+                None,
                 None,
                 Some("no wgpu render state: the 3D view is unavailable".to_string()),
             ),
@@ -152,6 +158,7 @@ impl QuadplanApp {
             bottom_tab: BottomTab::Convergence,
             view_rect: None,
             view,
+            panel_cache,
             render_error,
             drag: None,
             #[cfg(not(target_arch = "wasm32"))]
@@ -191,6 +198,19 @@ impl QuadplanApp {
         self.drag = None;
         self.playback.t_s = 0.0;
         self.playback.playing = false;
+    }
+
+    /// Frames whose side panel was copied from its cache, and draws into
+    /// the cache; `None` without one (not a software adapter).
+    pub fn panel_cache_counts(&self) -> Option<(usize, usize)> {
+        self.panel_cache.as_ref().map(|c| (c.hits, c.draws))
+    }
+
+    /// Turns the side panel's cache on or off (where there is one).
+    pub fn set_panel_cache(&mut self, on: bool) {
+        if let Some(c) = &mut self.panel_cache {
+            c.enabled = on;
+        }
     }
 
     /// Physical size of the 3D view's texture (rect x pixels per point), once drawn.
@@ -310,6 +330,7 @@ impl eframe::App for QuadplanApp {
         // With the 3D view's pipelines at hand, the panels' background is one
         // cheap fill behind transparent panels (see `compose`).
         let panel_frame = egui::Frame::side_top_panel(&ctx.global_style());
+        let panel_fill = panel_frame.fill;
         let panel_frame = if self.view.is_some() {
             ui.painter()
                 .add(compose::background_fill(ctx.content_rect(), panel_frame.fill));
@@ -317,13 +338,14 @@ impl eframe::App for QuadplanApp {
         } else {
             panel_frame
         };
-        egui::Panel::left("controls")
+        let side = egui::Panel::left("controls")
             .frame(panel_frame)
             .resizable(true)
             .default_size(300.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
-            });
+            })
+            .response;
         egui::Panel::bottom("results")
             .frame(panel_frame)
             .resizable(true)
@@ -332,11 +354,21 @@ impl eframe::App for QuadplanApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.view_ui(ui));
+        if let Some(cache) = &mut self.panel_cache {
+            cache.apply(&ctx, side.layer_id, side.rect, panel_fill);
+        }
         if let Some(b) = &mut self.bench {
             b.ui_call(t0.elapsed().as_secs_f64() * 1e3);
             if b.done() && !b.reported {
                 b.reported = true;
-                println!("{}", b.report(ctx.content_rect().size(), &self.adapter));
+                let mut text = b.report(ctx.content_rect().size(), &self.adapter);
+                if let Some(c) = &self.panel_cache {
+                    text += &format!(
+                        "side panel: {} frames copied from its cache, {} drawn into it\n",
+                        c.hits, c.draws
+                    );
+                }
+                println!("{text}");
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
         }
