@@ -138,6 +138,24 @@ impl super::QuadplanApp {
         }
         ctx.request_repaint();
     }
+
+    /// Ends a frame of the benchmark (`t0`: when `ui()` began); prints the
+    /// figures and closes the window once enough frames were recorded.
+    pub(super) fn bench_end_frame(&mut self, ctx: &egui::Context, t0: Instant) {
+        let cache = self.panel_cache_counts();
+        if let Some(b) = &mut self.bench {
+            b.ui_call(t0.elapsed().as_secs_f64() * 1e3);
+            if b.done() && !b.reported {
+                b.reported = true;
+                let mut text = b.report(ctx.content_rect().size(), &self.adapter);
+                if let Some((hits, draws)) = cache {
+                    text += &format!("side panel: {hits} frames copied from its cache, {draws} drawn into it\n");
+                }
+                println!("{text}");
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -22,6 +22,7 @@ pub mod robust_job;
 mod robust_view;
 pub mod session;
 pub mod settings;
+mod status;
 mod tabs;
 mod view;
 pub mod view3d;
@@ -200,19 +201,6 @@ impl QuadplanApp {
         self.playback.playing = false;
     }
 
-    /// Frames whose side panel was copied from its cache, and draws into
-    /// the cache; `None` without one (not a software adapter).
-    pub fn panel_cache_counts(&self) -> Option<(usize, usize)> {
-        self.panel_cache.as_ref().map(|c| (c.hits, c.draws))
-    }
-
-    /// Turns the side panel's cache on or off (where there is one).
-    pub fn set_panel_cache(&mut self, on: bool) {
-        if let Some(c) = &mut self.panel_cache {
-            c.enabled = on;
-        }
-    }
-
     /// Physical size of the 3D view's texture (rect x pixels per point), once drawn.
     pub fn view_texture_size(&self) -> Option<[u32; 2]> {
         self.view.as_ref().and_then(Viewport3d::texture_size)
@@ -235,26 +223,6 @@ impl QuadplanApp {
             .and_then(|r| r.flight.as_ref())
             .and_then(|f| f.telemetry.last())
             .map_or(0.0, |r| r.t_s)
-    }
-
-    /// One line describing the shown plan as JSON (the web build writes it to
-    /// `#quadplan_status`, where the browser test reads it).
-    pub fn status_json(&self) -> String {
-        let r = self.session.results.get(&self.session.shown);
-        let plan = r.and_then(|r| r.summary.as_ref());
-        serde_json::json!({
-            "status": self.session.status,
-            "map": self.session.map.name,
-            "algo": self.session.shown.name(),
-            "seed": self.session.settings.seed,
-            "planning": self.session.is_planning(),
-            "collision_free": plan.map(|p| p.collision_free),
-            "length_m": plan.map(|p| p.length_m),
-            "min_clearance_m": plan.map(|p| p.min_clearance_m),
-            "waypoints_m": plan.map(|p| p.waypoints_m.to_vec()),
-            "flown": r.is_some_and(|r| r.flight.is_some()),
-        })
-        .to_string()
     }
 
     /// Writes the status JSON into the page when it changed (browser only).
@@ -357,20 +325,6 @@ impl eframe::App for QuadplanApp {
         if let Some(cache) = &mut self.panel_cache {
             cache.apply(&ctx, side.layer_id, side.rect, panel_fill);
         }
-        if let Some(b) = &mut self.bench {
-            b.ui_call(t0.elapsed().as_secs_f64() * 1e3);
-            if b.done() && !b.reported {
-                b.reported = true;
-                let mut text = b.report(ctx.content_rect().size(), &self.adapter);
-                if let Some(c) = &self.panel_cache {
-                    text += &format!(
-                        "side panel: {} frames copied from its cache, {} drawn into it\n",
-                        c.hits, c.draws
-                    );
-                }
-                println!("{text}");
-                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-            }
-        }
+        self.bench_end_frame(&ctx, t0);
     }
 }

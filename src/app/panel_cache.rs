@@ -161,6 +161,21 @@ impl PanelCache {
     }
 }
 
+impl super::QuadplanApp {
+    /// Frames whose side panel was copied from its cache, and draws into
+    /// the cache; `None` without one (not a software adapter).
+    pub fn panel_cache_counts(&self) -> Option<(usize, usize)> {
+        self.panel_cache.as_ref().map(|c| (c.hits, c.draws))
+    }
+
+    /// Turns the side panel's cache on or off (where there is one).
+    pub fn set_panel_cache(&mut self, on: bool) {
+        if let Some(c) = &mut self.panel_cache {
+            c.enabled = on;
+        }
+    }
+}
+
 /// `panel` grown to whole physical pixels (in points), or `None` when it is empty.
 fn pixel_rect(panel: egui::Rect, ppp: f32) -> Option<egui::Rect> {
     let (min, max) = ((panel.min.to_vec2() * ppp).floor(), (panel.max.to_vec2() * ppp).ceil());
