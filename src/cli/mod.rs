@@ -4,6 +4,7 @@
 //! core, prints JSON or a table. Errors are `anyhow` with the file or field named.
 
 pub mod bench;
+mod bench_quality;
 pub mod common;
 pub mod fly;
 pub mod maps;
