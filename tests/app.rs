@@ -483,53 +483,74 @@ fn an_unknown_tab_is_refused_before_a_window_opens() {
     );
 }
 
+/// Renders `h` with the side panel's cache and without it, and checks that
+/// the panel's pixels are the same and not blank; returns the frames copied.
+fn assert_panel_cache_matches(h: &mut Harness<'_, QuadplanApp>, ppp: f32) -> usize {
+    // Enough frames for egui's fades and first-frame sizing to settle.
+    h.run_steps(10);
+    // The tests run on lavapipe, a software adapter: the cache is on.
+    let (hits, draws) = h.state().panel_cache_counts().expect("a software adapter has the cache");
+    assert!(hits >= 1 && draws >= 1, "ppp {ppp}: {hits} frames copied, {draws} drawn");
+    let cached = h.render().expect("render");
+    h.state_mut().set_panel_cache(false);
+    h.run_steps(2);
+    assert_eq!(h.state().panel_cache_counts().unwrap().0, hits, "off means off");
+    let plain = h.render().expect("render");
+    h.state_mut().set_panel_cache(true);
+    let panel_right_px = (h.state().view_rect.expect("laid out").min.x * ppp) as u32;
+    assert!(panel_right_px > 100, "ppp {ppp}: panel {panel_right_px} px wide");
+    let differ: Vec<_> = (0..plain.height())
+        .flat_map(|y| (0..panel_right_px).map(move |x| (x, y)))
+        .filter(|&(x, y)| cached.get_pixel(x, y) != plain.get_pixel(x, y))
+        .map(|(x, y)| (x, y, cached.get_pixel(x, y).0, plain.get_pixel(x, y).0))
+        .take(20)
+        .collect();
+    assert!(differ.is_empty(), "ppp {ppp}: side-panel pixels that differ: {differ:?}");
+    // And the panel is not blank: it has text darker or lighter than its fill.
+    let fill = plain.get_pixel(2, plain.height() - 2).0;
+    let ink = (0..plain.height())
+        .flat_map(|y| (0..panel_right_px).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let p = cached.get_pixel(x, y).0;
+            (0..3).any(|c| (i32::from(p[c]) - i32::from(fill[c])).abs() > 60)
+        })
+        .count();
+    assert!(ink > 2000, "ppp {ppp}: {ink} pixels of text and widgets");
+    hits
+}
+
 #[test]
 fn the_side_panel_cache_shows_the_pixels_egui_draws() {
-    // Whole and fractional scales: the cache's texture is the panel snapped
-    // outwards to whole pixels, and its copy must not shift or blur anything.
+    // Whole and fractional scales: the copy must not shift or blur anything.
     for ppp in [1.0, 1.5] {
         let mut h = Harness::builder()
             .with_size(Vec2::new(1000.0, 700.0))
             .with_pixels_per_point(ppp)
             .wgpu()
             .build_eframe(|cc| QuadplanApp::new(cc));
-        // Enough frames for egui's fades and first-frame sizing to settle.
-        h.run_steps(10);
-        // The tests run on lavapipe, a software adapter: the cache is on.
-        let (hits, draws) = h
-            .state()
-            .panel_cache_counts()
-            .expect("a software adapter has the cache");
-        assert!(
-            hits >= 1 && draws >= 1,
-            "ppp {ppp}: {hits} frames copied, {draws} drawn"
-        );
-        let cached = h.render().expect("render");
-        h.state_mut().set_panel_cache(false);
-        h.run_steps(2);
-        assert_eq!(h.state().panel_cache_counts().unwrap().0, hits, "off means off");
-        let plain = h.render().expect("render");
-
-        let panel_right_px = (h.state().view_rect.expect("laid out").min.x * ppp) as u32;
-        assert!(panel_right_px > 100, "ppp {ppp}: panel {panel_right_px} px wide");
-        let differ: Vec<_> = (0..plain.height())
-            .flat_map(|y| (0..panel_right_px).map(move |x| (x, y)))
-            .filter(|&(x, y)| cached.get_pixel(x, y) != plain.get_pixel(x, y))
-            .map(|(x, y)| (x, y, cached.get_pixel(x, y).0, plain.get_pixel(x, y).0))
-            .collect();
-        assert!(
-            differ.is_empty(),
-            "ppp {ppp}: side-panel pixels that differ: {differ:?}"
-        );
-        // And the panel is not blank: it has text darker or lighter than its fill.
-        let fill = plain.get_pixel(2, plain.height() - 2).0;
-        let ink = (0..plain.height())
-            .flat_map(|y| (0..panel_right_px).map(move |x| (x, y)))
-            .filter(|&(x, y)| {
-                let p = cached.get_pixel(x, y).0;
-                (0..3).any(|c| (i32::from(p[c]) - i32::from(fill[c])).abs() > 60)
-            })
-            .count();
-        assert!(ink > 2000, "ppp {ppp}: {ink} pixels of text and widgets");
+        assert_panel_cache_matches(&mut h, ppp);
     }
+}
+
+#[test]
+fn the_side_panel_cache_leaves_the_playback_time_to_egui() {
+    let mut h = harness();
+    h.run_steps(2);
+    press_plan(&mut h);
+    run_until_idle(&mut h, Duration::from_secs(240));
+    assert!(h.state().session.results[&Algorithm::RECOMMENDED].flight.is_some());
+    h.state_mut().playback.playing = false;
+    h.state_mut().playback.t_s = 20.0;
+    let before = h.state().panel_cache_counts().unwrap().0;
+    assert!(assert_panel_cache_matches(&mut h, 1.0) > before);
+    // While the flight plays, the slider moves every frame and the rest of
+    // the panel still comes from the cache.
+    h.state_mut().playback.playing = true;
+    h.state_mut().playback.speed = 1.0;
+    h.run_steps(3);
+    let (hits, draws) = h.state().panel_cache_counts().unwrap();
+    h.run_steps(5);
+    let t = h.state().playback.t_s;
+    assert!(t > 20.0 && h.state().playback.playing, "playing, at {t} s");
+    assert_eq!(h.state().panel_cache_counts().unwrap(), (hits + 5, draws));
 }

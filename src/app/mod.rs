@@ -82,6 +82,9 @@ pub struct QuadplanApp {
     view: Option<Viewport3d>,
     /// On a software adapter, the side panel's pixels between changes.
     panel_cache: Option<panel_cache::PanelCache>,
+    /// Side-panel widgets that change every frame (the playback time), this
+    /// frame: the cache leaves them to egui.
+    panel_live: Vec<egui::Rect>,
     render_error: Option<String>,
     drag: Option<DragEdit>,
     /// The panel's file field (the path Open and Save use).
@@ -160,6 +163,7 @@ impl QuadplanApp {
             view_rect: None,
             view,
             panel_cache,
+            panel_live: Vec::new(),
             render_error,
             drag: None,
             #[cfg(not(target_arch = "wasm32"))]
@@ -295,6 +299,7 @@ impl eframe::App for QuadplanApp {
         }
         self.advance(&ctx);
         self.shortcuts(&ctx);
+        self.panel_live.clear();
         // With the 3D view's pipelines at hand, the panels' background is one
         // cheap fill behind transparent panels (see `compose`).
         let panel_frame = egui::Frame::side_top_panel(&ctx.global_style());
@@ -323,7 +328,7 @@ impl eframe::App for QuadplanApp {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.view_ui(ui));
         if let Some(cache) = &mut self.panel_cache {
-            cache.apply(&ctx, side.layer_id, side.rect, panel_fill);
+            cache.apply(&ctx, side.layer_id, side.rect, &self.panel_live, panel_fill);
         }
         self.bench_end_frame(&ctx, t0);
     }

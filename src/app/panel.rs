@@ -242,12 +242,14 @@ impl QuadplanApp {
                 .logarithmic(true)
                 .text("speed (x)"),
         );
-        ui.add_enabled(
+        let time = ui.add_enabled(
             end > 0.0,
             egui::Slider::new(&mut self.playback.t_s, 0.0..=end.max(1e-3))
                 .fixed_decimals(1)
                 .text("time (s)"),
         );
+        // It moves every frame while the flight plays: the panel cache leaves it to egui.
+        self.panel_live.push(time.rect.expand(2.0));
         if self.session.is_flying() {
             ui.label("Simulating the flight...");
         }

@@ -67,7 +67,14 @@ impl PanelCache {
     /// Replaces the shapes that `panel` painted on `layer` this frame by a
     /// copy of their pixels when they are unchanged; the panel lies over a
     /// flat `fill`.
-    pub fn apply(&mut self, ctx: &egui::Context, layer: egui::LayerId, panel: egui::Rect, fill: egui::Color32) {
+    pub fn apply(
+        &mut self,
+        ctx: &egui::Context,
+        layer: egui::LayerId,
+        panel: egui::Rect,
+        live: &[egui::Rect],
+        fill: egui::Color32,
+    ) {
         if !self.enabled {
             self.previous = None;
             return;
@@ -82,7 +89,8 @@ impl PanelCache {
             self.previous = None;
             return;
         };
-        let Some((indices, shapes)) = ctx.graphics(|g| inside(g.get(layer)?.all_entries(), rect)) else {
+        let Some(PanelShapes { run, cached, live }) = ctx.graphics(|g| inside(g.get(layer)?.all_entries(), rect, live))
+        else {
             self.previous = None;
             return;
         };
@@ -90,7 +98,7 @@ impl PanelCache {
             screen_px: [screen.x as u32, screen.y as u32],
             pixels_per_point: ppp,
             fill,
-            shapes,
+            shapes: cached,
         };
         if self.drawn.as_ref() != Some(&key) {
             if self.previous.as_ref() != Some(&key) {
@@ -102,9 +110,15 @@ impl PanelCache {
         self.hits += 1;
         ctx.graphics_mut(|g| {
             let list = g.entry(layer);
-            list.set(ShapeIdx(indices.start), rect, super::compose::panel_copy(rect));
-            for i in indices.start + 1..indices.end {
+            list.set(ShapeIdx(run.start), rect, super::compose::panel_copy(rect));
+            for i in run.start + 1..run.end {
                 list.reset_shape(ShapeIdx(i));
+            }
+            // The live widgets over the copy, in their order (nothing outside
+            // the panel overlaps them: other panels clip to their own rectangles).
+            for (_, shape) in live {
+                let idx = list.add(shape.clip_rect, egui::Shape::Noop);
+                list.mutate_shape(idx, |s| *s = shape);
             }
         });
     }
@@ -183,15 +197,31 @@ fn pixel_rect(panel: egui::Rect, ppp: f32) -> Option<egui::Rect> {
         .then(|| egui::Rect::from_min_max((min / ppp).to_pos2(), (max / ppp).to_pos2()))
 }
 
-/// The run of shapes whose clip rectangle lies within `rect`, and their
-/// indices; `None` when there is none, or when another shape lies between
-/// them (it might be drawn over them, and the copy would then cover it).
+/// The panel's shapes on its layer.
+#[derive(Debug)]
+struct PanelShapes {
+    /// Indices of the run of shapes whose clip rectangle lies within the panel.
+    run: std::ops::Range<usize>,
+    /// Those the cache may hold.
+    cached: Vec<ClippedShape>,
+    /// Those over a live rectangle, with their indices: egui draws them every
+    /// frame, after the copy.
+    live: Vec<(usize, ClippedShape)>,
+}
+
+/// The run of shapes whose clip rectangle lies within `rect`, split by
+/// whether they cover one of the `live` rectangles (widgets that change every
+/// frame); `None` when there is no such run, when another shape lies between
+/// them (it might be drawn over them, and the copy would then cover it), or
+/// when a live shape overlaps one the cache would hold (drawing it after the
+/// copy could change which is on top).
 fn inside<'a>(
     entries: impl Iterator<Item = &'a ClippedShape>,
     rect: egui::Rect,
-) -> Option<(std::ops::Range<usize>, Vec<ClippedShape>)> {
+    live: &[egui::Rect],
+) -> Option<PanelShapes> {
     let mut run: Option<std::ops::Range<usize>> = None;
-    let mut shapes = Vec::new();
+    let (mut cached, mut live_shapes) = (Vec::new(), Vec::new());
     for (i, s) in entries.enumerate() {
         if !rect.contains_rect(s.clip_rect) {
             continue;
@@ -201,9 +231,27 @@ fn inside<'a>(
             Some(r) if r.end == i => r.end += 1,
             Some(_) => return None,
         }
-        shapes.push(s.clone());
+        let bounds = s.shape.visual_bounding_rect();
+        if live.iter().any(|l| l.intersects(bounds)) {
+            live_shapes.push((i, s.clone()));
+        } else {
+            cached.push(s.clone());
+        }
     }
-    run.map(|r| (r, shapes))
+    let overlap = live_shapes.iter().any(|(_, l)| {
+        let b = l.shape.visual_bounding_rect().intersect(l.clip_rect);
+        cached
+            .iter()
+            .any(|c| b.intersects(c.shape.visual_bounding_rect().intersect(c.clip_rect)))
+    });
+    match (run, overlap) {
+        (Some(run), false) => Some(PanelShapes {
+            run,
+            cached,
+            live: live_shapes,
+        }),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
@@ -235,10 +283,35 @@ mod tests {
         let inner = egui::Rect::from_min_max(egui::pos2(5.0, 5.0), egui::pos2(50.0, 50.0));
         let outer = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(500.0, 500.0));
         let list = [shape(outer), shape(inner), shape(panel), shape(outer)];
-        let (run, shapes) = inside(list.iter(), panel).unwrap();
-        assert_eq!((run, shapes.len()), (1..3, 2));
+        let found = inside(list.iter(), panel, &[]).unwrap();
+        assert_eq!((found.run, found.cached.len(), found.live.len()), (1..3, 2, 0));
         let split = [shape(inner), shape(outer), shape(inner)];
-        assert!(inside(split.iter(), panel).is_none());
-        assert!(inside([shape(outer)].iter(), panel).is_none());
+        assert!(inside(split.iter(), panel, &[]).is_none());
+        assert!(inside([shape(outer)].iter(), panel, &[]).is_none());
+    }
+
+    fn filled(clip: egui::Rect, r: egui::Rect) -> ClippedShape {
+        ClippedShape {
+            shape: egui::Shape::rect_filled(r, 0.0, egui::Color32::RED),
+            ..shape(clip)
+        }
+    }
+
+    #[test]
+    fn shapes_over_a_live_rect_are_left_to_egui_unless_they_overlap_cached_ones() {
+        let panel = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(100.0, 100.0));
+        let row = |y: f32| egui::Rect::from_min_max(egui::pos2(5.0, y), egui::pos2(95.0, y + 10.0));
+        let list = [
+            filled(panel, row(10.0)),
+            filled(panel, row(40.0)),
+            filled(panel, row(70.0)),
+        ];
+        let found = inside(list.iter(), panel, &[row(40.0)]).unwrap();
+        assert_eq!((found.run, found.cached.len()), (0..3, 2));
+        assert_eq!(found.live.iter().map(|(i, _)| *i).collect::<Vec<_>>(), vec![1]);
+        // A live shape reaching over a cached one: no cache this frame.
+        let tall = egui::Rect::from_min_max(egui::pos2(5.0, 5.0), egui::pos2(95.0, 50.0));
+        let list = [filled(panel, row(10.0)), filled(panel, tall)];
+        assert!(inside(list.iter(), panel, &[row(40.0)]).is_none());
     }
 }
