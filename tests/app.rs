@@ -489,8 +489,14 @@ fn assert_panel_cache_matches(h: &mut Harness<'_, QuadplanApp>, ppp: f32) -> usi
     // Enough frames for egui's fades and first-frame sizing to settle.
     h.run_steps(10);
     // The tests run on lavapipe, a software adapter: the cache is on.
-    let (hits, draws) = h.state().panel_cache_counts().expect("a software adapter has the cache");
-    assert!(hits >= 1 && draws >= 1, "ppp {ppp}: {hits} frames copied, {draws} drawn");
+    let (hits, draws) = h
+        .state()
+        .panel_cache_counts()
+        .expect("a software adapter has the cache");
+    assert!(
+        hits >= 1 && draws >= 1,
+        "ppp {ppp}: {hits} frames copied, {draws} drawn"
+    );
     let cached = h.render().expect("render");
     h.state_mut().set_panel_cache(false);
     h.run_steps(2);
@@ -505,7 +511,10 @@ fn assert_panel_cache_matches(h: &mut Harness<'_, QuadplanApp>, ppp: f32) -> usi
         .map(|(x, y)| (x, y, cached.get_pixel(x, y).0, plain.get_pixel(x, y).0))
         .take(20)
         .collect();
-    assert!(differ.is_empty(), "ppp {ppp}: side-panel pixels that differ: {differ:?}");
+    assert!(
+        differ.is_empty(),
+        "ppp {ppp}: side-panel pixels that differ: {differ:?}"
+    );
     // And the panel is not blank: it has text darker or lighter than its fill.
     let fill = plain.get_pixel(2, plain.height() - 2).0;
     let ink = (0..plain.height())

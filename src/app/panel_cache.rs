@@ -3,7 +3,7 @@
 //!
 //! Why: egui repaints every widget every frame, and on a software rasteriser
 //! (llvmpipe, lavapipe) its shader costs about as much per pixel as the 3D
-//! scene does; the side panel's text and widgets were a third to a half of a
+//! scene does; the side panel's text and widgets were a quarter to a half of a
 //! frame while an optimiser runs, though nothing in the panel changes then.
 //!
 //! How: after the frame's widgets are laid out, the shapes that egui painted
@@ -16,7 +16,9 @@
 //! callback that copies the panel's pixels ([`super::compose`]).
 //! Waiting for the second equal frame means the glyphs those shapes use are
 //! in egui's font texture on the GPU (eframe uploads them after each frame).
-//! Any change (hover, a click, a new value, scrolling, resizing) draws the
+//! Widgets the panel marks live (the playback time) are left out of the
+//! cache and drawn by egui over the copy, every frame. Any other change
+//! (hover, a click, a new value, scrolling, resizing) draws the
 //! panel the usual way again. The copy takes each pixel from the same place,
 //! so the window's pixels are the same as without the cache (a test checks).
 
