@@ -12,8 +12,8 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::DVec3;
 
-use quadplan::app::QuadplanApp;
 use quadplan::app::edit::Selection;
+use quadplan::app::{PanelCacheCounts, QuadplanApp};
 use quadplan::optim::Algorithm;
 use quadplan::planning::collision::min_clearance_m;
 
@@ -483,53 +483,66 @@ fn an_unknown_tab_is_refused_before_a_window_opens() {
     );
 }
 
-/// Renders `h` with the side panel's cache and without it, and checks that
-/// the panel's pixels are the same and not blank; returns the frames copied.
-fn assert_panel_cache_matches(h: &mut Harness<'_, QuadplanApp>, ppp: f32) -> usize {
+/// Renders `h` with the panels' caches and without them, and checks that
+/// every pixel outside the 3D view is the same and that the panels are not
+/// blank; returns the counts.
+fn assert_panel_cache_matches(h: &mut Harness<'_, QuadplanApp>, ppp: f32) -> PanelCacheCounts {
     // Enough frames for egui's fades and first-frame sizing to settle.
     h.run_steps(10);
-    // The tests run on lavapipe, a software adapter: the cache is on.
-    let (hits, draws) = h
+    // The tests run on lavapipe, a software adapter: the caches are on.
+    let counts = h
         .state()
         .panel_cache_counts()
-        .expect("a software adapter has the cache");
-    assert!(
-        hits >= 1 && draws >= 1,
-        "ppp {ppp}: {hits} frames copied, {draws} drawn"
-    );
+        .expect("a software adapter has the caches");
+    for (name, (hits, draws)) in [("side", counts.side), ("bottom", counts.bottom)] {
+        assert!(
+            hits >= 1 && draws >= 1,
+            "ppp {ppp}, {name} panel: {hits} frames copied, {draws} drawn"
+        );
+    }
     let cached = h.render().expect("render");
     h.state_mut().set_panel_cache(false);
     h.run_steps(2);
-    assert_eq!(h.state().panel_cache_counts().unwrap().0, hits, "off means off");
+    assert_eq!(h.state().panel_cache_counts(), Some(counts), "off means off");
     let plain = h.render().expect("render");
     h.state_mut().set_panel_cache(true);
-    let panel_right_px = (h.state().view_rect.expect("laid out").min.x * ppp) as u32;
-    assert!(panel_right_px > 100, "ppp {ppp}: panel {panel_right_px} px wide");
-    let differ: Vec<_> = (0..plain.height())
-        .flat_map(|y| (0..panel_right_px).map(move |x| (x, y)))
+    let view = h.state().view_rect.expect("laid out");
+    let (x0, y1) = ((view.min.x * ppp) as u32, (view.max.y * ppp) as u32);
+    assert!(x0 > 100 && y1 + 100 < plain.height(), "ppp {ppp}: view {view:?}");
+    // Outside the view: the side panel, and the bottom panel below the view.
+    let outside = move |(x, y): &(u32, u32)| *x < x0 || *y > y1 + 1;
+    let pixels = (0..plain.height())
+        .flat_map(|y| (0..plain.width()).map(move |x| (x, y)))
+        .filter(outside);
+    let differ: Vec<_> = pixels
+        .clone()
         .filter(|&(x, y)| cached.get_pixel(x, y) != plain.get_pixel(x, y))
         .map(|(x, y)| (x, y, cached.get_pixel(x, y).0, plain.get_pixel(x, y).0))
         .take(20)
         .collect();
-    assert!(
-        differ.is_empty(),
-        "ppp {ppp}: side-panel pixels that differ: {differ:?}"
-    );
-    // And the panel is not blank: it has text darker or lighter than its fill.
+    assert!(differ.is_empty(), "ppp {ppp}: panel pixels that differ: {differ:?}");
+    // And the panels are not blank: text and lines darker or lighter than the fill.
     let fill = plain.get_pixel(2, plain.height() - 2).0;
-    let ink = (0..plain.height())
-        .flat_map(|y| (0..panel_right_px).map(move |x| (x, y)))
-        .filter(|&(x, y)| {
-            let p = cached.get_pixel(x, y).0;
-            (0..3).any(|c| (i32::from(p[c]) - i32::from(fill[c])).abs() > 60)
-        })
-        .count();
-    assert!(ink > 2000, "ppp {ppp}: {ink} pixels of text and widgets");
-    hits
+    let ink = |x_range: std::ops::Range<u32>| {
+        pixels
+            .clone()
+            .filter(|(x, _)| x_range.contains(x))
+            .filter(|&(x, y)| {
+                let p = cached.get_pixel(x, y).0;
+                (0..3).any(|c| (i32::from(p[c]) - i32::from(fill[c])).abs() > 60)
+            })
+            .count()
+    };
+    let (side, bottom) = (ink(0..x0), ink(x0..plain.width()));
+    assert!(
+        side > 2000 && bottom > 500,
+        "ppp {ppp}: ink {side} side, {bottom} bottom"
+    );
+    counts
 }
 
 #[test]
-fn the_side_panel_cache_shows_the_pixels_egui_draws() {
+fn the_panel_caches_show_the_pixels_egui_draws() {
     // Whole and fractional scales: the copy must not shift or blur anything.
     for ppp in [1.0, 1.5] {
         let mut h = Harness::builder()
@@ -542,7 +555,7 @@ fn the_side_panel_cache_shows_the_pixels_egui_draws() {
 }
 
 #[test]
-fn the_side_panel_cache_leaves_the_playback_time_to_egui() {
+fn the_panel_caches_leave_the_playback_time_to_egui() {
     let mut h = harness();
     h.run_steps(2);
     press_plan(&mut h);
@@ -550,16 +563,21 @@ fn the_side_panel_cache_leaves_the_playback_time_to_egui() {
     assert!(h.state().session.results[&Algorithm::RECOMMENDED].flight.is_some());
     h.state_mut().playback.playing = false;
     h.state_mut().playback.t_s = 20.0;
-    let before = h.state().panel_cache_counts().unwrap().0;
-    assert!(assert_panel_cache_matches(&mut h, 1.0) > before);
+    let before = h.state().panel_cache_counts().unwrap();
+    let after = assert_panel_cache_matches(&mut h, 1.0);
+    assert!(after.side.0 > before.side.0 && after.bottom.0 > before.bottom.0);
     // While the flight plays, the slider moves every frame and the rest of
-    // the panel still comes from the cache.
+    // the side panel, and the convergence plot, still come from the caches.
     h.state_mut().playback.playing = true;
     h.state_mut().playback.speed = 1.0;
     h.run_steps(3);
-    let (hits, draws) = h.state().panel_cache_counts().unwrap();
+    let c = h.state().panel_cache_counts().unwrap();
     h.run_steps(5);
     let t = h.state().playback.t_s;
     assert!(t > 20.0 && h.state().playback.playing, "playing, at {t} s");
-    assert_eq!(h.state().panel_cache_counts().unwrap(), (hits + 5, draws));
+    let now = h.state().panel_cache_counts().unwrap();
+    assert_eq!(
+        (now.side, now.bottom),
+        ((c.side.0 + 5, c.side.1), (c.bottom.0 + 5, c.bottom.1))
+    );
 }

@@ -148,8 +148,10 @@ impl super::QuadplanApp {
             if b.done() && !b.reported {
                 b.reported = true;
                 let mut text = b.report(ctx.content_rect().size(), &self.adapter);
-                if let Some((hits, draws)) = cache {
-                    text += &format!("side panel: {hits} frames copied from its cache, {draws} drawn into it\n");
+                if let Some(c) = cache {
+                    for (name, (hits, draws)) in [("side", c.side), ("bottom", c.bottom)] {
+                        text += &format!("{name} panel: {hits} frames copied from its cache, {draws} drawn into it\n");
+                    }
                 }
                 println!("{text}");
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);

@@ -1,6 +1,6 @@
 //! Compositing onto egui's target with our own two cheap pipelines, drawn in
 //! egui's render pass through paint callbacks: the 3D view's texture copied
-//! 1:1 into the view's rectangle, the side panel's cached pixels copied in
+//! 1:1 into the view's rectangle, the panels' cached pixels copied in
 //! place ([`super::panel_cache`]), and a flat fill of the whole window behind
 //! the (transparent) panels.
 //!
@@ -32,8 +32,8 @@ struct Compositor {
     sampler: wgpu::Sampler,
     /// The view texture's bind group, set whenever the texture is (re)allocated.
     view: Option<wgpu::BindGroup>,
-    /// The side panel cache's bind group ([`super::panel_cache`]).
-    panel: Option<wgpu::BindGroup>,
+    /// The panel caches' bind groups, by slot ([`super::panel_cache`]).
+    panels: [Option<wgpu::BindGroup>; PANEL_SLOTS],
     /// The target encodes sRGB on store: colours are written linear.
     srgb_target: bool,
 }
@@ -153,7 +153,7 @@ pub fn install(rs: &RenderState) {
         copy_layout,
         sampler,
         view: None,
-        panel: None,
+        panels: Default::default(),
         srgb_target,
     });
 }
@@ -163,9 +163,13 @@ pub fn set_view_texture(rs: &RenderState, texture: &wgpu::TextureView) {
     set_texture(rs, texture, |c| &mut c.view);
 }
 
-/// Points the panel copy at `texture`, which has the target's format and size.
-pub fn set_panel_texture(rs: &RenderState, texture: &wgpu::TextureView) {
-    set_texture(rs, texture, |c| &mut c.panel);
+/// Panel caches the compositor can copy from (the side and the bottom panel).
+pub const PANEL_SLOTS: usize = 2;
+
+/// Points panel copy `slot` (below [`PANEL_SLOTS`]) at `texture`, which has
+/// the target's format and size.
+pub fn set_panel_texture(rs: &RenderState, slot: usize, texture: &wgpu::TextureView) {
+    set_texture(rs, texture, |c| &mut c.panels[slot]);
 }
 
 fn set_texture(
@@ -198,9 +202,9 @@ pub fn view_copy(rect: egui::Rect) -> egui::Shape {
     egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, TextureCopy::View))
 }
 
-/// The panel cache's pixels inside `rect` copied in place.
-pub fn panel_copy(rect: egui::Rect) -> egui::Shape {
-    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, TextureCopy::Panel))
+/// Panel cache `slot`'s pixels inside `rect` copied in place.
+pub fn panel_copy(rect: egui::Rect, slot: usize) -> egui::Shape {
+    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, TextureCopy::Panel(slot)))
 }
 
 /// The panels' fill colour as the target stores it (encoded for non-sRGB targets, linear for sRGB ones).
@@ -223,15 +227,31 @@ fn encoded(color: egui::Color32, srgb_target: bool) -> wgpu::Color {
     }
 }
 
-/// `rect` filled with `color`, without egui's shader.
+/// `rect` filled with `color`, without egui's shader. Each colour's
+/// callback is made once and shared: egui compares callbacks by pointer, and
+/// the panel caches need the same fill to compare equal from frame to frame.
 pub fn background_fill(rect: egui::Rect, color: egui::Color32) -> egui::Shape {
-    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, BackgroundFill(color)))
+    type Shared = std::sync::Arc<dyn std::any::Any + Send + Sync>;
+    // A few colours at most (the panel fill and the plots' background).
+    static FILLS: std::sync::Mutex<Vec<(egui::Color32, Shared)>> = std::sync::Mutex::new(Vec::new());
+    let mut fills = FILLS.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let callback = match fills.iter().find(|(c, _)| *c == color) {
+        Some((_, shared)) => shared.clone(),
+        None => {
+            let shared = egui_wgpu::Callback::new_paint_callback(rect, BackgroundFill(color)).callback;
+            if fills.len() < 16 {
+                fills.push((color, shared.clone()));
+            }
+            shared
+        }
+    };
+    egui::Shape::Callback(egui::epaint::PaintCallback { rect, callback })
 }
 
 /// Which texture a copy draws.
 enum TextureCopy {
     View,
-    Panel,
+    Panel(usize),
 }
 
 impl CallbackTrait for TextureCopy {
@@ -246,7 +266,10 @@ impl CallbackTrait for TextureCopy {
         };
         let (pipeline, group) = match self {
             Self::View => (&c.copy, &c.view),
-            Self::Panel => (&c.copy_as_is, &c.panel),
+            Self::Panel(slot) => match c.panels.get(*slot) {
+                Some(group) => (&c.copy_as_is, group),
+                None => return,
+            },
         };
         if let Some(group) = group {
             pass.set_pipeline(pipeline);

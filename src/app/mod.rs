@@ -42,6 +42,7 @@ use edit::{EditHistory, Selection};
 use frame::ViewOptions;
 #[cfg(not(target_arch = "wasm32"))]
 pub use native::{WindowOptions, run_native};
+pub use panel_cache::PanelCacheCounts;
 use session::Session;
 pub use tabs::BottomTab;
 use view::DragEdit;
@@ -80,8 +81,8 @@ pub struct QuadplanApp {
     /// The 3D view's rectangle last frame (points), for tests and picking.
     pub view_rect: Option<egui::Rect>,
     view: Option<Viewport3d>,
-    /// On a software adapter, the side panel's pixels between changes.
-    panel_cache: Option<panel_cache::PanelCache>,
+    /// On a software adapter, the side and bottom panels' pixels between changes.
+    panel_cache: Option<panel_cache::PanelCaches>,
     /// Side-panel widgets that change every frame (the playback time), this
     /// frame: the cache leaves them to egui.
     panel_live: Vec<egui::Rect>,
@@ -139,7 +140,7 @@ impl QuadplanApp {
                     compose::square_corners(&cc.egui_ctx);
                 }
                 let view = Viewport3d::new(rs);
-                (Some(view), software.then(|| panel_cache::PanelCache::new(rs)), None)
+                (Some(view), software.then(|| panel_cache::PanelCaches::new(rs)), None)
             }
             None => (
                 None,
@@ -319,16 +320,20 @@ impl eframe::App for QuadplanApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
             })
             .response;
-        egui::Panel::bottom("results")
+        let bottom = egui::Panel::bottom("results")
             .frame(panel_frame)
             .resizable(true)
             .default_size(260.0)
-            .show(ui, |ui| self.results_panel(ui));
+            .show(ui, |ui| self.results_panel(ui))
+            .response;
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.view_ui(ui));
         if let Some(cache) = &mut self.panel_cache {
-            cache.apply(&ctx, side.layer_id, side.rect, &self.panel_live, panel_fill);
+            cache
+                .side
+                .apply(&ctx, side.layer_id, side.rect, &self.panel_live, panel_fill);
+            cache.bottom.apply(&ctx, bottom.layer_id, bottom.rect, &[], panel_fill);
         }
         self.bench_end_frame(&ctx, t0);
     }

@@ -1,10 +1,12 @@
-//! The side panel's pixels kept in a texture on a software adapter, and
-//! copied into the window while the panel looks the same.
+//! A panel's pixels (the side panel's, the bottom panel's) kept in a texture
+//! on a software adapter, and copied into the window while the panel looks
+//! the same.
 //!
 //! Why: egui repaints every widget every frame, and on a software rasteriser
 //! (llvmpipe, lavapipe) its shader costs about as much per pixel as the 3D
 //! scene does; the side panel's text and widgets were a quarter to a half of a
-//! frame while an optimiser runs, though nothing in the panel changes then.
+//! frame while an optimiser runs, though nothing in the panel changes then,
+//! and the convergence plot does not change while a flight plays.
 //!
 //! How: after the frame's widgets are laid out, the shapes that egui painted
 //! inside the panel (those whose clip rectangle lies within it, on the panel's
@@ -30,6 +32,8 @@ use crate::render::target::target_texture;
 /// The cache: last frame's panel shapes and the texture drawn from them.
 pub struct PanelCache {
     rs: RenderState,
+    /// Which of the compositor's panel copies it uses.
+    slot: usize,
     /// The panel shapes of the last frame, not yet drawn into the texture.
     previous: Option<Key>,
     /// What the texture holds.
@@ -53,10 +57,12 @@ struct Key {
 }
 
 impl PanelCache {
-    /// A cache drawing with eframe's renderer.
-    pub fn new(rs: &RenderState) -> Self {
+    /// A cache drawing with eframe's renderer, copied through the
+    /// compositor's panel `slot` (one per panel).
+    pub fn new(rs: &RenderState, slot: usize) -> Self {
         Self {
             rs: rs.clone(),
+            slot,
             previous: None,
             drawn: None,
             texture: None,
@@ -91,7 +97,11 @@ impl PanelCache {
             self.previous = None;
             return;
         };
-        let Some(PanelShapes { run, cached, live }) = ctx.graphics(|g| inside(g.get(layer)?.all_entries(), rect, live))
+        // egui clips each shape to its clip rectangle rounded to whole pixels;
+        // the copy gets the panel's, so it writes the pixels the panel's
+        // shapes may touch and no others (a neighbouring panel's are its own).
+        let clip = panel.expand(0.01);
+        let Some(PanelShapes { run, cached, live }) = ctx.graphics(|g| inside(g.get(layer)?.all_entries(), clip, live))
         else {
             self.previous = None;
             return;
@@ -112,7 +122,7 @@ impl PanelCache {
         self.hits += 1;
         ctx.graphics_mut(|g| {
             let list = g.entry(layer);
-            list.set(ShapeIdx(run.start), rect, super::compose::panel_copy(rect));
+            list.set(ShapeIdx(run.start), panel, super::compose::panel_copy(rect, self.slot));
             for i in run.start + 1..run.end {
                 list.reset_shape(ShapeIdx(i));
             }
@@ -138,7 +148,7 @@ impl PanelCache {
             let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
             let texture = target_texture(&rs.device, "side panel", extent, rs.target_format, 1, usage);
             let view = texture.create_view(&Default::default());
-            super::compose::set_panel_texture(&rs, &view);
+            super::compose::set_panel_texture(&rs, self.slot, &view);
             self.texture = Some(([w, h], view));
         }
         let Some((_, view)) = &self.texture else {
@@ -177,17 +187,48 @@ impl PanelCache {
     }
 }
 
+/// The side and the bottom panel's caches.
+pub struct PanelCaches {
+    /// The side panel's (slot 0).
+    pub side: PanelCache,
+    /// The bottom panel's (slot 1).
+    pub bottom: PanelCache,
+}
+
+impl PanelCaches {
+    /// Both caches on eframe's renderer.
+    pub fn new(rs: &RenderState) -> Self {
+        Self {
+            side: PanelCache::new(rs, 0),
+            bottom: PanelCache::new(rs, 1),
+        }
+    }
+}
+
+/// Frames copied from each panel's cache, and draws into it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PanelCacheCounts {
+    /// The side panel's (copied, drawn).
+    pub side: (usize, usize),
+    /// The bottom panel's (copied, drawn).
+    pub bottom: (usize, usize),
+}
+
 impl super::QuadplanApp {
-    /// Frames whose side panel was copied from its cache, and draws into
-    /// the cache; `None` without one (not a software adapter).
-    pub fn panel_cache_counts(&self) -> Option<(usize, usize)> {
-        self.panel_cache.as_ref().map(|c| (c.hits, c.draws))
+    /// Frames whose panels were copied from their caches, and draws into
+    /// them; `None` without caches (not a software adapter).
+    pub fn panel_cache_counts(&self) -> Option<PanelCacheCounts> {
+        self.panel_cache.as_ref().map(|c| PanelCacheCounts {
+            side: (c.side.hits, c.side.draws),
+            bottom: (c.bottom.hits, c.bottom.draws),
+        })
     }
 
-    /// Turns the side panel's cache on or off (where there is one).
+    /// Turns the panel caches on or off (where there are).
     pub fn set_panel_cache(&mut self, on: bool) {
         if let Some(c) = &mut self.panel_cache {
-            c.enabled = on;
+            c.side.enabled = on;
+            c.bottom.enabled = on;
         }
     }
 }
