@@ -1,9 +1,9 @@
 // The app's compositing onto egui's target, drawn in egui's own render pass
 // through paint callbacks (app::compose): the 3D view's texture copied 1:1
-// into the view's rectangle, the side panel's cached pixels copied in place,
-// and a flat fill behind the panels. Both replace
-// egui's textured, blended quads, which on a software rasteriser cost about
-// as much per pixel as drawing the scene. No camera, no prelude.
+// into the view's rectangle, the panels' cached pixels copied in place, and
+// a flat fill behind the panels. They replace egui's textured, blended
+// quads, which on a software rasteriser cost about as much per pixel as
+// drawing the scene. No camera, no prelude.
 
 struct Out {
     @builtin(position) clip: vec4<f32>,
@@ -29,8 +29,8 @@ fn fs_copy(in: Out) -> @location(0) vec4<f32> {
     return textureSample(view_texture, view_sampler, in.uv);
 }
 
-// A texture of the target's size and format, copied pixel for pixel (the
-// side panel's cache): each fragment reads the texel at its own position.
+// A texture of the target's size and format, copied pixel for pixel (a
+// panel's cache): each fragment reads the texel at its own position.
 @fragment
 fn fs_copy_pixel(in: Out) -> @location(0) vec4<f32> {
     return textureLoad(view_texture, vec2<i32>(in.clip.xy), 0);

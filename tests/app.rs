@@ -48,6 +48,15 @@ fn run_until_idle(h: &mut Harness<'_, QuadplanApp>, limit: Duration) {
     }
 }
 
+/// The app after Plan on map 1 with the test's settings, once the plan and its flight are done.
+fn planned_and_flown() -> Harness<'static, QuadplanApp> {
+    let mut h = harness();
+    h.run_steps(2);
+    press_plan(&mut h);
+    run_until_idle(&mut h, Duration::from_secs(240));
+    h
+}
+
 fn press_plan(h: &mut Harness<'_, QuadplanApp>) {
     h.get_by_label("Plan").click();
     h.step();
@@ -103,10 +112,7 @@ fn starts_on_map1_with_the_scene_and_the_panel() {
 
 #[test]
 fn plan_with_the_recommended_planner_ends_collision_free_in_the_table() {
-    let mut h = harness();
-    h.run_steps(2);
-    press_plan(&mut h);
-    run_until_idle(&mut h, Duration::from_secs(240));
+    let mut h = planned_and_flown();
     let r = h.state().session.results[&Algorithm::RECOMMENDED].clone();
     let s = r.summary.as_ref().expect("a plan");
     assert!(s.collision_free, "clearance {}", s.min_clearance_m);
@@ -154,10 +160,7 @@ fn camera_seeing_both(a: DVec3, b: DVec3) -> quadplan::scene::OrbitCamera {
 
 #[test]
 fn dragging_an_obstacle_onto_the_path_replans_around_it() {
-    let mut h = harness();
-    h.run_steps(2);
-    press_plan(&mut h);
-    run_until_idle(&mut h, Duration::from_secs(240));
+    let mut h = planned_and_flown();
     let old_plan = h.state().session.results[&Algorithm::RECOMMENDED]
         .summary
         .clone()
@@ -433,10 +436,7 @@ fn switching_maps_with_unsaved_edits_can_be_undone() {
 
 #[test]
 fn wind_refly_and_robustness_study_run_in_the_background() {
-    let mut h = harness();
-    h.run_steps(2);
-    press_plan(&mut h);
-    run_until_idle(&mut h, Duration::from_secs(240));
+    let mut h = planned_and_flown();
     let calm_error = h.state().session.results[&Algorithm::RECOMMENDED]
         .flight
         .as_ref()
@@ -556,10 +556,7 @@ fn the_panel_caches_show_the_pixels_egui_draws() {
 
 #[test]
 fn the_panel_caches_leave_the_playback_time_to_egui() {
-    let mut h = harness();
-    h.run_steps(2);
-    press_plan(&mut h);
-    run_until_idle(&mut h, Duration::from_secs(240));
+    let mut h = planned_and_flown();
     assert!(h.state().session.results[&Algorithm::RECOMMENDED].flight.is_some());
     h.state_mut().playback.playing = false;
     h.state_mut().playback.t_s = 20.0;

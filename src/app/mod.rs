@@ -307,7 +307,7 @@ impl eframe::App for QuadplanApp {
         let panel_fill = panel_frame.fill;
         let panel_frame = if self.view.is_some() {
             ui.painter()
-                .add(compose::background_fill(ctx.content_rect(), panel_frame.fill));
+                .add(compose::background_fill(ctx.content_rect(), panel_fill));
             panel_frame.fill(egui::Color32::TRANSPARENT)
         } else {
             panel_frame

@@ -90,16 +90,14 @@ impl PanelCache {
         let ppp = ctx.pixels_per_point();
         let screen = (ctx.viewport_rect().size() * ppp).round();
         let max_px = self.rs.device.limits().max_texture_dimension_2d as f32;
-        let (Some(rect), true) = (
-            pixel_rect(panel, ppp),
-            screen.min_elem() >= 1.0 && screen.max_elem() <= max_px,
-        ) else {
+        if !(panel.is_positive() && screen.min_elem() >= 1.0 && screen.max_elem() <= max_px) {
             self.previous = None;
             return;
-        };
-        // egui clips each shape to its clip rectangle rounded to whole pixels;
-        // the copy gets the panel's, so it writes the pixels the panel's
-        // shapes may touch and no others (a neighbouring panel's are its own).
+        }
+        // egui rounds every clip rectangle and callback viewport to whole
+        // pixels the same way; the copy gets the panel's rectangle for both,
+        // so it writes the pixels the panel's shapes may touch and no others
+        // (a neighbouring panel's are its own).
         let clip = panel.expand(0.01);
         let Some(PanelShapes { run, cached, live }) = ctx.graphics(|g| inside(g.get(layer)?.all_entries(), clip, live))
         else {
@@ -122,7 +120,7 @@ impl PanelCache {
         self.hits += 1;
         ctx.graphics_mut(|g| {
             let list = g.entry(layer);
-            list.set(ShapeIdx(run.start), panel, super::compose::panel_copy(rect, self.slot));
+            list.set(ShapeIdx(run.start), panel, super::compose::panel_copy(panel, self.slot));
             for i in run.start + 1..run.end {
                 list.reset_shape(ShapeIdx(i));
             }
@@ -139,21 +137,22 @@ impl PanelCache {
     fn draw(&mut self, ctx: &egui::Context, key: Key) {
         let [w, h] = key.screen_px;
         let rs = self.rs.clone();
-        if self.texture.as_ref().is_none_or(|(size, _)| *size != [w, h]) {
+        if self.texture.as_ref().is_some_and(|(size, _)| *size != [w, h]) {
+            self.texture = None;
+        }
+        let slot = self.slot;
+        let (_, view) = self.texture.get_or_insert_with(|| {
             let extent = wgpu::Extent3d {
                 width: w,
                 height: h,
                 depth_or_array_layers: 1,
             };
             let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
-            let texture = target_texture(&rs.device, "side panel", extent, rs.target_format, 1, usage);
+            let texture = target_texture(&rs.device, "panel cache", extent, rs.target_format, 1, usage);
             let view = texture.create_view(&Default::default());
-            super::compose::set_panel_texture(&rs, self.slot, &view);
-            self.texture = Some(([w, h], view));
-        }
-        let Some((_, view)) = &self.texture else {
-            return;
-        };
+            super::compose::set_panel_texture(&rs, slot, &view);
+            ([w, h], view)
+        });
         let primitives = ctx.tessellate(key.shapes.clone(), key.pixels_per_point);
         let screen = ScreenDescriptor {
             size_in_pixels: [w, h],
@@ -165,7 +164,7 @@ impl PanelCache {
         {
             let mut pass = encoder
                 .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("side panel"),
+                    label: Some("panel cache"),
                     color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                         view,
                         depth_slice: None,
@@ -231,13 +230,6 @@ impl super::QuadplanApp {
             c.bottom.enabled = on;
         }
     }
-}
-
-/// `panel` grown to whole physical pixels (in points), or `None` when it is empty.
-fn pixel_rect(panel: egui::Rect, ppp: f32) -> Option<egui::Rect> {
-    let (min, max) = ((panel.min.to_vec2() * ppp).floor(), (panel.max.to_vec2() * ppp).ceil());
-    (min.x >= 0.0 && min.y >= 0.0 && max.x > min.x && max.y > min.y)
-        .then(|| egui::Rect::from_min_max((min / ppp).to_pos2(), (max / ppp).to_pos2()))
 }
 
 /// The panel's shapes on its layer.
@@ -307,17 +299,6 @@ mod tests {
             shape: egui::Shape::Noop,
             transform_after_tessellation: egui::emath::TSTransform::IDENTITY,
         }
-    }
-
-    #[test]
-    fn pixel_rect_snaps_outwards_and_refuses_empty() {
-        let r = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(300.4, 720.0));
-        let snapped = pixel_rect(r, 1.5).unwrap();
-        assert!((snapped.max.x * 1.5 - 451.0).abs() < 1e-3 && (snapped.max.y * 1.5 - 1080.0).abs() < 1e-3);
-        assert!(snapped.contains_rect(r));
-        let empty = egui::Rect::from_min_max(egui::pos2(10.0, 10.0), egui::pos2(10.0, 50.0));
-        assert!(pixel_rect(empty, 1.0).is_none());
-        assert!(pixel_rect(egui::Rect::NOTHING, 1.0).is_none());
     }
 
     #[test]
