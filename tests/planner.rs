@@ -155,3 +155,40 @@ fn best_known_length_needs_the_same_radius_and_margin() {
     );
     assert!(map.best_known_m(0.5, 0.2).is_none());
 }
+
+/// Every algorithm's run on map 1 (seed 7, 30 agents x 40 iterations),
+/// folded into one hash of the bits of its convergence history and final
+/// population. Recorded at commit 1c70926; a change to the order or kind of
+/// any floating-point operation or random draw of an optimiser (or of J)
+/// changes it. Speed work on the optimisers must keep it; update it only
+/// when a run is meant to change, and say so in the commit.
+#[test]
+fn optimiser_runs_are_those_recorded_to_the_bit() {
+    let expected = [
+        (Algorithm::Pso, 0xdbc7_ad06_22b0_f6bf_u64),
+        (Algorithm::Gwo, 0x0ce4_7348_6eb3_7efd),
+        (Algorithm::Hho, 0x8536_a66a_0c23_d481),
+        (Algorithm::HhoGwo, 0x6722_0ea0_e446_3525),
+        (Algorithm::Cmaes, 0xae06_9d8c_7e51_aa32),
+    ];
+    let prob = problem(1);
+    let mut got = Vec::new();
+    for (algo, _) in expected {
+        let config = OptimizerConfig::new(algo)
+            .seed(7)
+            .agents(30)
+            .iterations(40)
+            .parallel(false);
+        let state = plan(&prob, config, None).unwrap().state;
+        let fold = |h: u64, f: f64| h.rotate_left(7) ^ f.to_bits();
+        let mut hash = state.history.iter().fold(0, |h, r| fold(h, r.best_fitness));
+        for (x, f) in state.population.positions.iter().zip(&state.population.fitness) {
+            hash = x.iter().fold(fold(hash, *f), |h, v| fold(h, *v));
+        }
+        hash = fold(hash, state.evaluations as f64);
+        got.push((algo, hash));
+    }
+    for ((algo, want), (_, hash)) in expected.iter().zip(&got) {
+        assert_eq!(*hash, *want, "{algo}: hash {hash:#018x} (all: {got:x?})");
+    }
+}
