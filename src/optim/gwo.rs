@@ -36,6 +36,9 @@ pub enum GwoLeaderRule {
 pub struct Gwo {
     rule: GwoLeaderRule,
     leaders: [Best; 3],
+    /// The candidates' storage, kept between iterations (it holds the
+    /// positions they replaced), so an iteration allocates nothing per wolf.
+    candidates: Vec<Vec<f64>>,
 }
 
 impl Gwo {
@@ -46,6 +49,7 @@ impl Gwo {
         let mut gwo = Self {
             rule,
             leaders: [Best::none(dim), Best::none(dim), Best::none(dim)],
+            candidates: Vec::new(),
         };
         if let Some(b) = carried {
             gwo.offer(&b.position, b.fitness);
@@ -117,7 +121,8 @@ impl Engine for Gwo {
             progress,
         } = step;
         let a = 2.0 * (1.0 - progress.clamp(0.0, 1.0));
-        let mut candidates = pop.positions.clone();
+        let mut candidates = std::mem::take(&mut self.candidates);
+        candidates.clone_from(&pop.positions);
         for x in &mut candidates {
             for (j, xj) in x.iter_mut().enumerate() {
                 let mut sum = 0.0;
@@ -134,11 +139,13 @@ impl Engine for Gwo {
         }
         let fitness = eval.batch(&candidates);
         for (i, f) in fitness.into_iter().enumerate() {
-            pop.positions[i].clone_from(&candidates[i]);
             pop.fitness[i] = f;
             best.consider(&candidates[i], f);
             self.offer(&candidates[i], f);
+            // The wolf moves; its old position's storage is reused next iteration.
+            std::mem::swap(&mut pop.positions[i], &mut candidates[i]);
         }
+        self.candidates = candidates;
     }
 }
 

@@ -58,13 +58,6 @@ pub enum HhoSchedule {
 #[derive(Clone, Debug, Default)]
 pub struct Hho;
 
-enum Move {
-    /// Accepted without comparison.
-    Plain(Vec<f64>),
-    /// Greedy rapid dive: try Y, then Z.
-    Dive { y: Vec<f64>, z: Vec<f64> },
-}
-
 impl Engine for Hho {
     fn name(&self) -> &'static str {
         "hho"
@@ -95,102 +88,83 @@ impl Engine for Hho {
         }
         let e1 = 2.0 * (1.0 - progress.clamp(0.0, 1.0));
 
-        // All random draws happen here, in hawk order, so results do not depend on evaluation order.
-        let moves: Vec<Move> = (0..n)
-            .map(|i| {
-                let x = &pop.positions[i];
-                let e = e1 * (2.0 * rng.random::<f64>() - 1.0);
-                let mut m = if e.abs() >= 1.0 {
-                    let q: f64 = rng.random();
-                    if q >= 0.5 {
-                        let k = rng.random_range(0..n);
-                        let xr = &pop.positions[k];
-                        let (r1, r2): (f64, f64) = (rng.random(), rng.random());
-                        Move::Plain((0..dim).map(|j| xr[j] - r1 * (xr[j] - 2.0 * r2 * x[j]).abs()).collect())
-                    } else {
-                        let (r3, r4): (f64, f64) = (rng.random(), rng.random());
-                        Move::Plain(
-                            (0..dim)
-                                .map(|j| {
-                                    let (lo, hi) = (space.lower()[j], space.upper()[j]);
-                                    (rabbit[j] - mean[j]) - r3 * (lo + r4 * (hi - lo))
-                                })
-                                .collect(),
-                        )
-                    }
+        // All random draws happen here, in hawk order, so results do not
+        // depend on evaluation order. `first` holds each hawk's move (for a
+        // dive, its Y); `dives` the Z of the hawks that dive.
+        let mut first: Vec<Vec<f64>> = Vec::with_capacity(n);
+        let mut dives: Vec<Option<Vec<f64>>> = Vec::with_capacity(n);
+        for i in 0..n {
+            let x = &pop.positions[i];
+            let e = e1 * (2.0 * rng.random::<f64>() - 1.0);
+            let mut z = None;
+            let mut m: Vec<f64> = if e.abs() >= 1.0 {
+                let q: f64 = rng.random();
+                if q >= 0.5 {
+                    let k = rng.random_range(0..n);
+                    let xr = &pop.positions[k];
+                    let (r1, r2): (f64, f64) = (rng.random(), rng.random());
+                    (0..dim).map(|j| xr[j] - r1 * (xr[j] - 2.0 * r2 * x[j]).abs()).collect()
                 } else {
-                    let r: f64 = rng.random();
-                    let jump = 2.0 * (1.0 - rng.random::<f64>());
-                    match (r >= 0.5, e.abs() >= 0.5) {
-                        (true, true) => Move::Plain(
-                            (0..dim)
-                                .map(|j| (rabbit[j] - x[j]) - e * (jump * rabbit[j] - x[j]).abs())
-                                .collect(),
-                        ),
-                        (true, false) => {
-                            Move::Plain((0..dim).map(|j| rabbit[j] - e * (rabbit[j] - x[j]).abs()).collect())
-                        }
-                        (false, soft) => {
-                            let anchor = if soft { x } else { &mean };
-                            let y: Vec<f64> = (0..dim)
-                                .map(|j| rabbit[j] - e * (jump * rabbit[j] - anchor[j]).abs())
-                                .collect();
-                            let z = (0..dim).map(|j| y[j] + rng.random::<f64>() * levy(rng)).collect();
-                            Move::Dive { y, z }
-                        }
-                    }
-                };
-                match &mut m {
-                    Move::Plain(p) => space.clamp(p),
-                    Move::Dive { y, z } => {
-                        space.clamp(y);
-                        space.clamp(z);
+                    let (r3, r4): (f64, f64) = (rng.random(), rng.random());
+                    (0..dim)
+                        .map(|j| {
+                            let (lo, hi) = (space.lower()[j], space.upper()[j]);
+                            (rabbit[j] - mean[j]) - r3 * (lo + r4 * (hi - lo))
+                        })
+                        .collect()
+                }
+            } else {
+                let r: f64 = rng.random();
+                let jump = 2.0 * (1.0 - rng.random::<f64>());
+                match (r >= 0.5, e.abs() >= 0.5) {
+                    (true, true) => (0..dim)
+                        .map(|j| (rabbit[j] - x[j]) - e * (jump * rabbit[j] - x[j]).abs())
+                        .collect(),
+                    (true, false) => (0..dim).map(|j| rabbit[j] - e * (rabbit[j] - x[j]).abs()).collect(),
+                    (false, soft) => {
+                        let anchor = if soft { x } else { &mean };
+                        let y: Vec<f64> = (0..dim)
+                            .map(|j| rabbit[j] - e * (jump * rabbit[j] - anchor[j]).abs())
+                            .collect();
+                        let mut dive: Vec<f64> = (0..dim).map(|j| y[j] + rng.random::<f64>() * levy(rng)).collect();
+                        space.clamp(&mut dive);
+                        z = Some(dive);
+                        y
                     }
                 }
-                m
-            })
-            .collect();
+            };
+            space.clamp(&mut m);
+            first.push(m);
+            dives.push(z);
+        }
 
-        // First batch: plain moves and the Y of every dive.
-        let first: Vec<Vec<f64>> = moves
-            .iter()
-            .map(|m| match m {
-                Move::Plain(p) => p.clone(),
-                Move::Dive { y, .. } => y.clone(),
-            })
-            .collect();
+        // First batch: plain moves and the Y of every dive. A plain move is
+        // accepted without comparison, a dive's Y only if it is better than x.
         let f_first = eval.batch(&first);
-        let mut retry = Vec::new();
+        let (mut retry, mut second) = (Vec::new(), Vec::new());
         for (i, f) in f_first.iter().copied().enumerate() {
-            match &moves[i] {
-                Move::Plain(p) => {
-                    pop.positions[i].clone_from(p);
-                    pop.fitness[i] = f;
-                }
-                Move::Dive { y, .. } if f < pop.fitness[i] => {
-                    pop.positions[i].clone_from(y);
-                    pop.fitness[i] = f;
-                }
-                Move::Dive { .. } => retry.push(i),
-            }
             best.consider(&first[i], f);
+            let improves = f < pop.fitness[i];
+            match dives[i].take() {
+                Some(z) if !improves => {
+                    retry.push(i);
+                    second.push(z);
+                }
+                _ => {
+                    std::mem::swap(&mut pop.positions[i], &mut first[i]);
+                    pop.fitness[i] = f;
+                }
+            }
         }
         // Second batch: Z for the dives whose Y did not improve.
-        let second: Vec<Vec<f64>> = retry
-            .iter()
-            .map(|&i| match &moves[i] {
-                Move::Dive { z, .. } => z.clone(),
-                Move::Plain(p) => p.clone(),
-            })
-            .collect();
         let f_second = eval.batch(&second);
         for (k, f) in f_second.into_iter().enumerate() {
             let i = retry[k];
+            best.consider(&second[k], f);
             if f < pop.fitness[i] {
-                pop.positions[i].clone_from(&second[k]);
+                std::mem::swap(&mut pop.positions[i], &mut second[k]);
                 pop.fitness[i] = f;
             }
-            best.consider(&second[k], f);
         }
     }
 }
