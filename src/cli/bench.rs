@@ -1,12 +1,14 @@
 //! `quadplan bench`: benchmark figures printed as medians (not timed tests).
 
+use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Result;
 use quadplan::control::SensorNoise;
 use quadplan::model::VehicleParams;
-use quadplan::optim::{Algorithm, OptimizerConfig};
-use quadplan::planning::{Map, plan};
+use quadplan::optim::{Algorithm, Objective, OptimizerConfig, Run};
+use quadplan::planning::planner::{space_for, straight_line_population};
+use quadplan::planning::{Map, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
 
 /// Arguments of `bench`.
@@ -143,7 +145,75 @@ fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
         "  runs {runs}: median {median:.1} ms (min {min:.1}, max {max:.1}), {:.2} us per evaluation",
         median * 1e3 / evals as f64
     );
+    let (objective_ms, candidates) = objective_alone_ms(&problem, OptimizerConfig::new(algo).seed(1), runs)?;
+    let per_eval_us = |ms: f64| ms * 1e3 / candidates as f64;
+    println!(
+        "  the objective alone on seed 1's {candidates} candidates, in the run's batches: median {objective_ms:.1} ms, {:.2} us per evaluation, {:.0} % of the run",
+        per_eval_us(objective_ms),
+        100.0 * objective_ms / median,
+    );
+    println!(
+        "  the rest (the optimiser's steps; for cma-es also its roadmaps): {:.2} us per evaluation",
+        per_eval_us(median - objective_ms),
+    );
     Ok(())
+}
+
+/// An objective that records the batches a run asks for, then answers as the problem does.
+struct Recording<'a> {
+    problem: &'a PlanningProblem,
+    batches: Mutex<Vec<Vec<Vec<f64>>>>,
+}
+
+impl Recording<'_> {
+    fn record(&self, xs: &[Vec<f64>]) {
+        // A poisoned lock still holds every batch pushed before.
+        self.batches.lock().unwrap_or_else(|e| e.into_inner()).push(xs.to_vec());
+    }
+}
+
+impl Objective for Recording<'_> {
+    fn evaluate(&self, x: &[f64]) -> f64 {
+        self.record(&[x.to_vec()]);
+        self.problem.evaluate(x)
+    }
+
+    fn evaluate_batch(&self, xs: &[Vec<f64>], out: &mut [f64]) {
+        self.record(xs);
+        self.problem.evaluate_batch(xs, out);
+    }
+}
+
+/// Median time (ms) of evaluating, `runs` times, the batches that one run of
+/// `config` evaluates (recorded once), and the number of candidates: the
+/// objective's share of a plan, without the optimiser's own work.
+fn objective_alone_ms(problem: &PlanningProblem, config: OptimizerConfig, runs: usize) -> Result<(f64, usize)> {
+    let batches = recorded_batches(problem, config)?;
+    let mut out = vec![0.0; batches.iter().map(Vec::len).max().unwrap_or(0)];
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..=runs {
+        let t0 = Instant::now();
+        for batch in &batches {
+            problem.evaluate_batch(batch, &mut out[..batch.len()]);
+        }
+        times.push(t0.elapsed().as_secs_f64() * 1e3);
+        std::hint::black_box(&out);
+    }
+    times.remove(0); // warm-up
+    Ok((summarize_ms(times).0, batches.iter().map(Vec::len).sum()))
+}
+
+/// The batches, in order, that one run of `config` on one thread evaluates.
+fn recorded_batches(problem: &PlanningProblem, config: OptimizerConfig) -> Result<Vec<Vec<Vec<f64>>>> {
+    let config = config.parallel(false);
+    let recording = Recording {
+        problem,
+        batches: Mutex::new(Vec::new()),
+    };
+    let initial = straight_line_population(problem, config.agents, config.seed);
+    let space = space_for(problem, &config)?;
+    Run::new(&recording, space, config, Some(&initial))?.run();
+    Ok(recording.batches.into_inner().unwrap_or_else(|e| e.into_inner()))
 }
 
 #[cfg(feature = "render")]
@@ -232,4 +302,29 @@ fn bench_render_frames(
     let (m, lo_ms, hi_ms) = summarize_ms(encode_ms);
     println!("  PNG encode:                      median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_recorded_batches_are_the_candidates_the_run_evaluates() {
+        let vehicle = VehicleParams::default();
+        let map = Map::builtin(1, vehicle.uav_radius_m()).unwrap();
+        let problem = super::super::common::problem_for(map, &vehicle).unwrap();
+        for algo in [Algorithm::HhoGwo, Algorithm::Cmaes] {
+            let config = OptimizerConfig::new(algo).agents(10).iterations(8).seed(3);
+            let batches = recorded_batches(&problem, config.clone()).unwrap();
+            let state = plan(&problem, config.parallel(false), None).unwrap().state;
+            assert_eq!(batches.iter().map(Vec::len).sum::<usize>(), state.evaluations, "{algo}");
+            // The run's best is among them, with the same value.
+            let best = batches
+                .iter()
+                .flatten()
+                .map(|x| problem.evaluate(x))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(best.to_bits(), state.best_fitness.to_bits(), "{algo}");
+        }
+    }
 }

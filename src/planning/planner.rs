@@ -50,10 +50,12 @@ pub fn start_shared(
     Run::with_ref(ObjectiveRef::Shared(problem), space, config, Some(&initial))
 }
 
-/// The problem's box, with the routes of the run's roadmaps as starts
-/// when the method takes them (the recommended planner; the paper's
-/// methods search the plain box).
-fn space_for(problem: &PlanningProblem, config: &OptimizerConfig) -> Result<SearchSpace> {
+/// The box a run of `config` searches: the problem's, with the routes of
+/// the run's roadmaps as starts when the method takes them (the recommended
+/// planner; the paper's methods search the plain box). What [`start`] uses;
+/// public so a run can be started on a wrapped objective (the benchmark's
+/// recording one).
+pub fn space_for(problem: &PlanningProblem, config: &OptimizerConfig) -> Result<SearchSpace> {
     let space = problem.space();
     if config.algorithm != Algorithm::Cmaes || !config.cmaes_params().space_starts {
         return Ok(space);
