@@ -5,7 +5,12 @@
 //! hybrid). A structure-of-arrays version of it, with the per-sample
 //! arithmetic in loops the compiler vectorises, gave the same bits but was
 //! no faster on the 2-core development host (its extra stores
-//! and zeroing cost what SIMD saved), so the fused form stays. The values
+//! and zeroing cost what SIMD saved), so the fused form stays. Tried again
+//! on 2026-12-17, timed in one process against this loop on the legs of a
+//! hho-gwo run, all bit-identical: the structure-of-arrays form with each
+//! chunk's segment tests made branch-free, 0.89-0.94x; a second, tighter
+//! chunk test (the chunk lies in the spheroid with its ends as foci, so
+//! within sqrt(L^2 - |b - a|^2) / 2 of its chord), 0.94-0.99x. The values
 //! are pinned bit for bit by a test in [`super::objective`].
 
 use glam::DVec3;
