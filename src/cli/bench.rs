@@ -6,8 +6,8 @@ use std::time::Instant;
 use anyhow::Result;
 use quadplan::control::SensorNoise;
 use quadplan::model::VehicleParams;
-use quadplan::optim::{Algorithm, Objective, OptimizerConfig, Run};
-use quadplan::planning::planner::{space_for, straight_line_population};
+use quadplan::optim::{Algorithm, Objective, OptimizerConfig};
+use quadplan::planning::planner::start_on;
 use quadplan::planning::{Map, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
 
@@ -205,14 +205,11 @@ fn objective_alone_ms(problem: &PlanningProblem, config: OptimizerConfig, runs: 
 
 /// The batches, in order, that one run of `config` on one thread evaluates.
 fn recorded_batches(problem: &PlanningProblem, config: OptimizerConfig) -> Result<Vec<Vec<Vec<f64>>>> {
-    let config = config.parallel(false);
     let recording = Recording {
         problem,
         batches: Mutex::new(Vec::new()),
     };
-    let initial = straight_line_population(problem, config.agents, config.seed);
-    let space = space_for(problem, &config)?;
-    Run::new(&recording, space, config, Some(&initial))?.run();
+    start_on(&recording, problem, config.parallel(false), None)?.run();
     Ok(recording.batches.into_inner().unwrap_or_else(|e| e.into_inner()))
 }
 

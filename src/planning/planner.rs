@@ -4,7 +4,7 @@ use super::objective::{PlanSummary, PlanningProblem};
 use super::roadmap::{RoadmapParams, roadmap_starts};
 use crate::error::Result;
 use crate::optim::problem::ObjectiveRef;
-use crate::optim::{Algorithm, OptimizerConfig, Run, SearchSpace, State};
+use crate::optim::{Algorithm, Objective, OptimizerConfig, Run, SearchSpace, State};
 
 /// A finished plan: the checked result and the optimiser's final state.
 #[derive(Clone, Debug)]
@@ -33,9 +33,21 @@ pub fn start<'a>(
     config: OptimizerConfig,
     initial: Option<&[Vec<f64>]>,
 ) -> Result<Run<'a, PlanningProblem>> {
+    start_on(problem, problem, config, initial)
+}
+
+/// Like [`start`], with the run's evaluations sent to `objective`: a wrapper
+/// of `problem` (the benchmark's, which records the batches a run asks for).
+/// Start population and box are `problem`'s, as in [`start`].
+pub fn start_on<'a, O: Objective + ?Sized>(
+    objective: &'a O,
+    problem: &PlanningProblem,
+    config: OptimizerConfig,
+    initial: Option<&[Vec<f64>]>,
+) -> Result<Run<'a, O>> {
     let initial = initial_or_default(problem, &config, initial);
     let space = space_for(problem, &config)?;
-    Run::new(problem, space, config, Some(&initial))
+    Run::new(objective, space, config, Some(&initial))
 }
 
 /// Like [`start`], on a shared problem: the run owns its share and can be
@@ -50,12 +62,10 @@ pub fn start_shared(
     Run::with_ref(ObjectiveRef::Shared(problem), space, config, Some(&initial))
 }
 
-/// The box a run of `config` searches: the problem's, with the routes of
-/// the run's roadmaps as starts when the method takes them (the recommended
-/// planner; the paper's methods search the plain box). What [`start`] uses;
-/// public so a run can be started on a wrapped objective (the benchmark's
-/// recording one).
-pub fn space_for(problem: &PlanningProblem, config: &OptimizerConfig) -> Result<SearchSpace> {
+/// The problem's box, with the routes of the run's roadmaps as starts
+/// when the method takes them (the recommended planner; the paper's
+/// methods search the plain box).
+fn space_for(problem: &PlanningProblem, config: &OptimizerConfig) -> Result<SearchSpace> {
     let space = problem.space();
     if config.algorithm != Algorithm::Cmaes || !config.cmaes_params().space_starts {
         return Ok(space);
