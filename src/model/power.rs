@@ -37,12 +37,6 @@ impl PowerModel {
         mass_kg * (acc_world_m_s2 + DVec3::new(0.0, 0.0, GRAVITY_M_S2)) + self.drag_n_s_per_m * vel_world_m_s
     }
 
-    /// The linear drag coefficients (N s/m, per world axis) of
-    /// [`Self::required_thrust_n`].
-    pub fn drag_n_s_per_m(&self) -> DVec3 {
-        self.drag_n_s_per_m
-    }
-
     /// Power (W) when a thrust of squared magnitude `thrust_sq_n2` (N^2) is
     /// shared equally by the four motors (Eq. 19-20 with zero torque), each
     /// drawing K_E w^3 with K_T w^2 = thrust / 4: 4 K_E (T / 4 K_T)^1.5.

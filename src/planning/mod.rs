@@ -4,7 +4,6 @@
 pub mod best_known;
 pub mod collision;
 pub mod generate;
-mod lanes;
 mod leg_sums;
 pub mod map;
 pub mod objective;

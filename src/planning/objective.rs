@@ -274,17 +274,13 @@ impl PlanningProblem {
     /// Length, energy and weighted violation of one leg through `points`,
     /// flown with `mass_kg` on board.
     fn leg_sums(&self, points: &[DVec3; LEG_POINTS], mass_kg: f64) -> LegSums {
-        self.scorer().sums(points, mass_kg)
-    }
-
-    /// What scoring a leg needs from this problem.
-    fn scorer(&self) -> LegScorer<'_> {
         LegScorer {
             power: &self.power,
             obstacles: &self.map.obstacles,
             inflate_m: self.inflate_m(),
             cruise_speed_m_s: self.cruise_speed_m_s,
         }
+        .sums(points, mass_kg)
     }
 
     /// Decodes `x`, builds the flown reference and checks it exactly.
@@ -325,35 +321,21 @@ impl Objective for PlanningProblem {
 
     /// Each leg is measured once for a run of candidates that share it (the
     /// cooperative planner moves one leg at a time, so a batch shares the
-    /// other), and the legs left to measure are scored in pairs
-    /// ([`LegScorer::sums_pair`]); the values equal [`Self::evaluate`]'s
-    /// bit for bit.
+    /// other); the values equal [`Self::evaluate`]'s bit for bit.
     fn evaluate_batch(&self, xs: &[Vec<f64>], out: &mut [f64]) {
         let masses = [self.mass_empty_kg, self.mass_loaded_kg];
-        let legs: Vec<[[DVec3; LEG_POINTS]; 2]> = xs.iter().map(|x| self.leg_points(&self.waypoints(x))).collect();
-        let mut sums = vec![[LegSums::default(); 2]; xs.len()];
-        let scorer = self.scorer();
-        for (i, &mass_kg) in masses.iter().enumerate() {
-            // The candidates whose leg i differs from the one before.
-            let fresh: Vec<usize> = (0..legs.len())
-                .filter(|&c| c == 0 || !same_points(&legs[c][i], &legs[c - 1][i]))
-                .collect();
-            let mut pairs = fresh.chunks_exact(2);
-            for pair in &mut pairs {
-                let (a, b) = (pair[0], pair[1]);
-                [sums[a][i], sums[b][i]] = scorer.sums_pair(&[legs[a][i], legs[b][i]], mass_kg);
-            }
-            if let [a] = *pairs.remainder() {
-                sums[a][i] = scorer.sums(&legs[a][i], mass_kg);
-            }
-            for c in 1..legs.len() {
-                if same_points(&legs[c][i], &legs[c - 1][i]) {
-                    sums[c][i] = sums[c - 1][i];
+        let mut last: [Option<([DVec3; LEG_POINTS], LegSums)>; 2] = [None, None];
+        for (x, f) in xs.iter().zip(out) {
+            let legs = self.leg_points(&self.waypoints(x));
+            let sums: [LegSums; 2] = std::array::from_fn(|i| match &last[i] {
+                Some((points, sums)) if same_points(points, &legs[i]) => *sums,
+                _ => {
+                    let sums = self.leg_sums(&legs[i], masses[i]);
+                    last[i] = Some((legs[i], sums));
+                    sums
                 }
-            }
-        }
-        for (f, [a, b]) in out.iter_mut().zip(&sums) {
-            *f = self.combine(a, b).cost;
+            });
+            *f = self.combine(&sums[0], &sums[1]).cost;
         }
     }
 }
