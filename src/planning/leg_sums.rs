@@ -1,17 +1,30 @@
 //! One planned leg's share of the objective's sums (Eq. 22-28): length,
 //! energy and weighted violation of the spline through five waypoints.
 //!
-//! This is the planner's inner loop (about 70 % of a plan's time with the
-//! hybrid). A structure-of-arrays version of it, with the per-sample
-//! arithmetic in loops the compiler vectorises, gave the same bits but was
-//! no faster on the 2-core development host (its extra stores
-//! and zeroing cost what SIMD saved), so the fused form stays. Tried again
-//! on 2026-12-17, timed in one process against this loop on the legs of a
-//! hho-gwo run, all bit-identical: the structure-of-arrays form with each
-//! chunk's segment tests made branch-free, 0.89-0.94x; a second, tighter
-//! chunk test (the chunk lies in the spheroid with its ends as foci, so
-//! within sqrt(L^2 - |b - a|^2) / 2 of its chord), 0.94-0.99x. The values
-//! are pinned bit for bit by a test in [`super::objective`].
+//! This is the planner's inner loop (about 80 % of a plan's time with the
+//! hybrid). Each chunk of samples (one spline segment's) is bounded by the
+//! box of its samples, which rules out about half the chunk-obstacle pairs
+//! that the ball of half the chunk's length around the middle of its ends
+//! let through (callgrind: 6.7 % fewer instructions for `bench plan` with
+//! hho-gwo); the values stay the same bit for bit, because a pair the box
+//! rules out is one whose exact measure would have added zero.
+//!
+//! Layouts tried and measured no faster, all bit-identical (timed in one
+//! process against this loop on the legs of a hho-gwo run):
+//! - the per-sample arithmetic as a structure of arrays in loops the
+//!   compiler vectorises: its extra stores and zeroing cost what SIMD
+//!   saved; with each chunk's segment tests made branch-free, 0.89-0.94x;
+//! - a second, tighter chunk test after the ball (the chunk lies in the
+//!   spheroid with its ends as foci, so within sqrt(L^2 - |b - a|^2) / 2
+//!   of its chord), 0.94-0.99x;
+//! - two legs at once in the lanes of an SSE2 register (four lanes, with
+//!   SSE2 or AVX2, were slower still): pairs 1.15-1.2x faster than the same
+//!   code on one lane, but that one-lane form was slower than this loop,
+//!   and `bench plan` measured the objective alone at 25.8 ms both before
+//!   and after;
+//! - every near chunk's exact distances without the segment tests, 0.7x.
+//!
+//! The values are pinned bit for bit by a test in [`super::objective`].
 
 use glam::DVec3;
 
