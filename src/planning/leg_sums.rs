@@ -5,7 +5,7 @@
 //! hybrid). Each chunk of samples (one spline segment's) is bounded by the
 //! box of its samples, which rules out about half the chunk-obstacle pairs
 //! that the ball of half the chunk's length around the middle of its ends
-//! let through (callgrind: 6.7 % fewer instructions for `bench plan` with
+//! let through (callgrind: 7.8 % fewer instructions for `bench plan` with
 //! hho-gwo); the values stay the same bit for bit, because a pair the box
 //! rules out is one whose exact measure would have added zero.
 //!
@@ -102,15 +102,10 @@ impl LegScorer<'_> {
         // tested segment by segment (a segment lies within half its length
         // of its midpoint), and only segments those tests keep are measured
         // exactly.
-        let boxes = length.is_finite();
         let mut start = 0;
         while start + 1 < n {
             let end = (start + PER_SEGMENT).min(n - 1);
-            let bound = if boxes {
-                ChunkBound::boxed(&pos[start..=end])
-            } else {
-                ChunkBound::ball(&pos[start..=end], &ds[start + 1..=end])
-            };
+            let bound = SampleBox::of(&pos[start..=end]);
             for o in self.obstacles {
                 let reach = o.radius_m + inflate;
                 if !bound.may_reach(o.center_m, reach) {
@@ -146,56 +141,96 @@ impl LegScorer<'_> {
 /// measured a distance beyond the reach and added an exact zero.
 const BOX_MARGIN_M: f64 = 1e-9;
 
-/// What holds a chunk of samples and the polyline between them: the box of
-/// the samples where they are finite (measured on the legs of hho-gwo runs
-/// on maps 1-3, it leaves 4.5-5.0 chunk-obstacle pairs per leg to test where
-/// the ball below leaves 9.7-10.5, and never one that the ball rules out);
-/// otherwise the ball around the middle of the chunk's ends with half its
-/// length as radius (|p - a| + |p - b| <= L), whose test lets NaN through.
-enum ChunkBound {
-    Box { lo: DVec3, hi: DVec3 },
-    Ball { mid: DVec3, half_len_m: f64 },
+/// The box of a chunk of samples, which holds the polyline between them.
+/// Measured on the legs of hho-gwo runs on maps 1-3, it leaves 4.5-5.0
+/// chunk-obstacle pairs per leg to test, where the ball of half the chunk's
+/// length around the middle of its ends (|p - a| + |p - b| <= L) left
+/// 9.7-10.5, and it let through none that the ball ruled out. (A leg with a
+/// non-finite sample has a NaN length, and so a NaN J, whatever its box.)
+struct SampleBox {
+    lo: DVec3,
+    hi: DVec3,
 }
 
-impl ChunkBound {
+impl SampleBox {
     #[inline]
-    fn boxed(samples: &[DVec3]) -> Self {
+    fn of(samples: &[DVec3]) -> Self {
         let (lo, hi) = samples[1..]
             .iter()
             .fold((samples[0], samples[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-        Self::Box { lo, hi }
-    }
-
-    /// `ds`: the lengths of the segments between `samples`.
-    #[inline]
-    fn ball(samples: &[DVec3], ds: &[f64]) -> Self {
-        Self::Ball {
-            mid: 0.5 * (samples[0] + samples[samples.len() - 1]),
-            half_len_m: 0.5 * ds.iter().sum::<f64>(),
-        }
+        Self { lo, hi }
     }
 
     /// Whether the chunk may come within `reach_m` of `center`.
     #[inline]
     fn may_reach(&self, center: DVec3, reach_m: f64) -> bool {
-        match *self {
-            Self::Box { lo, hi } => {
-                let clear = reach_m + BOX_MARGIN_M;
-                center.clamp(lo, hi).distance_squared(center) < clear * clear
-            }
-            Self::Ball { mid, half_len_m } => {
-                let far = reach_m + half_len_m;
-                !(mid.distance_squared(center) >= far * far)
-            }
-        }
+        let clear = reach_m + BOX_MARGIN_M;
+        // The box's closest point to `center` (glam's `clamp`, without its check that lo <= hi).
+        center.max(self.lo).min(self.hi).distance_squared(center) < clear * clear
     }
 
     /// Whether the chunk may reach below the ground (z < 0).
     #[inline]
     fn may_dip_below_ground(&self) -> bool {
-        match *self {
-            Self::Box { lo, .. } => lo.z < 0.0,
-            Self::Ball { mid, half_len_m } => mid.z - half_len_m < 0.0,
+        self.lo.z < 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::VehicleParams;
+    use crate::planning::Map;
+    use rand::{Rng, SeedableRng};
+
+    /// A pair the box rules out is clear of the obstacle: every segment of
+    /// the chunk measures beyond the reach, so it would have added zero.
+    #[test]
+    fn a_chunk_box_rules_out_only_pairs_that_are_clear() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let mut ruled_out = 0;
+        for _ in 0..20_000 {
+            let start = DVec3::new(rng.random(), rng.random(), rng.random()) * 10.0;
+            let mut chunk = [start; PER_SEGMENT + 1];
+            for k in 1..chunk.len() {
+                chunk[k] = chunk[k - 1] + (DVec3::new(rng.random(), rng.random(), rng.random()) - 0.5) * 2.0;
+            }
+            let bound = SampleBox::of(&chunk);
+            let center = DVec3::new(rng.random(), rng.random(), rng.random()) * 12.0 - 1.0;
+            let obstacle = Obstacle {
+                center_m: center,
+                radius_m: 1.0,
+            };
+            let reach = 1.0 + 0.45;
+            if !bound.may_reach(center, reach) {
+                ruled_out += 1;
+                for w in chunk.windows(2) {
+                    assert_eq!(
+                        penetration_depth_m(w[0], w[1], &obstacle, 0.45),
+                        0.0,
+                        "{chunk:?} {center}"
+                    );
+                }
+            }
+        }
+        assert!(ruled_out > 5_000, "{ruled_out}");
+    }
+
+    #[test]
+    fn a_leg_with_a_non_finite_point_scores_nan_without_panicking() {
+        let params = VehicleParams::default();
+        let power = PowerModel::new(&params);
+        let map = Map::builtin(1, params.uav_radius_m()).unwrap();
+        let scorer = LegScorer {
+            power: &power,
+            obstacles: &map.obstacles,
+            inflate_m: 0.45,
+            cruise_speed_m_s: 1.0,
+        };
+        let (a, b) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(6.0, 5.0, 1.0));
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, 1e300] {
+            let sums = scorer.sums(&[a, DVec3::new(bad, 1.0, 1.0), b, a, b], 3.0);
+            assert!(!sums.length_m.is_finite(), "{bad}: {sums:?}");
         }
     }
 }
