@@ -125,8 +125,9 @@ impl Session {
             Some(result) => {
                 let r = self.results.entry(job.algo).or_default();
                 match result {
-                    Ok(f) => {
+                    Ok((f, trace)) => {
                         r.flight = Some(f);
+                        r.replan = trace;
                         r.flight_vehicle = Some(job.vehicle.clone());
                         r.error = None;
                     }

@@ -14,6 +14,7 @@ use crate::model::VehicleParams;
 use crate::optim::{Algorithm, OptimizerConfig, State};
 use crate::planning::{Map, ObjectiveWeights, PlanSummary, PlanningProblem};
 use crate::sim::FlightReport;
+use crate::sim::replan::ReplanTrace;
 
 /// Everything known about one algorithm's latest run on this map.
 #[derive(Clone, Debug, Default)]
@@ -26,6 +27,8 @@ pub struct AlgoResult {
     pub plan_ms: Option<f64>,
     /// The flight through the plan.
     pub flight: Option<FlightReport>,
+    /// What replanning did in that flight (a map with moving obstacles, or a live flight).
+    pub replan: Option<ReplanTrace>,
     /// The loaded airframe that flew it (payload applied).
     pub flight_vehicle: Option<VehicleParams>,
     /// Why planning or flying failed.

@@ -9,7 +9,8 @@ use std::time::Instant;
 use crate::model::VehicleParams;
 use crate::optim::{Algorithm, OptimizerConfig};
 use crate::planning::{Map, PlanSummary, PlanningProblem, planner};
-use crate::sim::{FlightConfig, FlightReport, fly_mission};
+use crate::sim::replan::{ReplanTrace, fly_plan};
+use crate::sim::{FlightConfig, FlightReport};
 
 pub use super::plan_msg::PlanMsg;
 
@@ -151,7 +152,7 @@ pub struct FlightJob {
     pub algo: Algorithm,
     /// The loaded airframe it flies with (drawn with the flight).
     pub vehicle: VehicleParams,
-    rx: Receiver<Result<FlightReport, String>>,
+    rx: Receiver<Result<(FlightReport, Option<ReplanTrace>), String>>,
 }
 
 impl FlightJob {
@@ -167,7 +168,10 @@ impl FlightJob {
         let (tx, rx) = channel();
         let flown = vehicle.clone();
         std::thread::spawn(move || {
-            let r = fly_mission(&flown, &map, &plan.waypoints_m, &config).map_err(|e| e.to_string());
+            // A map with moving obstacles is flown with replanning.
+            let t0 = Instant::now();
+            let clock_ms = || t0.elapsed().as_secs_f64() * 1e3;
+            let r = fly_plan(&flown, &map, &plan.waypoints_m, &config, &clock_ms).map_err(|e| e.to_string());
             let _ = tx.send(r);
             repaint();
         });
@@ -175,7 +179,7 @@ impl FlightJob {
     }
 
     /// The result, once there.
-    pub fn poll(&mut self) -> Option<Result<FlightReport, String>> {
+    pub fn poll(&mut self) -> Option<Result<(FlightReport, Option<ReplanTrace>), String>> {
         self.rx.try_recv().ok()
     }
 }

@@ -11,7 +11,8 @@ use web_time::Instant;
 use crate::model::VehicleParams;
 use crate::optim::{Algorithm, OptimizerConfig, Run};
 use crate::planning::{Map, PlanSummary, PlanningProblem, planner};
-use crate::sim::{FlightConfig, FlightReport, fly_mission};
+use crate::sim::replan::{ReplanTrace, fly_plan};
+use crate::sim::{FlightConfig, FlightReport};
 
 /// Time one frame may spend stepping the optimiser (ms).
 const FRAME_BUDGET_MS: f64 = 8.0;
@@ -169,8 +170,11 @@ impl FlightJob {
     }
 
     /// The result (computed now, on the first call).
-    pub fn poll(&mut self) -> Option<Result<FlightReport, String>> {
+    pub fn poll(&mut self) -> Option<Result<(FlightReport, Option<ReplanTrace>), String>> {
         let (vehicle, map, plan, config) = self.input.take()?;
-        Some(fly_mission(&vehicle, &map, &plan.waypoints_m, &config).map_err(|e| e.to_string()))
+        // A map with moving obstacles is flown with replanning.
+        let t0 = web_time::Instant::now();
+        let clock_ms = || t0.elapsed().as_secs_f64() * 1e3;
+        Some(fly_plan(&vehicle, &map, &plan.waypoints_m, &config, &clock_ms).map_err(|e| e.to_string()))
     }
 }

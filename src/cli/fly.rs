@@ -10,6 +10,7 @@ use quadplan::sim::{FlightConfig, FlightReport, fly_mission};
 use super::common::{load_map, load_vehicle, read_waypoints, write_json};
 use super::outputs::{FlightJson, FlyJson};
 use super::replan_args::ReplanJson;
+use quadplan::sim::replan::live::LiveScenario;
 use quadplan::sim::replan::{ReplanConfig, fly_replanning};
 
 /// Defaults of the planner options of `fly` (used only with `--algo`).
@@ -77,6 +78,13 @@ pub struct FlyArgs {
     /// Replanning in flight.
     #[command(flatten)]
     pub replan: super::replan_args::ReplanArgs,
+    /// Replay a live flight saved from the app (with --replan): its map,
+    /// airframe, settings, plan and the obstacles dragged while it flew.
+    #[arg(long, requires = "replan", conflicts_with_all = [
+        "map", "waypoints", "algo", "payload_kg", "vehicle", "noise_seed", "no_noise", "wind",
+        "mission", "sensing_range", "replan_budget", "latency_ms", "replan_period",
+    ])]
+    pub scenario: Option<PathBuf>,
 }
 
 impl FlyArgs {
@@ -104,6 +112,7 @@ impl FlyArgs {
             origin: None,
             ulog: None,
             csv: None,
+            scenario: None,
             replan: super::replan_args::ReplanArgs {
                 replan: false,
                 sensing_range: quadplan::sim::replan::ReplanConfig::default().sensing_range_m,
@@ -117,8 +126,21 @@ impl FlyArgs {
 
 /// Runs `fly`.
 pub fn run(args: &FlyArgs) -> Result<()> {
-    let vehicle = load_vehicle(args.vehicle.as_ref(), args.payload_kg)?;
-    let map = load_map(&args.map, vehicle.uav_radius_m())?;
+    let scenario = match &args.scenario {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            Some(LiveScenario::parse(&text).with_context(|| path.display().to_string())?)
+        }
+        None => None,
+    };
+    let vehicle = match &scenario {
+        Some(s) => s.vehicle.clone(),
+        None => load_vehicle(args.vehicle.as_ref(), args.payload_kg)?,
+    };
+    let map = match &scenario {
+        Some(s) => s.map.clone(),
+        None => load_map(&args.map, vehicle.uav_radius_m())?,
+    };
     let mut plan_value = None;
     if args.algo.is_none() {
         // Planner options without a planner would be silently ignored.
@@ -143,6 +165,7 @@ pub fn run(args: &FlyArgs) -> Result<()> {
     }
     let plan_given = args.algo.is_some() || args.waypoints.is_some();
     let waypoints = match (&args.waypoints, args.algo) {
+        _ if scenario.is_some() => scenario.as_ref().map(|s| s.waypoints_m.clone()).unwrap_or_default(),
         (_, Some(algo)) => {
             let opts = super::plan::PlanOptions {
                 seed: args.seed,
@@ -172,13 +195,16 @@ pub fn run(args: &FlyArgs) -> Result<()> {
                 )
             })?,
     };
-    let wind = args.wind.resolve(&map)?;
-    let mut cfg = FlightConfig {
-        seed: args.noise_seed,
-        wind: wind.clone(),
-        wind_seed: args.wind.wind_seed,
-        ..FlightConfig::default()
+    let mut cfg = match &scenario {
+        Some(s) => s.flight_config(),
+        None => FlightConfig {
+            seed: args.noise_seed,
+            wind: args.wind.resolve(&map)?,
+            wind_seed: args.wind.wind_seed,
+            ..FlightConfig::default()
+        },
     };
+    let wind = cfg.wind.clone();
     if args.no_noise {
         cfg.noise = quadplan::control::SensorNoise::NONE;
     }
@@ -186,11 +212,19 @@ pub fn run(args: &FlyArgs) -> Result<()> {
     let spline = if replan_cfg.is_some() || !map.moving_obstacles.is_empty() {
         // Moving obstacles: fly with the replanner, or blind (measured against them).
         let enabled = replan_cfg.is_some();
-        let rcfg = replan_cfg.unwrap_or_else(ReplanConfig::off);
-        let problem = super::common::problem_for(map.clone(), &vehicle)?;
         let t0 = std::time::Instant::now();
         let clock_ms = || t0.elapsed().as_secs_f64() * 1e3;
-        let flight = fly_replanning(&vehicle, &problem, &waypoints, &cfg, &rcfg, &clock_ms)?;
+        let (flight, rcfg) = match &scenario {
+            Some(s) => (s.replay(&clock_ms)?, s.replan.clone()),
+            None => {
+                let rcfg = replan_cfg.unwrap_or_else(ReplanConfig::off);
+                let problem = super::common::problem_for(map.clone(), &vehicle)?;
+                (
+                    fly_replanning(&vehicle, &problem, &waypoints, &cfg, &rcfg, &clock_ms)?,
+                    rcfg,
+                )
+            }
+        };
         replan_value = Some(ReplanJson::of(&flight, &rcfg, enabled, map.moving_obstacles.len()));
         Some(flight.report)
     } else if args.mission.is_none() || plan_given {
@@ -217,7 +251,7 @@ pub fn run(args: &FlyArgs) -> Result<()> {
     let value = FlyJson {
         uav_radius_m: vehicle.uav_radius_m(),
         payload_kg: vehicle.mass.payload_kg,
-        wind: super::wind::wind_json(&wind, args.wind.wind_seed),
+        wind: super::wind::wind_json(&wind, cfg.wind_seed),
         waypoints: (args.mission.is_none() || plan_given).then(|| waypoints.iter().map(|w| w.to_array()).collect()),
         flight: FlightJson::of(&report),
         plan: plan_value,
@@ -273,6 +307,12 @@ pub fn run(args: &FlyArgs) -> Result<()> {
 
 /// The replans as lines, then their totals.
 fn print_replans(r: &ReplanJson) {
+    for m in &r.moves {
+        println!(
+            "obstacle {} moved at {:6.2} s to [{:.2}, {:.2}, {:.2}]",
+            m.obstacle, m.t_s, m.center_m.x, m.center_m.y, m.center_m.z
+        );
+    }
     for e in &r.events {
         println!(
             "replan at {:6.2} s ({:<12}) join {:6.2} s at [{:.2}, {:.2}, {:.2}]: {:<7} {:5} evaluations {:6.2} ms",

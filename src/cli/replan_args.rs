@@ -86,6 +86,9 @@ pub struct ReplanJson {
     pub completed: bool,
     /// Median wall-clock time of a replan (ms); null without replans.
     pub wall_ms_p50: Option<f64>,
+    /// Obstacles moved while flying (a replayed live flight's drags), with
+    /// the simulated time of the step each was made at.
+    pub moves: Vec<quadplan::sim::replan::world::ObstacleMove>,
 }
 
 impl ReplanJson {
@@ -106,6 +109,7 @@ impl ReplanJson {
             static_clearance_m: f.static_clearance_m,
             completed: f.completed,
             wall_ms_p50: (!walls.is_empty()).then(|| walls[walls.len() / 2]),
+            moves: f.moves.clone(),
         }
     }
 }

@@ -10,7 +10,8 @@ use quadplan::planning::{PlanningProblem, planner};
 use quadplan::render::{GpuContext, OffscreenTarget, SceneRenderer, save_png};
 use quadplan::scene::compose::{flight_frame, mission_frame, path_frame, scene_frame, swarm_frame};
 use quadplan::scene::{DrawData, OrbitCamera, Stage, map_extent};
-use quadplan::sim::{FlightConfig, fly_mission};
+use quadplan::sim::FlightConfig;
+use quadplan::sim::replan::fly_plan;
 
 use super::common::load_map;
 use super::common::{parse_algorithm, problem_for};
@@ -115,7 +116,9 @@ pub fn build_stage(
                 )?;
                 mission_frame(map, vehicle.uav_radius_m(), &out.summary, &mission.path_m, px_scale)
             } else {
-                let flight = fly_mission(
+                // A map with moving obstacles is flown with replanning.
+                let t0 = std::time::Instant::now();
+                let (flight, trace) = fly_plan(
                     vehicle,
                     map,
                     &out.summary.waypoints_m,
@@ -123,12 +126,13 @@ pub fn build_stage(
                         seed: opts.seed,
                         ..FlightConfig::default()
                     },
+                    &|| t0.elapsed().as_secs_f64() * 1e3,
                 )?;
                 let t = time.unwrap_or(0.5 * (flight.hold_time_s + flight.release_time_s));
                 if !(t.is_finite() && t >= 0.0) {
                     bail!("--time {t}: must be a time >= 0 s");
                 }
-                flight_frame(map, vehicle, &out.summary, &flight, t, px_scale)
+                flight_frame(map, vehicle, &out.summary, &flight, trace.as_ref(), t, px_scale)
             }
         }
     })

@@ -88,6 +88,9 @@ pub struct MovingObstacle {
     /// It is there from this time on (s); none: from the start.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub appear_s: Option<f64>,
+    /// It is gone from this time on (s); none: it stays.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vanish_s: Option<f64>,
 }
 
 impl MovingObstacle {
@@ -98,7 +101,7 @@ impl MovingObstacle {
 
     /// Whether it is there at `t_s`.
     pub fn present(&self, t_s: f64) -> bool {
-        t_s >= self.appear_s()
+        t_s >= self.appear_s() && self.vanish_s.is_none_or(|v| t_s < v)
     }
 
     /// Its centre at `t_s` (whether or not it is there yet).
@@ -136,6 +139,12 @@ impl MovingObstacle {
         if ap > a && ap < b {
             out.push(ap);
         }
+        if let Some(v) = self.vanish_s
+            && v > a
+            && v < b
+        {
+            out.push(v);
+        }
     }
 
     /// Checks every field; `field` names it (`moving_obstacles[2]`).
@@ -153,6 +162,14 @@ impl MovingObstacle {
             return Err(Error::invalid(
                 format!("{field}.appear_s"),
                 format!("must be a time in [0, 3600] s, got {t}"),
+            ));
+        }
+        if let Some(t) = self.vanish_s
+            && !(t.is_finite() && t <= MAX_APPEAR_S && t > self.appear_s.unwrap_or(0.0))
+        {
+            return Err(Error::invalid(
+                format!("{field}.vanish_s"),
+                format!("must be a time after appear_s and at most 3600 s, got {t}"),
             ));
         }
         let m = format!("{field}.motion");
@@ -314,6 +331,7 @@ mod tests {
             radius_m: 1.0,
             motion,
             appear_s: None,
+            vanish_s: None,
         }
     }
 
@@ -372,6 +390,7 @@ mod tests {
             for appear in [None, Some(1.3)] {
                 let o = MovingObstacle {
                     appear_s: appear,
+                    vanish_s: None,
                     ..sphere(motion.clone())
                 };
                 let exact = min_clearance_moving_m(&t, &p, std::slice::from_ref(&o), 0.3);
@@ -413,6 +432,7 @@ mod tests {
         assert!((c.center_at(1.0) - DVec3::new(0.0, 2.0, 0.0)).length() < 1e-12);
         let pop = MovingObstacle {
             appear_s: Some(5.0),
+            vanish_s: None,
             ..sphere(None)
         };
         assert!(!pop.present(4.9) && pop.present(5.0));
@@ -478,5 +498,32 @@ mod tests {
                 other => panic!("{field}: {other:?}"),
             }
         }
+        let vanishes_first = MovingObstacle {
+            appear_s: Some(4.0),
+            vanish_s: Some(3.0),
+            ..sphere(None)
+        };
+        assert!(matches!(
+            vanishes_first.validate("m"),
+            Err(Error::Invalid { field, .. }) if field == "m.vanish_s"
+        ));
+    }
+
+    #[test]
+    fn a_vanished_obstacle_is_not_counted_after_it_is_gone() {
+        let o = MovingObstacle {
+            center_m: DVec3::new(1.0, 0.0, 0.0),
+            vanish_s: Some(1.0),
+            ..sphere(None)
+        };
+        assert!(o.present(0.5) && !o.present(1.0));
+        // Straight through the sphere after it vanished: never touched.
+        let t = [1.0, 2.0];
+        let p = [DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0)];
+        assert!(min_clearance_moving_m(&t, &p, std::slice::from_ref(&o), 0.0) > 0.0);
+        // Across its vanishing: counted up to it only.
+        let t = [0.0, 2.0];
+        let c = min_clearance_moving_m(&t, &p, std::slice::from_ref(&o), 0.0);
+        assert!((c - (0.0 - o.radius_m)).abs() < 1e-12, "{c}");
     }
 }

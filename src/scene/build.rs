@@ -160,6 +160,35 @@ impl SceneBuilder {
         );
     }
 
+    /// The moving obstacles there at `t_s`, where their script puts them
+    /// then (violet, with the safety shell when `shell_m` > 0: the UAV radius).
+    pub fn moving_obstacles(&mut self, obstacles: &[crate::planning::moving::MovingObstacle], t_s: f64, shell_m: f64) {
+        for o in obstacles.iter().filter(|o| o.present(t_s)) {
+            let c = o.center_at(t_s);
+            self.data.translucent_spheres.push(SphereInstance {
+                center_m: f3(c),
+                radius_m: o.radius_m as f32,
+                color: palette::moving_obstacle(),
+            });
+            if shell_m > 0.0 {
+                self.data.translucent_spheres.push(SphereInstance {
+                    center_m: f3(c),
+                    radius_m: (o.radius_m + shell_m) as f32,
+                    color: palette::safety_shell(),
+                });
+            }
+        }
+    }
+
+    /// A translucent sphere (a range or a highlight).
+    pub fn shell(&mut self, center: DVec3, radius_m: f64, color: [f32; 4]) {
+        self.data.translucent_spheres.push(SphereInstance {
+            center_m: f3(center),
+            radius_m: radius_m as f32,
+            color,
+        });
+    }
+
     /// A 1 m grid on the ground under the map's extent (plus 2 m), and the axes at the origin.
     fn grid(&mut self, map: &Map) {
         let (lo, hi) = map_extent(map);

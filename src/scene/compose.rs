@@ -11,6 +11,7 @@ use crate::optim::State;
 use crate::planning::path::{OBJECTIVE_SAMPLES_PER_SEGMENT, spline_into};
 use crate::planning::{Map, PlanSummary, PlanningProblem};
 use crate::sim::FlightReport;
+use crate::sim::replan::ReplanTrace;
 
 /// What a frame shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,7 +66,7 @@ pub fn coarse_path(waypoints_m: &[DVec3; 9]) -> Vec<DVec3> {
     out
 }
 
-/// The map alone.
+/// The map alone (its static obstacles: a frame with a time places the moving ones).
 pub fn scene_frame(map: &Map, uav_radius_m: f64, px_scale: f32) -> SceneBuilder {
     let mut b = SceneBuilder::new(px_scale);
     b.map(map, uav_radius_m, MapStyle::default());
@@ -122,12 +123,14 @@ pub fn mission_frame(
 }
 
 /// The flight at `t_s`: the plan faint, the trail so far coloured by error,
-/// the quadcopter at its pose and the payload while held.
+/// the quadcopter at its pose and the payload while held; the moving
+/// obstacles where they are then, and with replanning its `trace`.
 pub fn flight_frame(
     map: &Map,
     vehicle: &VehicleParams,
     plan: &PlanSummary,
     flight: &FlightReport,
+    trace: Option<&ReplanTrace>,
     t_s: f64,
     px_scale: f32,
 ) -> DrawData {
@@ -135,8 +138,30 @@ pub fn flight_frame(
     // The plan as a faint guide, so the trail reads on top of it.
     let guide = super::palette::srgb(33, 102, 172, 0.35);
     b.polyline(&plan.reference_m, 2.0, guide);
+    b.moving_obstacles(&map.moving_obstacles, t_s, vehicle.uav_radius_m());
+    if let Some(trace) = trace {
+        add_replan(&mut b, trace, flight, t_s);
+    }
     add_flight(&mut b, vehicle, flight, t_s);
     b.finish()
+}
+
+/// Adds what replanning did up to `t_s`: the reference the flight ended
+/// with, a marker at each adopted replan's join (and a red one at each
+/// stop) reached by then, and the sensing range around the vehicle.
+pub fn add_replan(b: &mut SceneBuilder, trace: &ReplanTrace, flight: &FlightReport, t_s: f64) {
+    b.polyline(&trace.reference_m, 2.5, super::palette::replanned());
+    for e in trace.replans.iter().filter(|e| e.join_t_s <= t_s) {
+        let color = match e.outcome.as_str() {
+            "adopted" | "escape" => super::palette::replanned(),
+            "stop" => super::palette::stop(),
+            _ => continue,
+        };
+        b.ball(DVec3::from_array(e.join_m), 0.18, color);
+    }
+    if let Some(row) = flight.telemetry.iter().take_while(|r| r.t_s <= t_s).last() {
+        b.shell(row.pos_m, trace.sensing_range_m, super::palette::sensing_range());
+    }
 }
 
 /// Adds the trail up to `t_s` coloured by tracking error, and the quadcopter

@@ -33,6 +33,22 @@ pub fn background() -> [f32; 4] {
 pub fn obstacle() -> [f32; 4] {
     srgb(214, 96, 77, 0.62)
 }
+/// Moving obstacles: violet, translucent (static ones are terracotta).
+pub fn moving_obstacle() -> [f32; 4] {
+    srgb(128, 70, 170, 0.6)
+}
+/// The sensing range around the vehicle: a faint violet shell.
+pub fn sensing_range() -> [f32; 4] {
+    srgb(128, 70, 170, 0.07)
+}
+/// The reference after replanning, and the adopted replans' join points.
+pub fn replanned() -> [f32; 4] {
+    srgb(0, 150, 150, 1.0)
+}
+/// A stop (a brake to a hover) on the reference.
+pub fn stop() -> [f32; 4] {
+    srgb(200, 30, 30, 1.0)
+}
 /// The UAV-radius safety shell around obstacles.
 pub fn safety_shell() -> [f32; 4] {
     srgb(214, 96, 77, 0.14)

@@ -310,11 +310,12 @@ pub fn fly_reference(
     cfg: &FlightConfig,
     payload: impl Fn(f64) -> PayloadEvent,
 ) -> FlightReport {
-    fly_reference_observed(params, reference, cfg, payload, |_, _| {})
+    fly_reference_observed(params, reference, cfg, payload, |_, _, _| {})
 }
 
-/// [`fly_reference`], with `observe(t, state)` called at the start of every
-/// step with the true state: what an onboard replanner senses with, and
+/// [`fly_reference`], with `observe(t, state, so_far)` called at the start
+/// of every step with the true state (and the figures and telemetry so
+/// far, for a live view): what an onboard replanner senses with, and
 /// where it may change a reference with interior mutability (see
 /// `sim::replan`). The reference is sampled after it.
 pub fn fly_reference_observed(
@@ -322,7 +323,7 @@ pub fn fly_reference_observed(
     reference: &impl Reference,
     cfg: &FlightConfig,
     payload: impl Fn(f64) -> PayloadEvent,
-    mut observe: impl FnMut(f64, &VehicleState),
+    mut observe: impl FnMut(f64, &VehicleState, &FlightReport),
 ) -> FlightReport {
     let mut quad = Quadcopter::new(params.clone());
     let mut cursor = 0;
@@ -367,7 +368,7 @@ pub fn fly_reference_observed(
     let mut until_record = 0;
     for k in 0.. {
         let t = k as f64 * cfg.dt_s;
-        observe(t, &state);
+        observe(t, &state, &r);
         steps = (reference.duration_s() / cfg.dt_s).ceil() as u64;
         match payload(t) {
             PayloadEvent::Held if !held => {

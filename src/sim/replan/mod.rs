@@ -23,10 +23,12 @@
 //! the same flight to the bit. The wall-clock time of each replan is read
 //! through an injected clock and only reported.
 
+pub mod live;
 pub mod remainder;
 pub mod scenario;
 pub mod study;
 pub mod tracker;
+pub mod world;
 
 use std::cell::RefCell;
 
@@ -35,6 +37,7 @@ use serde::Serialize;
 
 use self::remainder::{Remainder, RemainderLeg, snapshot_map};
 use self::tracker::{Prediction, Tracker};
+use self::world::{FlightFeed, FlightProgress, ObstacleMove, Unchanged, World};
 use super::mission::{FlightConfig, FlightReport, PayloadEvent, Reference, check_waypoints, fly_reference_observed};
 use super::reference::{JoinState, MissionReference, PayloadStage, Stage};
 use crate::control::Setpoint;
@@ -69,8 +72,9 @@ const ESCAPE_GAIN_M: f64 = 0.05;
 pub const RETRY_S: f64 = 0.5;
 
 /// How the replanner works.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct ReplanConfig {
     /// An obstacle is seen when its surface is this close (m).
     pub sensing_range_m: f64,
@@ -239,6 +243,9 @@ pub struct ReplanFlight {
     pub completed: bool,
     /// The reference as it ended (the committed one after the last replan).
     pub final_reference: MissionReference,
+    /// The obstacles moved while flying (a live flight's drags), stamped
+    /// with the steps they were made at.
+    pub moves: Vec<ObstacleMove>,
 }
 
 impl ReplanFlight {
@@ -724,6 +731,20 @@ pub fn fly_replanning(
     cfg: &ReplanConfig,
     clock_ms: &dyn Fn() -> f64,
 ) -> Result<ReplanFlight> {
+    fly_replanning_fed(vehicle, problem, waypoints_m, flight, cfg, clock_ms, &mut Unchanged)
+}
+
+/// [`fly_replanning`] in a world that `feed` changes as it flies (obstacles
+/// moved: see [`world`]); `feed` sees the flight so far at every step.
+pub fn fly_replanning_fed(
+    vehicle: &VehicleParams,
+    problem: &PlanningProblem,
+    waypoints_m: &[DVec3],
+    flight: &FlightConfig,
+    cfg: &ReplanConfig,
+    clock_ms: &dyn Fn() -> f64,
+    feed: &mut dyn FlightFeed,
+) -> Result<ReplanFlight> {
     cfg.validate()?;
     let map: &Map = problem.map();
     let wps = check_waypoints(map, waypoints_m)?;
@@ -767,14 +788,28 @@ pub fn fly_replanning(
             PayloadEvent::None
         }
     };
-    let mut report = fly_reference_observed(vehicle, &committed, flight, payload, |t, s| {
-        planner.on_step(t, s.pos_world_m)
+    let mut world = World::new(map);
+    let mut made = Vec::new();
+    let mut report = fly_reference_observed(vehicle, &committed, flight, payload, |t, s, so_far| {
+        feed.moves_at(t, &mut made);
+        for m in made.drain(..) {
+            world.apply(m, t, &mut planner.tracker);
+        }
+        planner.on_step(t, s.pos_world_m);
+        feed.progress(&FlightProgress {
+            t_s: t,
+            report: so_far,
+            replans: &planner.events,
+            stops: planner.stops,
+            committed: &committed.0.borrow(),
+            moves: &world.moves,
+        });
     });
     let times: Vec<f64> = report.telemetry.iter().map(|r| r.t_s).collect();
     let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
     let uav = vehicle.uav_radius_m();
-    let static_clearance_m = min_clearance_m(&path, &map.obstacles, uav);
-    let moving_clearance_m = min_clearance_moving_m(&times, &path, &map.moving_obstacles, uav);
+    let static_clearance_m = min_clearance_m(&path, &world.unmoved(), uav);
+    let moving_clearance_m = min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav);
     report.min_clearance_m = static_clearance_m.min(moving_clearance_m);
     if report.min_clearance_m < 0.0 && !report.collided {
         report.collided = true;
@@ -793,5 +828,63 @@ pub fn fly_replanning(
         static_clearance_m,
         completed,
         final_reference: committed.0.into_inner(),
+        moves: world.moves,
     })
+}
+
+/// What a flight with replanning leaves to draw: its replans, the
+/// reference it ended with, and the sensing range it flew with.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplanTrace {
+    /// Every replan, in order.
+    pub replans: Vec<ReplanEvent>,
+    /// The final committed reference, sampled every 0.1 s (m).
+    pub reference_m: Vec<DVec3>,
+    /// The sensing range flown with (m).
+    pub sensing_range_m: f64,
+    /// Stops (brakes to a hover).
+    pub stops: usize,
+}
+
+impl ReplanFlight {
+    /// The trace to draw of this flight, flown with `cfg`.
+    pub fn trace(&self, cfg: &ReplanConfig) -> ReplanTrace {
+        let r = &self.final_reference;
+        let mut cursor = 0;
+        let n = (r.duration_s() / 0.1).ceil() as usize;
+        let reference_m = (0..=n)
+            .map(|k| r.position_with_cursor((k as f64 * 0.1).min(r.duration_s()), &mut cursor))
+            .collect();
+        ReplanTrace {
+            replans: self.replans.clone(),
+            reference_m,
+            sensing_range_m: cfg.sensing_range_m,
+            stops: self.stops,
+        }
+    }
+}
+
+/// Flies `waypoints_m` on `map` as the app and the screenshots do: a map
+/// with moving obstacles is flown with the default replanner (and its
+/// trace returned), any other with [`super::fly_mission`].
+pub fn fly_plan(
+    vehicle: &VehicleParams,
+    map: &Map,
+    waypoints_m: &[DVec3],
+    flight: &FlightConfig,
+    clock_ms: &dyn Fn() -> f64,
+) -> Result<(FlightReport, Option<ReplanTrace>)> {
+    if map.moving_obstacles.is_empty() {
+        return Ok((super::fly_mission(vehicle, map, waypoints_m, flight)?, None));
+    }
+    let problem = PlanningProblem::new(
+        map.clone(),
+        vehicle,
+        flight.reference.cruise_speed_m_s,
+        crate::planning::ObjectiveWeights::default(),
+    )?;
+    let cfg = ReplanConfig::default();
+    let f = fly_replanning(vehicle, &problem, waypoints_m, flight, &cfg, clock_ms)?;
+    let trace = f.trace(&cfg);
+    Ok((f.report, Some(trace)))
 }

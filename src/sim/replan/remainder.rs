@@ -60,6 +60,7 @@ impl Predicted {
             return None;
         }
         Some(match &self.script {
+            Some(s) if !s.present(t_s) => return None,
             Some(s) => s.center_at(t_s),
             None => self.c0_m + self.velocity_m_s * (t_s - self.t0_s),
         })

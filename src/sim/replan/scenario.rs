@@ -92,6 +92,7 @@ pub fn crossing_obstacle(
             radius_m,
             motion: Some(Motion::Velocity { velocity_m_s }),
             appear_s: Some(appear_s.max(0.0)),
+            vanish_s: None,
         };
         let keep_off = radius_m + 1.0;
         let near = |p: DVec3, from: f64, to: f64| {

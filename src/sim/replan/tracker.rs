@@ -17,7 +17,7 @@ const WINDOW: usize = 8;
 pub const CONFIRM_OBSERVATIONS: usize = 3;
 
 /// How the vehicle foresees the moving obstacles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Prediction {
@@ -120,6 +120,13 @@ impl Tracker {
     /// whose tracks were confirmed by it (seen [`CONFIRM_OBSERVATIONS`] times).
     pub fn sense(&mut self, t_s: f64, pos_m: DVec3) -> Vec<usize> {
         let mut new = Vec::new();
+        // A track whose obstacle should be in sight but is gone (it vanished,
+        // or was moved away) is dropped.
+        let (script, range_m) = (&self.script, self.range_m);
+        self.tracks.retain(|t| {
+            let o = &script[t.index];
+            o.present(t_s) || t_s < o.appear_s() || pos_m.distance(t.center_at(t_s)) - o.radius_m > range_m
+        });
         for (i, o) in self.script.iter().enumerate() {
             if !o.present(t_s) {
                 continue;
@@ -157,6 +164,25 @@ impl Tracker {
             }
         }
         new
+    }
+
+    /// Adds an obstacle to the world it senses (one moved there while
+    /// flying); returns its index.
+    pub fn push_script(&mut self, o: MovingObstacle) -> usize {
+        self.script.push(o);
+        self.script.len() - 1
+    }
+
+    /// Ends obstacle `index` at `t_s` (it was moved away).
+    pub fn end_script(&mut self, index: usize, t_s: f64) {
+        if let Some(o) = self.script.get_mut(index) {
+            o.vanish_s = Some(t_s);
+        }
+    }
+
+    /// The world it senses, as it stands now (the ground truth).
+    pub fn script(&self) -> &[MovingObstacle] {
+        &self.script
     }
 
     /// The obstacles seen so far (confirmed or not).
@@ -214,6 +240,7 @@ mod tests {
                 velocity_m_s: DVec3::new(-1.0, 0.5, 0.0),
             }),
             appear_s: None,
+            vanish_s: None,
         };
         let mut t = Tracker::new(&[o], 8.0, Prediction::ConstantVelocity);
         let mut seen_at = None;
