@@ -158,6 +158,48 @@ fn camera_seeing_both(a: DVec3, b: DVec3) -> quadplan::scene::OrbitCamera {
     }
 }
 
+/// A primary-button drag from `from` to `to` in 20 moves.
+fn drag_pointer(h: &mut Harness<'_, QuadplanApp>, from: Pos2, to: Pos2) {
+    h.event(Event::PointerMoved(from));
+    h.step();
+    h.event(Event::PointerButton {
+        pos: from,
+        button: PointerButton::Primary,
+        pressed: true,
+        modifiers: Modifiers::NONE,
+    });
+    h.step();
+    for i in 1..=20 {
+        let p = from + (to - from) * (i as f32 / 20.0);
+        h.event(Event::PointerMoved(p));
+        h.step();
+    }
+    h.event(Event::PointerButton {
+        pos: to,
+        button: PointerButton::Primary,
+        pressed: false,
+        modifiers: Modifiers::NONE,
+    });
+    h.step();
+}
+
+/// An obstacle of `map` that the pick ray at its own centre hits first,
+/// seen with `target` by the camera returned.
+fn obstacle_seen_with(
+    map: &quadplan::planning::Map,
+    target: DVec3,
+    w: u32,
+    hgt: u32,
+) -> (usize, quadplan::scene::OrbitCamera) {
+    (0..map.obstacles.len())
+        .find_map(|k| {
+            let cam = camera_seeing_both(map.obstacles[k].center_m, target);
+            let (x, y) = cam.project_px(map.obstacles[k].center_m.as_vec3(), w, hgt)?;
+            (cam.pick_obstacle(map, x, y, w, hgt) == Some(k)).then_some((k, cam))
+        })
+        .expect("an obstacle visible at its centre")
+}
+
 #[test]
 fn dragging_an_obstacle_onto_the_path_replans_around_it() {
     let mut h = planned_and_flown();
@@ -186,43 +228,14 @@ fn dragging_an_obstacle_onto_the_path_replans_around_it() {
     let rect = h.state().view_rect.unwrap();
     let ppp = 1.0;
     let (w, hgt) = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
-    // An obstacle that the pick ray at its own centre hits first.
-    let (k, camera) = (0..map.obstacles.len())
-        .find_map(|k| {
-            let cam = camera_seeing_both(map.obstacles[k].center_m, target);
-            let (x, y) = cam.project_px(map.obstacles[k].center_m.as_vec3(), w, hgt)?;
-            (cam.pick_obstacle(&map, x, y, w, hgt) == Some(k)).then_some((k, cam))
-        })
-        .expect("an obstacle visible at its centre");
+    let (k, camera) = obstacle_seen_with(&map, target, w, hgt);
     h.state_mut().camera = camera;
     h.run_steps(2);
     let to_screen = |p: DVec3| {
         let (x, y) = camera.project_px(p.as_vec3(), w, hgt).unwrap();
         rect.min + egui::vec2(x / ppp, y / ppp)
     };
-    let from = to_screen(map.obstacles[k].center_m);
-    let to = to_screen(target);
-    h.event(Event::PointerMoved(from));
-    h.step();
-    h.event(Event::PointerButton {
-        pos: from,
-        button: PointerButton::Primary,
-        pressed: true,
-        modifiers: Modifiers::NONE,
-    });
-    h.step();
-    for i in 1..=20 {
-        let p = from + (to - from) * (i as f32 / 20.0);
-        h.event(Event::PointerMoved(p));
-        h.step();
-    }
-    h.event(Event::PointerButton {
-        pos: to,
-        button: PointerButton::Primary,
-        pressed: false,
-        modifiers: Modifiers::NONE,
-    });
-    h.step();
+    drag_pointer(&mut h, to_screen(map.obstacles[k].center_m), to_screen(target));
     assert_eq!(h.state().selection, Some(Selection::Obstacle(k)));
     let moved = h.state().session.map.obstacles[k];
     assert!(
@@ -611,4 +624,108 @@ fn export_mission_and_flight_log_write_beside_the_map_file() {
         h.state().export_message
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn dragging_an_obstacle_into_a_live_flight_makes_the_vehicle_replan_around_it() {
+    let mut h = planned_and_flown();
+    let map = h.state().session.map.clone();
+    h.get_by_label("Fly live").click();
+    h.step();
+    assert!(h.state().session.live.is_some(), "{}", h.state().session.status);
+    h.state_mut().playback.speed = 16.0;
+    // Fly live until the climb is over and the vehicle is on its way.
+    let t0 = Instant::now();
+    let sim_t = |h: &Harness<'_, QuadplanApp>| {
+        h.state()
+            .session
+            .live
+            .as_ref()
+            .map_or(f64::INFINITY, |l| l.shared().sim_t_s)
+    };
+    while sim_t(&h) < 22.0 {
+        h.step();
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "live flight stuck at {}",
+            sim_t(&h)
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    // Pause (the flight waits for the clock) and drag an obstacle onto the
+    // committed reference 5 s ahead of the vehicle.
+    h.state_mut().playback.playing = false;
+    h.step();
+    let (t_drag, target) = {
+        let live = h.state().session.live.as_ref().unwrap();
+        let s = live.shared();
+        let k = ((s.sim_t_s + 5.0) / 0.1) as usize;
+        (s.sim_t_s, s.trace.reference_m[k.min(s.trace.reference_m.len() - 1)])
+    };
+    let rect = h.state().view_rect.unwrap();
+    let (w, hgt) = (rect.width() as u32, rect.height() as u32);
+    let (k, camera) = obstacle_seen_with(&map, target, w, hgt);
+    h.state_mut().camera = camera;
+    h.state_mut().follow = false;
+    h.run_steps(2);
+    let to_screen = |p: DVec3| {
+        let (x, y) = camera.project_px(p.as_vec3(), w, hgt).unwrap();
+        rect.min + egui::vec2(x, y)
+    };
+    drag_pointer(&mut h, to_screen(map.obstacles[k].center_m), to_screen(target));
+    let moved = h.state().session.map.obstacles[k];
+    assert!(
+        moved.center_m.distance(target) < 0.5,
+        "dragged to {:?}, aimed at {target:?}",
+        moved.center_m
+    );
+    assert!(
+        !h.state().session.is_planning(),
+        "a live drag does not replan the mission from the start"
+    );
+    assert!(h.state().session.live.is_some(), "the live flight flies on");
+    // Play to the end.
+    h.state_mut().playback.playing = true;
+    while h.state().session.live.is_some() {
+        h.step();
+        assert!(
+            t0.elapsed() < Duration::from_secs(400),
+            "live flight not over: {}",
+            sim_t(&h)
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    h.step();
+    let session = &h.state().session;
+    let scenario = session.last_live.as_ref().expect("kept as a scenario");
+    assert_eq!(scenario.moves.len(), 1, "one drag: {:?}", scenario.moves);
+    let m = scenario.moves[0];
+    assert_eq!(m.obstacle, k);
+    assert!(
+        m.t_s >= t_drag && m.t_s < t_drag + 0.5,
+        "made at {} (paused at {t_drag})",
+        m.t_s
+    );
+    let r = &session.results[&Algorithm::RECOMMENDED];
+    let trace = r.replan.as_ref().expect("the replans are kept with the flight");
+    assert!(
+        trace
+            .replans
+            .iter()
+            .any(|e| e.trigger == "new_obstacle" && e.t_s > m.t_s),
+        "the vehicle saw it and replanned: {:?}",
+        trace.replans
+    );
+    let f = r.flight.as_ref().unwrap();
+    assert!(
+        !f.collided,
+        "flown around it: clearance {} ({})",
+        f.min_clearance_m, session.status
+    );
+    // The saved scenario replays the live flight exactly.
+    let replayed = scenario.replay(&|| 0.0).unwrap();
+    assert_eq!(
+        replayed.report.telemetry, f.telemetry,
+        "a replay flies the live flight again"
+    );
 }

@@ -2,11 +2,13 @@
 //! included), flying and re-flying plans on background jobs, and the
 //! robustness study of the shown plan.
 
+use super::live::LiveFlight;
 use super::robust_job::RobustJob;
 use super::session::Session;
 use super::worker::FlightJob;
 use crate::model::WindConfig;
 use crate::optim::Algorithm;
+use crate::planning::Map;
 use crate::sim::{FlightConfig, ReferenceParams};
 
 impl Session {
@@ -139,5 +141,110 @@ impl Session {
             None => true,
         });
         flown
+    }
+}
+
+impl Session {
+    /// Flies `algo`'s plan live: simulated at the playback clock's pace, with
+    /// obstacles dragged meanwhile moved in the world it senses.
+    pub fn fly_live(&mut self, algo: Algorithm) {
+        let Some(plan) = self.results.get(&algo).and_then(|r| r.summary.clone()) else {
+            self.status = "Plan first: a live flight flies the shown plan.".into();
+            return;
+        };
+        if let Some(p) = &self.map_problem {
+            self.status = format!("Cannot fly: {p}");
+            return;
+        }
+        let vehicle = match self.loaded_vehicle() {
+            Ok(v) => v,
+            Err(e) => {
+                self.status = format!("Cannot fly: {e}");
+                return;
+            }
+        };
+        let repaint = self.repaint.clone();
+        match LiveFlight::spawn(
+            algo,
+            vehicle,
+            self.map.clone(),
+            &plan,
+            self.flight_config(),
+            move || repaint(),
+        ) {
+            Ok(job) => {
+                self.live = Some(job);
+                self.status = format!("{algo}: flying live; drag an obstacle into its path and it replans");
+            }
+            Err(e) => self.status = format!("Cannot fly live: {e}"),
+        }
+    }
+
+    /// A drag during a live flight, finished: obstacle `index` stays where
+    /// it was dragged (undoable like any edit), and the flight's world has
+    /// it there from now on. The plan is not redone: the vehicle replans.
+    pub fn live_drag(&mut self, index: usize, before: Map) {
+        let Some(live) = &self.live else {
+            return;
+        };
+        let Some(o) = self.map.obstacles.get(index) else {
+            return;
+        };
+        if before == self.map {
+            return;
+        }
+        live.drag(index, o.center_m);
+        self.map.best_known = None;
+        self.history.record(before);
+    }
+
+    /// Takes a finished live flight: its flight and replans become the
+    /// shown result, and it is kept as a scenario to save. True when one ended.
+    pub(super) fn poll_live(&mut self) -> bool {
+        let Some(result) = self.live.as_ref().and_then(LiveFlight::poll) else {
+            return false;
+        };
+        let Some(job) = self.live.take() else {
+            return false;
+        };
+        let r = self.results.entry(job.algo).or_default();
+        match result {
+            Ok(f) => {
+                self.status = format!(
+                    "{}: live flight {}: {} replans ({} adopted), {} stops, {} obstacles moved, clearance {:.2} m",
+                    job.algo,
+                    if f.completed { "completed" } else { "NOT completed" },
+                    f.replans.len(),
+                    f.adopted(),
+                    f.stops,
+                    f.moves.len(),
+                    f.moving_clearance_m.min(f.static_clearance_m),
+                );
+                r.replan = Some(f.trace(&job.scenario.replan));
+                r.flight_vehicle = Some(job.vehicle.clone());
+                r.error = None;
+                let mut scenario = job.scenario.clone();
+                scenario.moves = f.moves;
+                r.flight = Some(f.report);
+                self.last_live = Some(scenario);
+            }
+            Err(e) => r.error = Some(e),
+        }
+        true
+    }
+
+    /// Writes the last live flight as a scenario file; returns a message.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn save_live(&self, path: &std::path::Path) -> Result<String, String> {
+        let s = self.last_live.as_ref().ok_or("no live flight flown yet")?;
+        let text = s.to_toml().map_err(|e| e.to_string())?;
+        crate::fsio::write_atomic(path, text.as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        Ok(format!(
+            "Saved the live flight ({} moves) to {}: replay it with quadplan fly --replan --scenario {}",
+            s.moves.len(),
+            path.display(),
+            path.display()
+        ))
     }
 }

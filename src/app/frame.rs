@@ -8,7 +8,7 @@ use glam::DVec3;
 use super::edit::Selection;
 use super::session::Session;
 use crate::planning::PlanningProblem;
-use crate::scene::compose::{add_flight, add_swarm, add_wind_arrow};
+use crate::scene::compose::{add_flight, add_replan, add_swarm, add_wind_arrow};
 use crate::scene::{DrawData, MapStyle, SceneBuilder, SphereInstance, palette};
 
 /// View toggles from the panel.
@@ -96,6 +96,13 @@ fn view_frame(view: &ViewModel<'_>) -> DrawData {
             b.polyline(&s.reference_m, 2.5, palette::algorithm(*algo));
         }
     }
+    let uav = session.vehicle.uav_radius_m();
+    b.moving_obstacles(
+        &session.map.moving_obstacles,
+        t_s,
+        if opts.safety_shell { uav } else { 0.0 },
+    );
+    let live_flight = session.live.as_ref().filter(|l| l.algo == session.shown);
     if let Some(r) = session.results.get(&session.shown) {
         let live = r.summary.is_none() || opts.show_swarm;
         if let (true, Some(state), Some(problem)) = (live, &r.state, problem) {
@@ -103,8 +110,20 @@ fn view_frame(view: &ViewModel<'_>) -> DrawData {
         }
         if let Some(s) = &r.summary {
             match (&r.flight, opts.show_flight && t_s > 0.0) {
+                // A live flight: what is flown so far, up to the playback time.
+                _ if live_flight.is_some() && opts.show_flight => {
+                    b.polyline(&s.reference_m, 2.0, palette::srgb(33, 102, 172, 0.35));
+                    if let Some(l) = live_flight {
+                        let shared = l.shared();
+                        add_replan(&mut b, &shared.trace, &shared.report, t_s);
+                        add_flight(&mut b, &l.vehicle, &shared.report, t_s);
+                    }
+                }
                 (Some(f), true) => {
                     b.polyline(&s.reference_m, 2.0, palette::srgb(33, 102, 172, 0.35));
+                    if let Some(trace) = &r.replan {
+                        add_replan(&mut b, trace, f, t_s);
+                    }
                     if let Some(v) = &r.flight_vehicle {
                         add_flight(&mut b, v, f, t_s);
                     }

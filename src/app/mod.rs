@@ -13,6 +13,7 @@ mod export;
 mod files;
 mod flights;
 pub mod frame;
+pub mod live;
 #[cfg(not(target_arch = "wasm32"))]
 mod native;
 mod panel;
@@ -51,6 +52,9 @@ use view3d::Viewport3d;
 
 use crate::planning::Map;
 use crate::scene::{OrbitCamera, map_extent};
+
+/// How far the playback clock may run ahead of a live flight (s).
+const LIVE_LEAD_S: f64 = 0.25;
 
 /// Flight playback.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -229,6 +233,10 @@ impl QuadplanApp {
     }
 
     fn flight_duration_s(&self) -> f64 {
+        if let Some(live) = self.session.live.as_ref().filter(|l| l.algo == self.session.shown) {
+            // The playback clock may lead what is flown by a little: the flight catches up.
+            return live.shared().sim_t_s + LIVE_LEAD_S;
+        }
         self.session
             .results
             .get(&self.session.shown)
@@ -256,6 +264,7 @@ impl QuadplanApp {
         #[cfg(target_arch = "wasm32")]
         self.take_picked_file();
         let flown = self.session.poll();
+        let live_ended = self.session.poll_live();
         // Native jobs wake the UI from their threads; the web's are stepped by repainting.
         if self.session.is_planning() || self.session.is_flying() || self.session.robustness_progress().is_some() {
             ctx.request_repaint();
@@ -264,14 +273,24 @@ impl QuadplanApp {
             self.playback.t_s = 0.0;
             self.playback.playing = true;
         }
+        let live = self.session.live.is_some();
         if self.playback.playing {
             let dt = f64::from(ctx.input(|i| i.stable_dt).min(0.1));
             let end = self.flight_duration_s();
             self.playback.t_s = (self.playback.t_s + dt * self.playback.speed).min(end);
-            if self.playback.t_s >= end {
+            if self.playback.t_s >= end && !live {
                 self.playback.playing = false;
             }
             ctx.request_repaint();
+        }
+        if let Some(l) = &self.session.live {
+            // The flight steps up to the playback clock (and waits while paused).
+            l.shared().clock_t_s = self.playback.t_s;
+            ctx.request_repaint();
+        }
+        if live_ended {
+            // Play on from where the live flight was: the end of its telemetry.
+            self.playback.playing = self.playback.t_s < self.flight_duration_s();
         }
         #[cfg(target_arch = "wasm32")]
         self.publish_status();
@@ -282,7 +301,26 @@ impl QuadplanApp {
         }
     }
 
+    /// Flies the shown plan live, played from the start.
+    pub fn fly_live(&mut self) {
+        self.session.fly_live(self.session.shown);
+        if self.session.live.is_some() {
+            self.playback.t_s = 0.0;
+            self.playback.playing = true;
+        }
+    }
+
     fn quad_position(&self) -> Option<glam::DVec3> {
+        if let Some(live) = self.session.live.as_ref().filter(|l| l.algo == self.session.shown) {
+            let s = live.shared();
+            return s
+                .report
+                .telemetry
+                .iter()
+                .take_while(|r| r.t_s <= self.playback.t_s)
+                .last()
+                .map(|r| r.pos_m);
+        }
         let f = self.session.results.get(&self.session.shown)?.flight.as_ref()?;
         f.telemetry
             .iter()

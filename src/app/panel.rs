@@ -229,6 +229,17 @@ impl QuadplanApp {
             {
                 self.session.fly(self.session.shown);
             }
+            let live = self.session.live.is_some();
+            if ui
+                .add_enabled(!self.session.results.is_empty() && !live, egui::Button::new("Fly live"))
+                .on_hover_text(
+                    "Simulate the flight as it plays: drag an obstacle into its path \
+                     and the vehicle senses it and replans (desktop app only)",
+                )
+                .clicked()
+            {
+                self.fly_live();
+            }
             let label = if self.playback.playing { "Pause" } else { "Play" };
             if ui.add_enabled(end > 0.0, egui::Button::new(label)).clicked() {
                 if !self.playback.playing && self.playback.t_s >= end {
@@ -253,6 +264,7 @@ impl QuadplanApp {
         if self.session.is_flying() {
             ui.label("Simulating the flight...");
         }
+        self.live_rows(ui);
         let has_plan = self
             .session
             .results
@@ -325,4 +337,52 @@ pub fn algo_label(a: Algorithm) -> &'static str {
         Algorithm::HhoGwo => "HHO-GWO (hybrid)",
         Algorithm::Cmaes => "CMA-ES (recommended)",
     }
+}
+
+impl QuadplanApp {
+    /// A live flight's progress, and saving the last one as a scenario.
+    fn live_rows(&mut self, ui: &mut egui::Ui) {
+        if let Some(l) = &self.session.live {
+            let (t, replans, stops, moves) = {
+                let s = l.shared();
+                (s.sim_t_s, s.trace.replans.len(), s.trace.stops, s.moves)
+            };
+            let label = ui.label(format!(
+                "Live: {t:.1} s flown, {moves} obstacles moved, {replans} replans, {stops} stops"
+            ));
+            self.panel_live.push(label.rect.expand(2.0));
+            if ui.button("Stop live flight").clicked() {
+                self.session.live = None;
+                self.playback.playing = false;
+            }
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        if self.session.last_live.is_some() && self.session.live.is_none() {
+            let path = live_scenario_path(&self.file_path);
+            if ui
+                .button("Save live flight")
+                .on_hover_text(format!(
+                    "Write it, the drags as timed moves, to {}; replay with quadplan fly --replan --scenario FILE",
+                    path.display()
+                ))
+                .clicked()
+            {
+                self.file_message = Some(match self.session.save_live(&path) {
+                    Ok(m) | Err(m) => m,
+                });
+            }
+        }
+    }
+}
+
+/// Where a live flight is saved: beside the file field's map, `NAME-live.toml`.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn live_scenario_path(file_field: &str) -> std::path::PathBuf {
+    let p = std::path::Path::new(file_field.trim());
+    let stem = p
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .filter(|s| !s.is_empty())
+        .unwrap_or("flight");
+    p.with_file_name(format!("{stem}-live.toml"))
 }

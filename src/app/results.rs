@@ -128,12 +128,9 @@ impl QuadplanApp {
     }
 
     fn tracking_plots(&self, ui: &mut egui::Ui) {
-        let Some(f) = self
-            .session
-            .results
-            .get(&self.session.shown)
-            .and_then(|r| r.flight.as_ref())
-        else {
+        let shown = self.session.results.get(&self.session.shown);
+        let trace = shown.and_then(|r| r.replan.as_ref());
+        let Some(f) = shown.and_then(|r| r.flight.as_ref()) else {
             ui.label("No flight yet: plan first (the flight is simulated when planning ends).");
             return;
         };
@@ -173,6 +170,19 @@ impl QuadplanApp {
                         plot.vline(VLine::new("hold", f.hold_time_s).color(egui::Color32::from_rgb(0, 140, 70)));
                         plot.vline(VLine::new("release", f.release_time_s).color(egui::Color32::from_rgb(200, 60, 0)));
                         plot.vline(VLine::new("now", t_now).color(egui::Color32::GRAY));
+                        // Replans at their joins: adopted teal, stops red.
+                        for e in trace.map_or(&[][..], |t| &t.replans[..]) {
+                            let (name, color) = match e.outcome.as_str() {
+                                "adopted" | "escape" => ("replan", egui::Color32::from_rgb(0, 150, 150)),
+                                "stop" => ("stop", egui::Color32::from_rgb(200, 30, 30)),
+                                _ => continue,
+                            };
+                            plot.vline(
+                                VLine::new(name, e.join_t_s)
+                                    .color(color)
+                                    .style(egui_plot::LineStyle::dashed_dense()),
+                            );
+                        }
                     });
                 });
             }

@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use super::edit::EditHistory;
+use super::live::LiveFlight;
 use super::robust_job::{RobustJob, RobustnessResult};
 pub use super::settings::{AlgoChoice, Settings};
 use super::worker::{FlightJob, PlanJob, PlanMsg};
@@ -15,6 +16,7 @@ use crate::optim::{Algorithm, OptimizerConfig, State};
 use crate::planning::{Map, ObjectiveWeights, PlanSummary, PlanningProblem};
 use crate::sim::FlightReport;
 use crate::sim::replan::ReplanTrace;
+use crate::sim::replan::live::LiveScenario;
 
 /// Everything known about one algorithm's latest run on this map.
 #[derive(Clone, Debug, Default)]
@@ -60,6 +62,10 @@ pub struct Session {
     pub(super) planned: Option<PlanningProblem>,
     pub(super) plan_jobs: Vec<PlanJob>,
     pub(super) flight_jobs: Vec<FlightJob>,
+    /// The live flight in progress.
+    pub live: Option<LiveFlight>,
+    /// The last live flight, finished: a scenario to save and replay.
+    pub last_live: Option<LiveScenario>,
     pub(super) robust_job: Option<RobustJob>,
     pub(super) repaint: Arc<dyn Fn() + Send + Sync>,
 }
@@ -81,6 +87,8 @@ impl Session {
             planned: None,
             plan_jobs: Vec::new(),
             flight_jobs: Vec::new(),
+            live: None,
+            last_live: None,
             robust_job: None,
             repaint,
         }
@@ -209,6 +217,7 @@ impl Session {
     fn cancel_jobs(&mut self) {
         self.plan_jobs.clear();
         self.flight_jobs.clear();
+        self.live = None;
         self.robust_job = None;
         self.robustness = None;
     }
@@ -266,6 +275,9 @@ impl Session {
     }
 
     fn after_change(&mut self) {
+        // The map changed under it (an edit, undo or redo): a live flight's
+        // world is no longer the map shown.
+        self.live = None;
         match self.map.validate(self.vehicle.uav_radius_m()) {
             Ok(()) => {
                 self.map_problem = None;

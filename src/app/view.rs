@@ -112,7 +112,12 @@ impl QuadplanApp {
             && let Some(origin) = ui.input(|i| i.pointer.press_origin())
         {
             let (x, y) = to_px(origin);
-            if let Some(sel) = self.pick(x, y, size) {
+            // In a live flight only obstacles move: the mission's points are being flown to.
+            let live = self.session.live.is_some();
+            if let Some(sel) = self
+                .pick(x, y, size)
+                .filter(|s| !live || matches!(s, Selection::Obstacle(_)))
+            {
                 self.selection = Some(sel);
                 self.drag = Some(DragEdit {
                     sel,
@@ -139,7 +144,10 @@ impl QuadplanApp {
         if response.drag_stopped()
             && let Some(d) = self.drag.take()
         {
-            self.session.commit_edit(d.before);
+            match (d.sel, self.session.live.is_some()) {
+                (Selection::Obstacle(i), true) => self.session.live_drag(i, d.before),
+                _ => self.session.commit_edit(d.before),
+            }
         }
         if response.clicked()
             && let Some(p) = response.interact_pointer_pos()

@@ -146,18 +146,20 @@ pub fn flight_frame(
     b.finish()
 }
 
-/// Adds what replanning did up to `t_s`: the reference the flight ended
-/// with, a marker at each adopted replan's join (and a red one at each
-/// stop) reached by then, and the sensing range around the vehicle.
+/// Adds what replanning did up to `t_s`: the committed reference (the one
+/// the flight ended with, or flies now when live), a marker at the join of
+/// each replan triggered by then (teal adopted, red a stop, small grey
+/// kept, failed or late), and the sensing range around the vehicle.
 pub fn add_replan(b: &mut SceneBuilder, trace: &ReplanTrace, flight: &FlightReport, t_s: f64) {
     b.polyline(&trace.reference_m, 2.5, super::palette::replanned());
-    for e in trace.replans.iter().filter(|e| e.join_t_s <= t_s) {
-        let color = match e.outcome.as_str() {
-            "adopted" | "escape" => super::palette::replanned(),
-            "stop" => super::palette::stop(),
-            _ => continue,
+    for e in trace.replans.iter().filter(|e| e.t_s <= t_s) {
+        let (color, radius_m) = match e.outcome.as_str() {
+            "adopted" | "escape" => (super::palette::replanned(), 0.18),
+            "stop" => (super::palette::stop(), 0.18),
+            // Kept (not better by the margin), failed or late: a small grey mark.
+            _ => (super::palette::srgb(120, 120, 120, 1.0), 0.1),
         };
-        b.ball(DVec3::from_array(e.join_m), 0.18, color);
+        b.ball(DVec3::from_array(e.join_m), radius_m, color);
     }
     if let Some(row) = flight.telemetry.iter().take_while(|r| r.t_s <= t_s).last() {
         b.shell(row.pos_m, trace.sensing_range_m, super::palette::sensing_range());

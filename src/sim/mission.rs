@@ -164,6 +164,32 @@ pub struct FlightReport {
     pub telemetry: Vec<TelemetryRow>,
 }
 
+impl FlightReport {
+    /// A flight not flown yet: nothing measured, no payload event, no telemetry.
+    pub fn empty() -> Self {
+        Self {
+            total_path_m: 0.0,
+            mean_error_m: 0.0,
+            rmse_m: 0.0,
+            max_error_m: 0.0,
+            mission_time_s: 0.0,
+            energy_j: 0.0,
+            energy_efficiency_pct: 100.0,
+            saturated_steps: 0,
+            min_clearance_m: f64::INFINITY,
+            min_altitude_m: f64::INFINITY,
+            collided: false,
+            collision_cause: None,
+            diverged: None,
+            hold_time_s: f64::NAN,
+            release_time_s: f64::NAN,
+            wind_mean_m_s: 0.0,
+            wind_max_m_s: 0.0,
+            telemetry: Vec::new(),
+        }
+    }
+}
+
 /// Checks a waypoint list against the map: nine finite points inside the
 /// map's bounds grown by [`WAYPOINT_MARGIN_M`](crate::planning::map::WAYPOINT_MARGIN_M),
 /// with 1, 5 and 9 at the map's start, hold and release.
@@ -339,24 +365,9 @@ pub fn fly_reference_observed(
     // Bounded whatever the caller passes ([`fly_mission`] refuses long missions).
     let rows = (steps / record_every + 2).min(1 << 22) as usize;
     let mut r = FlightReport {
-        total_path_m: 0.0,
-        mean_error_m: 0.0,
-        rmse_m: 0.0,
-        max_error_m: 0.0,
         mission_time_s: steps as f64 * cfg.dt_s,
-        energy_j: 0.0,
-        energy_efficiency_pct: 100.0,
-        saturated_steps: 0,
-        min_clearance_m: f64::INFINITY,
-        min_altitude_m: f64::INFINITY,
-        collided: false,
-        collision_cause: None,
-        diverged: None,
-        hold_time_s: f64::NAN,
-        release_time_s: f64::NAN,
-        wind_mean_m_s: 0.0,
-        wind_max_m_s: 0.0,
         telemetry: Vec::with_capacity(rows),
+        ..FlightReport::empty()
     };
     let mut wind = (!cfg.wind.is_calm()).then(|| WindField::new(&cfg.wind, cfg.wind_seed));
     let mut wind_sum = 0.0;

@@ -849,19 +849,22 @@ pub struct ReplanTrace {
 impl ReplanFlight {
     /// The trace to draw of this flight, flown with `cfg`.
     pub fn trace(&self, cfg: &ReplanConfig) -> ReplanTrace {
-        let r = &self.final_reference;
-        let mut cursor = 0;
-        let n = (r.duration_s() / 0.1).ceil() as usize;
-        let reference_m = (0..=n)
-            .map(|k| r.position_with_cursor((k as f64 * 0.1).min(r.duration_s()), &mut cursor))
-            .collect();
         ReplanTrace {
             replans: self.replans.clone(),
-            reference_m,
+            reference_m: sample_reference(&self.final_reference),
             sensing_range_m: cfg.sensing_range_m,
             stops: self.stops,
         }
     }
+}
+
+/// `r` sampled every 0.1 s, its end included (m): to draw.
+pub fn sample_reference(r: &MissionReference) -> Vec<DVec3> {
+    let mut cursor = 0;
+    let n = (r.duration_s() / 0.1).ceil() as usize;
+    (0..=n)
+        .map(|k| r.position_with_cursor((k as f64 * 0.1).min(r.duration_s()), &mut cursor))
+        .collect()
 }
 
 /// Flies `waypoints_m` on `map` as the app and the screenshots do: a map
