@@ -74,6 +74,45 @@ fn live(cfg: &ReplanConfig) -> ReplanFlight {
     .unwrap()
 }
 
+/// The live flight with the drag, saved as a scenario.
+fn saved(r: &ReplanFlight, cfg: &ReplanConfig) -> LiveScenario {
+    let (vehicle, problem, wps) = setup();
+    let flight = FlightConfig::default();
+    LiveScenario {
+        format: SCENARIO_FORMAT.into(),
+        waypoints_m: wps,
+        moves: r.moves.clone(),
+        flight: ScenarioFlight {
+            seed: flight.seed,
+            cruise_speed_m_s: flight.reference.cruise_speed_m_s,
+            wind_seed: flight.wind_seed,
+            wind: flight.wind.clone(),
+        },
+        replan: cfg.clone(),
+        vehicle,
+        map: problem.map().clone(),
+    }
+}
+
+/// The example shipped in maps/live/ (the app replays it with `app --live-scenario`).
+const EXAMPLE: &str = "maps/live/map1-drag.toml";
+
+#[test]
+fn the_shipped_example_is_this_live_flight() {
+    let cfg = ReplanConfig::default();
+    let scenario = saved(&live(&cfg), &cfg);
+    let header = "# A live flight on map 1: obstacle 1 dragged onto the path 5 s ahead of the\n\
+                  # vehicle at 22 s. Replay it: quadplan fly --replan --scenario maps/live/map1-drag.toml\n\
+                  # or live in the window: quadplan app --live-scenario maps/live/map1-drag.toml\n\
+                  # Written by tests/replan_live.rs (UPDATE_SCENARIOS=1 rewrites it).\n\n";
+    if std::env::var_os("UPDATE_SCENARIOS").is_some() {
+        std::fs::create_dir_all("maps/live").unwrap();
+        std::fs::write(EXAMPLE, format!("{header}{}", scenario.to_toml().unwrap())).unwrap();
+    }
+    let shipped = LiveScenario::parse(&std::fs::read_to_string(EXAMPLE).unwrap()).unwrap();
+    assert_eq!(shipped, scenario, "{EXAMPLE} is stale: rerun with UPDATE_SCENARIOS=1");
+}
+
 #[test]
 fn an_obstacle_dragged_onto_the_path_is_sensed_and_avoided_and_hit_when_flown_blind() {
     let blind = live(&ReplanConfig::off());
@@ -111,22 +150,7 @@ fn an_obstacle_dragged_onto_the_path_is_sensed_and_avoided_and_hit_when_flown_bl
 fn a_saved_live_flight_replays_bit_for_bit() {
     let cfg = ReplanConfig::default();
     let r = live(&cfg);
-    let (vehicle, problem, wps) = setup();
-    let flight = FlightConfig::default();
-    let scenario = LiveScenario {
-        format: SCENARIO_FORMAT.into(),
-        waypoints_m: wps,
-        moves: r.moves.clone(),
-        flight: ScenarioFlight {
-            seed: flight.seed,
-            cruise_speed_m_s: flight.reference.cruise_speed_m_s,
-            wind_seed: flight.wind_seed,
-            wind: flight.wind.clone(),
-        },
-        replan: cfg,
-        vehicle,
-        map: problem.map().clone(),
-    };
+    let scenario = saved(&r, &cfg);
     let text = scenario.to_toml().unwrap();
     let back = LiveScenario::parse(&text).unwrap();
     assert_eq!(back, scenario, "the file holds the scenario exactly");
@@ -196,22 +220,7 @@ fn a_scenario_with_bad_moves_is_refused_by_field() {
 fn fly_replan_scenario_replays_a_saved_live_flight_and_refuses_a_bad_one() {
     let cfg = ReplanConfig::default();
     let r = live(&cfg);
-    let (vehicle, problem, wps) = setup();
-    let flight = FlightConfig::default();
-    let scenario = LiveScenario {
-        format: SCENARIO_FORMAT.into(),
-        waypoints_m: wps,
-        moves: r.moves.clone(),
-        flight: ScenarioFlight {
-            seed: flight.seed,
-            cruise_speed_m_s: flight.reference.cruise_speed_m_s,
-            wind_seed: flight.wind_seed,
-            wind: flight.wind.clone(),
-        },
-        replan: cfg,
-        vehicle,
-        map: problem.map().clone(),
-    };
+    let scenario = saved(&r, &cfg);
     let dir = std::env::temp_dir().join(format!("quadplan-live-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("live.toml");

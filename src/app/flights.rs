@@ -8,8 +8,10 @@ use super::session::Session;
 use super::worker::FlightJob;
 use crate::model::WindConfig;
 use crate::optim::Algorithm;
-use crate::planning::Map;
+use crate::planning::{Map, PlanningProblem};
+use crate::sim::replan::live::LiveScenario;
 use crate::sim::{FlightConfig, ReferenceParams};
+use glam::DVec3;
 
 impl Session {
     /// The wind of the panel's preset.
@@ -177,6 +179,50 @@ impl Session {
                 self.status = format!("{algo}: flying live; drag an obstacle into its path and it replans");
             }
             Err(e) => self.status = format!("Cannot fly live: {e}"),
+        }
+    }
+
+    /// Flies a saved live flight live again in the window: its map, plan
+    /// and settings, with its moves made at their times (`app --live-scenario`).
+    pub fn replay_live(&mut self, scenario: LiveScenario, label: &str) {
+        let algo = self.shown;
+        self.set_map(scenario.map.clone(), label);
+        self.settings.payload_kg = scenario.vehicle.mass.payload_kg;
+        self.settings.cruise_speed_m_s = scenario.flight.cruise_speed_m_s;
+        self.settings.seed = scenario.flight.seed;
+        let summary = match <[DVec3; 9]>::try_from(scenario.waypoints_m.as_slice()) {
+            Ok(w) => self
+                .problem()
+                .map(|p| p.summarize(&PlanningProblem::decision_vector(&w))),
+            Err(_) => Err("a scenario flies nine waypoints".into()),
+        };
+        match summary {
+            Ok(s) => self.results.entry(algo).or_default().summary = Some(s),
+            Err(e) => {
+                self.status = format!("Cannot replay: {e}");
+                return;
+            }
+        }
+        let repaint = self.repaint.clone();
+        match LiveFlight::replay(algo, scenario, move || repaint()) {
+            Ok(job) => {
+                self.live = Some(job);
+                self.status = format!("{label}: replaying a live flight");
+            }
+            Err(e) => self.status = format!("Cannot replay: {e}"),
+        }
+    }
+
+    /// Puts the obstacles a live flight moved (a replay's moves) where they
+    /// are now in the map shown.
+    pub(super) fn sync_live_moves(&mut self) {
+        let Some(live) = self.live.as_mut() else {
+            return;
+        };
+        for m in live.new_moves() {
+            if let Some(o) = self.map.obstacles.get_mut(m.obstacle) {
+                o.center_m = m.center_m;
+            }
         }
     }
 

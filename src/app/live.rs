@@ -33,8 +33,8 @@ pub struct LiveShared {
     pub report: FlightReport,
     /// Its replans, the reference it flies now, its sensing range and stops.
     pub trace: ReplanTrace,
-    /// Obstacles moved so far.
-    pub moves: usize,
+    /// The moves made so far (drags and a replay's), stamped with their steps.
+    pub applied: Vec<ObstacleMove>,
     /// The result, when it is over.
     pub done: Option<Result<ReplanFlight, String>>,
     /// The UI let it go: fly to the end without waiting.
@@ -50,6 +50,8 @@ pub struct LiveFlight {
     /// Everything needed to replay it, but the moves (added at the end).
     pub scenario: LiveScenario,
     shared: Arc<Mutex<LiveShared>>,
+    /// Moves the UI has seen (see [`Self::new_moves`]).
+    synced: usize,
 }
 
 impl LiveFlight {
@@ -62,14 +64,6 @@ impl LiveFlight {
         flight: FlightConfig,
         repaint: impl Fn() + Send + 'static,
     ) -> Result<Self, String> {
-        let replan = ReplanConfig::default();
-        let problem = PlanningProblem::new(
-            map.clone(),
-            &vehicle,
-            flight.reference.cruise_speed_m_s,
-            ObjectiveWeights::default(),
-        )
-        .map_err(|e| e.to_string())?;
         let scenario = LiveScenario {
             format: SCENARIO_FORMAT.into(),
             waypoints_m: plan.waypoints_m.to_vec(),
@@ -80,11 +74,28 @@ impl LiveFlight {
                 wind_seed: flight.wind_seed,
                 wind: flight.wind.clone(),
             },
-            replan: replan.clone(),
-            vehicle: vehicle.clone(),
+            replan: ReplanConfig::default(),
+            vehicle,
             map,
         };
+        Self::replay(algo, scenario, repaint)
+    }
+
+    /// Flies a saved live flight live again: its moves are made at their
+    /// times (as if dragged then), and drags made now come on top.
+    pub fn replay(
+        algo: Algorithm,
+        scenario: LiveScenario,
+        repaint: impl Fn() + Send + 'static,
+    ) -> Result<Self, String> {
         scenario.validate().map_err(|e| e.to_string())?;
+        let problem = PlanningProblem::new(
+            scenario.map.clone(),
+            &scenario.vehicle,
+            scenario.flight.cruise_speed_m_s,
+            ObjectiveWeights::default(),
+        )
+        .map_err(|e| e.to_string())?;
         let shared = Arc::new(Mutex::new(LiveShared {
             clock_t_s: 0.0,
             drags: Vec::new(),
@@ -93,35 +104,61 @@ impl LiveFlight {
             trace: ReplanTrace {
                 replans: Vec::new(),
                 reference_m: Vec::new(),
-                sensing_range_m: replan.sensing_range_m,
+                sensing_range_m: scenario.replan.sensing_range_m,
                 stops: 0,
             },
-            moves: 0,
+            applied: Vec::new(),
             done: None,
             abandoned: false,
         }));
+        let mut scripted = scenario.moves.clone();
+        scripted.reverse();
         let job = Self {
             algo,
-            vehicle,
-            scenario,
+            vehicle: scenario.vehicle.clone(),
+            scenario: LiveScenario {
+                moves: Vec::new(),
+                ..scenario
+            },
             shared: shared.clone(),
+            synced: 0,
         };
-        let (vehicle, waypoints) = (job.vehicle.clone(), job.scenario.waypoints_m.clone());
+        let s = job.scenario.clone();
         run_on_thread(move || {
             let started = web_time::Instant::now();
             let clock_ms = || started.elapsed().as_secs_f64() * 1e3;
             let mut feed = LiveFeed {
                 shared: shared.clone(),
+                scripted,
                 published_rows: 0,
-                published_replans: usize::MAX,
+                published_changes: usize::MAX,
                 repaint: &repaint,
             };
-            let r = fly_replanning_fed(&vehicle, &problem, &waypoints, &flight, &replan, &clock_ms, &mut feed)
-                .map_err(|e| e.to_string());
+            let flight = s.flight_config();
+            let r = fly_replanning_fed(
+                &s.vehicle,
+                &problem,
+                &s.waypoints_m,
+                &flight,
+                &s.replan,
+                &clock_ms,
+                &mut feed,
+            )
+            .map_err(|e| e.to_string());
             lock(&shared).done = Some(r);
             repaint();
         })?;
         Ok(job)
+    }
+
+    /// The moves the flight made since the last call (the UI puts the
+    /// obstacles where they are now).
+    pub fn new_moves(&mut self) -> Vec<ObstacleMove> {
+        let s = lock(&self.shared);
+        let out = s.applied.get(self.synced..).unwrap_or_default().to_vec();
+        drop(s);
+        self.synced += out.len();
+        out
     }
 
     /// The shared state, locked (to draw from or to steer).
@@ -168,8 +205,10 @@ fn run_on_thread(_f: impl FnOnce() + Send + 'static) -> Result<(), String> {
 /// The flight's side of the sharing.
 struct LiveFeed<'a> {
     shared: Arc<Mutex<LiveShared>>,
+    /// A replay's moves still to make, the next last.
+    scripted: Vec<ObstacleMove>,
     published_rows: usize,
-    published_replans: usize,
+    published_changes: usize,
     repaint: &'a (dyn Fn() + Send),
 }
 
@@ -178,6 +217,9 @@ impl FlightFeed for LiveFeed<'_> {
         loop {
             let mut s = lock(&self.shared);
             if s.abandoned || t_s <= s.clock_t_s {
+                while let Some(m) = self.scripted.pop_if(|m| m.t_s <= t_s) {
+                    out.push(m);
+                }
                 out.extend(s.drags.drain(..).map(|(obstacle, center_m)| ObstacleMove {
                     t_s,
                     obstacle,
@@ -192,8 +234,8 @@ impl FlightFeed for LiveFeed<'_> {
 
     fn progress(&mut self, p: &FlightProgress<'_>) {
         let rows = p.report.telemetry.len();
-        let replans = p.replans.len() + p.stops + p.moves.len();
-        if rows == self.published_rows && replans == self.published_replans {
+        let changes = p.replans.len() + p.stops + p.moves.len();
+        if rows == self.published_rows && changes == self.published_changes {
             return;
         }
         let mut s = lock(&self.shared);
@@ -202,11 +244,11 @@ impl FlightFeed for LiveFeed<'_> {
             .telemetry
             .extend_from_slice(&p.report.telemetry[self.published_rows..]);
         self.published_rows = rows;
-        if replans != self.published_replans {
-            self.published_replans = replans;
+        if changes != self.published_changes {
+            self.published_changes = changes;
             s.trace.replans = p.replans.to_vec();
             s.trace.stops = p.stops;
-            s.moves = p.moves.len();
+            s.applied = p.moves.to_vec();
             s.trace.reference_m = sample_reference(p.committed);
         }
         drop(s);

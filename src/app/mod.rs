@@ -264,6 +264,7 @@ impl QuadplanApp {
         #[cfg(target_arch = "wasm32")]
         self.take_picked_file();
         let flown = self.session.poll();
+        self.session.sync_live_moves();
         let live_ended = self.session.poll_live();
         // Native jobs wake the UI from their threads; the web's are stepped by repainting.
         if self.session.is_planning() || self.session.is_flying() || self.session.robustness_progress().is_some() {
@@ -299,6 +300,16 @@ impl QuadplanApp {
         {
             self.camera.target_m = p.as_vec3();
         }
+    }
+
+    /// Replays a saved live flight live in the window, from the start.
+    pub fn replay_live(&mut self, scenario: crate::sim::replan::live::LiveScenario, label: &str) {
+        self.camera = default_camera(&scenario.map);
+        self.session.replay_live(scenario, label);
+        self.selection = None;
+        self.drag = None;
+        self.playback.t_s = 0.0;
+        self.playback.playing = self.session.live.is_some();
     }
 
     /// Flies the shown plan live, played from the start.

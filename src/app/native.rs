@@ -6,7 +6,7 @@ use eframe::egui;
 use super::QuadplanApp;
 
 /// How to open the window.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct WindowOptions {
     /// Inner size (points).
     pub size: [f32; 2],
@@ -16,6 +16,8 @@ pub struct WindowOptions {
     pub bench_frames: Option<usize>,
     /// The bottom panel's tab at start.
     pub tab: super::BottomTab,
+    /// Replay this saved live flight live at start (and its label).
+    pub live_scenario: Option<(crate::sim::replan::live::LiveScenario, String)>,
 }
 
 impl Default for WindowOptions {
@@ -25,6 +27,7 @@ impl Default for WindowOptions {
             autoplan: false,
             bench_frames: None,
             tab: super::BottomTab::Convergence,
+            live_scenario: None,
         }
     }
 }
@@ -46,6 +49,9 @@ pub fn run_native(opts: WindowOptions) -> eframe::Result {
             let mut app = QuadplanApp::new(cc);
             app.autoplan = opts.autoplan;
             app.bottom_tab = opts.tab;
+            if let Some((scenario, label)) = opts.live_scenario {
+                app.replay_live(scenario, &label);
+            }
             Ok(Box::new(match opts.bench_frames {
                 Some(n) => app.with_frame_bench(n),
                 None => app,

@@ -345,7 +345,7 @@ impl QuadplanApp {
         if let Some(l) = &self.session.live {
             let (t, replans, stops, moves) = {
                 let s = l.shared();
-                (s.sim_t_s, s.trace.replans.len(), s.trace.stops, s.moves)
+                (s.sim_t_s, s.trace.replans.len(), s.trace.stops, s.applied.len())
             };
             let label = ui.label(format!(
                 "Live: {t:.1} s flown, {moves} obstacles moved, {replans} replans, {stops} stops"

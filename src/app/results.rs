@@ -128,9 +128,25 @@ impl QuadplanApp {
     }
 
     fn tracking_plots(&self, ui: &mut egui::Ui) {
+        // A live flight's so far (a copy: the flight goes on meanwhile).
+        let live = self
+            .session
+            .live
+            .as_ref()
+            .filter(|l| l.algo == self.session.shown)
+            .map(|l| {
+                let s = l.shared();
+                (s.report.clone(), s.trace.clone())
+            });
         let shown = self.session.results.get(&self.session.shown);
-        let trace = shown.and_then(|r| r.replan.as_ref());
-        let Some(f) = shown.and_then(|r| r.flight.as_ref()) else {
+        let (trace, f) = match &live {
+            Some((f, trace)) => (Some(trace), Some(f)),
+            None => (
+                shown.and_then(|r| r.replan.as_ref()),
+                shown.and_then(|r| r.flight.as_ref()),
+            ),
+        };
+        let Some(f) = f else {
             ui.label("No flight yet: plan first (the flight is simulated when planning ends).");
             return;
         };

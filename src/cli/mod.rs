@@ -98,6 +98,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             autoplan: false,
             bench_frames: None,
             tab: "convergence".into(),
+            live_scenario: None,
         }),
         #[cfg(not(feature = "app"))]
         None => fly::run(&fly::FlyArgs::default_demo()),
@@ -162,12 +163,28 @@ pub struct AppArgs {
     /// The bottom panel's tab at start: convergence, tracking, metrics or robustness.
     #[arg(long, default_value = "convergence")]
     pub tab: String,
+    /// Replay a live flight saved from the app (Save live flight), live in
+    /// the window: its obstacles move when they were dragged, and the
+    /// vehicle replans as it did.
+    #[arg(long)]
+    pub live_scenario: Option<std::path::PathBuf>,
 }
 
 #[cfg(feature = "app")]
 fn open_window(args: &AppArgs) -> anyhow::Result<()> {
     let (w, h) = screenshot::parse_size(&args.size)?;
+    let live_scenario = match &args.live_scenario {
+        Some(path) => {
+            let text =
+                std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+            let s = quadplan::sim::replan::live::LiveScenario::parse(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            Some((s, path.display().to_string()))
+        }
+        None => None,
+    };
     quadplan::app::run_native(quadplan::app::WindowOptions {
+        live_scenario,
         size: [w as f32, h as f32],
         autoplan: args.autoplan,
         bench_frames: args.bench_frames,
