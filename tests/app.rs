@@ -496,6 +496,56 @@ fn an_unknown_tab_is_refused_before_a_window_opens() {
     );
 }
 
+#[test]
+fn a_bad_live_scenario_is_refused_before_a_window_opens() {
+    let dir = std::env::temp_dir().join(format!("quadplan-app-live-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad-live.toml");
+    let text = std::fs::read_to_string("maps/live/map1-drag.toml")
+        .unwrap()
+        .replace("obstacle = 0", "obstacle = 70");
+    std::fs::write(&file, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_quadplan"))
+        .args(["app", "--live-scenario", file.to_str().unwrap()])
+        .output()
+        .expect("binary runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "exit status {:?}", out.status);
+    assert!(err.contains("moves[0].obstacle"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_saved_live_flight_replays_live_in_the_app_with_its_moves() {
+    let scenario =
+        quadplan::sim::replan::live::LiveScenario::parse(&std::fs::read_to_string("maps/live/map1-drag.toml").unwrap())
+            .unwrap();
+    let expected = scenario.replay(&|| 0.0).unwrap();
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().replay_live(scenario.clone(), "map1-drag");
+    h.state_mut().playback.speed = 64.0;
+    let t0 = Instant::now();
+    let mut moved_seen = false;
+    while h.state().session.live.is_some() {
+        h.step();
+        let m = scenario.moves[0];
+        moved_seen |= h.state().session.map.obstacles[m.obstacle].center_m == m.center_m;
+        assert!(t0.elapsed() < Duration::from_secs(300), "replay not over");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    h.step();
+    assert!(moved_seen, "the view moved the obstacle when the flight did");
+    let session = &h.state().session;
+    let r = session.results.values().next().unwrap();
+    assert_eq!(
+        r.flight.as_ref().unwrap().telemetry,
+        expected.report.telemetry,
+        "the window's replay is the CLI's flight"
+    );
+    assert_eq!(session.last_live.as_ref().unwrap().moves, scenario.moves);
+}
+
 /// Renders `h` with the panels' caches and without them, and checks that
 /// every pixel outside the 3D view is the same and that the panels are not
 /// blank; returns the counts.
