@@ -257,7 +257,7 @@ impl Session {
         match result {
             Ok(f) => {
                 self.status = format!(
-                    "{}: live flight {}: {} replans ({} adopted), {} stops, {} obstacles moved, clearance {:.2} m",
+                    "{}: live flight {}: replans {} ({} adopted), stops {}, obstacles moved {}, clearance {:.2} m",
                     job.algo,
                     if f.completed { "completed" } else { "NOT completed" },
                     f.replans.len(),

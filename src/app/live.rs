@@ -243,6 +243,8 @@ impl FlightFeed for LiveFeed<'_> {
         s.report
             .telemetry
             .extend_from_slice(&p.report.telemetry[self.published_rows..]);
+        s.report.hold_time_s = p.report.hold_time_s;
+        s.report.release_time_s = p.report.release_time_s;
         self.published_rows = rows;
         if changes != self.published_changes {
             self.published_changes = changes;

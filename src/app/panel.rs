@@ -348,7 +348,7 @@ impl QuadplanApp {
                 (s.sim_t_s, s.trace.replans.len(), s.trace.stops, s.applied.len())
             };
             let label = ui.label(format!(
-                "Live: {t:.1} s flown, {moves} obstacles moved, {replans} replans, {stops} stops"
+                "Live: {t:.1} s flown; obstacles moved {moves}, replans {replans}, stops {stops}"
             ));
             self.panel_live.push(label.rect.expand(2.0));
             if ui.button("Stop live flight").clicked() {

@@ -183,8 +183,15 @@ impl QuadplanApp {
                         for (pts, label) in split_series(f, series).into_iter().zip(labels) {
                             plot.line(Line::new(*label, PlotPoints::from(pts)).width(1.5));
                         }
-                        plot.vline(VLine::new("hold", f.hold_time_s).color(egui::Color32::from_rgb(0, 140, 70)));
-                        plot.vline(VLine::new("release", f.release_time_s).color(egui::Color32::from_rgb(200, 60, 0)));
+                        // Not yet (a live flight) or never: no line, and no NaN in the plot's bounds.
+                        if f.hold_time_s.is_finite() {
+                            plot.vline(VLine::new("hold", f.hold_time_s).color(egui::Color32::from_rgb(0, 140, 70)));
+                        }
+                        if f.release_time_s.is_finite() {
+                            plot.vline(
+                                VLine::new("release", f.release_time_s).color(egui::Color32::from_rgb(200, 60, 0)),
+                            );
+                        }
                         plot.vline(VLine::new("now", t_now).color(egui::Color32::GRAY));
                         // Replans at their joins: adopted teal, stops red.
                         for e in trace.map_or(&[][..], |t| &t.replans[..]) {
