@@ -230,3 +230,96 @@ mod wind_arrow_tests {
         assert_eq!(b.finish().lines.len(), 3, "a shaft and two head strokes");
     }
 }
+
+#[cfg(test)]
+mod replan_drawing_tests {
+    use super::*;
+    use crate::scene::palette;
+    use crate::sim::replan::ReplanEvent;
+
+    fn trace() -> ReplanTrace {
+        let event = |t_s: f64, outcome: &str, x: f64| ReplanEvent {
+            t_s,
+            trigger: "new_obstacle".into(),
+            evaluations: 10,
+            wall_ms: 1.0,
+            join_t_s: t_s + 0.5,
+            join_m: [x, 0.0, 5.0],
+            late: false,
+            outcome: outcome.into(),
+            predicted_clearance_m: 1.0,
+            join_jump: 0.0,
+            from_hover: false,
+        };
+        ReplanTrace {
+            replans: vec![
+                event(1.0, "adopted", 1.0),
+                event(2.0, "stop", 2.0),
+                event(9.0, "adopted", 3.0),
+            ],
+            reference_m: vec![DVec3::ZERO, DVec3::new(0.0, 0.0, 5.0), DVec3::new(4.0, 0.0, 5.0)],
+            sensing_range_m: 8.0,
+            stops: 1,
+        }
+    }
+
+    #[test]
+    fn a_replanning_flight_draws_its_reference_joins_stops_and_sensing_range() {
+        let mut flight = crate::sim::FlightReport::empty();
+        flight.telemetry.push(crate::sim::TelemetryRow {
+            t_s: 0.0,
+            pos_m: DVec3::new(0.5, 0.0, 5.0),
+            vel_m_s: DVec3::ZERO,
+            ref_m: DVec3::ZERO,
+            mass_kg: 3.0,
+            world_from_body: glam::DQuat::IDENTITY,
+            motor_rad_s: [0.0; 4],
+            energy_j: 0.0,
+        });
+        let mut b = SceneBuilder::new(1.0);
+        add_replan(&mut b, &trace(), &flight, 5.0);
+        let d = b.finish();
+        let teal = palette::replanned();
+        assert_eq!(
+            d.lines.iter().filter(|l| l.color_a == teal).count(),
+            2,
+            "the reference's two segments"
+        );
+        // Triggered by 5 s: the adopted one (teal) and the stop (red); not the one at 9 s.
+        let balls: Vec<_> = d.opaque_spheres.iter().map(|s| (s.center_m[0], s.color)).collect();
+        assert_eq!(balls, vec![(1.0, teal), (2.0, palette::stop())]);
+        let range: Vec<_> = d.translucent_spheres.iter().collect();
+        assert_eq!(range.len(), 1);
+        assert_eq!(
+            (range[0].radius_m, range[0].center_m),
+            (8.0, [0.5, 0.0, 5.0]),
+            "around the vehicle"
+        );
+    }
+
+    #[test]
+    fn moving_obstacles_are_drawn_where_their_script_puts_them_and_only_while_there() {
+        use crate::planning::moving::{Motion, MovingObstacle};
+        let o = MovingObstacle {
+            center_m: DVec3::new(0.0, 0.0, 2.0),
+            radius_m: 0.5,
+            motion: Some(Motion::Velocity {
+                velocity_m_s: DVec3::new(1.0, 0.0, 0.0),
+            }),
+            appear_s: Some(1.0),
+            vanish_s: Some(4.0),
+        };
+        let at = |t: f64| {
+            let mut b = SceneBuilder::new(1.0);
+            b.moving_obstacles(std::slice::from_ref(&o), t, 0.377);
+            b.finish().translucent_spheres
+        };
+        assert!(at(0.5).is_empty(), "not there before it appears");
+        assert!(at(4.0).is_empty(), "gone once it vanished");
+        let s = at(2.0);
+        assert_eq!(s.len(), 2, "the sphere and its safety shell");
+        assert_eq!(s[0].center_m, [2.0, 0.0, 2.0]);
+        assert_eq!(s[0].color, palette::moving_obstacle());
+        assert!((s[1].radius_m - 0.877).abs() < 1e-6);
+    }
+}
