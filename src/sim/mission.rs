@@ -15,13 +15,12 @@
 //! says `diverged`, with the time and the cause.
 
 use glam::{DQuat, DVec3};
-use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 
 use super::reference::{MissionReference, ReferenceParams};
-use crate::control::{ControllerGains, FlightController, SensorNoise, SensorRng, Sensors, Setpoint};
+use crate::control::{ControllerGains, SensorNoise, Setpoint};
 use crate::error::{Error, Result};
-use crate::model::{Quadcopter, VehicleParams, VehicleState, WindConfig, WindField};
+use crate::model::{VehicleParams, VehicleState, WindConfig};
 use crate::planning::Map;
 use crate::planning::collision::min_clearance_m;
 use crate::planning::path::{HOLD_INDEX, MISSION_WAYPOINTS};
@@ -351,133 +350,7 @@ pub fn fly_reference_observed(
     payload: impl Fn(f64) -> PayloadEvent,
     mut observe: impl FnMut(f64, &VehicleState, &FlightReport),
 ) -> FlightReport {
-    let mut quad = Quadcopter::new(params.clone());
-    let mut cursor = 0;
-    let start = reference.sample(0.0, &mut cursor).pos_world_m;
-    let hover = params.hover_speed_rad_s(quad.mass_properties().mass_kg);
-    let mut state = VehicleState::at_rest(start, hover);
-    let mut sensors = Sensors::new(cfg.noise, SensorRng::seed_from_u64(cfg.seed));
-    let mut fc = FlightController::new(params.clone(), cfg.gains.clone(), &sensors, &state);
-
-    // Re-read every step: a replanning flight's reference grows as it flies.
-    let mut steps = (reference.duration_s() / cfg.dt_s).ceil() as u64;
-    let record_every = u64::from(cfg.record_every.max(1));
-    // Bounded whatever the caller passes ([`fly_mission`] refuses long missions).
-    let rows = (steps / record_every + 2).min(1 << 22) as usize;
-    let mut r = FlightReport {
-        mission_time_s: steps as f64 * cfg.dt_s,
-        telemetry: Vec::with_capacity(rows),
-        ..FlightReport::empty()
-    };
-    let mut wind = (!cfg.wind.is_calm()).then(|| WindField::new(&cfg.wind, cfg.wind_seed));
-    let mut wind_sum = 0.0;
-    let mut last_k = steps;
-    let (mut err_sum, mut err2_sum) = (0.0, 0.0);
-    let mut held = false;
-    let mut power_w = quad.power_w(&state.motor_rad_s);
-    let mut sp = Setpoint::default();
-    let mut until_record = 0;
-    for k in 0.. {
-        let t = k as f64 * cfg.dt_s;
-        observe(t, &state, &r);
-        steps = (reference.duration_s() / cfg.dt_s).ceil() as u64;
-        match payload(t) {
-            PayloadEvent::Held if !held => {
-                held = true;
-                quad.set_payload(true);
-                r.hold_time_s = t;
-            }
-            PayloadEvent::Released if held => {
-                held = false;
-                quad.set_payload(false);
-                r.release_time_s = t;
-            }
-            _ => {}
-        }
-        // The full setpoint only when a loop that reads it runs; the tracking
-        // error needs the reference position every step.
-        let ref_m = if fc.needs_setpoint() {
-            sp = reference.sample(t, &mut cursor);
-            sp.pos_world_m
-        } else {
-            reference.position(t, &mut cursor)
-        };
-        let err = state.pos_world_m.distance(ref_m);
-        err_sum += err;
-        err2_sum += err * err;
-        r.max_error_m = r.max_error_m.max(err);
-        r.min_altitude_m = r.min_altitude_m.min(state.pos_world_m.z);
-        let stop = if !(err.is_finite() && state.is_finite()) {
-            r.diverged = Some(Divergence {
-                t_s: t,
-                cause: "the vehicle's state is no longer finite".into(),
-            });
-            true
-        } else if err > MAX_TRACKING_ERROR_M {
-            r.diverged = Some(Divergence {
-                t_s: t,
-                cause: format!("tracking error {err:.1} m beyond {MAX_TRACKING_ERROR_M} m"),
-            });
-            true
-        } else if state.pos_world_m.z
-            < -if ref_m.z < TOUCHDOWN_HEIGHT_M {
-                GROUND_TOLERANCE_M
-            } else {
-                GROUND_TOLERANCE_AWAY_M
-            }
-        {
-            r.collided = true;
-            r.collision_cause = Some("ground".into());
-            true
-        } else {
-            false
-        };
-        // A countdown rather than k % record_every: no 64-bit division per step.
-        if until_record == 0 {
-            until_record = record_every - 1;
-            r.telemetry.push(TelemetryRow {
-                t_s: t,
-                pos_m: state.pos_world_m,
-                vel_m_s: state.vel_world_m_s,
-                ref_m,
-                mass_kg: quad.mass_properties().mass_kg,
-                world_from_body: state.world_from_body,
-                motor_rad_s: state.motor_rad_s,
-                energy_j: r.energy_j,
-            });
-        } else {
-            until_record -= 1;
-        }
-        if stop || k >= steps {
-            last_k = k;
-            break;
-        }
-        if let Some(w) = wind.as_mut() {
-            let air = w.sample_and_step(t, state.pos_world_m.z, cfg.dt_s);
-            let speed = air.length();
-            wind_sum += speed;
-            r.wind_max_m_s = r.wind_max_m_s.max(speed);
-            quad.set_wind(air);
-        }
-        let out = fc.step(&mut sensors, &quad, &state, &sp, cfg.dt_s);
-        r.saturated_steps += u64::from(out.saturated);
-        let next = quad.step_rk4(&state, &out.motor_rad_s, cfg.dt_s);
-        r.total_path_m += next.pos_world_m.distance(state.pos_world_m);
-        // Trapezoidal integration of Eq. 23.
-        let next_power_w = quad.power_w(&next.motor_rad_s);
-        r.energy_j += 0.5 * (power_w + next_power_w) * cfg.dt_s;
-        power_w = next_power_w;
-        state = next;
-    }
-    let n = (last_k + 1) as f64;
-    r.mission_time_s = steps as f64 * cfg.dt_s;
-    if last_k < steps {
-        r.mission_time_s = last_k as f64 * cfg.dt_s; // ended early
-    }
-    r.mean_error_m = err_sum / n;
-    r.wind_mean_m_s = if last_k > 0 { wind_sum / last_k as f64 } else { 0.0 };
-    r.rmse_m = (err2_sum / n).sqrt();
-    let battery = params.energy.battery_energy_j;
-    r.energy_efficiency_pct = (battery - r.energy_j) / battery * 100.0;
-    r
+    let mut sim = super::stepper::FlightSim::new(params, reference, cfg);
+    while sim.step(reference, &payload, &mut observe) {}
+    sim.finish()
 }

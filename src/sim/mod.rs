@@ -6,6 +6,7 @@ pub mod mission;
 pub mod reference;
 pub mod replan;
 pub mod robust;
+pub mod stepper;
 pub mod vehicle_check;
 
 pub use mission::{

@@ -26,19 +26,22 @@
 pub mod live;
 pub mod remainder;
 pub mod scenario;
+pub mod stepped;
 pub mod study;
 pub mod tracker;
 pub mod world;
 
 use std::cell::RefCell;
+use std::rc::Rc;
 
 use glam::DVec3;
 use serde::Serialize;
 
 use self::remainder::{Remainder, RemainderLeg, snapshot_map};
+use self::stepped::ReplanSim;
 use self::tracker::{Prediction, Tracker};
-use self::world::{FlightFeed, FlightProgress, ObstacleMove, Unchanged, World};
-use super::mission::{FlightConfig, FlightReport, PayloadEvent, Reference, check_waypoints, fly_reference_observed};
+use self::world::{FlightFeed, ObstacleMove, Unchanged};
+use super::mission::{FlightConfig, FlightReport, Reference};
 use super::reference::{JoinState, MissionReference, PayloadStage, Stage};
 use crate::control::Setpoint;
 use crate::error::{Error, Result};
@@ -46,7 +49,6 @@ use crate::model::VehicleParams;
 use crate::optim::problem::ObjectiveRef;
 use crate::optim::{Algorithm, OptimizerConfig, Run};
 use crate::planning::collision::min_clearance_m;
-use crate::planning::moving::min_clearance_moving_m;
 use crate::planning::path::{PathSample, SampledLeg};
 use crate::planning::roadmap::{RoadmapParams, roadmap_starts};
 use crate::planning::{Map, PlanningProblem};
@@ -306,11 +308,11 @@ struct Pending {
 
 /// The replanner's state between steps.
 struct Replanner<'a> {
-    cfg: &'a ReplanConfig,
-    flight: &'a FlightConfig,
-    problem: &'a PlanningProblem,
+    cfg: ReplanConfig,
+    flight: FlightConfig,
+    problem: PlanningProblem,
     tracker: Tracker,
-    committed: &'a Committed,
+    committed: Rc<Committed>,
     pending: Option<Pending>,
     next_sensor_s: f64,
     next_check_s: f64,
@@ -321,7 +323,7 @@ struct Replanner<'a> {
     climb_end_s: f64,
     events: Vec<ReplanEvent>,
     stops: usize,
-    clock_ms: &'a dyn Fn() -> f64,
+    clock_ms: Box<dyn Fn() -> f64 + 'a>,
 }
 
 impl Replanner<'_> {
@@ -455,7 +457,7 @@ impl Replanner<'_> {
         }
         let moving = self.tracker.predicted(t_now, self.cfg.prediction_growth);
         let rem = Remainder {
-            problem: self.problem,
+            problem: &self.problem,
             legs,
             t0_s: join_t_s,
             params: *p,
@@ -745,91 +747,9 @@ pub fn fly_replanning_fed(
     clock_ms: &dyn Fn() -> f64,
     feed: &mut dyn FlightFeed,
 ) -> Result<ReplanFlight> {
-    cfg.validate()?;
-    let map: &Map = problem.map();
-    let wps = check_waypoints(map, waypoints_m)?;
-    let initial = MissionReference::new(map.mission.takeoff_m(), &wps, &flight.reference)?;
-    // The climb ends at the start waypoint, at rest: replans join no earlier.
-    let climb = SampledLeg::through(&[map.mission.takeoff_m(), map.mission.start_m]);
-    let climb_end_s = MissionReference::from_stages(
-        vec![Stage::Leg {
-            leg: climb,
-            cruise_speed_m_s: flight.reference.cruise_speed_m_s,
-        }],
-        &flight.reference,
-    )?
-    .duration_s();
-    let committed = Committed(RefCell::new(initial));
-    let mut planner = Replanner {
-        cfg,
-        flight,
-        problem,
-        tracker: Tracker::new(&map.moving_obstacles, cfg.sensing_range_m, cfg.prediction),
-        committed: &committed,
-        pending: None,
-        next_sensor_s: 0.0,
-        next_check_s: 0.0,
-        next_period_s: cfg.period_s.unwrap_or(f64::INFINITY),
-        seen_new: false,
-        stopped: false,
-        next_retry_s: 0.0,
-        climb_end_s,
-        events: Vec::new(),
-        stops: 0,
-        clock_ms,
-    };
-    let payload = |t: f64| {
-        let r = committed.0.borrow();
-        if t >= r.release_time_s() {
-            PayloadEvent::Released
-        } else if t >= r.hold_time_s() {
-            PayloadEvent::Held
-        } else {
-            PayloadEvent::None
-        }
-    };
-    let mut world = World::new(map);
-    let mut made = Vec::new();
-    let mut report = fly_reference_observed(vehicle, &committed, flight, payload, |t, s, so_far| {
-        feed.moves_at(t, &mut made);
-        for m in made.drain(..) {
-            world.apply(m, t, &mut planner.tracker);
-        }
-        planner.on_step(t, s.pos_world_m);
-        feed.progress(&FlightProgress {
-            t_s: t,
-            report: so_far,
-            replans: &planner.events,
-            stops: planner.stops,
-            committed: &committed.0.borrow(),
-            moves: &world.moves,
-        });
-    });
-    let times: Vec<f64> = report.telemetry.iter().map(|r| r.t_s).collect();
-    let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
-    let uav = vehicle.uav_radius_m();
-    let static_clearance_m = min_clearance_m(&path, &world.unmoved(), uav);
-    let moving_clearance_m = min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav);
-    report.min_clearance_m = static_clearance_m.min(moving_clearance_m);
-    if report.min_clearance_m < 0.0 && !report.collided {
-        report.collided = true;
-        report.collision_cause = Some("obstacle".into());
-    }
-    let completed = !report.collided
-        && report.diverged.is_none()
-        && report.hold_time_s.is_finite()
-        && report.release_time_s.is_finite();
-    let Replanner { events, stops, .. } = planner;
-    Ok(ReplanFlight {
-        report,
-        replans: events,
-        stops,
-        moving_clearance_m,
-        static_clearance_m,
-        completed,
-        final_reference: committed.0.into_inner(),
-        moves: world.moves,
-    })
+    let mut sim = ReplanSim::new(vehicle, problem, waypoints_m, flight, cfg, Box::new(clock_ms))?;
+    while sim.step(feed) {}
+    Ok(sim.finish())
 }
 
 /// What a flight with replanning leaves to draw: its replans, the

@@ -1,0 +1,177 @@
+//! A flight with replanning, a step at a time: the closed loop
+//! ([`crate::sim::stepper::FlightSim`]) with the replanner watching each
+//! step and the world's moves handed in before it. [`super::fly_replanning`]
+//! flies one to the end at once; a live flight in the browser steps one a
+//! frame's worth at a time. The steps are the same, so is the flight.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use glam::DVec3;
+
+use super::tracker::Tracker;
+use super::world::{FlightFeed, FlightProgress, World};
+use super::{Committed, ReplanConfig, ReplanEvent, ReplanFlight, Replanner};
+use crate::error::Result;
+use crate::model::VehicleParams;
+use crate::planning::PlanningProblem;
+use crate::planning::collision::min_clearance_m;
+use crate::planning::moving::min_clearance_moving_m;
+use crate::planning::path::SampledLeg;
+use crate::sim::mission::{FlightConfig, PayloadEvent, check_waypoints};
+use crate::sim::reference::{MissionReference, Stage};
+use crate::sim::stepper::FlightSim;
+
+/// A flight with replanning in progress.
+pub struct ReplanSim<'a> {
+    sim: FlightSim,
+    committed: Rc<Committed>,
+    planner: Replanner<'a>,
+    world: World,
+    made: Vec<super::world::ObstacleMove>,
+    uav_radius_m: f64,
+}
+
+impl<'a> ReplanSim<'a> {
+    /// A flight through `waypoints_m` on `problem`'s map with replanning
+    /// (see [`super::fly_replanning`]); `clock_ms` reads the wall clock (ms)
+    /// for the replans' timing only.
+    pub fn new(
+        vehicle: &VehicleParams,
+        problem: &PlanningProblem,
+        waypoints_m: &[DVec3],
+        flight: &FlightConfig,
+        cfg: &ReplanConfig,
+        clock_ms: Box<dyn Fn() -> f64 + 'a>,
+    ) -> Result<Self> {
+        cfg.validate()?;
+        let map = problem.map();
+        let wps = check_waypoints(map, waypoints_m)?;
+        let initial = MissionReference::new(map.mission.takeoff_m(), &wps, &flight.reference)?;
+        // The climb ends at the start waypoint, at rest: replans join no earlier.
+        let climb = SampledLeg::through(&[map.mission.takeoff_m(), map.mission.start_m]);
+        let climb_end_s = MissionReference::from_stages(
+            vec![Stage::Leg {
+                leg: climb,
+                cruise_speed_m_s: flight.reference.cruise_speed_m_s,
+            }],
+            &flight.reference,
+        )?
+        .duration_s();
+        let committed = Rc::new(Committed(RefCell::new(initial)));
+        let planner = Replanner {
+            cfg: cfg.clone(),
+            flight: flight.clone(),
+            problem: problem.clone(),
+            tracker: Tracker::new(&map.moving_obstacles, cfg.sensing_range_m, cfg.prediction),
+            committed: committed.clone(),
+            pending: None,
+            next_sensor_s: 0.0,
+            next_check_s: 0.0,
+            next_period_s: cfg.period_s.unwrap_or(f64::INFINITY),
+            seen_new: false,
+            stopped: false,
+            next_retry_s: 0.0,
+            climb_end_s,
+            events: Vec::new(),
+            stops: 0,
+            clock_ms,
+        };
+        Ok(Self {
+            sim: FlightSim::new(vehicle, &*committed, flight),
+            committed,
+            planner,
+            world: World::new(map),
+            made: Vec::new(),
+            uav_radius_m: vehicle.uav_radius_m(),
+        })
+    }
+
+    /// The time of the next step (s).
+    pub fn t_s(&self) -> f64 {
+        self.sim.t_s()
+    }
+
+    /// The flight is over.
+    pub fn is_done(&self) -> bool {
+        self.sim.is_done()
+    }
+
+    /// The replans so far.
+    pub fn replans(&self) -> &[ReplanEvent] {
+        &self.planner.events
+    }
+
+    /// Flies one step: `feed` hands in the moves made at it, then the
+    /// replanner sees the step, then `feed` sees the flight so far. False
+    /// once the flight is over.
+    pub fn step(&mut self, feed: &mut dyn FlightFeed) -> bool {
+        let committed = &*self.committed;
+        let payload = |t: f64| {
+            let r = committed.0.borrow();
+            if t >= r.release_time_s() {
+                PayloadEvent::Released
+            } else if t >= r.hold_time_s() {
+                PayloadEvent::Held
+            } else {
+                PayloadEvent::None
+            }
+        };
+        let (planner, world, made) = (&mut self.planner, &mut self.world, &mut self.made);
+        self.sim.step(committed, payload, |t, s, so_far| {
+            feed.moves_at(t, made);
+            for m in made.drain(..) {
+                world.apply(m, t, &mut planner.tracker);
+            }
+            planner.on_step(t, s.pos_world_m);
+            feed.progress(&FlightProgress {
+                t_s: t,
+                report: so_far,
+                replans: &planner.events,
+                stops: planner.stops,
+                committed: &committed.0.borrow(),
+                moves: &world.moves,
+            });
+        })
+    }
+
+    /// The flight and what it measured, exactly, against the obstacles
+    /// where they really were, when.
+    pub fn finish(self) -> ReplanFlight {
+        let Self {
+            sim,
+            committed,
+            planner,
+            world,
+            uav_radius_m,
+            ..
+        } = self;
+        let mut report = sim.finish();
+        let times: Vec<f64> = report.telemetry.iter().map(|r| r.t_s).collect();
+        let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
+        let static_clearance_m = min_clearance_m(&path, &world.unmoved(), uav_radius_m);
+        let moving_clearance_m =
+            min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav_radius_m);
+        report.min_clearance_m = static_clearance_m.min(moving_clearance_m);
+        if report.min_clearance_m < 0.0 && !report.collided {
+            report.collided = true;
+            report.collision_cause = Some("obstacle".into());
+        }
+        let completed = !report.collided
+            && report.diverged.is_none()
+            && report.hold_time_s.is_finite()
+            && report.release_time_s.is_finite();
+        let Replanner { events, stops, .. } = planner;
+        let final_reference = committed.0.borrow().clone();
+        ReplanFlight {
+            report,
+            replans: events,
+            stops,
+            moving_clearance_m,
+            static_clearance_m,
+            completed,
+            final_reference,
+            moves: world.moves,
+        }
+    }
+}
