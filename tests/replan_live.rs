@@ -262,3 +262,39 @@ fn fly_replan_scenario_replays_a_saved_live_flight_and_refuses_a_bad_one() {
     assert!(!out.status.success() && err.contains("moves[0].obstacle"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_flight_stepped_a_little_at_a_time_is_the_flight_flown_at_once() {
+    use quadplan::sim::replan::stepped::ReplanSim;
+    use quadplan::sim::replan::world::Replay;
+    let cfg = ReplanConfig::default();
+    let at_once = live(&cfg);
+    let (vehicle, problem, wps) = setup();
+    let mut sim = ReplanSim::new(
+        &vehicle,
+        &problem,
+        &wps,
+        &FlightConfig::default(),
+        &cfg,
+        Box::new(|| 0.0),
+    )
+    .unwrap();
+    let mut feed = Replay::new(&at_once.moves);
+    // As a browser's frames would: up to a clock that advances 0.07 s a frame.
+    let mut frames = 0;
+    let mut clock_t_s = 0.0;
+    while !sim.is_done() {
+        clock_t_s += 0.07;
+        while sim.t_s() <= clock_t_s && sim.step(&mut feed) {}
+        frames += 1;
+    }
+    assert!(frames > 500, "stepped over many frames: {frames}");
+    let stepped = sim.finish();
+    assert_eq!(stepped.moves, at_once.moves);
+    assert_eq!(stepped.replans, at_once.replans);
+    assert_eq!(stepped.report.telemetry, at_once.report.telemetry);
+    assert_eq!(
+        stepped.moving_clearance_m.to_bits(),
+        at_once.moving_clearance_m.to_bits()
+    );
+}

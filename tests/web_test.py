@@ -9,7 +9,10 @@ extra packages). Checks that:
     collision-free plan, read from the page's #quadplan_status JSON,
   - the plan equals the native plan for the same seed to 1e-9 (when
     --native-json FILE holds `quadplan plan --json` output),
-  - no panic or uncaught error reaches the console.
+  - no panic or uncaught error reaches the console,
+  - with --live-json, ?live-demo flies maps/live/map1-drag.toml live (the
+    frames step it) and its flight is the native replay's (length to 1e-6 m,
+    the same replans and moves).
 Prints the .wasm size and the time to the first rendered frame.
 
   python3 tests/web_test.py [--dist web/dist] [--native-json plan.json] [--shot out.png]
@@ -200,10 +203,51 @@ def console_texts(events):
     return out
 
 
+def live_phase(cdp, session, status, page_url, args):
+    """The shipped live flight flown live in the page (stepped from the
+    frames, no threads): it must be the native replay's flight (its length
+    to 1e-6 m, its replans and moves)."""
+    with open(args.live_json) as f:
+        native = json.load(f)
+    t0 = time.time()
+    cdp.send("Page.navigate", {"url": page_url + "?live-demo&webgl&speed=16"}, session=session)
+    seen_live, final = False, None
+    while time.time() - t0 < args.timeout:
+        cdp.pump(0.5)
+        s = status()
+        if not s:
+            continue
+        seen_live |= s.get("live_t_s") is not None
+        if seen_live and s.get("live_t_s") is None and s.get("flown"):
+            final = s
+            break
+        if any(kind in ("error", "exception") for kind, _ in console_texts(cdp.events)):
+            break
+    if final is None:
+        return [f"the live flight did not end within {args.timeout:.0f} s (seen live: {seen_live}); last status: {status()}"]
+    print(f"live flight in the page: {final['replans']} replans, {final['live_moves']} moves, "
+          f"flown {final['flight_path_m']:.6f} m (native {native['flight']['total_path_m']:.6f} m) "
+          f"after {time.time() - t0:.1f} s")
+    failures = []
+    if final["live_moves"] != len(native["replan"]["moves"]):
+        failures.append(f"the page made {final['live_moves']} moves, the scenario holds {len(native['replan']['moves'])}")
+    if final["replans"] != len(native["replan"]["events"]):
+        failures.append(f"the page replanned {final['replans']} times, natively {len(native['replan']['events'])}")
+    # Not to the bit: wasm's libm (sin, exp, ...) differs from the native one
+    # by ulps, as the plans' 1e-12 m shows; a flight carries that along.
+    if final["flight_collided"] or abs(final["flight_path_m"] - native["flight"]["total_path_m"]) > 1e-6:
+        failures.append("the live flight in the page differs from the native replay "
+                        f"({final['flight_path_m']} m vs {native['flight']['total_path_m']} m, "
+                        f"collided {final['flight_collided']})")
+    return failures
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dist", default="web/dist")
     ap.add_argument("--native-json", help="output of `quadplan plan --map maps/map1.toml --seed 1 --json -` (the default planner, as the page's Plan)")
+    ap.add_argument("--live-json", help="output of `quadplan fly --replan --scenario maps/live/map1-drag.toml --json -`: "
+                    "then the page's ?live-demo (that scenario flown live, stepped from the frames) must fly the same flight")
     ap.add_argument("--shot", help="write the screenshot here")
     ap.add_argument("--timeout", type=float, default=300)
     args = ap.parse_args()
@@ -293,6 +337,8 @@ def main():
             failures.append(f"no obstacles on the canvas ({reddish} reddish samples)")
         if light < 5000:
             failures.append(f"no 3D view background on the canvas ({light} light samples)")
+        if args.live_json:
+            failures += live_phase(cdp, session, status, url.split("?")[0], args)
     finally:
         cdp.close()
         httpd.shutdown()

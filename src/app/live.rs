@@ -7,7 +7,10 @@
 //!
 //! The UI and the flight share one [`LiveShared`] behind a mutex: the UI
 //! writes the clock and the drags, the flight the telemetry, the replans and
-//! its result. Live flights need a thread: the browser build has none.
+//! its result. On the desktop the flight runs on its own thread and waits
+//! for the clock; the browser has no threads, so there the frames step it
+//! ([`LiveFlight::pump`]) up to the clock, a few milliseconds a frame. The
+//! steps are the same either way, and so is the flight.
 
 use std::sync::{Arc, Mutex, MutexGuard};
 
@@ -16,9 +19,13 @@ use glam::DVec3;
 use crate::model::VehicleParams;
 use crate::optim::Algorithm;
 use crate::planning::{Map, ObjectiveWeights, PlanSummary, PlanningProblem};
+#[cfg(not(target_arch = "wasm32"))]
+use crate::sim::replan::fly_replanning_fed;
 use crate::sim::replan::live::{LiveScenario, SCENARIO_FORMAT, ScenarioFlight};
+#[cfg(target_arch = "wasm32")]
+use crate::sim::replan::stepped::ReplanSim;
 use crate::sim::replan::world::{FlightFeed, FlightProgress, ObstacleMove};
-use crate::sim::replan::{ReplanConfig, ReplanFlight, ReplanTrace, fly_replanning_fed, sample_reference};
+use crate::sim::replan::{ReplanConfig, ReplanFlight, ReplanTrace, sample_reference};
 use crate::sim::{FlightConfig, FlightReport};
 
 /// What the UI and a live flight share.
@@ -52,7 +59,13 @@ pub struct LiveFlight {
     shared: Arc<Mutex<LiveShared>>,
     /// Moves the UI has seen (see [`Self::new_moves`]).
     synced: usize,
+    /// In the browser, the flight itself, stepped from the frames.
+    #[cfg(target_arch = "wasm32")]
+    stepper: Option<(ReplanSim<'static>, LiveFeed)>,
 }
+
+/// How long a browser frame may spend stepping a live flight (ms).
+pub const PUMP_BUDGET_MS: f64 = 12.0;
 
 impl LiveFlight {
     /// Starts flying `plan` on `map` live; `repaint` wakes the UI.
@@ -113,7 +126,7 @@ impl LiveFlight {
         }));
         let mut scripted = scenario.moves.clone();
         scripted.reverse();
-        let job = Self {
+        let mut job = Self {
             algo,
             vehicle: scenario.vehicle.clone(),
             scenario: LiveScenario {
@@ -122,33 +135,95 @@ impl LiveFlight {
             },
             shared: shared.clone(),
             synced: 0,
+            #[cfg(target_arch = "wasm32")]
+            stepper: None,
         };
-        let s = job.scenario.clone();
-        run_on_thread(move || {
-            let started = web_time::Instant::now();
-            let clock_ms = || started.elapsed().as_secs_f64() * 1e3;
-            let mut feed = LiveFeed {
-                shared: shared.clone(),
-                scripted,
-                published_rows: 0,
-                published_changes: usize::MAX,
-                repaint: &repaint,
-            };
-            let flight = s.flight_config();
-            let r = fly_replanning_fed(
-                &s.vehicle,
-                &problem,
-                &s.waypoints_m,
-                &flight,
-                &s.replan,
-                &clock_ms,
-                &mut feed,
-            )
-            .map_err(|e| e.to_string());
-            lock(&shared).done = Some(r);
-            repaint();
-        })?;
+        let feed = LiveFeed {
+            shared: shared.clone(),
+            scripted,
+            published_rows: 0,
+            published_changes: usize::MAX,
+            repaint: Box::new(repaint),
+            waits: cfg!(not(target_arch = "wasm32")),
+        };
+        job.start(problem, feed)?;
         Ok(job)
+    }
+
+    /// Flies on a thread, waiting for the playback clock at each step.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn start(&mut self, problem: PlanningProblem, mut feed: LiveFeed) -> Result<(), String> {
+        let s = self.scenario.clone();
+        let shared = self.shared.clone();
+        std::thread::Builder::new()
+            .name("live-flight".into())
+            .spawn(move || {
+                let started = web_time::Instant::now();
+                let clock_ms = || started.elapsed().as_secs_f64() * 1e3;
+                let flight = s.flight_config();
+                let r = fly_replanning_fed(
+                    &s.vehicle,
+                    &problem,
+                    &s.waypoints_m,
+                    &flight,
+                    &s.replan,
+                    &clock_ms,
+                    &mut feed,
+                )
+                .map_err(|e| e.to_string());
+                lock(&shared).done = Some(r);
+                (feed.repaint)();
+            })
+            .map(|_| ())
+            .map_err(|e| format!("cannot start the live flight: {e}"))
+    }
+
+    /// The browser has no threads: the flight is stepped by [`Self::pump`]
+    /// from the frames, up to the playback clock.
+    #[cfg(target_arch = "wasm32")]
+    fn start(&mut self, problem: PlanningProblem, feed: LiveFeed) -> Result<(), String> {
+        let s = &self.scenario;
+        let started = web_time::Instant::now();
+        let sim = ReplanSim::new(
+            &s.vehicle,
+            &problem,
+            &s.waypoints_m,
+            &s.flight_config(),
+            &s.replan,
+            Box::new(move || started.elapsed().as_secs_f64() * 1e3),
+        )
+        .map_err(|e| e.to_string())?;
+        self.stepper = Some((sim, feed));
+        Ok(())
+    }
+
+    /// Steps a browser live flight up to the playback clock, for at most
+    /// [`PUMP_BUDGET_MS`] of this frame (a thread does it on the desktop).
+    pub fn pump(&mut self) {
+        #[cfg(target_arch = "wasm32")]
+        {
+            let clock_t_s = self.shared().clock_t_s;
+            let Some((sim, feed)) = self.stepper.as_mut() else {
+                return;
+            };
+            let t0 = web_time::Instant::now();
+            let mut flying = true;
+            for k in 0.. {
+                if sim.t_s() > clock_t_s {
+                    break;
+                }
+                if k % 64 == 63 && t0.elapsed().as_secs_f64() * 1e3 > PUMP_BUDGET_MS {
+                    break;
+                }
+                if !sim.step(feed) {
+                    flying = false;
+                    break;
+                }
+            }
+            if !flying && let Some((sim, _)) = self.stepper.take() {
+                self.shared().done = Some(Ok(sim.finish()));
+            }
+        }
     }
 
     /// The moves the flight made since the last call (the UI puts the
@@ -188,35 +263,24 @@ fn lock(m: &Mutex<LiveShared>) -> MutexGuard<'_, LiveShared> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-fn run_on_thread(f: impl FnOnce() + Send + 'static) -> Result<(), String> {
-    std::thread::Builder::new()
-        .name("live-flight".into())
-        .spawn(f)
-        .map(|_| ())
-        .map_err(|e| format!("cannot start the live flight: {e}"))
-}
-
-#[cfg(target_arch = "wasm32")]
-fn run_on_thread(_f: impl FnOnce() + Send + 'static) -> Result<(), String> {
-    Err("live flights run in the desktop app only (the browser build has no threads)".into())
-}
-
 /// The flight's side of the sharing.
-struct LiveFeed<'a> {
+struct LiveFeed {
     shared: Arc<Mutex<LiveShared>>,
     /// A replay's moves still to make, the next last.
     scripted: Vec<ObstacleMove>,
     published_rows: usize,
     published_changes: usize,
-    repaint: &'a (dyn Fn() + Send),
+    repaint: Box<dyn Fn() + Send>,
+    /// Wait for the playback clock at each step (on a thread); without a
+    /// thread the caller steps only up to the clock.
+    waits: bool,
 }
 
-impl FlightFeed for LiveFeed<'_> {
+impl FlightFeed for LiveFeed {
     fn moves_at(&mut self, t_s: f64, out: &mut Vec<ObstacleMove>) {
         loop {
             let mut s = lock(&self.shared);
-            if s.abandoned || t_s <= s.clock_t_s {
+            if s.abandoned || t_s <= s.clock_t_s || !self.waits {
                 while let Some(m) = self.scripted.pop_if(|m| m.t_s <= t_s) {
                     out.push(m);
                 }

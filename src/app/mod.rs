@@ -117,8 +117,9 @@ pub struct QuadplanApp {
 
 impl QuadplanApp {
     /// Builds the app on eframe's wgpu device, showing map 1. On the web, the
-    /// page's query may hold `autoplan` (press Plan at once), `pace=MS` and
-    /// `tab=NAME` (the bottom panel's tab, as `app --tab`).
+    /// page's query may hold `autoplan` (press Plan at once), `pace=MS`,
+    /// `tab=NAME` (the bottom panel's tab, as `app --tab`), `speed=X` (the
+    /// playback speed) and `live-demo` (fly `maps/live/map1-drag.toml` live).
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         #[allow(unused_mut)]
         let mut app = Self::build(cc);
@@ -131,6 +132,16 @@ impl QuadplanApp {
                 Some(Ok(tab)) => app.bottom_tab = tab,
                 Some(Err(e)) => log::error!("quadplan: ?tab: {e}"),
                 None => {}
+            }
+            if let Some(speed) = web::query_value("speed").and_then(|v| v.parse::<f64>().ok()) {
+                app.playback.speed = speed.clamp(0.25, 64.0);
+            }
+            if web::query_has("live-demo") {
+                // The shipped live flight (obstacle 1 dragged onto the path), flown live.
+                match crate::sim::replan::live::LiveScenario::parse(include_str!("../../maps/live/map1-drag.toml")) {
+                    Ok(s) => app.replay_live(s, "map1-drag (live flight)"),
+                    Err(e) => log::error!("quadplan: the live demo: {e}"),
+                }
             }
         }
         app
@@ -284,9 +295,10 @@ impl QuadplanApp {
             }
             ctx.request_repaint();
         }
-        if let Some(l) = &self.session.live {
+        if let Some(l) = self.session.live.as_mut() {
             // The flight steps up to the playback clock (and waits while paused).
             l.shared().clock_t_s = self.playback.t_s;
+            l.pump();
             ctx.request_repaint();
         }
         if live_ended {

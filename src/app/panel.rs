@@ -234,7 +234,7 @@ impl QuadplanApp {
                 .add_enabled(!self.session.results.is_empty() && !live, egui::Button::new("Fly live"))
                 .on_hover_text(
                     "Simulate the flight as it plays: drag an obstacle into its path \
-                     and the vehicle senses it and replans (desktop app only)",
+                     and the vehicle senses it and replans",
                 )
                 .clicked()
             {

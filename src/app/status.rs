@@ -18,6 +18,11 @@ impl super::QuadplanApp {
             "min_clearance_m": plan.map(|p| p.min_clearance_m),
             "waypoints_m": plan.map(|p| p.waypoints_m.to_vec()),
             "flown": r.is_some_and(|r| r.flight.is_some()),
+            "flight_path_m": r.and_then(|r| r.flight.as_ref()).map(|f| f.total_path_m),
+            "flight_collided": r.and_then(|r| r.flight.as_ref()).map(|f| f.collided),
+            "replans": r.and_then(|r| r.replan.as_ref()).map(|t| t.replans.len()),
+            "live_t_s": self.session.live.as_ref().map(|l| l.shared().sim_t_s),
+            "live_moves": self.session.last_live.as_ref().map(|s| s.moves.len()),
         })
         .to_string()
     }
