@@ -50,7 +50,7 @@ pub fn wind(py: Python<'_>, map: &Map, wind: Option<&Bound<'_, PyAny>>) -> PyRes
 
 /// A Python value of plain types (dict with string keys, list, tuple, bool,
 /// int, float, str, numpy scalars and arrays) as TOML.
-fn toml_value(field: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+pub fn toml_value(field: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
     if let Ok(d) = v.cast::<PyDict>() {
         let mut table = toml::Table::new();
         for (k, item) in d.iter() {
@@ -90,7 +90,7 @@ pub fn to_python<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResul
 
 /// What both flights read from their arguments: the airframe with its
 /// payload, the waypoints and the wind.
-fn inputs(
+pub fn inputs(
     py: Python<'_>,
     map: &Map,
     waypoints: &Bound<'_, PyAny>,
@@ -131,12 +131,25 @@ pub fn fly<'py>(
     };
     let m = &map.map;
     let report = interruptible(py, |_| fly_mission(&airframe, m, &waypoints, &cfg))?.py_err()?;
+    flight_dict(py, &report, &airframe, &waypoints, &wind, wind_seed, noise_seed)
+}
+
+/// The dict `fly` returns (the package's `Flight` fields) of a flown report.
+pub fn flight_dict<'py>(
+    py: Python<'py>,
+    report: &FlightReport,
+    airframe: &VehicleParams,
+    waypoints: &[glam::DVec3],
+    wind: &WindConfig,
+    wind_seed: u64,
+    noise_seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("figures", figures(py, &report)?)?;
+    d.set_item("figures", figures(py, report)?)?;
     d.set_item("uav_radius_m", airframe.uav_radius_m())?;
     d.set_item("payload_kg", airframe.mass.payload_kg)?;
-    d.set_item("waypoints", arrays::points_array(py, &waypoints)?)?;
-    d.set_item("wind", to_python(py, &wind)?)?;
+    d.set_item("waypoints", arrays::points_array(py, waypoints)?)?;
+    d.set_item("wind", to_python(py, wind)?)?;
     d.set_item("wind_seed", wind_seed)?;
     d.set_item("noise_seed", noise_seed)?;
     let rows = &report.telemetry;

@@ -19,6 +19,7 @@ mod objective;
 mod optimizer;
 mod plan;
 mod problem;
+mod replan;
 mod sweep;
 
 use pyo3::prelude::*;
@@ -36,6 +37,8 @@ fn _quadplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(flight::fly, m)?)?;
     m.add_function(wrap_pyfunction!(flight::robust, m)?)?;
+    m.add_function(wrap_pyfunction!(replan::fly_replan, m)?)?;
+    m.add_function(wrap_pyfunction!(replan::replay, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::spec_check, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::spec_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::spec_from_toml, m)?)?;

@@ -120,6 +120,14 @@ impl PyMap {
         arrays::array2(py, rows, 4)
     }
 
+    /// The obstacles that move or appear (`[[moving_obstacles]]`), each a
+    /// dict of its map-file fields: `center_m`, `radius_m`, and `motion`,
+    /// `appear_s`, `vanish_s` where set.
+    #[getter]
+    fn moving_obstacles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::flight::to_python(py, &self.map.moving_obstacles)
+    }
+
     /// Waypoint 1, reached by a vertical climb from the ground below it (m).
     #[getter]
     fn start_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

@@ -188,7 +188,14 @@ class Flight:
     RotorPy), ``motor_rad_s``, ``mass_kg`` and the cumulative ``energy_j``.
     ``min_clearance_m`` is inf on a map without obstacles; ``diverged`` is
     None or a dict ``{"t_s", "cause"}``; ``hold_time_s`` and
-    ``release_time_s`` are NaN when the event did not happen.
+    ``release_time_s`` are NaN when the event did not happen. ``replan``
+    is None for a map without moving obstacles flown without replanning,
+    else the ``replan`` object of ``quadplan fly --json``: ``enabled``,
+    ``config``, ``events`` (every replan: ``t_s``, ``trigger``,
+    ``evaluations``, ``wall_ms``, ``join_t_s``, ``join_m``, ``late``,
+    ``outcome``, ...), ``adopted``, ``late``, ``stops``, ``max_join_jump``,
+    ``moving_clearance_m``, ``static_clearance_m``, ``completed`` and
+    ``moves`` (a replayed live flight's obstacles moved while flying).
     """
 
     total_path_m: float
@@ -215,6 +222,7 @@ class Flight:
     noise_seed: int = 1
     payload_kg: float = 1.0
     uav_radius_m: float = 0.0
+    replan: dict[str, Any] | None = field(default=None, repr=False)
 
     @property
     def tracking_error_m(self) -> FloatArray:
@@ -255,6 +263,7 @@ def fly(
     noise_seed: int = 1,
     noise: bool = True,
     vehicle: str | os.PathLike[str] | None = None,
+    replan: bool | dict[str, Any] | None = None,
 ) -> Flight:
     """Flies the mission through a plan's (or nine given (9, 3)) waypoints,
     as ``quadplan fly`` does, with the same figures for the same arguments.
@@ -267,12 +276,40 @@ def fly(
     ``gusts``). ``wind_seed`` seeds the turbulence, ``noise_seed`` the sensor
     noise (``noise=False`` turns it off). ``vehicle`` is a vehicle file
     (checked in closed loop once).
+
+    ``replan=True`` replans while flying around the map's moving obstacles,
+    as ``quadplan fly --replan``; a dict sets the replanner's fields over
+    the defaults (``sensing_range_m`` 8, ``budget`` 1500, ``latency_s``
+    0.05, ``period_s``, ...; a bad or unknown one raises ``InvalidInput``).
+    Without it, a map with moving obstacles is flown blind and measured
+    against them, as ``quadplan fly`` does.
     """
     m = as_map(map)
-    d = _quadplan.fly(
-        m, _waypoints(m, plan_or_waypoints), payload_kg, wind, wind_seed, noise_seed, noise,
-        None if vehicle is None else os.fspath(vehicle),
-    )
+    wps = _waypoints(m, plan_or_waypoints)
+    path = None if vehicle is None else os.fspath(vehicle)
+    settings: dict[str, Any] | None = None
+    if isinstance(replan, dict):
+        settings = dict(replan)
+    elif replan is True:
+        settings = {}
+    if settings is None and not m.moving_obstacles:
+        d = _quadplan.fly(m, wps, payload_kg, wind, wind_seed, noise_seed, noise, path)
+    else:
+        d = _quadplan.fly_replan(m, wps, settings, payload_kg, wind, wind_seed, noise_seed, noise, path)
+    return _flight(d)
+
+
+def replay(path: str | os.PathLike[str]) -> Flight:
+    """Replays a live flight saved from the app (**Save live flight**: its
+    map, airframe, settings, plan and the obstacles dragged while it flew),
+    as ``quadplan fly --replan --scenario FILE`` does: the same flight to
+    the bit. ``Flight.replan["moves"]`` lists the drags.
+    """
+    return _flight(_quadplan.replay(os.fspath(path)))
+
+
+def _flight(d: dict[str, Any]) -> Flight:
+    """The ``Flight`` of the native module's dict."""
     return Flight(
         **d["figures"],
         telemetry=d["telemetry"],
@@ -282,6 +319,7 @@ def fly(
         noise_seed=d["noise_seed"],
         payload_kg=d["payload_kg"],
         uav_radius_m=d["uav_radius_m"],
+        replan=d.get("replan"),
     )
 
 

@@ -13,10 +13,12 @@ __all__ = [
     "PlanningProblem",
     "__version__",
     "fly",
+    "fly_replan",
     "generate_maps",
     "merge_records",
     "parse_records",
     "plan",
+    "replay",
     "robust",
     "run_sweep",
     "spec_check",
@@ -52,6 +54,8 @@ class Map:
     def name(self) -> str: ...
     @property
     def obstacles(self) -> _F64: ...
+    @property
+    def moving_obstacles(self) -> list[dict[str, Any]]: ...
     @property
     def start_m(self) -> _F64: ...
     @property
@@ -155,6 +159,18 @@ def fly(
     noise: bool = True,
     vehicle: _Path | None = None,
 ) -> dict[str, Any]: ...
+def fly_replan(
+    map: Map,
+    waypoints: ArrayLike,
+    replan: dict[str, Any] | None = None,
+    payload_kg: float = 1.0,
+    wind: Any = None,
+    wind_seed: int = 1,
+    noise_seed: int = 1,
+    noise: bool = True,
+    vehicle: _Path | None = None,
+) -> dict[str, Any]: ...
+def replay(path: _Path) -> dict[str, Any]: ...
 def robust(
     map: Map,
     waypoints: ArrayLike,
