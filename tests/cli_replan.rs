@@ -85,38 +85,18 @@ fn fly_replan_is_the_same_json_on_any_thread_count() {
 
 #[test]
 fn replan_options_need_replan_and_bad_values_are_named() {
-    let o = quadplan(&[
-        "fly",
-        "--map",
-        "maps/moving/crossing.toml",
-        "--algo",
-        "--sensing-range",
-        "5",
-    ]);
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--sensing-range applies only with --replan"));
-    let o = quadplan(&[
-        "fly",
-        "--map",
-        "maps/moving/crossing.toml",
-        "--algo",
-        "--replan",
-        "--replan-budget",
-        "3",
-    ]);
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("replan.budget"));
-    let o = quadplan(&[
-        "fly",
-        "--map",
-        "maps/moving/crossing.toml",
-        "--algo",
-        "--replan",
-        "--latency-ms",
-        "NaN",
-    ]);
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("replan.latency_s"));
+    let cases: [(&[&str], &str); 3] = [
+        (&["--sensing-range", "5"], "--sensing-range applies only with --replan"),
+        (&["--replan", "--replan-budget", "3"], "replan.budget"),
+        (&["--replan", "--latency-ms", "NaN"], "replan.latency_s"),
+    ];
+    for (extra, message) in cases {
+        let mut args = vec!["fly", "--map", "maps/moving/crossing.toml", "--algo"];
+        args.extend_from_slice(extra);
+        let o = quadplan(&args);
+        assert!(!o.status.success(), "{extra:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(message), "{extra:?}");
+    }
 }
 
 #[test]

@@ -122,16 +122,21 @@ pub fn fly<'py>(
     vehicle: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (airframe, waypoints, wind) = inputs(py, &map.map, waypoints, payload_kg, wind, vehicle)?;
-    let cfg = FlightConfig {
+    let cfg = flight_config(noise_seed, &wind, wind_seed, noise);
+    let m = &map.map;
+    let report = interruptible(py, |_| fly_mission(&airframe, m, &waypoints, &cfg))?.py_err()?;
+    flight_dict(py, &report, &airframe, &waypoints, &wind, wind_seed, noise_seed)
+}
+
+/// How `quadplan fly` flies with these seeds, wind and noise (on or off).
+pub fn flight_config(noise_seed: u64, wind: &WindConfig, wind_seed: u64, noise: bool) -> FlightConfig {
+    FlightConfig {
         seed: noise_seed,
         wind: wind.clone(),
         wind_seed,
         noise: if noise { SensorNoise::DEFAULT } else { SensorNoise::NONE },
         ..FlightConfig::default()
-    };
-    let m = &map.map;
-    let report = interruptible(py, |_| fly_mission(&airframe, m, &waypoints, &cfg))?.py_err()?;
-    flight_dict(py, &report, &airframe, &waypoints, &wind, wind_seed, noise_seed)
+    }
 }
 
 /// The dict `fly` returns (the package's `Flight` fields) of a flown report.

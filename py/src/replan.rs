@@ -8,7 +8,6 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use quadplan::sim::FlightConfig;
 use quadplan::sim::replan::live::LiveScenario;
 use quadplan::sim::replan::{ReplanConfig, ReplanFlight, fly_replanning};
 
@@ -82,17 +81,7 @@ pub fn fly_replan<'py>(
         Some(d) => (config(d)?, true),
         None => (ReplanConfig::off(), false),
     };
-    let flight = FlightConfig {
-        seed: noise_seed,
-        wind: wind.clone(),
-        wind_seed,
-        noise: if noise {
-            quadplan::control::SensorNoise::DEFAULT
-        } else {
-            quadplan::control::SensorNoise::NONE
-        },
-        ..FlightConfig::default()
-    };
+    let flight = crate::flight::flight_config(noise_seed, &wind, wind_seed, noise);
     let m = map.map.clone();
     let f = interruptible(py, |_| -> quadplan::Result<ReplanFlight> {
         let problem = quadplan::experiment::default_problem(m, &airframe)?;

@@ -6,7 +6,7 @@ use super::live::LiveFlight;
 use super::robust_job::RobustJob;
 use super::session::Session;
 use super::worker::FlightJob;
-use crate::model::WindConfig;
+use crate::model::{VehicleParams, WindConfig};
 use crate::optim::Algorithm;
 use crate::planning::{Map, PlanningProblem};
 use crate::sim::replan::live::LiveScenario;
@@ -14,6 +14,13 @@ use crate::sim::{FlightConfig, ReferenceParams};
 use glam::DVec3;
 
 impl Session {
+    /// The loaded airframe, or None with the status saying why it cannot fly.
+    fn vehicle_to_fly(&mut self) -> Option<VehicleParams> {
+        self.loaded_vehicle()
+            .map_err(|e| self.status = format!("Cannot fly: {e}"))
+            .ok()
+    }
+
     /// The wind of the panel's preset.
     pub fn wind(&self) -> WindConfig {
         WindConfig::preset(&self.settings.wind).unwrap_or_default()
@@ -43,12 +50,8 @@ impl Session {
             self.status = "Plan first: the robustness study flies the shown plan.".into();
             return;
         };
-        let vehicle = match self.loaded_vehicle() {
-            Ok(v) => v,
-            Err(e) => {
-                self.status = format!("Cannot fly: {e}");
-                return;
-            }
+        let Some(vehicle) = self.vehicle_to_fly() else {
+            return;
         };
         let repaint = self.repaint.clone();
         self.robustness = None;
@@ -79,12 +82,8 @@ impl Session {
         let Some(plan) = self.results.get(&algo).and_then(|r| r.summary.clone()) else {
             return;
         };
-        let vehicle = match self.loaded_vehicle() {
-            Ok(v) => v,
-            Err(e) => {
-                self.status = format!("Cannot fly: {e}");
-                return;
-            }
+        let Some(vehicle) = self.vehicle_to_fly() else {
+            return;
         };
         let config = self.flight_config();
         self.flight_jobs.retain(|j| j.algo != algo);
@@ -158,12 +157,8 @@ impl Session {
             self.status = format!("Cannot fly: {p}");
             return;
         }
-        let vehicle = match self.loaded_vehicle() {
-            Ok(v) => v,
-            Err(e) => {
-                self.status = format!("Cannot fly: {e}");
-                return;
-            }
+        let Some(vehicle) = self.vehicle_to_fly() else {
+            return;
         };
         let repaint = self.repaint.clone();
         match LiveFlight::spawn(

@@ -164,6 +164,16 @@ pub struct FlightReport {
 }
 
 impl FlightReport {
+    /// Records the flown trajectory's exact clearance (m); a negative one is
+    /// a collision with an obstacle (unless it had already ended on one).
+    pub fn set_clearance(&mut self, min_clearance_m: f64) {
+        self.min_clearance_m = min_clearance_m;
+        if min_clearance_m < 0.0 && !self.collided {
+            self.collided = true;
+            self.collision_cause = Some("obstacle".into());
+        }
+    }
+
     /// A flight not flown yet: nothing measured, no payload event, no telemetry.
     pub fn empty() -> Self {
         Self {
@@ -273,21 +283,9 @@ pub fn fly_mission_reference(
             ),
         ));
     }
-    let mut report = fly_reference(params, reference, cfg, |t| {
-        if t >= reference.release_time_s() {
-            PayloadEvent::Released
-        } else if t >= reference.hold_time_s() {
-            PayloadEvent::Held
-        } else {
-            PayloadEvent::None
-        }
-    });
+    let mut report = fly_reference(params, reference, cfg, |t| reference.payload_at(t));
     let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
-    report.min_clearance_m = min_clearance_m(&path, &map.obstacles, params.uav_radius_m());
-    if report.min_clearance_m < 0.0 && !report.collided {
-        report.collided = true;
-        report.collision_cause = Some("obstacle".into());
-    }
+    report.set_clearance(min_clearance_m(&path, &map.obstacles, params.uav_radius_m()));
     Ok(report)
 }
 

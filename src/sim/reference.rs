@@ -181,8 +181,20 @@ impl MissionReference {
     /// the hold and release times are NaN.
     pub fn from_stages(stages: Vec<Stage>, p: &ReferenceParams) -> Result<Self> {
         p.validate()?;
-        let mut knots = Vec::new();
-        let (mut hold_time_s, mut release_time_s) = (f64::NAN, f64::NAN);
+        Self::with_stages(Vec::new(), stages, p, (f64::NAN, f64::NAN), false)
+    }
+
+    /// `knots` followed by `stages` (the first leg from the last knot's
+    /// speed and acceleration when `from_join`), with the payload times
+    /// `held_released` unless a payload stage sets them anew.
+    fn with_stages(
+        mut knots: Vec<Knot>,
+        stages: Vec<Stage>,
+        p: &ReferenceParams,
+        held_released: (f64, f64),
+        mut from_join: bool,
+    ) -> Result<Self> {
+        let (mut hold_time_s, mut release_time_s) = held_released;
         for stage in stages {
             match stage {
                 Stage::Leg { leg, cruise_speed_m_s } => {
@@ -193,9 +205,16 @@ impl MissionReference {
                         ));
                     }
                     let limits = ReferenceParams { cruise_speed_m_s, ..*p };
-                    push_leg(&mut knots, &leg, &limits);
+                    if std::mem::take(&mut from_join) {
+                        push_leg_from_join(&mut knots, &leg, &limits);
+                    } else {
+                        push_leg(&mut knots, &leg, &limits);
+                    }
                 }
-                Stage::Pause(pause_s) => push_pause(&mut knots, pause_s),
+                Stage::Pause(pause_s) => {
+                    from_join = false;
+                    push_pause(&mut knots, pause_s);
+                }
                 Stage::Payload(event) => {
                     let now = knots.last().map_or(0.0, |k: &Knot| k.t_s);
                     match event {
@@ -264,40 +283,13 @@ impl MissionReference {
             inv_len_to_next_per_m: 0.0,
         });
         let keep = |t: f64| if t <= join.t_s { t } else { f64::NAN };
-        let (mut hold_time_s, mut release_time_s) = (keep(self.hold_time_s), keep(self.release_time_s));
-        let mut first = true;
-        for stage in stages {
-            match stage {
-                Stage::Leg { leg, cruise_speed_m_s } => {
-                    let limits = ReferenceParams { cruise_speed_m_s, ..*p };
-                    if std::mem::take(&mut first) {
-                        push_leg_from_join(&mut knots, &leg, &limits);
-                    } else {
-                        push_leg(&mut knots, &leg, &limits);
-                    }
-                }
-                Stage::Pause(pause_s) => {
-                    first = false;
-                    push_pause(&mut knots, pause_s);
-                }
-                Stage::Payload(event) => {
-                    let now = knots.last().map_or(0.0, |k| k.t_s);
-                    match event {
-                        PayloadStage::Held => hold_time_s = now,
-                        PayloadStage::Released => release_time_s = now,
-                    }
-                }
-            }
-        }
-        for i in 0..knots.len() {
-            let len_m = knots.get(i + 1).map_or(0.0, |b| knots[i].pos_m.distance(b.pos_m));
-            knots[i].inv_len_to_next_per_m = if len_m < 1e-12 { 0.0 } else { len_m.recip() };
-        }
-        Ok(Self {
+        Self::with_stages(
             knots,
-            hold_time_s,
-            release_time_s,
-        })
+            stages,
+            p,
+            (keep(self.hold_time_s), keep(self.release_time_s)),
+            true,
+        )
     }
 
     /// Time at which the reference arrives at the hold point (s).
@@ -308,6 +300,19 @@ impl MissionReference {
     /// Time at which the reference arrives at the release point (s).
     pub fn release_time_s(&self) -> f64 {
         self.release_time_s
+    }
+
+    /// The payload on board at `t_s`: picked up at the hold time, dropped
+    /// at the release time (the events a flight of this reference makes).
+    pub fn payload_at(&self, t_s: f64) -> super::mission::PayloadEvent {
+        use super::mission::PayloadEvent;
+        if t_s >= self.release_time_s {
+            PayloadEvent::Released
+        } else if t_s >= self.hold_time_s {
+            PayloadEvent::Held
+        } else {
+            PayloadEvent::None
+        }
     }
 
     /// End of the reference, after the release pause (s).

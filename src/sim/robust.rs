@@ -55,6 +55,25 @@ pub struct FlightOutcome {
     pub wind_max_m_s: f64,
 }
 
+impl FlightOutcome {
+    /// The figures of flight `flight` of a study, flown with noise and
+    /// turbulence seed `seed`; a divergence counts as a collision.
+    pub fn of(flight: usize, seed: u64, r: &super::FlightReport) -> Self {
+        Self {
+            flight,
+            noise_seed: seed,
+            wind_seed: seed,
+            min_clearance_m: r.min_clearance_m,
+            collided: r.collided || r.diverged.is_some(),
+            mean_error_m: r.mean_error_m,
+            max_error_m: r.max_error_m,
+            energy_j: r.energy_j,
+            wind_mean_m_s: r.wind_mean_m_s,
+            wind_max_m_s: r.wind_max_m_s,
+        }
+    }
+}
+
 /// Flies `waypoints_m` `flights` times, flight i with seeds `first_seed + i`;
 /// `on_flight` is called after each flight (from any thread: a progress bar).
 pub fn fly_many(
@@ -131,19 +150,11 @@ pub fn fly_one(
         wind_seed: seed,
         ..base.clone()
     };
-    let r = fly_mission(vehicle, map, waypoints_m, &cfg)?;
-    Ok(FlightOutcome {
-        flight: i,
-        noise_seed: seed,
-        wind_seed: seed,
-        min_clearance_m: r.min_clearance_m,
-        collided: r.collided || r.diverged.is_some(),
-        mean_error_m: r.mean_error_m,
-        max_error_m: r.max_error_m,
-        energy_j: r.energy_j,
-        wind_mean_m_s: r.wind_mean_m_s,
-        wind_max_m_s: r.wind_max_m_s,
-    })
+    Ok(FlightOutcome::of(
+        i,
+        seed,
+        &fly_mission(vehicle, map, waypoints_m, &cfg)?,
+    ))
 }
 
 /// A proportion with its 95 % Wilson score interval.

@@ -505,39 +505,38 @@ impl Replanner<'_> {
             Ok(None) => self.predicted_clearance(&committed, t_now, join_t_s, committed.duration_s()),
             Err(_) => f64::NEG_INFINITY,
         };
-        match new_ref {
-            Ok(r) if clear >= 0.0 && (must_change || better) => {
-                event.outcome = "adopted".into();
-                event.join_jump = jump(&r);
-                self.pending = Some(Pending {
-                    join_t_s,
-                    reference: r,
-                    stop: false,
-                });
+        let chosen = match new_ref {
+            Ok(r) if clear >= 0.0 && (must_change || better) => Some(("adopted", r, false)),
+            Ok(_) if clear >= 0.0 => {
+                event.outcome = "kept".into();
+                None
             }
-            Ok(_) if clear >= 0.0 => event.outcome = "kept".into(),
             Ok(r) if must_change && fallback_clear < 0.0 && clear > fallback_clear + ESCAPE_GAIN_M => {
-                event.outcome = "escape".into();
-                event.join_jump = jump(&r);
-                self.pending = Some(Pending {
-                    join_t_s,
-                    reference: r,
-                    stop: false,
-                });
+                Some(("escape", r, false))
             }
-            _ if self.stopped || !must_change => event.outcome = if self.stopped { "failed" } else { "kept" }.into(),
+            _ if self.stopped || !must_change => {
+                event.outcome = if self.stopped { "failed" } else { "kept" }.into();
+                None
+            }
             _ => {
                 event.outcome = "stop".into();
-                if let Ok(Some(r)) = fallback {
-                    self.stops += 1;
-                    event.join_jump = jump(&r);
-                    self.pending = Some(Pending {
-                        join_t_s,
-                        reference: r,
-                        stop: true,
-                    });
+                match fallback {
+                    Ok(Some(r)) => {
+                        self.stops += 1;
+                        Some(("stop", r, true))
+                    }
+                    _ => None,
                 }
             }
+        };
+        if let Some((outcome, reference, stop)) = chosen {
+            event.outcome = outcome.into();
+            event.join_jump = jump(&reference);
+            self.pending = Some(Pending {
+                join_t_s,
+                reference,
+                stop,
+            });
         }
         self.events.push(event);
     }

@@ -18,7 +18,7 @@ use crate::planning::PlanningProblem;
 use crate::planning::collision::min_clearance_m;
 use crate::planning::moving::min_clearance_moving_m;
 use crate::planning::path::SampledLeg;
-use crate::sim::mission::{FlightConfig, PayloadEvent, check_waypoints};
+use crate::sim::mission::{FlightConfig, check_waypoints};
 use crate::sim::reference::{MissionReference, Stage};
 use crate::sim::stepper::FlightSim;
 
@@ -107,16 +107,7 @@ impl<'a> ReplanSim<'a> {
     /// once the flight is over.
     pub fn step(&mut self, feed: &mut dyn FlightFeed) -> bool {
         let committed = &*self.committed;
-        let payload = |t: f64| {
-            let r = committed.0.borrow();
-            if t >= r.release_time_s() {
-                PayloadEvent::Released
-            } else if t >= r.hold_time_s() {
-                PayloadEvent::Held
-            } else {
-                PayloadEvent::None
-            }
-        };
+        let payload = |t: f64| committed.0.borrow().payload_at(t);
         let (planner, world, made) = (&mut self.planner, &mut self.world, &mut self.made);
         self.sim.step(committed, payload, |t, s, so_far| {
             feed.moves_at(t, made);
@@ -152,11 +143,7 @@ impl<'a> ReplanSim<'a> {
         let static_clearance_m = min_clearance_m(&path, &world.unmoved(), uav_radius_m);
         let moving_clearance_m =
             min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav_radius_m);
-        report.min_clearance_m = static_clearance_m.min(moving_clearance_m);
-        if report.min_clearance_m < 0.0 && !report.collided {
-            report.collided = true;
-            report.collision_cause = Some("obstacle".into());
-        }
+        report.set_clearance(static_clearance_m.min(moving_clearance_m));
         let completed = !report.collided
             && report.diverged.is_none()
             && report.hold_time_s.is_finite()

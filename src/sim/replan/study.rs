@@ -73,19 +73,7 @@ pub fn fly_many_replanning(
             // Wall-clock time is not reported by a study.
             let f = fly_replanning(vehicle, problem, waypoints_m, &flight, cfg, &|| 0.0)?;
             on_flight();
-            let r = &f.report;
-            let outcome = FlightOutcome {
-                flight: i,
-                noise_seed: seed,
-                wind_seed: seed,
-                min_clearance_m: r.min_clearance_m,
-                collided: r.collided || r.diverged.is_some(),
-                mean_error_m: r.mean_error_m,
-                max_error_m: r.max_error_m,
-                energy_j: r.energy_j,
-                wind_mean_m_s: r.wind_mean_m_s,
-                wind_max_m_s: r.wind_max_m_s,
-            };
+            let outcome = FlightOutcome::of(i, seed, &f.report);
             let late = f.replans.iter().filter(|e| e.late).count();
             Ok((outcome, f.completed, f.adopted(), f.stops, late, f.moving_clearance_m))
         })
