@@ -430,15 +430,10 @@ fn push_pause(knots: &mut Vec<Knot>, pause_s: f64) {
     }
 }
 
-/// Appends a stop-to-stop leg with its speed profile, continuing the clock.
-fn push_leg(knots: &mut Vec<Knot>, leg: &SampledLeg, p: &ReferenceParams) {
-    let samples = &leg.samples;
-    let n = samples.len();
-    if n < 2 {
-        return;
-    }
-    let ds: Vec<f64> = samples.windows(2).map(|w| w[0].pos_m.distance(w[1].pos_m)).collect();
-    let mut v: Vec<f64> = samples
+/// Each sample's speed limit (m/s): the cruise speed, or less where the
+/// curvature would ask more than the lateral acceleration limit.
+fn curve_speeds(samples: &[crate::planning::path::PathSample], p: &ReferenceParams) -> Vec<f64> {
+    samples
         .iter()
         .map(|s| {
             let k = s.curvature_per_m.length();
@@ -448,7 +443,18 @@ fn push_leg(knots: &mut Vec<Knot>, leg: &SampledLeg, p: &ReferenceParams) {
                 p.cruise_speed_m_s
             }
         })
-        .collect();
+        .collect()
+}
+
+/// Appends a stop-to-stop leg with its speed profile, continuing the clock.
+fn push_leg(knots: &mut Vec<Knot>, leg: &SampledLeg, p: &ReferenceParams) {
+    let samples = &leg.samples;
+    let n = samples.len();
+    if n < 2 {
+        return;
+    }
+    let ds: Vec<f64> = samples.windows(2).map(|w| w[0].pos_m.distance(w[1].pos_m)).collect();
+    let mut v = curve_speeds(samples, p);
     v[0] = 0.0;
     v[n - 1] = 0.0;
     for i in 1..n {
@@ -500,17 +506,7 @@ fn push_leg_from_join(knots: &mut Vec<Knot>, leg: &SampledLeg, p: &ReferencePara
     let n = samples.len();
     let pos = |i: usize| if i == 0 { join.pos_m } else { samples[i].pos_m };
     let ds: Vec<f64> = (0..n - 1).map(|i| pos(i).distance(pos(i + 1))).collect();
-    let mut v: Vec<f64> = samples
-        .iter()
-        .map(|s| {
-            let k = s.curvature_per_m.length();
-            if k > 1e-9 {
-                p.cruise_speed_m_s.min((p.max_lateral_accel_m_s2 / k).sqrt())
-            } else {
-                p.cruise_speed_m_s
-            }
-        })
-        .collect();
+    let mut v = curve_speeds(samples, p);
     v[0] = join.speed_m_s;
     v[1] = (join.speed_m_s * join.speed_m_s + 2.0 * join.accel_to_next_m_s2 * ds[0])
         .max(0.0)
