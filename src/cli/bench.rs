@@ -36,6 +36,11 @@ pub struct BenchArgs {
     /// Moving-obstacle scenarios for `replan`, at most 10 000.
     #[arg(long, default_value_t = 100)]
     pub scenarios: usize,
+    /// `replan` only: fly only this family's scenarios (crossing, orbit_hold,
+    /// orbit_release, orbit_leg, zigzag, reversal, stop_and_leave, pop_up,
+    /// multi, sweep); default: every family in turn.
+    #[arg(long)]
+    pub family: Option<String>,
     /// `replan` only: write its figures as JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
@@ -55,8 +60,9 @@ pub enum BenchKind {
     /// + local polish) and print the `[best_known]` tables for the map files.
     BestKnown,
     /// Replanning while flying: --scenarios seeded moving-obstacle
-    /// scenarios flown with replanning, with it only on a fixed period,
-    /// blind, and by an oracle that knew the motions.
+    /// scenarios of every family (or --family's) flown with replanning,
+    /// with the constant-velocity prediction alone, with it only on a fixed
+    /// period, blind, and by an oracle that knew the motions.
     Replan,
     /// A 1280x720 off-screen frame of the full scene: render and readback times.
     #[cfg(feature = "render")]
@@ -85,7 +91,14 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         BenchKind::Plan => bench_plan(args.runs, &args.algos),
         BenchKind::Quality => super::bench_quality::bench_quality(args.seeds, &args.algos, args.translate.as_deref()),
         BenchKind::BestKnown => super::bench_quality::bench_best_known(args.starts),
-        BenchKind::Replan => super::bench_replan::bench_replan(args.scenarios, args.json.as_deref()),
+        BenchKind::Replan => {
+            let family = args
+                .family
+                .as_deref()
+                .map(quadplan::sim::replan::families::Family::from_name)
+                .transpose()?;
+            super::bench_replan::bench_replan(args.scenarios, family, args.json.as_deref())
+        }
         #[cfg(feature = "render")]
         BenchKind::Render => bench_render(args.runs),
     }

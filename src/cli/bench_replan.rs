@@ -1,6 +1,9 @@
-//! `quadplan bench replan`: seeded moving-obstacle scenarios flown four
-//! ways (replanning, replanning only on a fixed period, blind, and an
-//! oracle that knew the motions), and what each achieved.
+//! `quadplan bench replan`: seeded moving-obstacle scenarios of every
+//! family (crossings, orbits, zig-zags, reversals, parked obstacles,
+//! pop-ups, several at once, large sweeps) flown five ways (replanning,
+//! replanning with the constant-velocity prediction alone, replanning only
+//! on a fixed period, blind, and an oracle that knew the motions), and what
+//! each achieved, over all and per family and speed band.
 
 use std::time::Instant;
 
@@ -13,9 +16,11 @@ use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
 use quadplan::planning::{Map, PlanningProblem, plan};
 use quadplan::sim::FlightConfig;
-use quadplan::sim::replan::scenario::{SPEED_RANGE_M_S, crossing_scenario};
+use quadplan::sim::MissionReference;
+use quadplan::sim::replan::families::{Family, family_scenario};
+use quadplan::sim::replan::scenario::SPEED_RANGE_M_S;
 use quadplan::sim::replan::tracker::Prediction;
-use quadplan::sim::replan::{ReplanConfig, fly_replanning};
+use quadplan::sim::replan::{FlightStop, ReplanConfig, fly_replanning};
 use quadplan::stats::quantile;
 
 /// Seed of the scenario series.
@@ -40,6 +45,15 @@ fn variants() -> Vec<Variant> {
             name: "replan",
             what: "replanning (triggers: predicted clearance, new obstacle)",
             config: ReplanConfig::default(),
+        },
+        Variant {
+            name: "cv",
+            what: "replanning, constant-velocity prediction (no turns, no assumed acceleration)",
+            config: ReplanConfig {
+                prediction: Prediction::ConstantVelocity,
+                max_obstacle_accel_m_s2: 0.0,
+                ..ReplanConfig::default()
+            },
         },
         Variant {
             name: "periodic",
@@ -69,7 +83,11 @@ fn variants() -> Vec<Variant> {
 /// One scenario flown one way.
 #[derive(Clone, Debug)]
 struct Run {
+    family: Family,
     speed_m_s: f64,
+    stopped_by: Option<FlightStop>,
+    /// Simulated past the flight's bound (s; none: within it).
+    past_bound: bool,
     success: bool,
     clearance_m: f64,
     mission_time_s: f64,
@@ -82,50 +100,75 @@ struct Run {
 
 /// Success in one speed band.
 #[derive(Debug, Serialize)]
-struct Band {
-    min_m_s: f64,
-    max_m_s: f64,
-    runs: usize,
-    success_rate: f64,
+pub(super) struct Band {
+    pub(super) min_m_s: f64,
+    pub(super) max_m_s: f64,
+    pub(super) runs: usize,
+    pub(super) success_rate: f64,
 }
 
 /// Replan wall-clock latency (ms).
 #[derive(Debug, Serialize)]
-struct Latency {
-    p50: Option<f64>,
-    p95: Option<f64>,
-    p99: Option<f64>,
+pub(super) struct Latency {
+    pub(super) p50: Option<f64>,
+    pub(super) p95: Option<f64>,
+    pub(super) p99: Option<f64>,
+}
+
+/// One variant's figures on one family.
+#[derive(Debug, Serialize)]
+pub(super) struct FamilyVariantJson {
+    pub(super) name: &'static str,
+    pub(super) success_rate: f64,
+    pub(super) bands: Vec<Band>,
+    pub(super) clearance_p5_m: f64,
+}
+
+/// One family's figures, per variant.
+#[derive(Debug, Serialize)]
+pub(super) struct FamilyJson {
+    pub(super) family: Family,
+    pub(super) runs: usize,
+    pub(super) variants: Vec<FamilyVariantJson>,
 }
 
 /// One variant's figures.
 #[derive(Debug, Serialize)]
-struct VariantJson {
-    name: &'static str,
-    what: &'static str,
-    success_rate: f64,
-    bands: Vec<Band>,
-    clearance_p5_m: f64,
-    replans: usize,
-    latency_ms: Latency,
-    late: usize,
-    stops_per_run: f64,
-    adopted_per_encounter_median: f64,
-    max_join_jump: f64,
+pub(super) struct VariantJson {
+    pub(super) name: &'static str,
+    pub(super) what: &'static str,
+    pub(super) success_rate: f64,
+    pub(super) bands: Vec<Band>,
+    pub(super) clearance_p5_m: f64,
+    /// Flights its bound stopped, by name.
+    pub(super) stopped_timeout: usize,
+    pub(super) stopped_replan_limit: usize,
+    /// Flights that ran past their bound (the bound's own check: must be 0).
+    pub(super) past_bound: usize,
+    pub(super) replans: usize,
+    pub(super) latency_ms: Latency,
+    pub(super) late: usize,
+    pub(super) stops_per_run: f64,
+    pub(super) adopted_per_encounter_median: f64,
+    pub(super) max_join_jump: f64,
     /// Median of (mission time - the oracle's) / the oracle's over the scenarios both completed (%).
-    flight_time_overhead_pct_median: Option<f64>,
+    pub(super) flight_time_overhead_pct_median: Option<f64>,
     /// The scenarios (0-based; `maps generate --moving` file i + 1) that failed.
-    failed: Vec<usize>,
+    pub(super) failed: Vec<usize>,
 }
 
 /// `bench replan --json`.
 #[derive(Debug, Serialize)]
-struct BenchReplanJson {
-    scenarios: usize,
-    seed: u64,
-    speed_range_m_s: (f64, f64),
-    config: ReplanConfig,
-    wall_s: f64,
-    variants: Vec<VariantJson>,
+pub(super) struct BenchReplanJson {
+    pub(super) scenarios: usize,
+    /// The family flown (none: all of them in turn).
+    pub(super) family: Option<Family>,
+    pub(super) seed: u64,
+    pub(super) speed_range_m_s: (f64, f64),
+    pub(super) config: ReplanConfig,
+    pub(super) wall_s: f64,
+    pub(super) variants: Vec<VariantJson>,
+    pub(super) families: Vec<FamilyJson>,
 }
 
 /// The three built-in maps and the recommended planner's plan of each.
@@ -149,7 +192,7 @@ fn fly_one(
     problem: &PlanningProblem,
     wps: &[DVec3; 9],
     seed: u64,
-    speed_m_s: f64,
+    (family, speed_m_s): (Family, f64),
     cfg: &ReplanConfig,
 ) -> Result<Run> {
     let flight = FlightConfig {
@@ -159,8 +202,13 @@ fn fly_one(
     let t0 = Instant::now();
     let clock_ms = || t0.elapsed().as_secs_f64() * 1e3;
     let f = fly_replanning(vehicle, problem, wps, &flight, cfg, &clock_ms)?;
+    let planned_s = MissionReference::new(problem.map().mission.takeoff_m(), wps, &flight.reference)?.duration_s();
+    let end_s = (planned_s + cfg.overtime_s).min(quadplan::sim::mission::MAX_MISSION_S);
     Ok(Run {
+        family,
         speed_m_s,
+        stopped_by: f.stopped_by,
+        past_bound: f.report.mission_time_s > end_s + 2.0 * flight.dt_s,
         success: f.completed && !f.report.collided,
         clearance_m: f.report.min_clearance_m,
         mission_time_s: f.report.mission_time_s,
@@ -172,16 +220,18 @@ fn fly_one(
     })
 }
 
-fn summarize(v: &Variant, runs: &[Run], oracle: &[Run]) -> VariantJson {
-    let n = runs.len() as f64;
-    let rate = |rs: &[&Run]| rs.iter().filter(|r| r.success).count() as f64 / rs.len().max(1) as f64;
-    let all: Vec<&Run> = runs.iter().collect();
-    let bands = BANDS
+fn rate(rs: &[&Run]) -> f64 {
+    rs.iter().filter(|r| r.success).count() as f64 / rs.len().max(1) as f64
+}
+
+fn bands(runs: &[&Run]) -> Vec<Band> {
+    BANDS
         .iter()
         .enumerate()
         .map(|(i, &(lo, hi))| {
             let rs: Vec<&Run> = runs
                 .iter()
+                .copied()
                 .filter(|r| (i == 0 || r.speed_m_s > lo) && r.speed_m_s <= hi)
                 .collect();
             Band {
@@ -191,7 +241,17 @@ fn summarize(v: &Variant, runs: &[Run], oracle: &[Run]) -> VariantJson {
                 success_rate: rate(&rs),
             }
         })
-        .collect();
+        .collect()
+}
+
+fn clearance_p5_m(runs: &[&Run]) -> f64 {
+    quantile(&runs.iter().map(|r| r.clearance_m).collect::<Vec<_>>(), 0.05)
+}
+
+fn summarize(v: &Variant, runs: &[Run], oracle: &[Run]) -> VariantJson {
+    let n = runs.len() as f64;
+    let all: Vec<&Run> = runs.iter().collect();
+    let stopped = |s: FlightStop| runs.iter().filter(|r| r.stopped_by == Some(s)).count();
     let walls: Vec<f64> = runs.iter().flat_map(|r| r.walls_ms.iter().copied()).collect();
     let q = |p: f64| (!walls.is_empty()).then(|| quantile(&walls, p));
     let overheads: Vec<f64> = runs
@@ -204,8 +264,11 @@ fn summarize(v: &Variant, runs: &[Run], oracle: &[Run]) -> VariantJson {
         name: v.name,
         what: v.what,
         success_rate: rate(&all),
-        bands,
-        clearance_p5_m: quantile(&runs.iter().map(|r| r.clearance_m).collect::<Vec<_>>(), 0.05),
+        bands: bands(&all),
+        clearance_p5_m: clearance_p5_m(&all),
+        stopped_timeout: stopped(FlightStop::Timeout),
+        stopped_replan_limit: stopped(FlightStop::ReplanLimit),
+        past_bound: runs.iter().filter(|r| r.past_bound).count(),
         replans: walls.len() + runs.iter().map(|r| r.late).sum::<usize>(),
         latency_ms: Latency {
             p50: q(0.5),
@@ -228,8 +291,46 @@ fn summarize(v: &Variant, runs: &[Run], oracle: &[Run]) -> VariantJson {
     }
 }
 
-/// Runs `bench replan`.
-pub fn bench_replan(scenarios: usize, json: Option<&str>) -> Result<()> {
+/// Each family's figures, per variant (`columns[k]`: variant k's runs).
+fn per_family(variants: &[Variant], columns: &[Vec<Run>]) -> Vec<FamilyJson> {
+    Family::ALL
+        .iter()
+        .filter_map(|&family| {
+            let runs = columns[0].iter().filter(|r| r.family == family).count();
+            (runs > 0).then(|| FamilyJson {
+                family,
+                runs,
+                variants: variants
+                    .iter()
+                    .zip(columns)
+                    .map(|(v, col)| {
+                        let rs: Vec<&Run> = col.iter().filter(|r| r.family == family).collect();
+                        FamilyVariantJson {
+                            name: v.name,
+                            success_rate: rate(&rs),
+                            bands: bands(&rs),
+                            clearance_p5_m: clearance_p5_m(&rs),
+                        }
+                    })
+                    .collect(),
+            })
+        })
+        .collect()
+}
+
+/// Scenario `i` of a series: its family, index within it, and base map.
+fn scenario_slot(i: usize, family: Option<Family>) -> (Family, usize, usize) {
+    match family {
+        Some(f) => (f, i, i % 3),
+        None => {
+            let n = Family::ALL.len();
+            (Family::ALL[i % n], i / n, (i / n) % 3)
+        }
+    }
+}
+
+/// Runs `bench replan`: `scenarios` of `family` (none: of every family in turn).
+pub fn bench_replan(scenarios: usize, family: Option<Family>, json: Option<&str>) -> Result<()> {
     anyhow::ensure!(
         (1..=MAX_SCENARIOS).contains(&scenarios),
         "--scenarios must be 1..={MAX_SCENARIOS}, got {scenarios}"
@@ -244,31 +345,33 @@ pub fn bench_replan(scenarios: usize, json: Option<&str>) -> Result<()> {
     let per_scenario: Vec<Vec<Run>> = (0..scenarios)
         .into_par_iter()
         .map(|i| -> Result<Vec<Run>> {
-            let (base, wps) = &bases[i % bases.len()];
-            let map = crossing_scenario(base, wps, &params, SCENARIO_SEED, i, None)
-                .with_context(|| format!("scenario {i}"))?;
-            let speed = map.moving_obstacles[0]
-                .center_at(1.0)
-                .distance(map.moving_obstacles[0].center_at(0.0));
+            let (fam, index, base) = scenario_slot(i, family);
+            let (base, wps) = &bases[base];
+            let (map, speed) = family_scenario(base, wps, &params, fam, SCENARIO_SEED, index)
+                .with_context(|| format!("scenario {i} ({} {index})", fam.name()))?;
             let problem = quadplan::experiment::default_problem(map, &vehicle)?;
             variants
                 .iter()
-                .map(|v| fly_one(&vehicle, &problem, wps, i as u64, speed, &v.config))
+                .map(|v| fly_one(&vehicle, &problem, wps, i as u64, (fam, speed), &v.config))
                 .collect()
         })
         .collect::<Result<_>>()?;
-    let column = |k: usize| per_scenario.iter().map(|r| r[k].clone()).collect::<Vec<Run>>();
-    let oracle = column(variants.len() - 1);
+    let columns: Vec<Vec<Run>> = (0..variants.len())
+        .map(|k| per_scenario.iter().map(|r| r[k].clone()).collect())
+        .collect();
+    let oracle = &columns[variants.len() - 1];
     let out: Vec<VariantJson> = (0..variants.len())
-        .map(|k| summarize(&variants[k], &column(k), &oracle))
+        .map(|k| summarize(&variants[k], &columns[k], oracle))
         .collect();
     let value = BenchReplanJson {
         scenarios,
+        family,
         seed: SCENARIO_SEED,
         speed_range_m_s: SPEED_RANGE_M_S,
         config: ReplanConfig::default(),
         wall_s: t0.elapsed().as_secs_f64(),
         variants: out,
+        families: per_family(&variants, &columns),
     };
     if let Some(target) = json {
         super::common::write_json(target, &serde_json::to_value(&value)?)?;
@@ -276,56 +379,6 @@ pub fn bench_replan(scenarios: usize, json: Option<&str>) -> Result<()> {
             return Ok(());
         }
     }
-    print_table(&value);
+    super::bench_replan_table::print_table(&value);
     Ok(())
-}
-
-fn print_table(v: &BenchReplanJson) {
-    let ms = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x:.2}"));
-    println!(
-        "bench replan: {} scenarios (maps 1-3, the recommended plan, one sphere crossing it at {}-{} m/s), \
-         4 flights each, {:.0} s",
-        v.scenarios, v.speed_range_m_s.0, v.speed_range_m_s.1, v.wall_s
-    );
-    println!(
-        "  {:<9} {:>8} {:>10} {:>26} {:>5} {:>9} {:>8} {:>10} {:>9}",
-        "", "success", "p5 clear", "replan ms p50 / p95 / p99", "late", "stops/run", "adopted", "join jump", "overhead"
-    );
-    for x in &v.variants {
-        println!(
-            "  {:<9} {:>7.1}% {:>8.3} m {:>26} {:>5} {:>9.3} {:>8.1} {:>10.1e} {:>9}",
-            x.name,
-            100.0 * x.success_rate,
-            x.clearance_p5_m,
-            format!(
-                "{} / {} / {}",
-                ms(x.latency_ms.p50),
-                ms(x.latency_ms.p95),
-                ms(x.latency_ms.p99)
-            ),
-            x.late,
-            x.stops_per_run,
-            x.adopted_per_encounter_median,
-            x.max_join_jump,
-            x.flight_time_overhead_pct_median
-                .map_or("-".to_string(), |o| format!("{o:+.1}%"))
-        );
-    }
-    println!("  success by obstacle speed (m/s):");
-    for x in &v.variants {
-        let bands: Vec<String> = x
-            .bands
-            .iter()
-            .map(|b| {
-                format!(
-                    "{}-{}: {:5.1}% of {}",
-                    b.min_m_s,
-                    b.max_m_s,
-                    100.0 * b.success_rate,
-                    b.runs
-                )
-            })
-            .collect();
-        println!("  {:<9} {}", x.name, bands.join("   "));
-    }
 }

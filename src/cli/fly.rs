@@ -296,6 +296,14 @@ pub fn run(args: &FlyArgs) -> Result<()> {
         }
     }
     // The figures are out; a flight that did not complete is still a failure.
+    if let Some(stop) = value.replan.as_ref().and_then(|r| r.stopped_by) {
+        bail!(
+            "the flight was stopped by its bound ({}) at {:.2} s: {}",
+            stop.name(),
+            report.mission_time_s,
+            stop.cause()
+        );
+    }
     if let Some(d) = &report.diverged {
         bail!("the flight diverged at {:.2} s: {}", d.t_s, d.cause);
     }
@@ -320,7 +328,7 @@ fn print_replans(r: &ReplanJson) {
         );
     }
     println!(
-        "{}: {} moving obstacles, {} replans ({} adopted, {} late), {} stops, moving clearance {:.3} m, completed {}",
+        "{}: {} moving obstacles, {} replans ({} adopted, {} late), {} stops, moving clearance {:.3} m, completed {}{}",
         if r.enabled { "replanning" } else { "flown blind" },
         r.moving_obstacles,
         r.events.len(),
@@ -328,7 +336,10 @@ fn print_replans(r: &ReplanJson) {
         r.late,
         r.stops,
         r.moving_clearance_m,
-        r.completed
+        r.completed,
+        r.stopped_by
+            .map(|s| format!(", stopped by {}", s.name()))
+            .unwrap_or_default()
     );
 }
 

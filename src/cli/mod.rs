@@ -6,6 +6,7 @@
 pub mod bench;
 mod bench_quality;
 mod bench_replan;
+mod bench_replan_table;
 pub mod common;
 pub mod export;
 pub mod fly;

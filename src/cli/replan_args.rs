@@ -84,6 +84,8 @@ pub struct ReplanJson {
     pub static_clearance_m: f64,
     /// The payload was picked up and released, with no collision.
     pub completed: bool,
+    /// Why the flight was cut short by its bound (`timeout`, `replan_limit`); null when it was not.
+    pub stopped_by: Option<quadplan::sim::replan::FlightStop>,
     /// Median wall-clock time of a replan (ms); null without replans.
     pub wall_ms_p50: Option<f64>,
     /// Obstacles moved while flying (a replayed live flight's drags), with
@@ -108,6 +110,7 @@ impl ReplanJson {
             moving_clearance_m: f.moving_clearance_m,
             static_clearance_m: f.static_clearance_m,
             completed: f.completed,
+            stopped_by: f.stopped_by,
             wall_ms_p50: (!walls.is_empty()).then(|| walls[walls.len() / 2]),
             moves: f.moves.clone(),
         }

@@ -213,6 +213,14 @@ impl FlightSim {
         true
     }
 
+    /// Ends the flight where it is (a bound reached): nothing more is flown.
+    pub fn end_early(&mut self) {
+        if !self.done {
+            self.last_k = self.k;
+            self.done = true;
+        }
+    }
+
     /// The report of the flight as flown so far (all of it once done).
     pub fn finish(self) -> FlightReport {
         let mut r = self.r;

@@ -26,8 +26,10 @@ pub struct Predicted {
     pub radius_m: f64,
     /// Centre at `t0_s` (m).
     pub c0_m: DVec3,
-    /// Velocity (m/s).
+    /// Velocity at `t0_s` (m/s).
     pub velocity_m_s: DVec3,
+    /// The velocity's turn rate (rad/s about a world axis; zero: straight on).
+    pub turn_rad_s: DVec3,
     /// Time of `c0_m` (s).
     pub t0_s: f64,
     /// Not there before this time (s).
@@ -39,18 +41,33 @@ pub struct Predicted {
     pub growth_m_s: f64,
     /// And by half this times the look-ahead squared: how far an
     /// obstacle accelerating as observed drifts from its constant-velocity
-    /// prediction (m/s^2; none for an oracle).
+    /// prediction (m/s^2; none for an oracle or a turning track).
     pub accel_m_s2: f64,
+    /// And by half this times the look-ahead squared, the look-ahead held
+    /// to [`Self::TUBE_S`]: the bounded-acceleration reachable tube of an
+    /// obstacle that may accelerate this much away from its prediction (the
+    /// replanner's `max_obstacle_accel_m_s2`, and what a turning track's
+    /// turn does not explain of its observed acceleration) (m/s^2; none for
+    /// an oracle).
+    pub tube_accel_m_s2: f64,
 }
 
 impl Predicted {
     /// Most the radius grows by (m).
     pub const MAX_GROWTH_M: f64 = 1.5;
+    /// The reachable tube widens for this long (s), then stays as wide: the
+    /// time the vehicle needs to react (a replan's lead and latency, and a
+    /// stop from cruise speed at the reference's deceleration). A deviation
+    /// later than that is sensed and replanned around before it matters.
+    pub const TUBE_S: f64 = 2.5;
 
     /// Where it will be at `t_s` and how large it may be then, if there.
     pub fn sphere_at(&self, t_s: f64) -> Option<(DVec3, f64)> {
         let dt = (t_s - self.t0_s).max(0.0);
-        let grown = (self.growth_m_s * dt + 0.5 * self.accel_m_s2 * dt * dt).min(Self::MAX_GROWTH_M);
+        let tube_dt = dt.min(Self::TUBE_S);
+        let grown =
+            (self.growth_m_s * dt + 0.5 * self.accel_m_s2 * dt * dt + 0.5 * self.tube_accel_m_s2 * tube_dt * tube_dt)
+                .min(Self::MAX_GROWTH_M);
         self.center_at(t_s).map(|c| (c, self.radius_m + grown))
     }
 
@@ -62,7 +79,9 @@ impl Predicted {
         Some(match &self.script {
             Some(s) if !s.present(t_s) => return None,
             Some(s) => s.center_at(t_s),
-            None => self.c0_m + self.velocity_m_s * (t_s - self.t0_s),
+            None => {
+                self.c0_m + super::tracker::turned_displacement_m(self.velocity_m_s, self.turn_rad_s, t_s - self.t0_s)
+            }
         })
     }
 }

@@ -28,11 +28,11 @@ pub const SPEED_RANGE_M_S: (f64, f64) = (0.25, 2.0);
 /// Radii drawn (m).
 pub const RADIUS_RANGE_M: (f64, f64) = (0.5, 1.0);
 /// Draws tried before a scenario is refused.
-const MAX_TRIES: usize = 200;
+pub(super) const MAX_TRIES: usize = 200;
 
 /// Seeds of scenario `index` of a series: one stream each, so a scenario is
 /// the same whatever else is drawn.
-fn rng_for(seed: u64, index: usize) -> ChaCha8Rng {
+pub(super) fn rng_for(seed: u64, index: usize) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
 }
 
@@ -54,27 +54,10 @@ pub fn crossing_obstacle(
             format!("must be in (0, 50] m/s, got {speed_m_s}"),
         ));
     }
-    let (hold_s, release_s) = (reference.hold_time_s(), reference.release_time_s());
-    let climb_s = map.mission.start_m.distance(map.mission.takeoff_m()) / params.cruise_speed_m_s;
-    let hold_end_s = hold_s + params.hold_pause_s;
-    let windows = [(climb_s + 3.0, hold_s - 4.0), (hold_end_s + 4.0, release_s - 3.0)];
-    let total: f64 = windows.iter().map(|(a, b)| (b - a).max(0.0)).sum();
-    if total <= 0.0 {
-        return Err(Error::invalid("reference", "no flown leg long enough to cross"));
-    }
-    let m = &map.mission;
+    let windows = flown_windows(reference, params, map)?;
     for _ in 0..MAX_TRIES {
         let radius_m = rng.random_range(RADIUS_RANGE_M.0..=RADIUS_RANGE_M.1);
-        let mut u = rng.random_range(0.0..total);
-        let mut t_cross_s = windows[0].0;
-        for (a, b) in windows {
-            let len = (b - a).max(0.0);
-            if u <= len {
-                t_cross_s = a + u;
-                break;
-            }
-            u -= len;
-        }
+        let t_cross_s = draw_time(&mut rng, &windows);
         let s = reference.sample(t_cross_s);
         let along = s.vel_world_m_s.normalize_or(DVec3::Z);
         // A direction perpendicular to the velocity, at a drawn angle round it.
@@ -94,28 +77,7 @@ pub fn crossing_obstacle(
             appear_s: Some(appear_s.max(0.0)),
             vanish_s: None,
         };
-        let keep_off = radius_m + 1.0;
-        let near = |p: DVec3, from: f64, to: f64| {
-            let mut t = from.max(o.appear_s());
-            while t <= to {
-                if o.center_at(t).distance(p) < keep_off {
-                    return true;
-                }
-                t += 0.1;
-            }
-            false
-        };
-        // The climb is not replanned: the sphere must keep off it.
-        let mut on_climb = false;
-        let mut t = o.appear_s().max(0.0);
-        while t <= climb_s + 1.0 {
-            on_climb |= o.center_at(t).distance(reference.sample(t).pos_world_m) < keep_off;
-            t += 0.1;
-        }
-        let blocks_points = on_climb
-            || near(m.start_m, climb_s - 3.0, climb_s + 4.0)
-            || near(m.hold_m, hold_s - 3.0, hold_end_s + 3.0)
-            || near(m.release_m, release_s - 3.0, release_s + params.release_pause_s);
+        let blocks_points = blocks_mission(&o, reference, params, map);
         if !blocks_points && o.validate("moving_obstacles[0]").is_ok() {
             return Ok(o);
         }
@@ -124,6 +86,74 @@ pub fn crossing_obstacle(
         "scenario",
         format!("no crossing found in {MAX_TRIES} draws (scenario {index})"),
     ))
+}
+
+/// The times on the two flown legs an encounter may be drawn at: away from
+/// the climb, the hold and the release.
+pub(super) fn flown_windows(
+    reference: &MissionReference,
+    params: &ReferenceParams,
+    map: &Map,
+) -> Result<[(f64, f64); 2]> {
+    let (hold_s, release_s) = (reference.hold_time_s(), reference.release_time_s());
+    let climb_s = map.mission.start_m.distance(map.mission.takeoff_m()) / params.cruise_speed_m_s;
+    let hold_end_s = hold_s + params.hold_pause_s;
+    let windows = [(climb_s + 3.0, hold_s - 4.0), (hold_end_s + 4.0, release_s - 3.0)];
+    if windows.iter().map(|(a, b)| (b - a).max(0.0)).sum::<f64>() <= 0.0 {
+        return Err(Error::invalid("reference", "no flown leg long enough to cross"));
+    }
+    Ok(windows)
+}
+
+/// A time drawn uniformly over `windows`.
+pub(super) fn draw_time(rng: &mut ChaCha8Rng, windows: &[(f64, f64); 2]) -> f64 {
+    let total: f64 = windows.iter().map(|(a, b)| (b - a).max(0.0)).sum();
+    let mut u = rng.random_range(0.0..total);
+    for &(a, b) in windows {
+        let len = (b - a).max(0.0);
+        if u <= len {
+            return a + u;
+        }
+        u -= len;
+    }
+    windows[0].0
+}
+
+/// Whether `o` would sit within a metre of where the vehicle must be when
+/// it must be there (the start point at the climb's end, the hold point
+/// during the pick-up, the release point), or come within a metre of the
+/// take-off climb (which is not replanned): no plan could avoid it.
+pub(super) fn blocks_mission(
+    o: &MovingObstacle,
+    reference: &MissionReference,
+    params: &ReferenceParams,
+    map: &Map,
+) -> bool {
+    let m = &map.mission;
+    let (hold_s, release_s) = (reference.hold_time_s(), reference.release_time_s());
+    let climb_s = m.start_m.distance(m.takeoff_m()) / params.cruise_speed_m_s;
+    let hold_end_s = hold_s + params.hold_pause_s;
+    let keep_off = o.radius_m + 1.0;
+    let near = |p: DVec3, from: f64, to: f64| {
+        let mut t = from.max(o.appear_s());
+        while t <= to {
+            if o.present(t) && o.center_at(t).distance(p) < keep_off {
+                return true;
+            }
+            t += 0.1;
+        }
+        false
+    };
+    let mut on_climb = false;
+    let mut t = o.appear_s().max(0.0);
+    while t <= climb_s + 1.0 {
+        on_climb |= o.present(t) && o.center_at(t).distance(reference.sample(t).pos_world_m) < keep_off;
+        t += 0.1;
+    }
+    on_climb
+        || near(m.start_m, climb_s - 3.0, climb_s + 4.0)
+        || near(m.hold_m, hold_s - 3.0, hold_end_s + 3.0)
+        || near(m.release_m, release_s - 3.0, release_s + params.release_pause_s)
 }
 
 /// `map` with a crossing sphere added to its moving obstacles, named for its

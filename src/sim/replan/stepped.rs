@@ -9,16 +9,18 @@ use std::rc::Rc;
 
 use glam::DVec3;
 
+use super::bound::{FlightBound, FlightStop};
+use super::replanner::{Committed, Replanner};
 use super::tracker::Tracker;
 use super::world::{FlightFeed, FlightProgress, World};
-use super::{Committed, ReplanConfig, ReplanEvent, ReplanFlight, Replanner};
-use crate::error::Result;
+use super::{ReplanConfig, ReplanEvent, ReplanFlight};
+use crate::error::{Error, Result};
 use crate::model::VehicleParams;
 use crate::planning::PlanningProblem;
 use crate::planning::collision::min_clearance_m;
 use crate::planning::moving::min_clearance_moving_m;
 use crate::planning::path::SampledLeg;
-use crate::sim::mission::{FlightConfig, check_waypoints};
+use crate::sim::mission::{FlightConfig, MAX_MISSION_S, check_waypoints};
 use crate::sim::reference::{MissionReference, Stage};
 use crate::sim::stepper::FlightSim;
 
@@ -30,6 +32,9 @@ pub struct ReplanSim<'a> {
     world: World,
     made: Vec<super::world::ObstacleMove>,
     uav_radius_m: f64,
+    bound: FlightBound,
+    replans_counted: usize,
+    stopped_by: Option<FlightStop>,
 }
 
 impl<'a> ReplanSim<'a> {
@@ -48,6 +53,15 @@ impl<'a> ReplanSim<'a> {
         let map = problem.map();
         let wps = check_waypoints(map, waypoints_m)?;
         let initial = MissionReference::new(map.mission.takeoff_m(), &wps, &flight.reference)?;
+        let planned_s = initial.duration_s();
+        if !(planned_s <= MAX_MISSION_S) {
+            return Err(Error::invalid(
+                "waypoints",
+                format!(
+                    "the mission would last {planned_s:.0} s, more than the simulator's limit of {MAX_MISSION_S} s"
+                ),
+            ));
+        }
         // The climb ends at the start waypoint, at rest: replans join no earlier.
         let climb = SampledLeg::through(&[map.mission.takeoff_m(), map.mission.start_m]);
         let climb_end_s = MissionReference::from_stages(
@@ -84,6 +98,9 @@ impl<'a> ReplanSim<'a> {
             world: World::new(map),
             made: Vec::new(),
             uav_radius_m: vehicle.uav_radius_m(),
+            bound: FlightBound::new(cfg, planned_s),
+            replans_counted: 0,
+            stopped_by: None,
         })
     }
 
@@ -102,10 +119,31 @@ impl<'a> ReplanSim<'a> {
         &self.planner.events
     }
 
+    /// Why the flight was cut short by its bound, once it was.
+    pub fn stopped_by(&self) -> Option<FlightStop> {
+        self.stopped_by
+    }
+
     /// Flies one step: `feed` hands in the moves made at it, then the
     /// replanner sees the step, then `feed` sees the flight so far. False
-    /// once the flight is over.
+    /// once the flight is over (its reference's end, a crash, or its
+    /// bound: see [`Self::stopped_by`]).
     pub fn step(&mut self, feed: &mut dyn FlightFeed) -> bool {
+        let more = self.step_unbounded(feed);
+        let t = self.sim.t_s();
+        for e in &self.planner.events[self.replans_counted..] {
+            self.bound.replanned(e.t_s);
+        }
+        self.replans_counted = self.planner.events.len();
+        if more && let Some(stop) = self.bound.check(t) {
+            self.stopped_by = Some(stop);
+            self.sim.end_early();
+            return false;
+        }
+        more
+    }
+
+    fn step_unbounded(&mut self, feed: &mut dyn FlightFeed) -> bool {
         let committed = &*self.committed;
         let payload = |t: f64| committed.0.borrow().payload_at(t);
         let (planner, world, made) = (&mut self.planner, &mut self.world, &mut self.made);
@@ -135,6 +173,7 @@ impl<'a> ReplanSim<'a> {
             planner,
             world,
             uav_radius_m,
+            stopped_by,
             ..
         } = self;
         let mut report = sim.finish();
@@ -144,7 +183,8 @@ impl<'a> ReplanSim<'a> {
         let moving_clearance_m =
             min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav_radius_m);
         report.set_clearance(static_clearance_m.min(moving_clearance_m));
-        let completed = !report.collided
+        let completed = stopped_by.is_none()
+            && !report.collided
             && report.diverged.is_none()
             && report.hold_time_s.is_finite()
             && report.release_time_s.is_finite();
@@ -159,6 +199,7 @@ impl<'a> ReplanSim<'a> {
             completed,
             final_reference,
             moves: world.moves,
+            stopped_by,
         }
     }
 }

@@ -1,9 +1,17 @@
 //! What the vehicle knows of the obstacles that move or appear: it sees one
 //! only when its surface is within the sensing range, at the sensor's rate,
-//! and predicts where it will be by constant velocity from what it has
-//! seen (a least-squares line through its last observations), never from
-//! the script. An oracle predictor reads the script instead (the baseline
-//! that knew the motions).
+//! and predicts where it will be from what it has seen, never from the
+//! script. An oracle predictor reads the script instead (the baseline that
+//! knew the motions).
+//!
+//! A track's velocity is a least-squares line through its last
+//! observations. Its turn rate comes from three velocities along them (the
+//! first, middle and last three observations): when both turns between
+//! them agree in axis and rate, the obstacle is taken to turn steadily
+//! (a coordinated turn: its velocity rotates at that rate about that axis),
+//! otherwise it is predicted straight on. What the chosen model does not
+//! explain of the velocity's change is the track's observed acceleration,
+//! which widens its predicted sphere (see [`super::remainder::Predicted`]).
 
 use glam::DVec3;
 
@@ -15,14 +23,23 @@ const WINDOW: usize = 8;
 /// gives no velocity, and a plan around where it stood would be replaced
 /// at the next reading.
 pub const CONFIRM_OBSERVATIONS: usize = 3;
+/// Turn rates below this are straight on (rad/s).
+const MIN_TURN_RAD_S: f64 = 1e-3;
+/// Turn rates are held to this (rad/s): faster is a corner, not a turn.
+const MAX_TURN_RAD_S: f64 = 1.5;
+/// Slower than this, a velocity has no heading to turn (m/s).
+const MIN_TURN_SPEED_M_S: f64 = 0.05;
 
 /// How the vehicle foresees the moving obstacles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Prediction {
-    /// Constant velocity from what the vehicle has sensed (the default).
+    /// Constant velocity from what the vehicle has sensed.
     ConstantVelocity,
+    /// A steady turn when the track turns steadily, else constant velocity
+    /// (the default).
+    TurnRate,
     /// The script itself, sensed or not: an oracle, for comparison.
     Oracle,
 }
@@ -38,8 +55,12 @@ pub struct Track {
     pub first_seen_s: f64,
     /// The latest observations (t_s, centre), oldest first.
     seen: Vec<(f64, DVec3)>,
-    /// Least-squares velocity of `seen` (m/s).
+    /// Velocity at the last observation (m/s): the least-squares one,
+    /// turned on to it by `turn_rad_s`.
     velocity_m_s: DVec3,
+    /// The velocity's rotation rate (rad/s, world axis times rate; zero:
+    /// straight on).
+    turn_rad_s: DVec3,
     /// How much the velocity changed over `seen` (m/s^2): bounds how fast
     /// the constant-velocity prediction drifts from the truth.
     accel_m_s2: f64,
@@ -49,10 +70,25 @@ pub struct Track {
 }
 
 impl Track {
-    /// The predicted centre at `t_s` (m): the last observation moved at the estimated velocity.
+    /// The predicted centre at `t_s` (m): the last observation moved on at
+    /// the estimated velocity, turning at the estimated rate.
     pub fn center_at(&self, t_s: f64) -> DVec3 {
         let (t0, c0) = self.seen[self.seen.len() - 1];
-        c0 + self.velocity_m_s * (t_s - t0)
+        c0 + turned_displacement_m(self.velocity_m_s, self.turn_rad_s, t_s - t0)
+    }
+
+    /// The predicted velocity at `t_s` (m/s).
+    pub fn velocity_at(&self, t_s: f64) -> DVec3 {
+        if self.turn_rad_s == DVec3::ZERO {
+            return self.velocity_m_s;
+        }
+        let t0 = self.seen[self.seen.len() - 1].0;
+        glam::DQuat::from_scaled_axis(self.turn_rad_s * (t_s - t0)) * self.velocity_m_s
+    }
+
+    /// The estimated turn rate (rad/s about a world axis; zero: straight on).
+    pub fn turn_rad_s(&self) -> DVec3 {
+        self.turn_rad_s
     }
 
     /// The estimated velocity (m/s).
@@ -66,7 +102,7 @@ impl Track {
         self.accel_m_s2
     }
 
-    fn observe(&mut self, t_s: f64, c: DVec3) {
+    fn observe(&mut self, t_s: f64, c: DVec3, turns: bool) {
         if self.seen.len() == WINDOW {
             self.seen.remove(0);
         }
@@ -82,16 +118,62 @@ impl Track {
             num += (*c - cm) * (t - tm);
             den += (t - tm) * (t - tm);
         }
-        self.velocity_m_s = if den > 0.0 { num / den } else { DVec3::ZERO };
+        let lsq_m_s = if den > 0.0 { num / den } else { DVec3::ZERO };
+        self.velocity_m_s = lsq_m_s;
+        self.turn_rad_s = DVec3::ZERO;
         let n = self.seen.len();
+        let mean_v = |a: (f64, DVec3), b: (f64, DVec3)| ((b.1 - a.1) / (b.0 - a.0), 0.5 * (a.0 + b.0));
+        if turns && n >= 6 {
+            let (va, ta) = mean_v(self.seen[0], self.seen[2]);
+            let (vb, tb) = mean_v(self.seen[n / 2 - 1], self.seen[n / 2 + 1]);
+            let (vc, tc) = mean_v(self.seen[n - 3], self.seen[n - 1]);
+            if let (Some(ab), Some(bc), Some(ac)) = (
+                turn_between(va, vb, tb - ta),
+                turn_between(vb, vc, tc - tb),
+                turn_between(va, vc, tc - ta),
+            ) {
+                let (wab, wbc) = (ab.length(), bc.length());
+                let steady = ab.dot(bc) > 0.9 * wab * wbc && wab.max(wbc) <= 1.5 * wab.min(wbc);
+                if steady && ac.length() >= MIN_TURN_RAD_S && ac.length() <= MAX_TURN_RAD_S {
+                    self.turn_rad_s = ac;
+                    self.velocity_m_s = glam::DQuat::from_scaled_axis(ac * (self.seen[n - 1].0 - tm)) * lsq_m_s;
+                    self.accel_m_s2 = (vc - glam::DQuat::from_scaled_axis(ac * (tc - ta)) * va).length() / (tc - ta);
+                    return;
+                }
+            }
+        }
         if n >= 4 {
             let h = n / 2;
-            let mean_v = |a: (f64, DVec3), b: (f64, DVec3)| ((b.1 - a.1) / (b.0 - a.0), 0.5 * (a.0 + b.0));
             let (v0, t0) = mean_v(self.seen[0], self.seen[h - 1]);
             let (v1, t1) = mean_v(self.seen[h], self.seen[n - 1]);
             self.accel_m_s2 = if t1 > t0 { (v1 - v0).length() / (t1 - t0) } else { 0.0 };
         }
     }
+}
+
+/// The rotation (rad/s about a world axis) that turns velocity `a` into `b`
+/// over `dt_s`, when both have a heading.
+fn turn_between(a: DVec3, b: DVec3, dt_s: f64) -> Option<DVec3> {
+    if a.length() < MIN_TURN_SPEED_M_S || b.length() < MIN_TURN_SPEED_M_S || dt_s <= 0.0 {
+        return None;
+    }
+    let axis = a.cross(b);
+    let angle = axis.length().atan2(a.dot(b));
+    Some(axis.normalize_or_zero() * angle / dt_s)
+}
+
+/// How far a body moving at `velocity_m_s` goes in `dt_s` while its
+/// velocity turns at `turn_rad_s` (m): straight on when it does not turn.
+pub fn turned_displacement_m(velocity_m_s: DVec3, turn_rad_s: DVec3, dt_s: f64) -> DVec3 {
+    let w = turn_rad_s.length();
+    if w == 0.0 {
+        return velocity_m_s * dt_s;
+    }
+    let axis = turn_rad_s / w;
+    let along = axis * velocity_m_s.dot(axis);
+    let across = velocity_m_s - along;
+    let wt = w * dt_s;
+    along * dt_s + across * (wt.sin() / w) + axis.cross(across) * ((1.0 - wt.cos()) / w)
 }
 
 /// The vehicle's knowledge of the moving obstacles.
@@ -136,9 +218,10 @@ impl Tracker {
             if !visible {
                 continue;
             }
+            let turns = self.prediction == Prediction::TurnRate;
             match self.tracks.iter_mut().find(|t| t.index == i) {
                 Some(t) => {
-                    t.observe(t_s, c);
+                    t.observe(t_s, c, turns);
                     if t.seen.len() == CONFIRM_OBSERVATIONS && !t.confirmed {
                         t.confirmed = true;
                         new.push(i);
@@ -151,10 +234,11 @@ impl Tracker {
                         first_seen_s: t_s,
                         seen: Vec::with_capacity(WINDOW),
                         velocity_m_s: DVec3::ZERO,
+                        turn_rad_s: DVec3::ZERO,
                         accel_m_s2: 0.0,
                         confirmed: false,
                     };
-                    t.observe(t_s, c);
+                    t.observe(t_s, c, turns);
                     if self.prediction == Prediction::Oracle {
                         t.confirmed = true;
                         new.push(i);
@@ -193,28 +277,45 @@ impl Tracker {
     /// Where known obstacle `track` will be at `t_s` (m), as this tracker foresees it.
     pub fn predict(&self, track: &Track, t_s: f64) -> DVec3 {
         match self.prediction {
-            Prediction::ConstantVelocity => track.center_at(t_s),
+            Prediction::ConstantVelocity | Prediction::TurnRate => track.center_at(t_s),
             Prediction::Oracle => self.script[track.index].center_at(t_s),
         }
     }
 
     /// The known obstacles as the replanner's predictions, from `t_s` on,
     /// their radii growing by `growth` times their speed per second of
-    /// look-ahead (not an oracle's).
-    pub fn predicted(&self, t_s: f64, growth: f64) -> Vec<super::remainder::Predicted> {
+    /// look-ahead and by the reachable tube of their observed acceleration
+    /// plus `max_accel_m_s2` (not an oracle's).
+    pub fn predicted(&self, t_s: f64, growth: f64, max_accel_m_s2: f64) -> Vec<super::remainder::Predicted> {
         let oracle = self.prediction == Prediction::Oracle;
         self.tracks
             .iter()
             .filter(|tr| tr.confirmed)
-            .map(|tr| super::remainder::Predicted {
-                radius_m: tr.radius_m,
-                c0_m: tr.center_at(t_s),
-                velocity_m_s: tr.velocity_m_s,
-                t0_s: t_s,
-                appear_s: self.script[tr.index].appear_s(),
-                script: oracle.then(|| self.script[tr.index].clone()),
-                growth_m_s: if oracle { 0.0 } else { growth * tr.velocity_m_s.length() },
-                accel_m_s2: if oracle { 0.0 } else { tr.accel_m_s2 },
+            .map(|tr| {
+                // A steady turn is predicted as such: its speed's share of
+                // the growth is the straight-on prediction's error, and
+                // what its turn does not explain joins the tube.
+                let turning = tr.turn_rad_s != DVec3::ZERO;
+                super::remainder::Predicted {
+                    radius_m: tr.radius_m,
+                    c0_m: tr.center_at(t_s),
+                    velocity_m_s: tr.velocity_at(t_s),
+                    turn_rad_s: tr.turn_rad_s,
+                    t0_s: t_s,
+                    appear_s: self.script[tr.index].appear_s(),
+                    script: oracle.then(|| self.script[tr.index].clone()),
+                    growth_m_s: if oracle || turning {
+                        0.0
+                    } else {
+                        growth * tr.velocity_m_s.length()
+                    },
+                    accel_m_s2: if oracle || turning { 0.0 } else { tr.accel_m_s2 },
+                    tube_accel_m_s2: match (oracle, turning) {
+                        (true, _) => 0.0,
+                        (false, true) => tr.accel_m_s2 + max_accel_m_s2,
+                        (false, false) => max_accel_m_s2,
+                    },
+                }
             })
             .collect()
     }
