@@ -54,6 +54,7 @@ pub fn replan_dict<'py>(
     d.set_item("moving_clearance_m", f.moving_clearance_m)?;
     d.set_item("static_clearance_m", f.static_clearance_m)?;
     d.set_item("completed", f.completed)?;
+    d.set_item("stopped_by", f.stopped_by.map(|s| s.name()))?;
     d.set_item("moves", to_python(py, &f.moves)?)?;
     Ok(d)
 }

@@ -119,6 +119,7 @@ impl LiveFlight {
                 reference_m: Vec::new(),
                 sensing_range_m: scenario.replan.sensing_range_m,
                 stops: 0,
+                tubes: Vec::new(),
             },
             applied: Vec::new(),
             done: None,
@@ -309,6 +310,7 @@ impl FlightFeed for LiveFeed {
             .extend_from_slice(&p.report.telemetry[self.published_rows..]);
         s.report.hold_time_s = p.report.hold_time_s;
         s.report.release_time_s = p.report.release_time_s;
+        s.trace.tubes = (p.tubes)();
         self.published_rows = rows;
         if changes != self.published_changes {
             self.published_changes = changes;

@@ -82,7 +82,8 @@ pub struct FlyArgs {
     /// airframe, settings, plan and the obstacles dragged while it flew.
     #[arg(long, requires = "replan", conflicts_with_all = [
         "map", "waypoints", "algo", "payload_kg", "vehicle", "noise_seed", "no_noise", "wind",
-        "mission", "sensing_range", "replan_budget", "latency_ms", "replan_period",
+        "mission", "sensing_range", "replan_budget", "latency_ms", "replan_period", "prediction",
+        "obstacle_accel", "overtime",
     ])]
     pub scenario: Option<PathBuf>,
 }
@@ -119,6 +120,9 @@ impl FlyArgs {
                 replan_budget: quadplan::sim::replan::ReplanConfig::default().budget,
                 latency_ms: quadplan::sim::replan::ReplanConfig::default().latency_s * 1e3,
                 replan_period: None,
+                prediction: "turn-rate".into(),
+                obstacle_accel: quadplan::sim::replan::ReplanConfig::default().max_obstacle_accel_m_s2,
+                overtime: quadplan::sim::replan::ReplanConfig::default().overtime_s,
             },
         }
     }

@@ -7,6 +7,7 @@ use rayon::prelude::*;
 
 use quadplan::model::VehicleParams;
 use quadplan::planning::generate::{Difficulty, MAX_GENERATED_OBSTACLES, generate};
+use quadplan::sim::replan::families::{Family, family_scenario};
 
 /// Most maps one call may generate.
 pub const MAX_COUNT: usize = 1000;
@@ -40,12 +41,19 @@ pub struct GenerateArgs {
     /// Write moving-obstacle scenarios instead: each a built-in map (1, 2,
     /// 3 in turn) with one sphere crossing the recommended planner's path
     /// on a collision course, at --speed or a speed drawn in 0.25-2 m/s
-    /// (`moving-01.toml`, ...; --obstacles and --difficulty do not apply).
+    /// (`moving-01.toml`, ...), or --family's obstacles (`orbit-hold-01.toml`,
+    /// ...); --obstacles and --difficulty do not apply.
     #[arg(long)]
     pub moving: bool,
     /// The crossing speed of --moving scenarios (m/s).
     #[arg(long, requires = "moving")]
     pub speed: Option<f64>,
+    /// The family of --moving scenarios (crossing, orbit_hold,
+    /// orbit_release, orbit_leg, zigzag, reversal, stop_and_leave, pop_up,
+    /// multi, sweep): with `--seed 2026`, `bench replan --family`'s
+    /// scenarios in its order.
+    #[arg(long, requires = "moving", default_value = "crossing")]
+    pub family: String,
 }
 
 /// Runs `maps`.
@@ -140,25 +148,47 @@ fn generate_moving(args: &GenerateArgs) -> Result<()> {
             Ok((map, quadplan::planning::plan(&problem, cfg, None)?.summary.waypoints_m))
         })
         .collect::<Result<Vec<_>>>()?;
+    let family = Family::from_name(&args.family)?;
+    if args.speed.is_some() && family != Family::Crossing {
+        bail!(
+            "--speed applies to the crossing family only; {}'s speeds are drawn",
+            family.name()
+        );
+    }
     let maps = (0..args.count)
         .map(|i| {
             let (base, wps) = &bases[i % bases.len()];
-            quadplan::sim::replan::scenario::crossing_scenario(base, wps, &params, args.seed, i, args.speed)
+            match family {
+                Family::Crossing => {
+                    quadplan::sim::replan::scenario::crossing_scenario(base, wps, &params, args.seed, i, args.speed)
+                }
+                f => family_scenario(base, wps, &params, f, args.seed, i).map(|(m, _)| m),
+            }
         })
         .collect::<quadplan::Result<Vec<_>>>()?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     for (i, map) in maps.iter().enumerate() {
         let text = format!(
-            "# {}: quadplan maps generate --moving --seed {} --count {}{}\n\
-             # The sphere crosses the path `quadplan fly --algo` plans here; fly it with `--algo --replan`.\n\
+            "# {}: quadplan maps generate --moving --seed {} --count {}{}{}\n\
+             # The obstacles meet the path `quadplan fly --algo` plans here; fly it with `--algo --replan`.\n\
              # Schema: maps/README.md. Units: metres, seconds, world frame Z up.\n\n{}",
             map.name,
             args.seed,
             args.count,
             args.speed.map_or(String::new(), |s| format!(" --speed {s}")),
+            if family == Family::Crossing {
+                String::new()
+            } else {
+                format!(" --family {}", family.name())
+            },
             map.to_toml()?
         );
-        let path = args.out.join(format!("moving-{:02}.toml", i + 1));
+        let path = match family {
+            Family::Crossing => args.out.join(format!("moving-{:02}.toml", i + 1)),
+            f => args
+                .out
+                .join(format!("{}-{:02}.toml", f.name().replace('_', "-"), i + 1)),
+        };
         quadplan::fsio::write_atomic(&path, text.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }

@@ -4,6 +4,7 @@
 use anyhow::{Result, bail};
 use serde::Serialize;
 
+use quadplan::sim::replan::tracker::Prediction;
 use quadplan::sim::replan::{ReplanConfig, ReplanEvent, ReplanFlight};
 
 /// Replanning while flying.
@@ -26,6 +27,29 @@ pub struct ReplanArgs {
     /// Replan also every S seconds of flight.
     #[arg(long, value_name = "S")]
     pub replan_period: Option<f64>,
+    /// How the moving obstacles are predicted: turn-rate (a steady turn
+    /// when the track turns steadily, else straight on), constant-velocity,
+    /// or oracle (the script itself, for comparison).
+    #[arg(long, value_name = "P", default_value = "turn-rate")]
+    pub prediction: String,
+    /// The largest acceleration assumed of a moving obstacle (m/s^2): its
+    /// predicted sphere grows as a reachable tube by half this times the
+    /// look-ahead squared (look-ahead held to 2.5 s).
+    #[arg(long, value_name = "A", default_value_t = ReplanConfig::default().max_obstacle_accel_m_s2)]
+    pub obstacle_accel: f64,
+    /// A flight ends (`timeout`) this long after its planned end (s).
+    #[arg(long, value_name = "S", default_value_t = ReplanConfig::default().overtime_s)]
+    pub overtime: f64,
+}
+
+/// The prediction named on the command line.
+fn prediction(name: &str) -> Result<Prediction> {
+    Ok(match name {
+        "turn-rate" => Prediction::TurnRate,
+        "constant-velocity" => Prediction::ConstantVelocity,
+        "oracle" => Prediction::Oracle,
+        other => bail!("--prediction {other:?}: one of turn-rate, constant-velocity, oracle"),
+    })
 }
 
 impl ReplanArgs {
@@ -38,6 +62,9 @@ impl ReplanArgs {
                 (self.replan_budget != d.budget, "--replan-budget"),
                 (self.latency_ms != d.latency_s * 1e3, "--latency-ms"),
                 (self.replan_period.is_some(), "--replan-period"),
+                (self.prediction != "turn-rate", "--prediction"),
+                (self.obstacle_accel != d.max_obstacle_accel_m_s2, "--obstacle-accel"),
+                (self.overtime != d.overtime_s, "--overtime"),
             ];
             if let Some((_, name)) = given.iter().find(|g| g.0) {
                 bail!("{name} applies only with --replan");
@@ -49,6 +76,9 @@ impl ReplanArgs {
             budget: self.replan_budget,
             latency_s: self.latency_ms * 1e-3,
             period_s: self.replan_period,
+            prediction: prediction(&self.prediction)?,
+            max_obstacle_accel_m_s2: self.obstacle_accel,
+            overtime_s: self.overtime,
             ..d
         };
         cfg.validate()?;

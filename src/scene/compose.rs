@@ -149,9 +149,18 @@ pub fn flight_frame(
 /// Adds what replanning did up to `t_s`: the committed reference (the one
 /// the flight ended with, or flies now when live), a marker at the join of
 /// each replan triggered by then (teal adopted, red a stop, small grey
-/// kept, failed or late), and the sensing range around the vehicle.
+/// kept, failed or late), the sensing range around the vehicle, and (live)
+/// each tracked obstacle's predicted tube: its predicted centres as a line
+/// and faint spheres of its predicted size every half second.
 pub fn add_replan(b: &mut SceneBuilder, trace: &ReplanTrace, flight: &FlightReport, t_s: f64) {
     b.polyline(&trace.reference_m, 2.5, super::palette::replanned());
+    for tube in &trace.tubes {
+        let centres: Vec<DVec3> = tube.spheres_m.iter().map(|s| s.0).collect();
+        b.polyline(&centres, 2.0, super::palette::predicted_tube_line());
+        for &(c, r) in tube.spheres_m.iter().skip(1) {
+            b.shell(c, r, super::palette::predicted_tube());
+        }
+    }
     for e in trace.replans.iter().filter(|e| e.t_s <= t_s) {
         let (color, radius_m) = match e.outcome.as_str() {
             "adopted" | "escape" => (super::palette::replanned(), 0.18),
@@ -250,6 +259,7 @@ mod replan_drawing_tests {
             predicted_clearance_m: 1.0,
             join_jump: 0.0,
             from_hover: false,
+            watchdog: false,
         };
         ReplanTrace {
             replans: vec![
@@ -260,6 +270,7 @@ mod replan_drawing_tests {
             reference_m: vec![DVec3::ZERO, DVec3::new(0.0, 0.0, 5.0), DVec3::new(4.0, 0.0, 5.0)],
             sensing_range_m: 8.0,
             stops: 1,
+            tubes: Vec::new(),
         }
     }
 
@@ -295,6 +306,25 @@ mod replan_drawing_tests {
             (8.0, [0.5, 0.0, 5.0]),
             "around the vehicle"
         );
+        // Live, each tracked obstacle's tube: a line through its centres and
+        // a faint sphere of its predicted size at each later time.
+        let mut t = trace();
+        t.tubes = vec![crate::sim::replan::remainder::PredictedTube {
+            obstacle: 0,
+            spheres_m: vec![(DVec3::ZERO, 0.5), (DVec3::X, 0.6), (DVec3::new(2.0, 0.0, 0.0), 0.8)],
+        }];
+        let mut b = SceneBuilder::new(1.0);
+        add_replan(&mut b, &t, &flight, 5.0);
+        let d = b.finish();
+        let tube: Vec<_> = d
+            .translucent_spheres
+            .iter()
+            .filter(|s| s.color == palette::predicted_tube())
+            .map(|s| (s.center_m[0], s.radius_m))
+            .collect();
+        assert_eq!(tube, vec![(1.0, 0.6), (2.0, 0.8)]);
+        let line = palette::predicted_tube_line();
+        assert_eq!(d.lines.iter().filter(|l| l.color_a == line).count(), 2);
     }
 
     #[test]

@@ -41,6 +41,14 @@ pub fn moving_obstacle() -> [f32; 4] {
 pub fn sensing_range() -> [f32; 4] {
     srgb(128, 70, 170, 0.07)
 }
+/// A tracked obstacle's predicted tube (live): faint violet spheres.
+pub fn predicted_tube() -> [f32; 4] {
+    srgb(128, 70, 170, 0.12)
+}
+/// The line through a predicted tube's centres.
+pub fn predicted_tube_line() -> [f32; 4] {
+    srgb(128, 70, 170, 0.8)
+}
 /// The reference after replanning, and the adopted replans' join points.
 pub fn replanned() -> [f32; 4] {
     srgb(0, 150, 150, 1.0)

@@ -185,6 +185,9 @@ pub struct ReplanTrace {
     pub sensing_range_m: f64,
     /// Stops (brakes to a hover).
     pub stops: usize,
+    /// The predicted tube of each tracked obstacle, as last published by a
+    /// live flight (none for a finished one).
+    pub tubes: Vec<remainder::PredictedTube>,
 }
 
 impl ReplanFlight {
@@ -195,6 +198,7 @@ impl ReplanFlight {
             reference_m: sample_reference(&self.final_reference),
             sensing_range_m: cfg.sensing_range_m,
             stops: self.stops,
+            tubes: Vec::new(),
         }
     }
 }

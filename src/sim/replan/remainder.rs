@@ -86,6 +86,33 @@ impl Predicted {
     }
 }
 
+/// Where a tracked obstacle is predicted over the look-ahead, and how
+/// large: the tube the replanner keeps the vehicle out of (what the app
+/// draws while flying live).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PredictedTube {
+    /// Index in the map's `moving_obstacles`.
+    pub obstacle: usize,
+    /// Centre and radius (m), every [`PredictedTube::STEP_S`] from now.
+    pub spheres_m: Vec<(DVec3, f64)>,
+}
+
+impl PredictedTube {
+    /// Time between two of its spheres (s).
+    pub const STEP_S: f64 = 0.5;
+
+    /// `o`'s tube from `t_s` over `horizon_s`.
+    pub fn of(obstacle: usize, o: &Predicted, t_s: f64, horizon_s: f64) -> Self {
+        let n = (horizon_s / Self::STEP_S).floor() as usize;
+        Self {
+            obstacle,
+            spheres_m: (0..=n)
+                .filter_map(|k| o.sphere_at(t_s + k as f64 * Self::STEP_S))
+                .collect(),
+        }
+    }
+}
+
 /// One leg of the remainder.
 #[derive(Clone, Debug)]
 pub struct RemainderLeg {

@@ -251,3 +251,19 @@ impl Replanner<'_> {
         self.events.push(event);
     }
 }
+
+impl Replanner<'_> {
+    /// The predicted tube of each confirmed track from `t_s` over the
+    /// replanner's horizon, as its checks see them.
+    pub fn tubes(&self, t_s: f64) -> Vec<super::remainder::PredictedTube> {
+        let predicted = self
+            .tracker
+            .predicted(t_s, self.cfg.prediction_growth, self.cfg.max_obstacle_accel_m_s2);
+        self.tracker
+            .confirmed_indices()
+            .into_iter()
+            .zip(&predicted)
+            .map(|(i, o)| super::remainder::PredictedTube::of(i, o, t_s, self.cfg.horizon_s))
+            .collect()
+    }
+}

@@ -153,6 +153,7 @@ impl<'a> ReplanSim<'a> {
                 world.apply(m, t, &mut planner.tracker);
             }
             planner.on_step(t, s.pos_world_m);
+            let tubes = || planner.tubes(t);
             feed.progress(&FlightProgress {
                 t_s: t,
                 report: so_far,
@@ -160,6 +161,7 @@ impl<'a> ReplanSim<'a> {
                 stops: planner.stops,
                 committed: &committed.0.borrow(),
                 moves: &world.moves,
+                tubes: &tubes,
             });
         })
     }

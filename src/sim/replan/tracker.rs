@@ -320,6 +320,15 @@ impl Tracker {
             .collect()
     }
 
+    /// The confirmed tracks' obstacle indices, in the order of [`Self::predicted`].
+    pub fn confirmed_indices(&self) -> Vec<usize> {
+        self.tracks
+            .iter()
+            .filter(|tr| tr.confirmed)
+            .map(|tr| tr.index)
+            .collect()
+    }
+
     /// Whether known obstacle `track` will be there at `t_s` (an appearing
     /// obstacle the oracle knows of early is not there before its time).
     pub fn present(&self, track: &Track, t_s: f64) -> bool {
@@ -358,5 +367,73 @@ mod tests {
         let track = &t.tracks()[0];
         assert!((track.velocity_m_s() - DVec3::new(-1.0, 0.5, 0.0)).length() < 1e-9);
         assert!((t.predict(track, 30.0) - DVec3::new(-10.0, 15.0, 5.0)).length() < 1e-6);
+    }
+
+    #[test]
+    fn an_orbiting_obstacle_is_predicted_round_its_circle_and_a_zigzag_straight_on() {
+        let orbit = MovingObstacle {
+            center_m: DVec3::new(3.0, 0.0, 5.0),
+            radius_m: 0.5,
+            motion: Some(Motion::Circle {
+                center_m: DVec3::new(0.0, 0.0, 5.0),
+                radius_m: 2.0,
+                period_s: 12.0,
+                phase_rad: 0.0,
+            }),
+            appear_s: None,
+            vanish_s: None,
+        };
+        let error_at = |prediction: Prediction, ahead_s: f64| {
+            let mut t = Tracker::new(std::slice::from_ref(&orbit), 8.0, prediction);
+            for k in 0..=30 {
+                t.sense(k as f64 * 0.1, DVec3::new(0.0, 0.0, 5.0));
+            }
+            let track = &t.tracks()[0];
+            t.predict(track, 3.0 + ahead_s).distance(orbit.center_at(3.0 + ahead_s))
+        };
+        // A quarter of a turn ahead: the turn model stays on the circle, the straight line leaves it.
+        assert!(
+            error_at(Prediction::TurnRate, 3.0) < 0.05,
+            "{}",
+            error_at(Prediction::TurnRate, 3.0)
+        );
+        assert!(error_at(Prediction::ConstantVelocity, 3.0) > 0.8);
+        let mut t = Tracker::new(std::slice::from_ref(&orbit), 8.0, Prediction::TurnRate);
+        for k in 0..=30 {
+            t.sense(k as f64 * 0.1, DVec3::new(0.0, 0.0, 5.0));
+        }
+        let w = t.tracks()[0].turn_rad_s();
+        assert!(
+            (w - DVec3::new(0.0, 0.0, std::f64::consts::TAU / 12.0)).length() < 1e-3,
+            "{w}"
+        );
+        // A corner (a zig-zag's reversal) is not a steady turn.
+        let zig = MovingObstacle {
+            center_m: DVec3::ZERO,
+            radius_m: 0.5,
+            motion: Some(Motion::Keyframes {
+                keyframes: vec![
+                    crate::planning::moving::Keyframe {
+                        t_s: 0.0,
+                        center_m: DVec3::new(0.0, 0.0, 5.0),
+                    },
+                    crate::planning::moving::Keyframe {
+                        t_s: 0.5,
+                        center_m: DVec3::new(0.5, 0.5, 5.0),
+                    },
+                    crate::planning::moving::Keyframe {
+                        t_s: 1.0,
+                        center_m: DVec3::new(1.0, 0.0, 5.0),
+                    },
+                ],
+            }),
+            appear_s: None,
+            vanish_s: None,
+        };
+        let mut t = Tracker::new(std::slice::from_ref(&zig), 8.0, Prediction::TurnRate);
+        for k in 0..=8 {
+            t.sense(k as f64 * 0.1, DVec3::new(0.0, 0.0, 5.0));
+        }
+        assert_eq!(t.tracks()[0].turn_rad_s(), DVec3::ZERO);
     }
 }

@@ -81,6 +81,8 @@ pub struct FlightProgress<'a> {
     pub committed: &'a MissionReference,
     /// The moves applied so far.
     pub moves: &'a [ObstacleMove],
+    /// The predicted tube of each tracked obstacle now (computed when called).
+    pub tubes: &'a dyn Fn() -> Vec<super::remainder::PredictedTube>,
 }
 
 /// Hands moves to a flight with replanning and watches it fly. A live
