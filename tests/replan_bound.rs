@@ -6,7 +6,8 @@
 
 use glam::DVec3;
 use quadplan::model::VehicleParams;
-use quadplan::planning::Map;
+use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::planning::{Map, plan};
 use quadplan::sim::replan::families::{Family, family_scenario};
 use quadplan::sim::replan::tracker::Prediction;
 use quadplan::sim::replan::{FlightStop, ReplanConfig, ReplanFlight, fly_replanning};
@@ -14,25 +15,34 @@ use quadplan::sim::{FlightConfig, MissionReference};
 
 const ORBIT_BELOW_RELEASE: &str = "tests/scenarios/orbit-release-low.toml";
 
-/// The map's stored hybrid waypoints (no planning: the test stays quick).
+/// The map's stored hybrid waypoints, or (a scenario file) the recommended
+/// planner's plan, as `fly --algo` makes it.
 fn waypoints(map: &Map) -> [DVec3; 9] {
-    map.paper_result("hho-gwo")
-        .unwrap()
-        .waypoints_m
-        .clone()
-        .try_into()
-        .unwrap()
+    if let Some(p) = map.paper_result("hho-gwo") {
+        return p.waypoints_m.clone().try_into().unwrap();
+    }
+    let vehicle = VehicleParams::default();
+    let problem = quadplan::experiment::default_problem(map.clone(), &vehicle).unwrap();
+    let cfg = OptimizerConfig::new(Algorithm::Cmaes)
+        .agents(30)
+        .iterations(500)
+        .seed(1);
+    plan(&problem, cfg, None).unwrap().summary.waypoints_m
 }
 
 fn fly(map: Map, cfg: &ReplanConfig) -> (ReplanFlight, f64) {
-    let vehicle = VehicleParams::default();
     let wps = waypoints(&map);
+    fly_through(map, &wps, cfg)
+}
+
+fn fly_through(map: Map, wps: &[DVec3; 9], cfg: &ReplanConfig) -> (ReplanFlight, f64) {
+    let vehicle = VehicleParams::default();
     let flight = FlightConfig::default();
-    let planned_s = MissionReference::new(map.mission.takeoff_m(), &wps, &flight.reference)
+    let planned_s = MissionReference::new(map.mission.takeoff_m(), wps, &flight.reference)
         .unwrap()
         .duration_s();
     let problem = quadplan::experiment::default_problem(map, &vehicle).unwrap();
-    let f = fly_replanning(&vehicle, &problem, &wps, &flight, cfg, &|| 0.0).unwrap();
+    let f = fly_replanning(&vehicle, &problem, wps, &flight, cfg, &|| 0.0).unwrap();
     (f, planned_s)
 }
 
@@ -88,7 +98,7 @@ fn no_shipped_or_generated_scenario_flies_past_its_bound() {
     let params = FlightConfig::default().reference;
     for family in Family::ALL {
         let (map, _) = family_scenario(&base, &wps, &params, family, 2026, 1).unwrap();
-        let (f, planned_s) = fly(map, &cfg);
+        let (f, planned_s) = fly_through(map, &wps, &cfg);
         assert_bounded(family.name(), &f, planned_s, &cfg);
     }
 }
@@ -112,7 +122,9 @@ fn a_flight_that_cannot_finish_is_stopped_by_name() {
         overtime_s: 15.0,
         ..ReplanConfig::default()
     };
-    let (f, planned_s) = fly(load(ORBIT_BELOW_RELEASE), &cv);
+    let orbit = load(ORBIT_BELOW_RELEASE);
+    let wps = waypoints(&orbit);
+    let (f, planned_s) = fly_through(orbit.clone(), &wps, &cv);
     assert_bounded("timeout", &f, planned_s, &cv);
     assert_eq!(f.stopped_by, Some(FlightStop::Timeout));
     assert!(!f.completed);
@@ -126,7 +138,7 @@ fn a_flight_that_cannot_finish_is_stopped_by_name() {
         max_replans_per_s: 0.2,
         ..cv
     };
-    let (f, planned_s) = fly(load(ORBIT_BELOW_RELEASE), &capped);
+    let (f, planned_s) = fly_through(orbit, &wps, &capped);
     assert_bounded("replan limit", &f, planned_s, &capped);
     assert_eq!(f.stopped_by, Some(FlightStop::ReplanLimit));
     assert!(!f.completed);

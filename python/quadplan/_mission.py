@@ -194,8 +194,10 @@ class Flight:
     ``config``, ``events`` (every replan: ``t_s``, ``trigger``,
     ``evaluations``, ``wall_ms``, ``join_t_s``, ``join_m``, ``late``,
     ``outcome``, ...), ``adopted``, ``late``, ``stops``, ``max_join_jump``,
-    ``moving_clearance_m``, ``static_clearance_m``, ``completed`` and
-    ``moves`` (a replayed live flight's obstacles moved while flying).
+    ``moving_clearance_m``, ``static_clearance_m``, ``completed``,
+    ``stopped_by`` (``"timeout"`` or ``"replan_limit"`` when the flight's
+    bound cut it short, else None) and ``moves`` (a replayed live flight's
+    obstacles moved while flying).
     """
 
     total_path_m: float

@@ -41,6 +41,11 @@ pub struct BenchArgs {
     /// multi, sweep); default: every family in turn.
     #[arg(long)]
     pub family: Option<String>,
+    /// `replan` only: the largest acceleration assumed of a moving obstacle
+    /// (m/s^2) by the replanning, periodic and oracle flights (the `cv`
+    /// baseline assumes none); default: the replanner's.
+    #[arg(long, value_name = "A")]
+    pub obstacle_accel: Option<f64>,
     /// `replan` only: write its figures as JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
@@ -97,7 +102,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 .as_deref()
                 .map(quadplan::sim::replan::families::Family::from_name)
                 .transpose()?;
-            super::bench_replan::bench_replan(args.scenarios, family, args.json.as_deref())
+            let mut base = quadplan::sim::replan::ReplanConfig::default();
+            if let Some(a) = args.obstacle_accel {
+                base.max_obstacle_accel_m_s2 = a;
+                base.validate()?;
+            }
+            super::bench_replan::bench_replan(args.scenarios, family, &base, args.json.as_deref())
         }
         #[cfg(feature = "render")]
         BenchKind::Render => bench_render(args.runs),

@@ -39,12 +39,12 @@ struct Variant {
     config: ReplanConfig,
 }
 
-fn variants() -> Vec<Variant> {
+fn variants(base: &ReplanConfig) -> Vec<Variant> {
     vec![
         Variant {
             name: "replan",
             what: "replanning (triggers: predicted clearance, new obstacle)",
-            config: ReplanConfig::default(),
+            config: base.clone(),
         },
         Variant {
             name: "cv",
@@ -52,7 +52,7 @@ fn variants() -> Vec<Variant> {
             config: ReplanConfig {
                 prediction: Prediction::ConstantVelocity,
                 max_obstacle_accel_m_s2: 0.0,
-                ..ReplanConfig::default()
+                ..base.clone()
             },
         },
         Variant {
@@ -61,7 +61,7 @@ fn variants() -> Vec<Variant> {
             config: ReplanConfig {
                 triggers: false,
                 period_s: Some(PERIOD_S),
-                ..ReplanConfig::default()
+                ..base.clone()
             },
         },
         Variant {
@@ -74,7 +74,7 @@ fn variants() -> Vec<Variant> {
             what: "oracle: knew the motions from take-off",
             config: ReplanConfig {
                 prediction: Prediction::Oracle,
-                ..ReplanConfig::default()
+                ..base.clone()
             },
         },
     ]
@@ -330,7 +330,7 @@ fn scenario_slot(i: usize, family: Option<Family>) -> (Family, usize, usize) {
 }
 
 /// Runs `bench replan`: `scenarios` of `family` (none: of every family in turn).
-pub fn bench_replan(scenarios: usize, family: Option<Family>, json: Option<&str>) -> Result<()> {
+pub fn bench_replan(scenarios: usize, family: Option<Family>, base: &ReplanConfig, json: Option<&str>) -> Result<()> {
     anyhow::ensure!(
         (1..=MAX_SCENARIOS).contains(&scenarios),
         "--scenarios must be 1..={MAX_SCENARIOS}, got {scenarios}"
@@ -339,7 +339,7 @@ pub fn bench_replan(scenarios: usize, family: Option<Family>, json: Option<&str>
     let vehicle = VehicleParams::default();
     let bases = bases(&vehicle)?;
     let params = FlightConfig::default().reference;
-    let variants = variants();
+    let variants = variants(base);
     // Every scenario flown every way; each flight on one thread (the
     // replans' latency is one core's), scenarios side by side.
     let per_scenario: Vec<Vec<Run>> = (0..scenarios)
@@ -368,7 +368,7 @@ pub fn bench_replan(scenarios: usize, family: Option<Family>, json: Option<&str>
         family,
         seed: SCENARIO_SEED,
         speed_range_m_s: SPEED_RANGE_M_S,
-        config: ReplanConfig::default(),
+        config: base.clone(),
         wall_s: t0.elapsed().as_secs_f64(),
         variants: out,
         families: per_family(&variants, &columns),

@@ -4,12 +4,15 @@ figures as ``quadplan fly --replan`` and ``fly --replan --scenario``."""
 from __future__ import annotations
 
 import json
+import subprocess
+from pathlib import Path
 
 import pytest
 
 import quadplan
 
 CROSSING = "maps/moving/crossing.toml"
+ROOT = Path(__file__).resolve().parents[2]
 FIGURES = ["total_path_m", "mean_error_m", "max_error_m", "mission_time_s", "energy_j", "min_clearance_m",
            "collided", "hold_time_s", "release_time_s"]
 
@@ -64,3 +67,27 @@ def test_replay_of_a_saved_live_flight_is_the_cli_s(run_cli, root):
     assert f.telemetry["position_m"].shape[1] == 3
     with pytest.raises(OSError):
         quadplan.replay(root / "maps" / "live" / "no-such-file.toml")
+
+
+def test_a_flight_stopped_by_its_bound_is_named_as_the_cli_names_it(cli, tmp_path):
+    # The orbit below the release, with the constant-velocity prediction:
+    # no clear way to the release is found, and the flight times out.
+    orbit = "tests/scenarios/orbit-release-low.toml"
+    m = quadplan.Map.load(orbit)
+    p = quadplan.plan(m, seed=1)
+    wps = tmp_path / "wps.json"
+    wps.write_text(json.dumps(p.waypoints.tolist()))
+    f = quadplan.fly(m, p, replan={"prediction": "constant_velocity", "max_obstacle_accel_m_s2": 0.0,
+                                   "overtime_s": 15.0})
+    assert f.replan["stopped_by"] == "timeout" and not f.replan["completed"]
+    out = subprocess.run(
+        [str(cli), "fly", "--map", orbit, "--waypoints", str(wps), "--replan", "--prediction",
+         "constant-velocity", "--obstacle-accel", "0", "--overtime", "15", "--json", "-"],
+        cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode != 0 and "stopped by its bound (timeout)" in out.stderr
+    theirs = json.loads(out.stdout)
+    assert theirs["replan"]["stopped_by"] == "timeout"
+    assert f.mission_time_s == theirs["flight"]["mission_time_s"]
+    # With the default turn-rate prediction the same mission completes.
+    done = quadplan.fly(m, p, replan=True)
+    assert done.replan["completed"] and done.replan["stopped_by"] is None

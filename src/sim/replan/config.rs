@@ -48,10 +48,13 @@ pub struct ReplanConfig {
     pub moving_margin_m: f64,
     /// Seed of the replans' optimiser (each replan its own stream).
     pub seed: u64,
-    /// The largest acceleration assumed of a moving obstacle (m/s^2): its
-    /// predicted sphere grows by half this times the look-ahead squared
-    /// (up to [`super::remainder::Predicted::MAX_GROWTH_M`] in all), so an
-    /// obstacle that turns or brakes is kept out of a tube, not off a line.
+    /// The largest acceleration assumed of a moving obstacle away from its
+    /// prediction (m/s^2): its predicted sphere grows as a reachable tube,
+    /// by half this times the look-ahead squared, the look-ahead held to
+    /// [`super::remainder::Predicted::TUBE_S`] (and by at most
+    /// [`super::remainder::Predicted::MAX_GROWTH_M`] in all). Default 0: on
+    /// `bench replan`'s families more made pop-ups worse and helped little
+    /// else (docs/how-to/replanning.md).
     #[serde(default = "default_max_obstacle_accel")]
     pub max_obstacle_accel_m_s2: f64,
     /// A flight ends (`timeout`) this long after the end of the reference
@@ -100,7 +103,7 @@ impl Default for ReplanConfig {
             prediction_growth: 0.15,
             moving_margin_m: 0.4,
             seed: 1,
-            max_obstacle_accel_m_s2: 0.1,
+            max_obstacle_accel_m_s2: 0.0,
             overtime_s: 300.0,
             max_replans_per_s: 4.0,
             replan_watchdog_ms: 2000.0,
