@@ -203,20 +203,64 @@ fn generated_moving_scenarios_are_seeded_and_collide_flown_blind() {
 }
 
 #[test]
-fn bench_replan_reports_the_four_ways_as_json() {
-    let v = json(&quadplan(&["bench", "replan", "--scenarios", "3", "--json", "-"]));
+fn bench_replan_reports_the_five_ways_per_family_as_json() {
+    let v = json(&quadplan(&["bench", "replan", "--scenarios", "10", "--json", "-"]));
     let names: Vec<&str> = v["variants"]
         .as_array()
         .unwrap()
         .iter()
         .map(|x| x["name"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["replan", "periodic", "blind", "oracle"]);
-    let blind = &v["variants"][2];
-    assert_eq!(blind["success_rate"], 0.0, "every scenario is on a collision course");
-    assert_eq!(blind["replans"], 0);
+    assert_eq!(names, ["replan", "cv", "periodic", "blind", "oracle"]);
+    // One scenario of each family, in turn.
+    let families: Vec<&str> = v["families"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["family"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        families,
+        [
+            "crossing",
+            "orbit_hold",
+            "orbit_release",
+            "orbit_leg",
+            "zigzag",
+            "reversal",
+            "stop_and_leave",
+            "pop_up",
+            "multi",
+            "sweep"
+        ]
+    );
+    for f in v["families"].as_array().unwrap() {
+        assert_eq!(f["runs"], 1, "{f}");
+        assert_eq!(f["variants"].as_array().unwrap().len(), 5);
+    }
+    for x in v["variants"].as_array().unwrap() {
+        assert_eq!(x["past_bound"], 0, "{}", x["name"]);
+    }
     let replan = &v["variants"][0];
-    assert!(replan["replans"].as_u64().unwrap() >= 3);
+    assert!(replan["replans"].as_u64().unwrap() >= 5);
     assert!(replan["latency_ms"]["p50"].as_f64().unwrap() > 0.0);
     assert!(replan["max_join_jump"].as_f64().unwrap() <= 1e-9);
+    assert_eq!(v["variants"][3]["replans"], 0, "blind");
+    // The crossing family alone: every scenario on a collision course.
+    let v = json(&quadplan(&[
+        "bench",
+        "replan",
+        "--family",
+        "crossing",
+        "--scenarios",
+        "3",
+        "--json",
+        "-",
+    ]));
+    assert_eq!(v["family"], "crossing");
+    assert_eq!(v["variants"][3]["success_rate"], 0.0, "blind");
+    let o = quadplan(&["bench", "replan", "--family", "loop", "--scenarios", "3"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("unknown family") && err.contains("orbit_hold"), "{err}");
 }

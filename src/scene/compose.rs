@@ -324,7 +324,7 @@ mod replan_drawing_tests {
             .collect();
         assert_eq!(tube, vec![(1.0, 0.6), (2.0, 0.8)]);
         let line = palette::predicted_tube_line();
-        assert_eq!(d.lines.iter().filter(|l| l.color_a == line).count(), 2);
+        assert_eq!(d.translucent_lines.iter().filter(|l| l.color_a == line).count(), 2);
     }
 
     #[test]

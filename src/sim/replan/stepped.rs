@@ -54,7 +54,7 @@ impl<'a> ReplanSim<'a> {
         let wps = check_waypoints(map, waypoints_m)?;
         let initial = MissionReference::new(map.mission.takeoff_m(), &wps, &flight.reference)?;
         let planned_s = initial.duration_s();
-        if !(planned_s <= MAX_MISSION_S) {
+        if planned_s.is_nan() || planned_s > MAX_MISSION_S {
             return Err(Error::invalid(
                 "waypoints",
                 format!(
