@@ -165,7 +165,7 @@ fn draw(
         };
         let t_s = draw_time(rng, &windows);
         let drawn = match family {
-            Family::OrbitHold => orbit_point(
+            Family::OrbitHold => super::orbits::orbit_point(
                 reference,
                 map.mission.hold_m,
                 reference.hold_time_s(),
@@ -173,7 +173,7 @@ fn draw(
                 rng,
                 false,
             ),
-            Family::OrbitRelease => orbit_point(
+            Family::OrbitRelease => super::orbits::orbit_point(
                 reference,
                 map.mission.release_m,
                 reference.release_time_s(),
@@ -181,7 +181,7 @@ fn draw(
                 rng,
                 true,
             ),
-            Family::OrbitLeg => orbit_leg(reference, t_s, speed_m_s, rng),
+            Family::OrbitLeg => super::orbits::orbit_leg(reference, t_s, speed_m_s, rng),
             Family::Multi => {
                 let n = rng.random_range(2..=3);
                 (0..n)
@@ -323,78 +323,6 @@ fn shape(o: &mut MovingObstacle, family: Family, reference: &MissionReference, t
     o.center_m = first.center_m;
     o.appear_s = Some(first.t_s.max(0.0));
     o.motion = Some(Motion::Keyframes { keyframes });
-}
-
-/// An orbit round `point_m` (reached at `at_s`): its plane where the
-/// reference crosses near the point (below or above the release, low over
-/// the hold), its radius at least the sphere's plus 1.2 m, so the column
-/// through the point stays free; timed to meet the reference there.
-fn orbit_point(
-    reference: &MissionReference,
-    point_m: DVec3,
-    at_s: f64,
-    v: f64,
-    rng: &mut ChaCha8Rng,
-    release: bool,
-) -> Vec<MovingObstacle> {
-    let r = rng.random_range(0.4..=0.7);
-    let dz = if release {
-        let below = rng.random_bool(0.7);
-        rng.random_range(0.8..=1.5) * if below { -1.0 } else { 1.0 }
-    } else {
-        rng.random_range((r + 0.5)..=3.0)
-    };
-    let z = point_m.z + dz;
-    // Where the reference approaching the point passes the orbit's height.
-    let mut t = at_s;
-    while t > at_s - 15.0 && (reference.sample(t).pos_world_m.z - z).signum() == (point_m.z - z).signum() {
-        t -= 0.05;
-    }
-    let pass = reference.sample(t).pos_world_m;
-    let d = (pass - point_m).truncate().length();
-    let radius = (d + rng.random_range(-0.3..=0.3)).clamp(r + 1.2, r + 2.5);
-    vec![orbit(point_m.with_z(z), radius, r, v, t, pass, rng)]
-}
-
-/// An orbit across the leg the reference flies at `t_s`.
-fn orbit_leg(reference: &MissionReference, t_s: f64, v: f64, rng: &mut ChaCha8Rng) -> Vec<MovingObstacle> {
-    let p = reference.sample(t_s).pos_world_m;
-    let radius = rng.random_range(1.5..=3.0);
-    let off = rng.random_range(0.3..=1.0) * radius;
-    let a = rng.random_range(0.0..TAU);
-    let centre = p + DVec3::new(a.cos(), a.sin(), 0.0) * off;
-    vec![orbit(centre, radius, rng.random_range(0.4..=0.8), v, t_s, p, rng)]
-}
-
-/// A sphere of radius `r` round the horizontal circle (`centre_m`,
-/// `radius_m`) at `v`, either way, where `meet_m` is (by angle, give or take
-/// 0.3 rad) at `t_s`.
-fn orbit(
-    centre_m: DVec3,
-    radius_m: f64,
-    r: f64,
-    v: f64,
-    t_s: f64,
-    meet_m: DVec3,
-    rng: &mut ChaCha8Rng,
-) -> MovingObstacle {
-    let sign = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
-    let period_s = sign * TAU * radius_m / v;
-    let to = meet_m - centre_m;
-    let at = to.y.atan2(to.x) + rng.random_range(-0.3..=0.3);
-    let phase_rad = (at - TAU * t_s / period_s).rem_euclid(TAU);
-    MovingObstacle {
-        center_m: centre_m + DVec3::new(radius_m * phase_rad.cos(), radius_m * phase_rad.sin(), 0.0),
-        radius_m: r,
-        motion: Some(Motion::Circle {
-            center_m: centre_m,
-            radius_m,
-            period_s,
-            phase_rad,
-        }),
-        appear_s: None,
-        vanish_s: None,
-    }
 }
 
 #[cfg(test)]

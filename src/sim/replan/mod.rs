@@ -23,11 +23,12 @@
 //! a cap on replans a second, or a wall-clock watchdog on each replan,
 //! and says which.
 //!
-//! The parts: [`tracker`] (what the vehicle knows of the obstacles and how
-//! it foresees them), [`remainder`] (a replan's objective), [`candidates`]
+//! The parts: [`tracker`] and [`turn`] (what the vehicle knows of the
+//! obstacles and how it foresees them), [`remainder`] (a replan's objective), [`candidates`]
 //! (the remainders a replan tries), [`safety`] (their predicted clearance,
 //! the brake and the escape), [`replanner`] (the replanner's state and its
-//! choice at each check), [`bound`] and [`stepped`] (the flight loop).
+//! choice at each check), [`bound`] and [`stepped`] (the flight loop),
+//! [`scenario`] and [`families`] (the seeded scenarios `bench replan` flies).
 //!
 //! Time is simulated and deterministic: the same scenario and seeds give
 //! the same flight to the bit. The wall-clock time of each replan is read
@@ -38,6 +39,7 @@ pub mod candidates;
 pub mod config;
 pub mod families;
 pub mod live;
+mod orbits;
 pub mod remainder;
 pub mod replanner;
 pub mod safety;
@@ -45,6 +47,7 @@ pub mod scenario;
 pub mod stepped;
 pub mod study;
 pub mod tracker;
+pub mod turn;
 pub mod world;
 
 use glam::DVec3;

@@ -79,9 +79,7 @@ impl Predicted {
         Some(match &self.script {
             Some(s) if !s.present(t_s) => return None,
             Some(s) => s.center_at(t_s),
-            None => {
-                self.c0_m + super::tracker::turned_displacement_m(self.velocity_m_s, self.turn_rad_s, t_s - self.t0_s)
-            }
+            None => self.c0_m + super::turn::turned_displacement_m(self.velocity_m_s, self.turn_rad_s, t_s - self.t0_s),
         })
     }
 }

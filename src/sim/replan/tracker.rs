@@ -23,12 +23,6 @@ const WINDOW: usize = 8;
 /// gives no velocity, and a plan around where it stood would be replaced
 /// at the next reading.
 pub const CONFIRM_OBSERVATIONS: usize = 3;
-/// Turn rates below this are straight on (rad/s).
-const MIN_TURN_RAD_S: f64 = 1e-3;
-/// Turn rates are held to this (rad/s): faster is a corner, not a turn.
-const MAX_TURN_RAD_S: f64 = 1.5;
-/// Slower than this, a velocity has no heading to turn (m/s).
-const MIN_TURN_SPEED_M_S: f64 = 0.05;
 
 /// How the vehicle foresees the moving obstacles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -74,7 +68,7 @@ impl Track {
     /// the estimated velocity, turning at the estimated rate.
     pub fn center_at(&self, t_s: f64) -> DVec3 {
         let (t0, c0) = self.seen[self.seen.len() - 1];
-        c0 + turned_displacement_m(self.velocity_m_s, self.turn_rad_s, t_s - t0)
+        c0 + super::turn::turned_displacement_m(self.velocity_m_s, self.turn_rad_s, t_s - t0)
     }
 
     /// The predicted velocity at `t_s` (m/s).
@@ -122,25 +116,12 @@ impl Track {
         self.velocity_m_s = lsq_m_s;
         self.turn_rad_s = DVec3::ZERO;
         let n = self.seen.len();
-        let mean_v = |a: (f64, DVec3), b: (f64, DVec3)| ((b.1 - a.1) / (b.0 - a.0), 0.5 * (a.0 + b.0));
-        if turns && n >= 6 {
-            let (va, ta) = mean_v(self.seen[0], self.seen[2]);
-            let (vb, tb) = mean_v(self.seen[n / 2 - 1], self.seen[n / 2 + 1]);
-            let (vc, tc) = mean_v(self.seen[n - 3], self.seen[n - 1]);
-            if let (Some(ab), Some(bc), Some(ac)) = (
-                turn_between(va, vb, tb - ta),
-                turn_between(vb, vc, tc - tb),
-                turn_between(va, vc, tc - ta),
-            ) {
-                let (wab, wbc) = (ab.length(), bc.length());
-                let steady = ab.dot(bc) > 0.9 * wab * wbc && wab.max(wbc) <= 1.5 * wab.min(wbc);
-                if steady && ac.length() >= MIN_TURN_RAD_S && ac.length() <= MAX_TURN_RAD_S {
-                    self.turn_rad_s = ac;
-                    self.velocity_m_s = glam::DQuat::from_scaled_axis(ac * (self.seen[n - 1].0 - tm)) * lsq_m_s;
-                    self.accel_m_s2 = (vc - glam::DQuat::from_scaled_axis(ac * (tc - ta)) * va).length() / (tc - ta);
-                    return;
-                }
-            }
+        let mean_v = super::turn::mean_velocity;
+        if turns && let Some((w, residual_m_s2)) = super::turn::steady_turn(&self.seen) {
+            self.turn_rad_s = w;
+            self.velocity_m_s = glam::DQuat::from_scaled_axis(w * (self.seen[n - 1].0 - tm)) * lsq_m_s;
+            self.accel_m_s2 = residual_m_s2;
+            return;
         }
         if n >= 4 {
             let h = n / 2;
@@ -149,31 +130,6 @@ impl Track {
             self.accel_m_s2 = if t1 > t0 { (v1 - v0).length() / (t1 - t0) } else { 0.0 };
         }
     }
-}
-
-/// The rotation (rad/s about a world axis) that turns velocity `a` into `b`
-/// over `dt_s`, when both have a heading.
-fn turn_between(a: DVec3, b: DVec3, dt_s: f64) -> Option<DVec3> {
-    if a.length() < MIN_TURN_SPEED_M_S || b.length() < MIN_TURN_SPEED_M_S || dt_s <= 0.0 {
-        return None;
-    }
-    let axis = a.cross(b);
-    let angle = axis.length().atan2(a.dot(b));
-    Some(axis.normalize_or_zero() * angle / dt_s)
-}
-
-/// How far a body moving at `velocity_m_s` goes in `dt_s` while its
-/// velocity turns at `turn_rad_s` (m): straight on when it does not turn.
-pub fn turned_displacement_m(velocity_m_s: DVec3, turn_rad_s: DVec3, dt_s: f64) -> DVec3 {
-    let w = turn_rad_s.length();
-    if w == 0.0 {
-        return velocity_m_s * dt_s;
-    }
-    let axis = turn_rad_s / w;
-    let along = axis * velocity_m_s.dot(axis);
-    let across = velocity_m_s - along;
-    let wt = w * dt_s;
-    along * dt_s + across * (wt.sin() / w) + axis.cross(across) * ((1.0 - wt.cos()) / w)
 }
 
 /// The vehicle's knowledge of the moving obstacles.
@@ -367,73 +323,5 @@ mod tests {
         let track = &t.tracks()[0];
         assert!((track.velocity_m_s() - DVec3::new(-1.0, 0.5, 0.0)).length() < 1e-9);
         assert!((t.predict(track, 30.0) - DVec3::new(-10.0, 15.0, 5.0)).length() < 1e-6);
-    }
-
-    #[test]
-    fn an_orbiting_obstacle_is_predicted_round_its_circle_and_a_zigzag_straight_on() {
-        let orbit = MovingObstacle {
-            center_m: DVec3::new(3.0, 0.0, 5.0),
-            radius_m: 0.5,
-            motion: Some(Motion::Circle {
-                center_m: DVec3::new(0.0, 0.0, 5.0),
-                radius_m: 2.0,
-                period_s: 12.0,
-                phase_rad: 0.0,
-            }),
-            appear_s: None,
-            vanish_s: None,
-        };
-        let error_at = |prediction: Prediction, ahead_s: f64| {
-            let mut t = Tracker::new(std::slice::from_ref(&orbit), 8.0, prediction);
-            for k in 0..=30 {
-                t.sense(k as f64 * 0.1, DVec3::new(0.0, 0.0, 5.0));
-            }
-            let track = &t.tracks()[0];
-            t.predict(track, 3.0 + ahead_s).distance(orbit.center_at(3.0 + ahead_s))
-        };
-        // A quarter of a turn ahead: the turn model stays on the circle, the straight line leaves it.
-        assert!(
-            error_at(Prediction::TurnRate, 3.0) < 0.05,
-            "{}",
-            error_at(Prediction::TurnRate, 3.0)
-        );
-        assert!(error_at(Prediction::ConstantVelocity, 3.0) > 0.8);
-        let mut t = Tracker::new(std::slice::from_ref(&orbit), 8.0, Prediction::TurnRate);
-        for k in 0..=30 {
-            t.sense(k as f64 * 0.1, DVec3::new(0.0, 0.0, 5.0));
-        }
-        let w = t.tracks()[0].turn_rad_s();
-        assert!(
-            (w - DVec3::new(0.0, 0.0, std::f64::consts::TAU / 12.0)).length() < 1e-3,
-            "{w}"
-        );
-        // A corner (a zig-zag's reversal) is not a steady turn.
-        let zig = MovingObstacle {
-            center_m: DVec3::ZERO,
-            radius_m: 0.5,
-            motion: Some(Motion::Keyframes {
-                keyframes: vec![
-                    crate::planning::moving::Keyframe {
-                        t_s: 0.0,
-                        center_m: DVec3::new(0.0, 0.0, 5.0),
-                    },
-                    crate::planning::moving::Keyframe {
-                        t_s: 0.5,
-                        center_m: DVec3::new(0.5, 0.5, 5.0),
-                    },
-                    crate::planning::moving::Keyframe {
-                        t_s: 1.0,
-                        center_m: DVec3::new(1.0, 0.0, 5.0),
-                    },
-                ],
-            }),
-            appear_s: None,
-            vanish_s: None,
-        };
-        let mut t = Tracker::new(std::slice::from_ref(&zig), 8.0, Prediction::TurnRate);
-        for k in 0..=8 {
-            t.sense(k as f64 * 0.1, DVec3::new(0.0, 0.0, 5.0));
-        }
-        assert_eq!(t.tracks()[0].turn_rad_s(), DVec3::ZERO);
     }
 }
