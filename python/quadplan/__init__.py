@@ -24,9 +24,10 @@ whose ``field`` names the offending field; file errors raise ``OSError``.
 Long calls release the GIL and stop on Ctrl-C.
 """
 
-from ._mission import TELEMETRY, Flight, Plan, Robustness, as_map, fly, plan, replay, robust
+from ._mission import TELEMETRY, Flight, Plan, as_map, fly, plan, replay
 from ._optimize import ALGORITHMS, OptimizeResult, Optimizer, OptimizerState, minimize
 from ._quadplan import InvalidInput, Map, PlanningProblem, __version__, generate_maps
+from ._robust import Robustness, robust
 from ._sweep import Records, Spec, merge_records, read_records, run_sweep
 
 __all__ = [

@@ -10,6 +10,7 @@ mod bench_replan_table;
 pub mod common;
 pub mod export;
 pub mod fly;
+mod fly_table;
 pub mod maps;
 pub mod mission_fly;
 pub mod outputs;

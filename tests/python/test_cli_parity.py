@@ -88,7 +88,7 @@ def test_robust_gives_the_figures_of_the_cli(run_cli, tmp_path):
                   "--flights", "12", "--first-seed", "5")
     r = quadplan.robust(2, p, wind="moderate", flights=12, first_seed=5)
     expected = cli["robustness"]
-    assert r.summary == quadplan._mission._none_as_nan(expected)
+    assert r.summary == quadplan._robust._none_as_nan(expected)
     assert r.planned_clearance_m == expected["planned_clearance_m"]
     assert len(r.flights["min_clearance_m"]) == 12
     assert r.flights["noise_seed"].tolist() == list(range(5, 17))

@@ -331,16 +331,7 @@ mod tests {
 
     #[test]
     fn every_family_draws_seeded_scenarios_that_keep_off_the_mission_points() {
-        let map = Map::builtin(1, 0.377).unwrap();
-        let wps: [DVec3; 9] = map
-            .paper_result("hho-gwo")
-            .unwrap()
-            .waypoints_m
-            .clone()
-            .try_into()
-            .unwrap();
-        let p = ReferenceParams::default();
-        let r = MissionReference::new(map.mission.takeoff_m(), &wps, &p).unwrap();
+        let (map, wps, p, r) = super::super::scenario::map1_hybrid();
         for family in Family::ALL {
             for index in 0..6 {
                 let (m, speed) = family_scenario(&map, &wps, &p, family, 3, index).unwrap();

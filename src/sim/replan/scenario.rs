@@ -179,22 +179,30 @@ pub fn crossing_scenario(
     Ok(out)
 }
 
+/// Map 1, its stored hybrid waypoints, the default speed profile and its
+/// reference: what the scenario tests draw against.
+#[cfg(test)]
+pub(super) fn map1_hybrid() -> (Map, [DVec3; 9], ReferenceParams, MissionReference) {
+    let map = Map::builtin(1, 0.377).unwrap();
+    let wps: [DVec3; 9] = map
+        .paper_result("hho-gwo")
+        .unwrap()
+        .waypoints_m
+        .clone()
+        .try_into()
+        .unwrap();
+    let p = ReferenceParams::default();
+    let r = MissionReference::new(map.mission.takeoff_m(), &wps, &p).unwrap();
+    (map, wps, p, r)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn a_crossing_meets_the_reference_where_and_when_drawn() {
-        let map = Map::builtin(1, 0.377).unwrap();
-        let wps: [DVec3; 9] = map
-            .paper_result("hho-gwo")
-            .unwrap()
-            .waypoints_m
-            .clone()
-            .try_into()
-            .unwrap();
-        let p = ReferenceParams::default();
-        let r = MissionReference::new(map.mission.takeoff_m(), &wps, &p).unwrap();
+        let (map, _, p, r) = map1_hybrid();
         for index in 0..20 {
             let o = crossing_obstacle(&r, &p, &map, 7, index, None).unwrap();
             // Some time on the reference, the centre is within half a radius of it.
