@@ -14,10 +14,27 @@ fn main() -> std::process::ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    match cli::run(cli::Cli::parse()) {
+    let cli = match cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help and --version go to stdout: a full disk there is an error, not a silent success.
+        Err(e) if !e.use_stderr() => {
+            use std::io::Write as _;
+            return match write!(std::io::stdout(), "{}", e.render()).and_then(|()| std::io::stdout().flush()) {
+                Ok(()) => std::process::ExitCode::SUCCESS,
+                Err(w) => {
+                    let _ = writeln!(std::io::stderr(), "error: cannot write to stdout: {w}");
+                    std::process::ExitCode::FAILURE
+                }
+            };
+        }
+        Err(e) => e.exit(),
+    };
+    match cli::run(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // Not eprintln!: a full stderr must not turn the error into a panic.
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
             std::process::ExitCode::FAILURE
         }
     }

@@ -137,12 +137,12 @@ fn bench_flight(runs: usize) -> Result<()> {
         std::hint::black_box(r);
     }
     let (median, min, max) = summarize_ms(times);
-    println!(
+    outln!(
         "flight: map 1 hybrid waypoints, {:.1} s mission, {steps} steps at {:.0} Hz, sensors + Kalman + cascade, one thread",
         first.mission_time_s,
         1.0 / cfg.dt_s
     );
-    println!(
+    outln!(
         "  runs {runs}: median {median:.2} ms (min {min:.2}, max {max:.2}), {:.0} x real time, {:.0} ns/step",
         first.mission_time_s * 1e3 / median,
         median * 1e6 / steps
@@ -174,19 +174,19 @@ fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
         }
     }
     let (median, min, max) = summarize_ms(times);
-    println!("plan: map 1, {algo}, budget 30 agents x (500 + 1) = {evals} evaluations, one thread");
-    println!(
+    outln!("plan: map 1, {algo}, budget 30 agents x (500 + 1) = {evals} evaluations, one thread");
+    outln!(
         "  runs {runs}: median {median:.1} ms (min {min:.1}, max {max:.1}), {:.2} us per evaluation",
         median * 1e3 / evals as f64
     );
     let (objective_ms, candidates) = objective_alone_ms(&problem, OptimizerConfig::new(algo).seed(1), runs)?;
     let per_eval_us = |ms: f64| ms * 1e3 / candidates as f64;
-    println!(
+    outln!(
         "  the objective alone on seed 1's {candidates} candidates, in the run's batches: median {objective_ms:.1} ms, {:.2} us per evaluation, {:.0} % of the run",
         per_eval_us(objective_ms),
         100.0 * objective_ms / median,
     );
-    println!(
+    outln!(
         "  the rest (the optimiser's steps; for cma-es also its roadmaps): {:.2} us per evaluation",
         per_eval_us(median - objective_ms),
     );
@@ -319,7 +319,7 @@ fn bench_render_frames(
         img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
         encode_ms.push(t0.elapsed().as_secs_f64() * 1e3);
     }
-    println!(
+    outln!(
         "render: 1280x720 full scene ({} spheres, {} line segments), {}, {}x MSAA",
         draw.opaque_spheres.len() + draw.translucent_spheres.len(),
         draw.lines.len() + draw.translucent_lines.len(),
@@ -327,11 +327,11 @@ fn bench_render_frames(
         target.samples()
     );
     let (m, lo_ms, hi_ms) = summarize_ms(render_ms);
-    println!("  render (upload + draw + wait), runs {runs}: median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
+    outln!("  render (upload + draw + wait), runs {runs}: median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
     let (m, lo_ms, hi_ms) = summarize_ms(readback_ms);
-    println!("  readback (copy + map + unpad):  median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
+    outln!("  readback (copy + map + unpad):  median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
     let (m, lo_ms, hi_ms) = summarize_ms(encode_ms);
-    println!("  PNG encode:                      median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
+    outln!("  PNG encode:                      median {m:.1} ms (min {lo_ms:.1}, max {hi_ms:.1})");
     Ok(())
 }
 

@@ -23,9 +23,9 @@ pub fn bench_best_known(starts: u64) -> Result<()> {
         let problem = super::common::problem_for(Map::builtin(n, vehicle.uav_radius_m())?, &vehicle)?;
         let t0 = Instant::now();
         let (b, _) = quadplan::planning::best_known::compute(&problem, starts)?;
-        println!("# maps/map{n}.toml ({:.1} s)", t0.elapsed().as_secs_f64());
+        outln!("# maps/map{n}.toml ({:.1} s)", t0.elapsed().as_secs_f64());
         let table = toml::to_string(&BestKnownTable { best_known: b })?;
-        println!("{table}");
+        outln!("{table}");
     }
     Ok(())
 }
@@ -83,21 +83,21 @@ pub fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -
         unit: "plans",
     };
     let records = run_jobs(&spec, &problems, Shard::ALL, &[], options, &|_| Ok(()))?;
-    println!(
+    outln!(
         "quality: median and worst planned length over seeds 1..={seeds} (30 agents x 500 iterations, 15 030 \
          evaluations each) against the best-known path stored in each map; same objective and 0.2 m margin"
     );
     if let Some(d) = offset {
-        println!(
+        outln!(
             "translated: every map moved as a whole by ({}, {}, {}) m",
             d.x, d.y, d.z
         );
-        println!(
+        outln!(
             "{:<6} {:<8} {:>11} {:>9} {:>13} {:>9} {:>9}",
             "map", "algo", "median m", "vs known", "moved med m", "vs known", "free"
         );
     } else {
-        println!(
+        outln!(
             "{:<6} {:<8} {:>10} {:>9} {:>10} {:>9} {:>9} {:>8}",
             "map", "algo", "median m", "vs known", "worst m", "vs known", "free", "known m"
         );
@@ -115,7 +115,7 @@ pub fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -
                         .iter()
                         .filter(|r| r.translation_m.is_some() && r.map == label && r.algo == algo.name()),
                 );
-                println!(
+                outln!(
                     "{label:<6} {:<8} {median:>11.3} {:>8.2}% {m2:>13.3} {:>8.2}% {:>4}/{seeds}",
                     algo.name(),
                     gap(median),
@@ -123,7 +123,7 @@ pub fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -
                     free.min(free2)
                 );
             } else {
-                println!(
+                outln!(
                     "{label:<6} {:<8} {median:>10.3} {:>8.2}% {worst:>10.3} {:>8.2}% {free:>4}/{seeds} {known:>8.3}",
                     algo.name(),
                     gap(median),

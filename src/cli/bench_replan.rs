@@ -379,6 +379,6 @@ pub fn bench_replan(scenarios: usize, family: Option<Family>, base: &ReplanConfi
             return Ok(());
         }
     }
-    super::bench_replan_table::print_table(&value);
+    super::bench_replan_table::print_table(&value)?;
     Ok(())
 }

@@ -4,9 +4,9 @@
 use super::bench_replan::BenchReplanJson;
 
 /// Prints `v` as tables.
-pub fn print_table(v: &BenchReplanJson) {
+pub fn print_table(v: &BenchReplanJson) -> anyhow::Result<()> {
     let ms = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x:.2}"));
-    println!(
+    outln!(
         "bench replan: {} scenarios ({}; maps 1-3, the recommended plan, obstacles at {}-{} m/s \
          instantaneous), {} flights each, {:.0} s",
         v.scenarios,
@@ -16,7 +16,7 @@ pub fn print_table(v: &BenchReplanJson) {
         v.variants.len(),
         v.wall_s
     );
-    println!(
+    outln!(
         "  {:<9} {:>8} {:>10} {:>26} {:>5} {:>9} {:>8} {:>10} {:>9} {:>16}",
         "",
         "success",
@@ -30,7 +30,7 @@ pub fn print_table(v: &BenchReplanJson) {
         "stopped (t/r/past)"
     );
     for x in &v.variants {
-        println!(
+        outln!(
             "  {:<9} {:>7.1}% {:>8.3} m {:>26} {:>5} {:>9.3} {:>8.1} {:>10.1e} {:>9} {:>16}",
             x.name,
             100.0 * x.success_rate,
@@ -50,9 +50,9 @@ pub fn print_table(v: &BenchReplanJson) {
             format!("{} / {} / {}", x.stopped_timeout, x.stopped_replan_limit, x.past_bound)
         );
     }
-    println!("  success by family and obstacle speed (m/s; p5 clearance):");
+    outln!("  success by family and obstacle speed (m/s; p5 clearance):");
     for f in &v.families {
-        println!("  {} ({} scenarios)", f.family.name(), f.runs);
+        outln!("  {} ({} scenarios)", f.family.name(), f.runs);
         for x in &f.variants {
             let bands: Vec<String> = x
                 .bands
@@ -71,7 +71,7 @@ pub fn print_table(v: &BenchReplanJson) {
                     }
                 })
                 .collect();
-            println!(
+            outln!(
                 "    {:<9} {:5.1}% {:6.3} m   {}",
                 x.name,
                 100.0 * x.success_rate,
@@ -80,4 +80,5 @@ pub fn print_table(v: &BenchReplanJson) {
             );
         }
     }
+    Ok(())
 }

@@ -60,7 +60,7 @@ pub fn read_waypoints(path: &Path) -> Result<Vec<DVec3>> {
 pub fn write_json(target: &str, value: &serde_json::Value) -> Result<()> {
     let text = serde_json::to_string_pretty(value)?;
     if target == "-" {
-        println!("{text}");
+        outln!("{text}");
         return Ok(());
     }
     quadplan::fsio::write_atomic(Path::new(target), text.as_bytes()).with_context(|| format!("cannot write {target}"))

@@ -182,7 +182,7 @@ pub fn run(args: &ExportArgs) -> Result<()> {
         }
     };
     if args.out == "-" {
-        print!("{text}");
+        outln_inline!("{text}");
     } else {
         quadplan::fsio::write_atomic(Path::new(&args.out), text.as_bytes())
             .with_context(|| format!("cannot write {}", args.out))?;

@@ -281,21 +281,21 @@ pub fn run(args: &FlyArgs) -> Result<()> {
         Some(target) => write_json(target, &serde_json::to_value(&value)?)?,
         None => {
             if let Some(p) = &value.plan {
-                println!(
+                outln!(
                     "planned with {} seed {}: {:.3} m, min clearance {:.3} m, collision-free {}",
                     p.algo, p.seed, p.path_length_m, p.min_clearance_m, p.collision_free
                 );
             }
             if let Some(m) = &value.mission {
-                println!(
+                outln!(
                     "mission {}: {} items, {} waypoints, its straight path's clearance {:.3} m",
                     m.file, m.items, m.waypoints, m.path_clearance_m
                 );
             }
             if let Some(r) = &value.replan {
-                super::fly_table::print_replans(r);
+                super::fly_table::print_replans(r)?;
             }
-            super::fly_table::print_table(&map, &report, beside.as_ref(), vehicle.uav_radius_m())
+            super::fly_table::print_table(&map, &report, beside.as_ref(), vehicle.uav_radius_m())?
         }
     }
     // The figures are out; a flight that did not complete is still a failure.

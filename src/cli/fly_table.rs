@@ -7,20 +7,20 @@ use quadplan::sim::FlightReport;
 use super::replan_args::ReplanJson;
 
 /// The replans as lines, then their totals.
-pub fn print_replans(r: &ReplanJson) {
+pub fn print_replans(r: &ReplanJson) -> anyhow::Result<()> {
     for m in &r.moves {
-        println!(
+        outln!(
             "obstacle {} moved at {:6.2} s to [{:.2}, {:.2}, {:.2}]",
             m.obstacle, m.t_s, m.center_m.x, m.center_m.y, m.center_m.z
         );
     }
     for e in &r.events {
-        println!(
+        outln!(
             "replan at {:6.2} s ({:<12}) join {:6.2} s at [{:.2}, {:.2}, {:.2}]: {:<7} {:5} evaluations {:6.2} ms",
             e.t_s, e.trigger, e.join_t_s, e.join_m[0], e.join_m[1], e.join_m[2], e.outcome, e.evaluations, e.wall_ms
         );
     }
-    println!(
+    outln!(
         "{}: {} moving obstacles, {} replans ({} adopted, {} late), {} stops, moving clearance {:.3} m, completed {}{}",
         if r.enabled { "replanning" } else { "flown blind" },
         r.moving_obstacles,
@@ -34,15 +34,16 @@ pub fn print_replans(r: &ReplanJson) {
             .map(|s| format!(", stopped by {}", s.name()))
             .unwrap_or_default()
     );
+    Ok(())
 }
 
-pub fn print_table(map: &Map, r: &FlightReport, beside: Option<&FlightReport>, uav_radius_m: f64) {
+pub fn print_table(map: &Map, r: &FlightReport, beside: Option<&FlightReport>, uav_radius_m: f64) -> anyhow::Result<()> {
     match beside {
-        Some(_) => println!(
+        Some(_) => outln!(
             "{}: the mission's straight lines beside the plan's spline (UAV radius {uav_radius_m:.3} m)",
             map.name
         ),
-        None => println!(
+        None => outln!(
             "{}: flight through 9 waypoints (UAV radius {uav_radius_m:.3} m)",
             map.name
         ),
@@ -86,15 +87,16 @@ pub fn print_table(map: &Map, r: &FlightReport, beside: Option<&FlightReport>, u
     };
     match beside {
         Some(b) => {
-            println!("  {:<34} {:>12} {:>12}", "", "mission", "spline");
+            outln!("  {:<34} {:>12} {:>12}", "", "mission", "spline");
             for ((k, v), (_, w)) in rows(r).into_iter().zip(rows(b)) {
-                println!("  {k:<34} {v:>12} {w:>12}");
+                outln!("  {k:<34} {v:>12} {w:>12}");
             }
         }
         None => {
             for (k, v) in rows(r) {
-                println!("  {k:<34} {v:>10}");
+                outln!("  {k:<34} {v:>10}");
             }
         }
     }
+    Ok(())
 }

@@ -2,6 +2,29 @@
 //!
 //! The binary edge: parses arguments with clap, loads files, calls the pure
 //! core, prints JSON or a table. Errors are `anyhow` with the file or field named.
+//! Everything printed goes through [`outln!`], so a full disk or a closed
+//! file on stdout is a "cannot write to stdout" error, never a panic.
+
+/// `println!` that returns a "cannot write to stdout" error from the
+/// enclosing function instead of panicking (a full disk, a closed file).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+            .map_err(|e| anyhow::anyhow!("cannot write to stdout: {e}"))?
+    }};
+}
+
+/// [`outln!`] without the newline (`print!`); flushed, so a write error shows here.
+macro_rules! outln_inline {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let mut out = std::io::stdout().lock();
+        write!(out, $($arg)*)
+            .and_then(|()| out.flush())
+            .map_err(|e| anyhow::anyhow!("cannot write to stdout: {e}"))?
+    }};
+}
 
 pub mod bench;
 mod bench_quality;

@@ -175,14 +175,14 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     let value = plan_json(&args.map.display().to_string(), &args.plan, &problem, &out, ms);
     match &args.json {
         Some(target) => write_json(target, &serde_json::to_value(&value)?)?,
-        None => print_plan(&problem, &args.plan, &out, ms),
+        None => print_plan(&problem, &args.plan, &out, ms)?,
     }
     Ok(())
 }
 
-fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, ms: f64) {
+fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, ms: f64) -> anyhow::Result<()> {
     let s = &out.summary;
-    println!(
+    outln!(
         "{}: {} seed {}, {} agents, {} iterations, {} evaluations, {ms:.1} ms",
         problem.map().name,
         opts.algo,
@@ -192,13 +192,13 @@ fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, 
         out.state.evaluations
     );
     for (i, w) in s.waypoints_m.iter().enumerate() {
-        println!("  waypoint {}: ({:7.3}, {:7.3}, {:7.3})", i + 1, w.x, w.y, w.z);
+        outln!("  waypoint {}: ({:7.3}, {:7.3}, {:7.3})", i + 1, w.x, w.y, w.z);
     }
-    println!(
+    outln!(
         "  planned length {:.3} m, energy {:.0} J, violation {:.2e}, cost {:.3}",
         s.length_m, s.terms.energy_j, s.terms.violation, s.terms.cost
     );
-    println!(
+    outln!(
         "  exact min clearance {:.3} m (UAV radius {:.3} m), lowest point {:.3} m: {}",
         s.min_clearance_m,
         problem.uav_radius_m(),
@@ -212,12 +212,13 @@ fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, 
         }
     );
     if let Some(known) = problem.best_known_m() {
-        println!(
+        outln!(
             "  best-known path {known:.3} m: this plan is {:+.2} %",
             (s.length_m / known - 1.0) * 100.0
         );
     }
     if let Some(p) = problem.map().paper_result(opts.algo.name()) {
-        println!("  paper ({}): {:.2} m", opts.algo, p.path_length_m);
+        outln!("  paper ({}): {:.2} m", opts.algo, p.path_length_m);
     }
+    Ok(())
 }

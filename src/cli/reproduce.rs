@@ -148,7 +148,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     }
     match &args.json {
         Some(target) => write_json(target, &serde_json::json!({ "rows": rows }))?,
-        None if args.out.is_none() => print_rows(&rows, &problems),
+        None if args.out.is_none() => print_rows(&rows, &problems)?,
         None => {}
     }
     Ok(())
@@ -196,14 +196,14 @@ fn rows_csv(rows: &[Row]) -> Result<String> {
 
 fn write_text(target: &str, text: &str) -> Result<()> {
     if target == "-" {
-        print!("{text}");
+        outln_inline!("{text}");
         return Ok(());
     }
     quadplan::fsio::write_atomic(Path::new(target), text.as_bytes()).with_context(|| format!("cannot write {target}"))
 }
 
-fn print_rows(rows: &[Row], problems: &Problems) {
-    println!(
+fn print_rows(rows: &[Row], problems: &Problems) -> anyhow::Result<()> {
+    outln!(
         "{:<6} {:<8} {:>4} {:>7} {:>21} {:>7} {:>8} {:>7} {:>7} {:>6} {:>8} | paper: {:>6} {:>6} {:>6} {:>6}",
         "map",
         "algo",
@@ -232,7 +232,7 @@ fn print_rows(rows: &[Row], problems: &Problems) {
         let opt = |v: Option<f64>, width: usize, digits: usize| {
             v.map_or_else(|| format!("{:>width$}", "-"), |v| format!("{v:>width$.digits$}"))
         };
-        println!(
+        outln!(
             "{:<6} {:<8} {:>4} {:>6.0}% {:>12.3} +- {:>5.3} {:>7.3} {:>8.3} {} {} {} {} | paper: {:>6} {:>6} {:>6} {:>6}",
             r.map,
             r.algo,
@@ -252,7 +252,8 @@ fn print_rows(rows: &[Row], problems: &Problems) {
             p(|x| x.energy_efficiency_pct)
         );
     }
-    println!(
+    outln!(
         "(paper: planned length, its 'RMSE' (Eq. 52, a mean error), mission time, energy efficiency; single runs)"
     );
+    Ok(())
 }

@@ -137,9 +137,9 @@ pub fn run(args: &RobustArgs) -> Result<()> {
     match &args.json {
         Some(target) => write_json(target, &serde_json::to_value(&value)?)?,
         None => {
-            print_table(&source, &r, elapsed_s);
+            print_table(&source, &r, elapsed_s)?;
             if let Some(s) = &replan_value {
-                println!(
+                outln!(
                     "  {}: {} of {} flights completed, {:.2} replans adopted per flight, {} stops, {} late, \
                      min moving clearance {:.3} m",
                     if s.enabled { "replanning" } else { "flown blind" },
@@ -165,8 +165,8 @@ fn write_csv(path: &std::path::Path, outcomes: &[FlightOutcome]) -> Result<()> {
     quadplan::fsio::write_atomic(path, &bytes).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))
 }
 
-fn print_table(source: &str, r: &Robustness, elapsed_s: f64) {
-    println!("{} flights of {source} ({elapsed_s:.1} s)", r.flights);
+fn print_table(source: &str, r: &Robustness, elapsed_s: f64) -> anyhow::Result<()> {
+    outln!("{} flights of {source} ({elapsed_s:.1} s)", r.flights);
     let spread = |s: &Spread, unit: &str, k: f64| {
         format!(
             "min {:.3} / p1 {:.3} / p5 {:.3} / median {:.3} / p95 {:.3} / max {:.3} {unit}",
@@ -178,22 +178,23 @@ fn print_table(source: &str, r: &Robustness, elapsed_s: f64) {
             s.max * k
         )
     };
-    println!("  planned clearance     {:.3} m", r.planned_clearance_m);
-    println!("  min clearance         {}", spread(&r.min_clearance_m, "m", 1.0));
-    println!(
+    outln!("  planned clearance     {:.3} m", r.planned_clearance_m);
+    outln!("  min clearance         {}", spread(&r.min_clearance_m, "m", 1.0));
+    outln!(
         "  P(collision)          {:.4} ({} of {}), 95 % Wilson {:.4} .. {:.4}",
         r.collision.estimate, r.collision.count, r.collision.trials, r.collision.ci95_lo, r.collision.ci95_hi
     );
-    println!("  mean tracking error   {}", spread(&r.mean_error_m, "m", 1.0));
-    println!("  max tracking error    {}", spread(&r.max_error_m, "m", 1.0));
-    println!(
+    outln!("  mean tracking error   {}", spread(&r.mean_error_m, "m", 1.0));
+    outln!("  max tracking error    {}", spread(&r.max_error_m, "m", 1.0));
+    outln!(
         "  energy                mean {:.2} kJ, std {:.3} kJ ({})",
         r.energy_j.mean / 1e3,
         r.energy_j.std / 1e3,
         spread(&r.energy_j, "kJ", 1e-3)
     );
-    println!(
+    outln!(
         "  margin needed         {:.3} m of clearance lost at the 99th percentile: plan with safety_margin_m >= {:.2} for P(collision) <= 1 %",
         r.margin_needed_m, r.suggested_safety_margin_m
     );
+    Ok(())
 }
