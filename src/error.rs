@@ -56,6 +56,18 @@ impl Error {
         }
     }
 
+    /// The same error with `prefix.` before an [`Error::Invalid`]'s field
+    /// (a table checked on its own, then named where it sits in a file).
+    pub fn under(self, prefix: &str) -> Self {
+        match self {
+            Error::Invalid { field, reason } => Error::Invalid {
+                field: format!("{prefix}.{field}"),
+                reason,
+            },
+            other => other,
+        }
+    }
+
     /// Wraps the error with the file it came from.
     pub fn in_file(self, path: &std::path::Path) -> Self {
         Error::InFile {

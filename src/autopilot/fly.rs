@@ -26,9 +26,20 @@ const SAMPLE_M: f64 = 0.2;
 /// take-off's or a landing's level part is often nothing at all; a segment
 /// of that length would have no meaningful direction.
 const MERGE_M: f64 = 1e-3;
+/// The fastest speed item flown (m/s): the reference's cruise-speed limit.
+pub const MAX_SPEED_M_S: f64 = 20.0;
+/// The longest pause an item may ask for (s): param1 of a waypoint's hold,
+/// a loiter or a delay; the same limit as the reference's own pauses.
+pub const MAX_PAUSE_S: f64 = 600.0;
 
 /// The legs and pauses of a mission's items, from `home_m`.
 pub fn stages(items: &[Item], home_m: DVec3, cruise_speed_m_s: f64) -> Result<Vec<Stage>> {
+    if !(cruise_speed_m_s.is_finite() && cruise_speed_m_s > 0.0 && cruise_speed_m_s <= MAX_SPEED_M_S) {
+        return Err(Error::invalid(
+            "cruise_speed_m_s",
+            format!("must be in (0, {MAX_SPEED_M_S}] m/s, got {cruise_speed_m_s}"),
+        ));
+    }
     let mut b = Builder {
         stages: Vec::new(),
         leg: vec![(home_m, 0.0)],
@@ -44,10 +55,11 @@ pub fn stages(items: &[Item], home_m: DVec3, cruise_speed_m_s: f64) -> Result<Ve
         match it.command {
             cmd::NAV_WAYPOINT => {
                 let p = need()?;
+                let hold_s = pause(k, it.params[0])?;
                 b.leg.push((p, it.params[1]));
-                if it.params[0] > 0.0 {
+                if hold_s > 0.0 {
                     b.stop();
-                    b.stages.push(Stage::Pause(it.params[0]));
+                    b.stages.push(Stage::Pause(hold_s));
                 }
             }
             cmd::NAV_TAKEOFF => {
@@ -67,13 +79,15 @@ pub fn stages(items: &[Item], home_m: DVec3, cruise_speed_m_s: f64) -> Result<Ve
             }
             cmd::NAV_LOITER_TIME => {
                 let p = need()?;
+                let wait_s = pause(k, it.params[0])?;
                 b.leg.push((p, 0.0));
                 b.stop();
-                b.stages.push(Stage::Pause(it.params[0].max(0.0)));
+                b.stages.push(Stage::Pause(wait_s));
             }
             cmd::NAV_DELAY => {
+                let wait_s = pause(k, it.params[0])?;
                 b.stop();
-                b.stages.push(Stage::Pause(it.params[0].max(0.0)));
+                b.stages.push(Stage::Pause(wait_s));
             }
             cmd::NAV_RETURN_TO_LAUNCH => {
                 let here = b.here();
@@ -84,10 +98,10 @@ pub fn stages(items: &[Item], home_m: DVec3, cruise_speed_m_s: f64) -> Result<Ve
             }
             cmd::DO_CHANGE_SPEED => {
                 let v = it.params[1];
-                if !(v.is_finite() && v > 0.0) {
+                if !(v.is_finite() && v > 0.0 && v <= MAX_SPEED_M_S) {
                     return Err(Error::invalid(
                         format!("{}.param2", name()),
-                        format!("speed must be > 0, got {v}"),
+                        format!("speed must be in (0, {MAX_SPEED_M_S}] m/s, got {v}"),
                     ));
                 }
                 b.cruise = v;
@@ -114,6 +128,18 @@ pub fn stages(items: &[Item], home_m: DVec3, cruise_speed_m_s: f64) -> Result<Ve
     }
     b.stop();
     Ok(b.stages)
+}
+
+/// An item's param1 as a pause (s): finite, 0..=[`MAX_PAUSE_S`].
+fn pause(k: usize, param1: f64) -> Result<f64> {
+    if param1.is_finite() && (0.0..=MAX_PAUSE_S).contains(&param1) {
+        Ok(param1)
+    } else {
+        Err(Error::invalid(
+            format!("items[{k}].param1"),
+            format!("a wait must be 0..{MAX_PAUSE_S} s, got {param1}"),
+        ))
+    }
 }
 
 struct Builder {

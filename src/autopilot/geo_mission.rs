@@ -7,7 +7,12 @@ use glam::DVec3;
 
 use super::mission::{Item, Mission, frame};
 use crate::error::{Error, Result};
-use crate::geo::{GeoOrigin, Geodetic};
+use crate::geo::{ALT_RANGE_M, GeoOrigin, Geodetic};
+
+/// How far from the map's origin a mission item may lie (m, horizontally):
+/// well past any map (at most 1000 m a side), and a bound on the legs the
+/// simulator samples.
+pub const MAX_MISSION_RANGE_M: f64 = 10_000.0;
 
 /// The autopilot a mission is written for (MAV_AUTOPILOT).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -119,11 +124,27 @@ impl GeoMission {
                                 format!("needs a finite latitude, longitude and altitude, got {x}, {y}, {z}"),
                             ));
                         }
+                        let (lo, hi) = ALT_RANGE_M;
+                        if !(lo..=hi).contains(&alt_m) {
+                            return Err(Error::invalid(
+                                format!("items[{k}].altitude"),
+                                format!("{alt_m} m above mean sea level is outside {lo}..{hi} m"),
+                            ));
+                        }
                         let local = origin.to_local(&Geodetic {
                             lat_deg: x,
                             lon_deg: y,
                             alt_m,
                         });
+                        let range_m = local.x.hypot(local.y);
+                        if !(range_m <= MAX_MISSION_RANGE_M) {
+                            return Err(Error::invalid(
+                                format!("items[{k}]"),
+                                format!(
+                                    "lies {range_m:.0} m from the map's origin; a mission stays within {MAX_MISSION_RANGE_M} m"
+                                ),
+                            ));
+                        }
                         Some(DVec3::new(local.x, local.y, local.z))
                     }
                     None => None,

@@ -74,8 +74,20 @@ pub fn from_wpl(text: &str, default_cruise_m_s: f64) -> Result<GeoMission> {
                 )
             })
         };
-        let command = u16::try_from(num(3)? as u64).map_err(|_| Error::invalid(name.clone(), "bad command"))?;
-        let frame = u8::try_from(num(2)? as u64).map_err(|_| Error::invalid(name.clone(), "bad frame"))?;
+        // A whole number in range, not one a cast would wrap or truncate.
+        let whole = |i: usize, max: u16, what: &str| -> Result<u16> {
+            let v = num(i)?;
+            if v.fract() == 0.0 && (0.0..=f64::from(max)).contains(&v) {
+                Ok(v as u16)
+            } else {
+                Err(Error::invalid(
+                    format!("line {} field {}", n + 1, i + 1),
+                    format!("{what} must be a whole number 0..{max}, got {}", f[i]),
+                ))
+            }
+        };
+        let command = whole(3, u16::MAX, "the command")?;
+        let frame = whole(2, u16::from(u8::MAX), "the frame")? as u8;
         let mut params = [0.0; 7];
         for (i, p) in params.iter_mut().enumerate() {
             *p = num(4 + i)?;

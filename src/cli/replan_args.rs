@@ -24,7 +24,7 @@ pub struct ReplanArgs {
     /// Simulated time a replan takes (ms); one that is not ready by its join is late and discarded.
     #[arg(long, value_name = "L", default_value_t = ReplanConfig::default().latency_s * 1e3)]
     pub latency_ms: f64,
-    /// Replan also every S seconds of flight.
+    /// Replan also every S seconds of flight (0.05..3600; the checks run at 20 Hz).
     #[arg(long, value_name = "S")]
     pub replan_period: Option<f64>,
     /// How the moving obstacles are predicted: turn-rate (a steady turn

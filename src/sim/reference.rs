@@ -44,16 +44,22 @@ impl Default for ReferenceParams {
     }
 }
 
+/// The cruise speed (m/s) and the accelerations (m/s^2) a reference may
+/// ask for: slower would only make a flight outlast the simulator's hour.
+pub const SPEED_ACCEL_RANGE: (f64, f64) = (0.1, 20.0);
+
 impl ReferenceParams {
-    /// Rejects non-positive speeds and accelerations and negative pauses, naming the field.
+    /// Rejects speeds and accelerations outside [`SPEED_ACCEL_RANGE`] and
+    /// pauses outside 0..=600 s, naming the field.
     pub fn validate(&self) -> Result<()> {
+        let (lo, hi) = SPEED_ACCEL_RANGE;
         for (f, v) in [
             ("cruise_speed_m_s", self.cruise_speed_m_s),
             ("max_accel_m_s2", self.max_accel_m_s2),
             ("max_lateral_accel_m_s2", self.max_lateral_accel_m_s2),
         ] {
-            if !(v.is_finite() && v > 0.0 && v <= 20.0) {
-                return Err(Error::invalid(f, format!("must be in (0, 20], got {v}")));
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(Error::invalid(f, format!("must be in [{lo}, {hi}], got {v:?}")));
             }
         }
         for (f, v) in [
@@ -198,13 +204,8 @@ impl MissionReference {
         for stage in stages {
             match stage {
                 Stage::Leg { leg, cruise_speed_m_s } => {
-                    if !(cruise_speed_m_s.is_finite() && cruise_speed_m_s > 0.0 && cruise_speed_m_s <= 20.0) {
-                        return Err(Error::invalid(
-                            "cruise_speed_m_s",
-                            format!("must be in (0, 20], got {cruise_speed_m_s}"),
-                        ));
-                    }
                     let limits = ReferenceParams { cruise_speed_m_s, ..*p };
+                    limits.validate()?;
                     if std::mem::take(&mut from_join) {
                         push_leg_from_join(&mut knots, &leg, &limits);
                     } else {
@@ -212,6 +213,9 @@ impl MissionReference {
                     }
                 }
                 Stage::Pause(pause_s) => {
+                    if !(pause_s.is_finite() && (0.0..=600.0).contains(&pause_s)) {
+                        return Err(Error::invalid("pause_s", format!("must be in [0, 600] s, got {pause_s}")));
+                    }
                     from_join = false;
                     push_pause(&mut knots, pause_s);
                 }

@@ -5,9 +5,10 @@
 //! - a mission-time limit: the flight ends (`timeout`) at the end of the
 //!   reference it took off with plus `overtime_s`, and never past
 //!   [`crate::sim::mission::MAX_MISSION_S`];
-//! - a cap on replans: more than `max_replans_per_s` a second on average
-//!   over the last [`REPLAN_WINDOW_S`] of flight (retries and late replans
-//!   included) ends it (`replan_limit`);
+//! - a cap on replans: more than `max_replans_per_s` a second (plus the
+//!   periodic replans' own 1 / `period_s`, when set) on average over the
+//!   last [`REPLAN_WINDOW_S`] of flight (retries and late replans included)
+//!   ends it (`replan_limit`);
 //! - a wall-clock watchdog on each replan's optimisation
 //!   (`replan_watchdog_ms`): past it, the replan goes on with the best
 //!   point found by then.
@@ -72,7 +73,8 @@ impl FlightBound {
     pub fn new(cfg: &ReplanConfig, planned_s: f64) -> Self {
         Self {
             end_s: (planned_s + cfg.overtime_s).min(MAX_MISSION_S),
-            max_in_window: (cfg.max_replans_per_s * REPLAN_WINDOW_S).ceil() as usize,
+            max_in_window: ((cfg.max_replans_per_s + cfg.period_s.map_or(0.0, f64::recip)) * REPLAN_WINDOW_S).ceil()
+                as usize,
             recent: VecDeque::new(),
         }
     }

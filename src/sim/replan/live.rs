@@ -10,6 +10,7 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use super::tracker::Prediction;
 use super::world::{ObstacleMove, Replay, validate_moves};
 use super::{ReplanConfig, ReplanFlight, fly_replanning_fed};
 use crate::error::{Error, Result};
@@ -91,9 +92,16 @@ impl LiveScenario {
         for (i, w) in self.waypoints_m.iter().enumerate() {
             self.map.check_waypoint(&format!("waypoints_m[{i}]"), *w)?;
         }
-        if !(self.flight.cruise_speed_m_s.is_finite() && self.flight.cruise_speed_m_s > 0.0) {
-            return Err(Error::invalid("flight.cruise_speed_m_s", "must be > 0"));
+        if self.replan.prediction == Prediction::Oracle {
+            // A saved flight was flown; an oracle would know the drags before they were made.
+            return Err(Error::invalid(
+                "replan.prediction",
+                "\"oracle\" is for benchmarks only (it reads the obstacles' script); use \"turn_rate\" or \"constant_velocity\"",
+            ));
         }
+        let flight = self.flight_config();
+        flight.reference.validate().map_err(|e| e.under("flight"))?;
+        self.flight.wind.validate().map_err(|e| e.under("flight"))?;
         validate_moves(&self.map, &self.moves)
     }
 

@@ -8,6 +8,13 @@ use std::rc::Rc;
 use glam::DVec3;
 
 use super::remainder::{Remainder, RemainderLeg};
+/// A replan never joins this close before the hold or the release point
+/// (s along the committed reference, or [`FINAL_APPROACH_M`]): the last stretch of an approach is
+/// too short for a new leg (its lead-in would overshoot the point, into
+/// the ground at a hold on it), so the approach and the pick-up finish first.
+pub const FINAL_APPROACH_S: f64 = 1.0;
+/// Nor this close to them (m, straight from the join).
+pub const FINAL_APPROACH_M: f64 = 1.5;
 use super::safety::{ESCAPE_GAIN_M, RETRY_S, brake, join_jump, join_jump_pos_vel};
 use super::tracker::Tracker;
 use super::{ReplanConfig, ReplanEvent};
@@ -108,11 +115,15 @@ impl Replanner<'_> {
         let p = &self.flight.reference;
         let hold_end_s = committed.hold_time_s() + p.hold_pause_s;
         let mut join_t_s = (t_now + self.cfg.lead_s).max(self.climb_end_s);
-        if committed.release_time_s() <= join_t_s {
+        let map = self.problem.map();
+        let near = |t_s: f64, point_m: DVec3| {
+            t_s - FINAL_APPROACH_S <= join_t_s || committed.state_at(join_t_s).pos_m.distance(point_m) < FINAL_APPROACH_M
+        };
+        if near(committed.release_time_s(), map.mission.release_m) {
             return; // the release is under way: nothing left to replan
         }
-        if committed.hold_time_s() <= join_t_s && join_t_s < hold_end_s {
-            join_t_s = hold_end_s; // the pick-up finishes first
+        if join_t_s < hold_end_s && near(committed.hold_time_s(), map.mission.hold_m) {
+            join_t_s = hold_end_s; // the pick-up, and the approach to it, finish first
         }
         let join = committed.state_at(join_t_s);
         let mut event = ReplanEvent {
@@ -135,7 +146,6 @@ impl Replanner<'_> {
             self.events.push(event);
             return;
         }
-        let map = self.problem.map();
         let after_hold = committed.hold_time_s() <= join_t_s;
         // Moving, or at rest but already accelerating along the committed
         // path: the new leg leaves along its tangent (with a lead-in point).
