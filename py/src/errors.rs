@@ -62,3 +62,20 @@ impl<T> IntoPy<T> for quadplan::Result<T> {
         self.map_err(to_py)
     }
 }
+
+/// An int argument `field` in `lo..=hi`: a `TypeError` naming it for
+/// anything but an int (a bool included), an `InvalidInput` for one out of
+/// range, never the bindings' `OverflowError`.
+pub fn integer(field: &str, obj: &Bound<'_, PyAny>, lo: i64, hi: i64) -> PyResult<i64> {
+    use pyo3::types::{PyBool, PyInt};
+    if obj.is_instance_of::<PyBool>() || !obj.is_instance_of::<PyInt>() {
+        let ty = obj.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string());
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "{field} must be an int, got {ty}"
+        )));
+    }
+    match obj.extract::<i64>() {
+        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        _ => Err(invalid(field, format!("must be {lo}..={hi}, got {obj}"))),
+    }
+}

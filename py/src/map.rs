@@ -15,7 +15,7 @@ use quadplan::planning::generate::{Difficulty, MAX_GENERATED_OBSTACLES, generate
 use quadplan::planning::{Map, Obstacle};
 
 use crate::arrays;
-use crate::errors::{IntoPy, invalid};
+use crate::errors::{IntoPy, integer, invalid};
 use crate::interrupt::interruptible;
 
 /// The collision radius maps are validated against: the default airframe's.
@@ -46,9 +46,10 @@ impl PyMap {
         Ok(Self { map })
     }
 
-    fn obstacle_index(&self, index: isize) -> PyResult<usize> {
+    fn obstacle_index(&self, index: &Bound<'_, PyAny>) -> PyResult<usize> {
+        let index = integer("index", index, i64::MIN, i64::MAX)?;
         let n = self.map.obstacles.len();
-        let i = if index < 0 { index + n as isize } else { index };
+        let i = if index < 0 { index + n as i64 } else { index };
         usize::try_from(i).ok().filter(|&i| i < n).ok_or_else(|| {
             invalid(
                 &format!("obstacles[{index}]"),
@@ -69,7 +70,8 @@ fn obstacle(center: &Bound<'_, PyAny>, radius_m: f64, field: &str) -> PyResult<O
 impl PyMap {
     /// One of the paper's three maps, by number (1-3).
     #[staticmethod]
-    fn builtin(number: usize) -> PyResult<Self> {
+    fn builtin(number: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let number = integer("number", number, 1, 3)? as usize;
         Ok(Self {
             map: Map::builtin(number, uav_radius_m()).py_err()?,
         })
@@ -202,7 +204,7 @@ impl PyMap {
 
     /// A copy with obstacle `index` moved to `center` (3,) and given
     /// `radius_m`; negative indices count from the end.
-    fn with_obstacle(&self, index: isize, center: &Bound<'_, PyAny>, radius_m: f64) -> PyResult<Self> {
+    fn with_obstacle(&self, index: &Bound<'_, PyAny>, center: &Bound<'_, PyAny>, radius_m: f64) -> PyResult<Self> {
         let i = self.obstacle_index(index)?;
         let o = obstacle(center, radius_m, &format!("obstacles[{i}]"))?;
         self.edited(|m| m.obstacles[i] = o)
@@ -215,7 +217,7 @@ impl PyMap {
     }
 
     /// A copy without obstacle `index`.
-    fn without_obstacle(&self, index: isize) -> PyResult<Self> {
+    fn without_obstacle(&self, index: &Bound<'_, PyAny>) -> PyResult<Self> {
         let i = self.obstacle_index(index)?;
         self.edited(|m| {
             m.obstacles.remove(i);

@@ -24,9 +24,9 @@ whose ``field`` names the offending field; file errors raise ``OSError``.
 Long calls release the GIL and stop on Ctrl-C.
 """
 
-from ._mission import TELEMETRY, Flight, Plan, as_map, fly, plan, replay
+from ._mission import TELEMETRY, Flight, Plan, as_map, fly, generate_maps, plan, replay
 from ._optimize import ALGORITHMS, OptimizeResult, Optimizer, OptimizerState, minimize
-from ._quadplan import InvalidInput, Map, PlanningProblem, __version__, generate_maps
+from ._quadplan import InvalidInput, Map, PlanningProblem, __version__
 from ._robust import Robustness, robust
 from ._sweep import Records, Spec, merge_records, read_records, run_sweep
 

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _quadplan
-from ._errors import invalid
+from ._errors import integer, invalid
 from ._quadplan import Map
 
 if TYPE_CHECKING:
@@ -121,6 +121,7 @@ def plan(
     the algorithm's own, as for ``minimize``.
     """
     m = as_map(map)
+    seed, agents, iterations = (integer(n, v) for n, v in (("seed", seed), ("agents", agents), ("iterations", iterations)))
     d = _quadplan.plan(
         m, algorithm, seed, agents, iterations, margin_m, payload_kg,
         None if vehicle is None else os.fspath(vehicle), x0, parallel, **options,
@@ -288,12 +289,15 @@ def fly(
     """
     m = as_map(map)
     wps = _waypoints(m, plan_or_waypoints)
+    wind_seed, noise_seed = integer("wind_seed", wind_seed), integer("noise_seed", noise_seed)
     path = None if vehicle is None else os.fspath(vehicle)
     settings: dict[str, Any] | None = None
     if isinstance(replan, dict):
         settings = dict(replan)
     elif replan is True:
         settings = {}
+    elif replan is not None and replan is not False:
+        raise TypeError(f"replan must be True, False, None or a dict of replanner settings, got {type(replan).__name__} {replan!r}")
     if settings is None and not m.moving_obstacles:
         d = _quadplan.fly(m, wps, payload_kg, wind, wind_seed, noise_seed, noise, path)
     else:
@@ -322,4 +326,17 @@ def _flight(d: dict[str, Any]) -> Flight:
         payload_kg=d["payload_kg"],
         uav_radius_m=d["uav_radius_m"],
         replan=d.get("replan"),
+    )
+
+
+def generate_maps(seed: int = 1, count: int = 10, obstacles: int = 8, difficulty: str = "medium") -> list[Map]:
+    """Seeded benchmark maps whose mission points are feasible by
+    construction, each with its measured difficulty and best path found:
+    map ``i`` of the series is the file ``quadplan maps generate --seed SEED
+    --count COUNT --obstacles OBSTACLES --difficulty DIFFICULTY`` writes as
+    ``DIFFICULTY-{i+1:02}.toml``. ``difficulty`` is ``easy``, ``medium`` or
+    ``hard``. Runs in parallel with the GIL released; Ctrl-C stops it.
+    """
+    return _quadplan.generate_maps(
+        integer("seed", seed), integer("count", count), integer("obstacles", obstacles), difficulty
     )

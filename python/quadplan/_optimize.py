@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _quadplan
-from ._errors import invalid
+from ._errors import integer, invalid
 
 FloatArray = NDArray[np.float64]
 
@@ -157,7 +157,8 @@ class Optimizer:
         lb, ub = _box(bounds)
         self.algorithm = algorithm
         self._native = _quadplan.NativeOptimizer(
-            fun, lb, ub, algorithm, agents, iterations, seed, vectorized, x0, options or None
+            fun, lb, ub, algorithm, integer("agents", agents), integer("iterations", iterations),
+            integer("seed", seed), vectorized, x0, options or None
         )
 
     def step(self) -> bool:

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 from numpy.typing import ArrayLike, NDArray
 
 from . import _quadplan
+from ._errors import integer
 from ._mission import FloatArray, MapLike, Plan, _pandas, _waypoints, as_map
 
 if TYPE_CHECKING:
@@ -84,6 +85,7 @@ def robust(
     the map's, else calm; ``"moderate"`` is a usual choice for a study).
     """
     m = as_map(map)
+    flights, first_seed = integer("flights", flights), integer("first_seed", first_seed)
     d = _quadplan.robust(
         m, _waypoints(m, plan_or_waypoints), payload_kg, wind, flights, first_seed,
         None if vehicle is None else os.fspath(vehicle),

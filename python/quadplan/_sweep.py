@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any, Callable, Iterator
 
 from . import _quadplan
-from ._errors import invalid
+from ._errors import integer, invalid
 
 if TYPE_CHECKING:
     import pandas
@@ -104,7 +104,7 @@ def _shard(shard: str | tuple[int, int] | None) -> tuple[int, int]:
             raise invalid("shard", f"need 'K/N' (K counted from 0), got {shard!r}")
         return int(k), int(n)
     if isinstance(shard, tuple) and len(shard) == 2:
-        return int(shard[0]), int(shard[1])
+        return integer("shard[0]", shard[0]), integer("shard[1]", shard[1])
     raise invalid("shard", f"need 'K/N' or (K, N), got {shard!r}")
 
 

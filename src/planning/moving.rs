@@ -17,7 +17,12 @@
 //! quadratic whose minimum is closed-form. A circle is not linear: an
 //! interval is split until the arc's deviation from its chord is below
 //! [`ARC_TOLERANCE_M`], and the chord's distance less that deviation bounds
-//! the true one from below.
+//! the true one from below. Parts that cannot hold the smallest distance
+//! found so far are not split, and no interval is split more than
+//! [`MAX_ARC_SPLITS`] times deep: a circle too fast or too small for that
+//! (many turns between two samples) is bounded from below by its last
+//! chords less their deviation, so the cost per sample stays bounded
+//! whatever the obstacle's radius and speed.
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -30,6 +35,9 @@ pub const MAX_MOVING: usize = 64;
 pub const MAX_KEYFRAMES: usize = 256;
 /// An arc is split until its chord stays within this of it (m).
 pub const ARC_TOLERANCE_M: f64 = 1e-9;
+/// How deep an interval against a circle is split at most (at most
+/// 2^this parts per telemetry interval, far fewer with the pruning).
+pub const MAX_ARC_SPLITS: u32 = 16;
 /// The fastest motion accepted (m/s).
 pub const MAX_SPEED_M_S: f64 = 50.0;
 /// The latest appearance accepted (s): the simulator's longest mission.
@@ -294,31 +302,42 @@ pub fn min_clearance_moving_m(t_s: &[f64], p_m: &[DVec3], obstacles: &[MovingObs
                     continue;
                 }
                 let at = |t: f64| pa.lerp(pb, (t - ta) / (tb - ta));
-                best = best.min(interval_min(o, a, b, at(a), at(b), best) - o.radius_m);
+                let mut nearest = best + o.radius_m;
+                interval_min(o, a, b, at(a), at(b), &mut nearest, MAX_ARC_SPLITS);
+                best = best.min(nearest - o.radius_m);
             }
         }
     }
     best - uav_radius_m
 }
 
-/// The smallest centre distance over [a, b] (vehicle straight from `pa` to
-/// `pb`); exact for linear motions, within [`ARC_TOLERANCE_M`] (from below)
-/// for a circle. `best` (a clearance found so far) lets far intervals stop early.
-fn interval_min(o: &MovingObstacle, a: f64, b: f64, pa: DVec3, pb: DVec3, best: f64) -> f64 {
+/// Lowers `nearest` to the smallest centre distance over [a, b] (vehicle
+/// straight from `pa` to `pb`) where that is below it: exact for linear
+/// motions, within [`ARC_TOLERANCE_M`] (from below) for a circle split at
+/// most `splits` times deeper. A part whose lower bound cannot go under
+/// `nearest` is not split: it cannot hold the minimum.
+fn interval_min(o: &MovingObstacle, a: f64, b: f64, pa: DVec3, pb: DVec3, nearest: &mut f64, splits: u32) {
     let (ca, cb) = (o.center_at(a), o.center_at(b));
     let chord = linear_min_distance(pa, pb, ca, cb);
     let Some(Motion::Circle { radius_m, period_s, .. }) = &o.motion else {
-        return chord;
+        *nearest = nearest.min(chord);
+        return;
     };
     // The arc lies within its sagitta of its chord.
     let half_angle = std::f64::consts::PI * (b - a) / period_s.abs();
     let sagitta = radius_m * (1.0 - half_angle.min(std::f64::consts::PI).cos());
-    if sagitta <= ARC_TOLERANCE_M || chord - sagitta - o.radius_m > best + 1.0 {
-        return (chord - sagitta).max(0.0);
+    let lower = (chord - sagitta).max(0.0);
+    if lower >= *nearest {
+        return;
+    }
+    if sagitta <= ARC_TOLERANCE_M || splits == 0 {
+        *nearest = lower;
+        return;
     }
     let m = 0.5 * (a + b);
     let pm = 0.5 * (pa + pb);
-    interval_min(o, a, m, pa, pm, best).min(interval_min(o, m, b, pm, pb, best))
+    interval_min(o, a, m, pa, pm, nearest, splits - 1);
+    interval_min(o, m, b, pm, pb, nearest, splits - 1);
 }
 
 #[cfg(test)]

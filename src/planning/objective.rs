@@ -146,25 +146,30 @@ pub struct PlanningProblem {
     space: SearchSpace,
 }
 
+/// The largest safety margin a problem takes (m): a tenth of the largest
+/// map's side, past any clearance a map can give.
+pub const MAX_SAFETY_MARGIN_M: f64 = 100.0;
+
 impl PlanningProblem {
     /// Validates the map against the airframe and the weights, and builds the problem.
     pub fn new(map: Map, params: &VehicleParams, cruise_speed_m_s: f64, weights: ObjectiveWeights) -> Result<Self> {
         let uav_radius_m = params.uav_radius_m();
         map.validate(uav_radius_m)?;
         params.validate()?;
-        if !(cruise_speed_m_s.is_finite() && cruise_speed_m_s > 0.0) {
+        let (lo, hi) = crate::sim::reference::SPEED_ACCEL_RANGE;
+        if !(cruise_speed_m_s.is_finite() && (lo..=hi).contains(&cruise_speed_m_s)) {
             return Err(Error::invalid(
                 "cruise_speed_m_s",
-                format!("must be > 0, got {cruise_speed_m_s}"),
+                format!("must be in [{lo}, {hi}] m/s, got {cruise_speed_m_s:?}"),
             ));
         }
         if !(weights.zeta.is_finite() && weights.zeta >= 0.0) {
             return Err(Error::invalid("zeta", format!("must be >= 0, got {}", weights.zeta)));
         }
-        if !(weights.safety_margin_m.is_finite() && weights.safety_margin_m >= 0.0) {
+        if !(weights.safety_margin_m.is_finite() && (0.0..=MAX_SAFETY_MARGIN_M).contains(&weights.safety_margin_m)) {
             return Err(Error::invalid(
                 "safety_margin_m",
-                format!("must be >= 0, got {}", weights.safety_margin_m),
+                format!("must be 0..={MAX_SAFETY_MARGIN_M} m, got {:?}", weights.safety_margin_m),
             ));
         }
         let power = PowerModel::new(params);
@@ -302,6 +307,9 @@ impl PlanningProblem {
         let weighted_violation = a.weighted_violation + b.weighted_violation;
         let violation = if length > 0.0 { weighted_violation / length } else { 0.0 };
         let cost = (length + self.energy_weight_m_per_j * energy) * (1.0 + self.weights.zeta * violation);
+        // Finite waypoints far enough out overflow the spline's sums (inf - inf):
+        // such a path is infinitely long, not undefined.
+        let cost = if cost.is_nan() { f64::INFINITY } else { cost };
         CostTerms {
             length_m: length,
             energy_j: energy,
