@@ -85,3 +85,21 @@ pub fn check_finite3(field: &str, v: [f64; 3]) -> Result<()> {
         Err(Error::invalid(field, format!("must be finite, got {v:?}")))
     }
 }
+
+/// The largest coordinate a map's point may have (m, each axis): a thousand
+/// times the largest map, and far from where squared distances overflow.
+pub const MAX_COORD_M: f64 = 1e6;
+
+/// Fails with [`Error::Invalid`] unless every component is finite and
+/// within [`MAX_COORD_M`] of the origin.
+pub fn check_coord3(field: &str, v: [f64; 3]) -> Result<()> {
+    check_finite3(field, v)?;
+    if v.iter().all(|c| c.abs() <= MAX_COORD_M) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("each coordinate must be within +-{MAX_COORD_M:e} m, got {v:?}"),
+        ))
+    }
+}

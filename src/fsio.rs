@@ -1,5 +1,6 @@
-//! Writing files without clobbering anything: the one place the program
-//! writes a file (JSON, CSV, PNG, maps, reports).
+//! Reading and writing files: the one reader of input text (a leading
+//! byte-order mark dropped), and, natively, the one place the program
+//! writes a file (JSON, CSV, PNG, maps, reports), without clobbering anything.
 //!
 //! A regular file, or a path where nothing exists yet, is written to a
 //! uniquely named temporary file in the same folder and renamed over the
@@ -10,9 +11,23 @@
 //! /dev/stdout, a link to one) is written in place, as a shell redirection
 //! would. A folder is refused.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+#[cfg(not(target_arch = "wasm32"))]
+use std::path::PathBuf;
 
+/// Reads a text file, less a leading UTF-8 byte-order mark (which Windows
+/// editors write and which no parser here expects).
+pub fn read_text(path: impl AsRef<Path>) -> std::io::Result<String> {
+    let text = std::fs::read_to_string(path)?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    })
+}
+
+#[cfg(not(target_arch = "wasm32"))]
 /// Writes `bytes` to `path` as described in the module docs.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     match std::fs::metadata(path) {
@@ -42,6 +57,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// The folder that holds `path` ("." for a bare file name).
 pub fn parent_dir(path: &Path) -> PathBuf {
     path.parent()
@@ -49,13 +65,13 @@ pub fn parent_dir(path: &Path) -> PathBuf {
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
-#[cfg(unix)]
+#[cfg(all(unix, not(target_arch = "wasm32")))]
 fn default_permissions(f: &std::fs::File) -> std::io::Result<()> {
     use std::os::unix::fs::PermissionsExt;
     f.set_permissions(std::fs::Permissions::from_mode(0o644))
 }
 
-#[cfg(not(unix))]
+#[cfg(all(not(unix), not(target_arch = "wasm32")))]
 fn default_permissions(_: &std::fs::File) -> std::io::Result<()> {
     Ok(())
 }

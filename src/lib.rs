@@ -70,7 +70,8 @@
 //! - [`experiment`]: sweeps: specs, jobs, shards, records, aggregation.
 //! - [`scene`]: the camera and plain draw data built from maps, plans and flights.
 //! - [`stats`], [`ranking`], [`ticks`]: summaries and tests across seeds and maps, plot ticks.
-//! - `fsio` (native only): the one file writer, atomic for regular files.
+//! - `fsio`: the one file reader (a byte-order mark dropped) and, native
+//!   only, the one file writer, atomic for regular files.
 //!
 //! Shells (behind features): `render` (wgpu renderer, off-screen PNGs),
 //! `app` (the eframe window, built on `render`), `report` (plots) and
@@ -87,7 +88,6 @@ pub mod autopilot;
 pub mod control;
 pub mod error;
 pub mod experiment;
-#[cfg(not(target_arch = "wasm32"))]
 pub mod fsio;
 pub mod geo;
 pub mod model;

@@ -103,7 +103,7 @@ pub fn fly_replan<'py>(
 /// `quadplan fly --replan --scenario FILE` does.
 #[pyfunction]
 pub fn replay<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
-    let text = std::fs::read_to_string(&path)
+    let text = quadplan::fsio::read_text(&path)
         .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("cannot read {}: {e}", path.display())))?;
     let s = LiveScenario::parse(&text).py_err()?;
     let f = interruptible(py, |_| {

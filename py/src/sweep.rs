@@ -115,7 +115,7 @@ pub fn run_sweep(
 pub fn parse_records<'py>(py: Python<'py>, path: PathBuf) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let name = path.display().to_string();
     let text = py
-        .detach(|| std::fs::read_to_string(&path))
+        .detach(|| quadplan::fsio::read_text(&path))
         .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{name}: {e}")))?;
     let (header, records) = py.detach(|| parse(&name, &text)).py_err()?;
     Ok((to_python(py, &header)?, to_python(py, &records)?))

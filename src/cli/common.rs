@@ -32,7 +32,7 @@ pub fn load_map(path: &Path, uav_radius_m: f64) -> Result<Map> {
 
 /// Reads a JSON array of [x, y, z] points.
 pub fn read_waypoints(path: &Path) -> Result<Vec<DVec3>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = quadplan::fsio::read_text(path).with_context(|| format!("cannot read {}", path.display()))?;
     let value: serde_json::Value =
         serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))?;
     let Some(rows) = value.as_array() else {

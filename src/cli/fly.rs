@@ -131,7 +131,7 @@ impl FlyArgs {
 pub fn run(args: &FlyArgs) -> Result<()> {
     let scenario = match &args.scenario {
         Some(path) => {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            let text = quadplan::fsio::read_text(path).with_context(|| format!("cannot read {}", path.display()))?;
             Some(LiveScenario::parse(&text).with_context(|| path.display().to_string())?)
         }
         None => None,

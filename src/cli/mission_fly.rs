@@ -15,7 +15,7 @@ use quadplan::sim::{FlightConfig, FlightReport};
 
 /// Reads a mission file of either format.
 pub fn read_mission(path: &Path, default_cruise_m_s: f64) -> Result<GeoMission> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = quadplan::fsio::read_text(path).with_context(|| format!("cannot read {}", path.display()))?;
     let mission = if text.trim_start().starts_with(wpl::HEADER) {
         wpl::from_wpl(&text, default_cruise_m_s)
     } else {

@@ -201,7 +201,7 @@ fn open_window(args: &AppArgs) -> anyhow::Result<()> {
     let live_scenario = match &args.live_scenario {
         Some(path) => {
             let text =
-                std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+                quadplan::fsio::read_text(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
             let s = quadplan::sim::replan::live::LiveScenario::parse(&text)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
             Some((s, path.display().to_string()))

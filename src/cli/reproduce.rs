@@ -79,7 +79,7 @@ impl ReproduceArgs {
     /// The experiment these options describe.
     pub fn spec(&self) -> Result<Spec> {
         if let Some(path) = &self.spec {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            let text = quadplan::fsio::read_text(path).with_context(|| format!("cannot read {}", path.display()))?;
             return Spec::from_toml(&text).with_context(|| format!("--spec {}", path.display()));
         }
         anyhow::ensure!(

@@ -74,7 +74,7 @@ impl RecordsFile {
         };
         let mut kept = Vec::new();
         if resume && path.exists() {
-            let text = std::fs::read_to_string(path).map_err(io)?;
+            let text = crate::fsio::read_text(path).map_err(io)?;
             let complete = text.rfind('\n').map_or("", |end| &text[..=end]);
             if !complete.is_empty() {
                 let (header, records) = parse_records(&name, complete)?;
@@ -155,7 +155,7 @@ pub fn merge_files(paths: &[impl AsRef<Path>]) -> Result<(Spec, Vec<Record>)> {
         .map(|p| {
             let p = p.as_ref();
             let name = p.display().to_string();
-            let text = std::fs::read_to_string(p).map_err(|e| Error::Io {
+            let text = crate::fsio::read_text(p).map_err(|e| Error::Io {
                 path: name.clone(),
                 message: e.to_string(),
             })?;

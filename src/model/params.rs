@@ -116,7 +116,7 @@ impl VehicleParams {
 
     /// Reads, parses and validates a vehicle TOML file.
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        let text = crate::fsio::read_text(path).map_err(|e| Error::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;

@@ -168,7 +168,7 @@ impl WindConfig {
                 ),
             ));
         }
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        let text = crate::fsio::read_text(path).map_err(|e| Error::Io {
             path: name_or_path.to_string(),
             message: e.to_string(),
         })?;

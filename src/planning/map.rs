@@ -8,7 +8,7 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_finite3};
+use crate::error::{Error, Result, check_coord3, check_finite3};
 
 /// The most obstacles a map may hold (the planner's cost is linear in it).
 pub const MAX_OBSTACLES: usize = 256;
@@ -168,7 +168,7 @@ impl Map {
 
     /// Reads, parses and validates a map file.
     pub fn load(path: &std::path::Path, uav_radius_m: f64) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        let text = crate::fsio::read_text(path).map_err(|e| Error::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
@@ -251,7 +251,7 @@ impl Map {
             ));
         }
         for (i, o) in self.obstacles.iter().enumerate() {
-            check_finite3(&format!("obstacles[{i}].center_m"), o.center_m.to_array())?;
+            check_coord3(&format!("obstacles[{i}].center_m"), o.center_m.to_array())?;
             if !(o.radius_m.is_finite() && o.radius_m > 0.0) {
                 return Err(Error::invalid(
                     format!("obstacles[{i}].radius_m"),

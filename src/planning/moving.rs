@@ -27,7 +27,7 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_finite3};
+use crate::error::{Error, MAX_COORD_M, Result, check_coord3, check_finite3};
 
 /// The most moving obstacles a map may hold.
 pub const MAX_MOVING: usize = 64;
@@ -157,11 +157,11 @@ impl MovingObstacle {
 
     /// Checks every field; `field` names it (`moving_obstacles[2]`).
     pub fn validate(&self, field: &str) -> Result<()> {
-        check_finite3(&format!("{field}.center_m"), self.center_m.to_array())?;
-        if !(self.radius_m.is_finite() && self.radius_m > 0.0) {
+        check_coord3(&format!("{field}.center_m"), self.center_m.to_array())?;
+        if !(self.radius_m.is_finite() && self.radius_m > 0.0 && self.radius_m <= MAX_COORD_M) {
             return Err(Error::invalid(
                 format!("{field}.radius_m"),
-                format!("must be > 0, got {}", self.radius_m),
+                format!("must be in (0, {MAX_COORD_M:e}] m, got {}", self.radius_m),
             ));
         }
         if let Some(t) = self.appear_s
@@ -201,9 +201,12 @@ impl MovingObstacle {
                 }
                 for (i, f) in keyframes.iter().enumerate() {
                     let k = format!("{m}.keyframes[{i}]");
-                    check_finite3(&format!("{k}.center_m"), f.center_m.to_array())?;
-                    if !f.t_s.is_finite() {
-                        return Err(Error::invalid(format!("{k}.t_s"), "must be finite"));
+                    check_coord3(&format!("{k}.center_m"), f.center_m.to_array())?;
+                    if !(f.t_s.is_finite() && (0.0..=MAX_APPEAR_S).contains(&f.t_s)) {
+                        return Err(Error::invalid(
+                            format!("{k}.t_s"),
+                            format!("must be a time in [0, {MAX_APPEAR_S}] s, got {}", f.t_s),
+                        ));
                     }
                     if i > 0 {
                         let prev = &keyframes[i - 1];
@@ -229,11 +232,11 @@ impl MovingObstacle {
                 period_s,
                 phase_rad,
             }) => {
-                check_finite3(&format!("{m}.center_m"), center_m.to_array())?;
-                if !(radius_m.is_finite() && *radius_m >= 0.0) {
+                check_coord3(&format!("{m}.center_m"), center_m.to_array())?;
+                if !(radius_m.is_finite() && (0.0..=MAX_COORD_M).contains(radius_m)) {
                     return Err(Error::invalid(
                         format!("{m}.radius_m"),
-                        format!("must be >= 0, got {radius_m}"),
+                        format!("must be in [0, {MAX_COORD_M:e}] m, got {radius_m}"),
                     ));
                 }
                 if !(period_s.is_finite() && *period_s != 0.0) {
