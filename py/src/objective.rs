@@ -40,7 +40,8 @@ impl PyObjective {
         self.error.lock().ok().and_then(|mut e| e.take())
     }
 
-    fn failed(&self) -> bool {
+    /// True once `fun` has raised (the error not yet taken).
+    pub fn failed(&self) -> bool {
         self.error.lock().map_or(true, |e| e.is_some())
     }
 

@@ -3,6 +3,7 @@
 //! itself through ask and tell. The Python package's `Optimizer` and
 //! `minimize` wrap the class here.
 
+use std::cell::RefCell;
 use std::sync::{Arc, Mutex};
 
 use numpy::PyArray2;
@@ -240,12 +241,28 @@ impl PyOptimizer {
         };
         let stepped = match &d.python {
             Some(p) => {
-                let stepped = d.run.step();
-                if let Some(e) = p.take_error() {
+                // The GIL is held (fun runs on this thread): Ctrl-C is looked
+                // for between the long parts of the iteration, and a raising
+                // fun ends it there too.
+                let signal: RefCell<Option<PyErr>> = RefCell::new(None);
+                let interrupted = || {
+                    if signal.borrow().is_some() || p.failed() {
+                        return true;
+                    }
+                    match py.check_signals() {
+                        Ok(()) => false,
+                        Err(e) => {
+                            *signal.borrow_mut() = Some(e);
+                            true
+                        }
+                    }
+                };
+                let stepped = d.run.step_until(&interrupted);
+                if let Some(e) = p.take_error().or_else(|| signal.take()) {
                     self.failed = true;
                     return Err(e);
                 }
-                stepped
+                stepped.unwrap_or(false)
             }
             None => {
                 let run = &mut d.run;

@@ -5,6 +5,7 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::atomic::Ordering;
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -18,11 +19,14 @@ use quadplan::sim::ReferenceParams;
 
 use crate::arrays;
 use crate::errors::IntoPy;
+use crate::interrupt::interruptible;
 use crate::map::PyMap;
 
 /// Batches at least this large are scored on rayon's threads (measured: a
 /// smaller batch costs less than handing it out).
 const PARALLEL_FROM: usize = 512;
+/// Rows scored between two looks for Ctrl-C (about 10 ms of work).
+const SCORE_CHUNK: usize = 2048;
 
 /// The planning objective J = (d + w_E E)(1 + zeta V) of one map over the 18
 /// coordinates of the six free waypoints (2-4 and 6-8, x y z each, m).
@@ -61,21 +65,31 @@ impl PyPlanningProblem {
 
     /// Scores rows with the GIL released: in parallel chunks for large
     /// batches, each chunk through the crate's batch evaluation.
-    pub fn scores(&self, py: Python<'_>, xs: &[Vec<f64>]) -> Vec<f64> {
-        let mut out = vec![0.0; xs.len()];
+    pub fn scores(&self, py: Python<'_>, xs: &[Vec<f64>]) -> PyResult<Vec<f64>> {
         let problem = &*self.problem;
-        py.detach(|| {
-            if xs.len() >= PARALLEL_FROM {
-                let chunk = xs.len().div_ceil(rayon::current_num_threads().max(1));
-                out.par_chunks_mut(chunk)
-                    .zip(xs.par_chunks(chunk))
-                    .for_each(|(out, xs)| problem.evaluate_batch(xs, out));
-            } else {
-                problem.evaluate_batch(xs, &mut out);
-            }
-        });
-        out
+        if xs.len() < PARALLEL_FROM {
+            let mut out = vec![0.0; xs.len()];
+            py.detach(|| problem.evaluate_batch(xs, &mut out));
+            return Ok(out);
+        }
+        // In chunks on all cores, each checking for Ctrl-C first; a chunk
+        // takes well under a second, and chunking leaves the values' bits alone.
+        interruptible(py, |stop| {
+            let mut out = vec![0.0; xs.len()];
+            out.par_chunks_mut(SCORE_CHUNK)
+                .zip(xs.par_chunks(SCORE_CHUNK))
+                .try_for_each(|(out, xs)| {
+                    if stop.load(Ordering::Relaxed) {
+                        return Err(quadplan::Error::Interrupted);
+                    }
+                    problem.evaluate_batch(xs, out);
+                    Ok(())
+                })
+                .map(|()| out)
+        })?
+        .py_err()
     }
+
 }
 
 #[pymethods]
@@ -151,7 +165,7 @@ impl PyPlanningProblem {
     /// Non-finite input raises `InvalidInput` naming the element.
     fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let (rows, single) = arrays::rows("x", x, DECISION_DIM, true)?;
-        let values = self.scores(py, &rows);
+        let values = self.scores(py, &rows)?;
         if single {
             Ok(values[0].into_pyobject(py)?.into_any())
         } else {

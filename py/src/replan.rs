@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use quadplan::sim::replan::live::LiveScenario;
-use quadplan::sim::replan::{ReplanConfig, ReplanFlight, fly_replanning};
+use quadplan::sim::replan::{ReplanConfig, ReplanFlight, fly_replanning_until};
 
 use crate::errors::{IntoPy, invalid};
 use crate::flight::{flight_dict, to_python, toml_value};
@@ -84,11 +84,11 @@ pub fn fly_replan<'py>(
     };
     let flight = crate::flight::flight_config(noise_seed, &wind, wind_seed, noise);
     let m = map.map.clone();
-    let f = interruptible(py, |_| -> quadplan::Result<ReplanFlight> {
+    let f = interruptible(py, |stop| -> quadplan::Result<ReplanFlight> {
         let problem = quadplan::experiment::default_problem(m, &airframe)?;
         let t0 = std::time::Instant::now();
         let clock_ms = || t0.elapsed().as_secs_f64() * 1e3;
-        fly_replanning(&airframe, &problem, &waypoints, &flight, &cfg, &clock_ms)
+        fly_replanning_until(&airframe, &problem, &waypoints, &flight, &cfg, &clock_ms, stop)
     })?
     .py_err()?;
     let d = flight_dict(py, &f.report, &airframe, &waypoints, &wind, wind_seed, noise_seed)?;

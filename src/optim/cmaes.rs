@@ -268,11 +268,21 @@ impl Strategy {
     /// Steps y = B D z of one generation, drawn from `rng` into `steps`
     /// (resized to lambda vectors of the run's dimension; `z` is scratch).
     /// The arithmetic is that of `&basis * z.component_mul(&scales)`, in place.
-    fn sample_into(&self, rng: &mut ChaCha8Rng, steps: &mut Vec<DVector<f64>>, z: &mut DVector<f64>) {
+    /// Stops early, returning false, once `interrupted` says so (each step is O(n^2)).
+    fn sample_into(
+        &self,
+        rng: &mut ChaCha8Rng,
+        steps: &mut Vec<DVector<f64>>,
+        z: &mut DVector<f64>,
+        interrupted: &dyn Fn() -> bool,
+    ) -> bool {
         let n = self.mean.len();
         ensure_len(z, n);
         steps.resize_with(self.k.lambda, || DVector::zeros(n));
         for y in steps.iter_mut() {
+            if interrupted() {
+                return false;
+            }
             ensure_len(y, n);
             for v in z.as_mut_slice() {
                 *v = StandardNormal.sample(rng);
@@ -280,11 +290,14 @@ impl Strategy {
             z.component_mul_assign(&self.scales);
             y.gemv(1.0, &self.basis, z, 0.0);
         }
+        true
     }
 
     /// Updates mean, paths, covariance and step size from all lambda steps
     /// ranked best first (Hansen 2016, Eq. 39-47).
-    fn update(&mut self, ranked: &[&DVector<f64>]) {
+    /// Stops early, the state half updated, once `interrupted` says so
+    /// (each rank-one term is O(n^2); the run is then over).
+    fn update(&mut self, ranked: &[&DVector<f64>], interrupted: &dyn Fn() -> bool) {
         debug_assert_eq!(ranked.len(), self.k.lambda);
         let k = &self.k;
         let n = self.mean.len() as f64;
@@ -311,6 +324,9 @@ impl Strategy {
         self.cov *= old_weight;
         self.cov.ger(k.c1, &self.pc, &self.pc, 1.0);
         for (w, y) in k.weights.iter().zip(ranked) {
+            if interrupted() {
+                return;
+            }
             self.cov.ger(k.cmu * w, y, y, 1.0);
         }
         // Active update: the worst steps shrink C along their directions,
@@ -505,6 +521,7 @@ impl Engine for Cmaes {
             eval,
             rng,
             progress: _,
+            interrupted,
         } = step;
         let context = to_unit(space, &best.position);
         let left = eval.budget().saturating_sub(eval.used()) as f64 / eval.budget().max(1) as f64;
@@ -530,7 +547,9 @@ impl Engine for Cmaes {
             candidates,
             excess_sq,
         } = &mut self.scratch;
-        block.run.sample_into(rng, steps, z);
+        if !block.run.sample_into(rng, steps, z, interrupted) {
+            return;
+        }
         // The other groups' coordinates are the best point's, the same in
         // every candidate: converted once, as `from_unit` converts them.
         let base = from_unit(space, &context);
@@ -590,7 +609,7 @@ impl Engine for Cmaes {
         order.sort_by(|&a, &b| penalised[a].total_cmp(&penalised[b]));
         block.run.recent_best.push(penalised[order[0]]);
         let ranked: Vec<&DVector<f64>> = order.iter().map(|&i| &steps[i]).collect();
-        block.run.update(&ranked);
+        block.run.update(&ranked, interrupted);
         self.active = (self.active + 1) % self.blocks.len();
     }
 }

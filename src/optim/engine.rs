@@ -36,6 +36,10 @@ pub struct Step<'s> {
     /// Fraction of this engine's share of the run already done, in [0, 1]:
     /// drives inertia (PSO), `a` (GWO) and the escaping energy (HHO).
     pub progress: f64,
+    /// True once the caller wants the run stopped (Ctrl-C): an engine whose
+    /// iteration is long (CMA-ES in many dimensions) looks between its parts
+    /// and returns early; the run is then over.
+    pub interrupted: &'s dyn Fn() -> bool,
 }
 
 /// One optimiser's own state and update rule.

@@ -119,6 +119,7 @@ impl Engine for Gwo {
             eval,
             rng,
             progress,
+            interrupted: _,
         } = step;
         let a = 2.0 * (1.0 - progress.clamp(0.0, 1.0));
         let mut candidates = std::mem::take(&mut self.candidates);

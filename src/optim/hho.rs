@@ -76,6 +76,7 @@ impl Engine for Hho {
             eval,
             rng,
             progress,
+            interrupted: _,
         } = step;
         let n = pop.len();
         let dim = space.dim();

@@ -87,6 +87,7 @@ impl Engine for Pso {
             eval,
             rng,
             progress,
+            interrupted: _,
         } = step;
         let p = self.params;
         let w = p.w_start + (p.w_end - p.w_start) * progress.clamp(0.0, 1.0);

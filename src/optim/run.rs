@@ -290,6 +290,8 @@ pub struct Run<'a, O: Objective + ?Sized> {
     state: State,
     /// Evaluations spent by the initial population.
     start_evaluations: usize,
+    /// An interrupted iteration ended the run.
+    aborted: bool,
 }
 
 impl<'a, O: Objective + ?Sized> Run<'a, O> {
@@ -373,6 +375,7 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
         };
         Ok(Self {
             start_evaluations: eval.used(),
+            aborted: false,
             config,
             space,
             eval,
@@ -395,13 +398,22 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
 
     /// True once the budget is spent (or, for HHO run the paper's way, its iterations).
     pub fn is_done(&self) -> bool {
-        self.eval.remaining() == 0 || (self.config.uncounted_dives() && self.state.iteration >= self.config.iterations)
+        self.aborted
+            || self.eval.remaining() == 0
+            || (self.config.uncounted_dives() && self.state.iteration >= self.config.iterations)
     }
 
     /// Runs one iteration; false (and nothing done) once the budget is spent.
     pub fn step(&mut self) -> bool {
+        self.step_until(&|| false).unwrap_or(false)
+    }
+
+    /// [`Run::step`] that `interrupted` can cut short (Ctrl-C: it is
+    /// looked at between the long parts of an iteration). Then the run is
+    /// over, done from now on, and the error is [`Error::Interrupted`].
+    pub fn step_until(&mut self, interrupted: &dyn Fn() -> bool) -> Result<bool> {
         if self.is_done() {
-            return false;
+            return Ok(false);
         }
         let progress = if self.config.uncounted_dives() {
             // HHO.m: E1 = 2 (1 - t / T) with t = 0, 1, ..., T - 1.
@@ -417,7 +429,12 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
             eval: &mut self.eval,
             rng: &mut self.rng,
             progress,
+            interrupted,
         });
+        if interrupted() {
+            self.aborted = true;
+            return Err(Error::Interrupted);
+        }
         let s = &mut self.state;
         s.iteration += 1;
         s.evaluations = self.eval.used();
@@ -430,7 +447,7 @@ impl<'a, O: Objective + ?Sized> Run<'a, O> {
             evaluations: s.evaluations,
             best_fitness: s.best_fitness,
         });
-        true
+        Ok(true)
     }
 
     /// Runs to the end of the budget, calling `observe` after every iteration.

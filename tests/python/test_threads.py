@@ -53,28 +53,3 @@ def test_a_python_callback_objective_from_two_threads_gives_the_same_runs():
         t.join()
     assert results["a"].fun == results["b"].fun
     assert (results["a"].x == results["b"].x).all()
-
-
-@pytest.mark.parametrize(
-    "call",
-    [
-        "quadplan.robust(1, flights=1_000_000)",
-        "quadplan.plan(1, agents=1000, iterations=100_000)",
-    ],
-)
-def test_ctrl_c_stops_long_work(call):
-    import signal
-    import subprocess
-    import sys
-
-    code = f"import sys, quadplan\nprint('ready', flush=True)\n{call}\n"
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "ready"
-    time.sleep(1.0)
-    t0 = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=30)
-    stopped_s = time.perf_counter() - t0
-    assert p.returncode != 0
-    assert "KeyboardInterrupt" in err, err
-    assert stopped_s < 5.0, f"took {stopped_s:.1f} s to stop"

@@ -50,6 +50,8 @@ pub mod tracker;
 pub mod turn;
 pub mod world;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use glam::DVec3;
 use serde::Serialize;
 
@@ -173,6 +175,29 @@ pub fn fly_replanning_fed(
 ) -> Result<ReplanFlight> {
     let mut sim = ReplanSim::new(vehicle, problem, waypoints_m, flight, cfg, Box::new(clock_ms))?;
     while sim.step(feed) {}
+    Ok(sim.finish())
+}
+
+/// [`fly_replanning`] that ends with [`crate::Error::Interrupted`] soon
+/// after `stop` is raised (Ctrl-C in a caller): it is checked at every
+/// step, and a replan under way ends its search as its watchdog would.
+pub fn fly_replanning_until(
+    vehicle: &VehicleParams,
+    problem: &PlanningProblem,
+    waypoints_m: &[DVec3],
+    flight: &FlightConfig,
+    cfg: &ReplanConfig,
+    clock_ms: &dyn Fn() -> f64,
+    stop: &AtomicBool,
+) -> Result<ReplanFlight> {
+    // Past the stop the clock reads +inf: the watchdog ends a search at once.
+    let clock = move || if stop.load(Ordering::Relaxed) { f64::INFINITY } else { clock_ms() };
+    let mut sim = ReplanSim::new(vehicle, problem, waypoints_m, flight, cfg, Box::new(clock))?;
+    while sim.step(&mut Unchanged) {
+        if stop.load(Ordering::Relaxed) {
+            return Err(crate::Error::Interrupted);
+        }
+    }
     Ok(sim.finish())
 }
 
