@@ -122,6 +122,13 @@ fn a_mission_with_an_absurd_altitude_or_wait_is_refused_by_field() {
     }
     let m = wpl(|l| edit_command(l, "19", |f| f[4] = "3000".into()));
     assert_refused(&fly_mission(&m), ".param1");
+    // The documented limits themselves: a 600 s wait, 9000 m above sea level (the origin is at 400 m).
+    let m = wpl(|l| edit_command(l, "19", |f| f[4] = "600".into()));
+    assert!(fly_mission(&m).status.success(), "a 600 s loiter is within the limit");
+    let m = wpl(|l| edit_command(l, "19", |f| f[4] = "600.5".into()));
+    assert_refused(&fly_mission(&m), ".param1");
+    let m = wpl(|l| edit_command(l, "16", |f| f[10] = "8600.5".into()));
+    assert_refused(&fly_mission(&m), ".altitude");
     // The same mission unedited flies.
     let ok = wpl(|l| l);
     assert!(fly_mission(&ok).status.success());

@@ -26,18 +26,19 @@ const SAMPLE_M: f64 = 0.2;
 /// take-off's or a landing's level part is often nothing at all; a segment
 /// of that length would have no meaningful direction.
 const MERGE_M: f64 = 1e-3;
-/// The fastest speed item flown (m/s): the reference's cruise-speed limit.
-pub const MAX_SPEED_M_S: f64 = 20.0;
+/// The speeds a mission may ask for (m/s): the reference's cruise-speed limits.
+const SPEEDS_M_S: (f64, f64) = crate::sim::reference::SPEED_ACCEL_RANGE;
 /// The longest pause an item may ask for (s): param1 of a waypoint's hold,
 /// a loiter or a delay; the same limit as the reference's own pauses.
 pub const MAX_PAUSE_S: f64 = 600.0;
 
 /// The legs and pauses of a mission's items, from `home_m`.
 pub fn stages(items: &[Item], home_m: DVec3, cruise_speed_m_s: f64) -> Result<Vec<Stage>> {
-    if !(cruise_speed_m_s.is_finite() && cruise_speed_m_s > 0.0 && cruise_speed_m_s <= MAX_SPEED_M_S) {
+    let (lo, hi) = SPEEDS_M_S;
+    if !(cruise_speed_m_s.is_finite() && (lo..=hi).contains(&cruise_speed_m_s)) {
         return Err(Error::invalid(
             "cruise_speed_m_s",
-            format!("must be in (0, {MAX_SPEED_M_S}] m/s, got {cruise_speed_m_s}"),
+            format!("must be in [{lo}, {hi}] m/s, got {cruise_speed_m_s:?}"),
         ));
     }
     let mut b = Builder {
@@ -98,10 +99,11 @@ pub fn stages(items: &[Item], home_m: DVec3, cruise_speed_m_s: f64) -> Result<Ve
             }
             cmd::DO_CHANGE_SPEED => {
                 let v = it.params[1];
-                if !(v.is_finite() && v > 0.0 && v <= MAX_SPEED_M_S) {
+                let (lo, hi) = SPEEDS_M_S;
+                if !(v.is_finite() && (lo..=hi).contains(&v)) {
                     return Err(Error::invalid(
                         format!("{}.param2", name()),
-                        format!("speed must be in (0, {MAX_SPEED_M_S}] m/s, got {v}"),
+                        format!("speed must be in [{lo}, {hi}] m/s, got {v:?}"),
                     ));
                 }
                 b.cruise = v;
