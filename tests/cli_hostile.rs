@@ -3,7 +3,7 @@
 //! Each must now be refused by field (exit 1, the field named, no panic),
 //! or be handled with a non-zero exit where it cannot write.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 fn run(args: &[&str], stdout: Stdio) -> Output {
@@ -44,17 +44,23 @@ fn scenario(edit: impl Fn(String) -> String) -> PathBuf {
 }
 
 fn fxhash(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3))
+    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+    })
 }
 
-fn fly_scenario(path: &PathBuf) -> Output {
+fn fly_scenario(path: &Path) -> Output {
     quadplan(&["fly", "--replan", "--scenario", path.to_str().unwrap()])
 }
 
 #[test]
 fn a_scenario_with_nan_in_its_wind_is_refused_by_field() {
     for (from, to, field) in [
-        ("steady_m_s = [0.0, 0.0, 0.0]", "steady_m_s = [nan, 0.0, 0.0]", "flight.wind.steady_m_s"),
+        (
+            "steady_m_s = [0.0, 0.0, 0.0]",
+            "steady_m_s = [nan, 0.0, 0.0]",
+            "flight.wind.steady_m_s",
+        ),
         (
             "gusts = []",
             "gusts = []\nturbulence = { wind_at_6m_m_s = nan }",
@@ -86,15 +92,26 @@ fn a_scenario_with_an_oracle_or_a_crawling_cruise_is_refused_by_field() {
 /// map 1's mission as a WPL file, edited line by line.
 fn wpl(edit: impl Fn(Vec<String>) -> Vec<String>) -> PathBuf {
     let out = quadplan(&[
-        "export", "--map", "maps/map1.toml", "--origin=47,8,400", "--format", "wpl", "--out", "-",
+        "export",
+        "--map",
+        "maps/map1.toml",
+        "--origin=47,8,400",
+        "--format",
+        "wpl",
+        "--out",
+        "-",
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let lines: Vec<String> = String::from_utf8(out.stdout).unwrap().lines().map(String::from).collect();
+    let lines: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
     let text = edit(lines).join("\n");
     temp_file(&format!("mission-{:x}.waypoints", fxhash(&text)), &text)
 }
 
-fn fly_mission(path: &PathBuf) -> Output {
+fn fly_mission(path: &Path) -> Output {
     quadplan(&["fly", "--map", "maps/map1.toml", "--mission", path.to_str().unwrap()])
 }
 
@@ -142,7 +159,16 @@ fn a_full_stdout_is_a_cannot_write_error() {
     for args in [
         &["plan", "--map", "maps/map1.toml", "--json", "-"][..],
         &["fly"][..],
-        &["export", "--map", "maps/map1.toml", "--origin=47,8,400", "--format", "wpl", "--out", "-"][..],
+        &[
+            "export",
+            "--map",
+            "maps/map1.toml",
+            "--origin=47,8,400",
+            "--format",
+            "wpl",
+            "--out",
+            "-",
+        ][..],
         &["robust", "--map", "maps/map1.toml", "--flights", "2"][..],
         &["--help"][..],
     ] {
@@ -193,7 +219,9 @@ fn a_fast_tight_circle_near_the_path_is_measured_and_the_flight_ends() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!err.contains("panicked"), "{err}");
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON, even for a stopped flight");
-        let c = v["replan"]["moving_clearance_m"].as_f64().expect("a finite moving clearance");
+        let c = v["replan"]["moving_clearance_m"]
+            .as_f64()
+            .expect("a finite moving clearance");
         assert!(c.is_finite() && c > -1.0, "{c}");
     }
 }

@@ -89,8 +89,10 @@ fn numbers_in(text: &str) -> Vec<std::ops::Range<usize>> {
 /// replaced by `values`, written by `fmt`.
 fn mutate(text: &str, picks: &[(prop::sample::Index, f64)], fmt: fn(f64) -> String) -> String {
     let spans = numbers_in(text);
-    let mut chosen: Vec<(std::ops::Range<usize>, String)> =
-        picks.iter().map(|(i, v)| (spans[i.index(spans.len())].clone(), fmt(*v))).collect();
+    let mut chosen: Vec<(std::ops::Range<usize>, String)> = picks
+        .iter()
+        .map(|(i, v)| (spans[i.index(spans.len())].clone(), fmt(*v)))
+        .collect();
     chosen.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
     chosen.dedup_by_key(|(r, _)| r.start);
     let mut out = text.to_string();
@@ -158,7 +160,16 @@ const HYBRID: [[f64; 3]; 9] = [
 /// What `quadplan export` writes for map 1 in `format`.
 fn exported(format: &str) -> String {
     let out = Command::new(env!("CARGO_BIN_EXE_quadplan"))
-        .args(["export", "--map", "maps/map1.toml", "--origin=47,8,400", "--format", format, "--out", "-"])
+        .args([
+            "export",
+            "--map",
+            "maps/map1.toml",
+            "--origin=47,8,400",
+            "--format",
+            format,
+            "--out",
+            "-",
+        ])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("binary runs");

@@ -16,7 +16,14 @@ fn read(path: &str) -> String {
 
 /// `accept` with `{}` replaced by the value on the limit reads, and by
 /// the value past it is refused naming `field`.
-fn both_sides(what: &str, template: &str, on: &str, past: &str, field: &str, parse: &dyn Fn(&str) -> quadplan::Result<()>) {
+fn both_sides(
+    what: &str,
+    template: &str,
+    on: &str,
+    past: &str,
+    field: &str,
+    parse: &dyn Fn(&str) -> quadplan::Result<()>,
+) {
     let ok = template.replace("{}", on);
     if let Err(e) = parse(&ok) {
         panic!("{what} = {on} is within the documented limit but refused: {e}");
@@ -24,7 +31,10 @@ fn both_sides(what: &str, template: &str, on: &str, past: &str, field: &str, par
     let bad = template.replace("{}", past);
     match parse(&bad) {
         Ok(()) => panic!("{what} = {past} is past the documented limit but accepted"),
-        Err(e) => assert!(e.to_string().contains(field), "{what} = {past}: {e} does not name {field}"),
+        Err(e) => assert!(
+            e.to_string().contains(field),
+            "{what} = {past}: {e} does not name {field}"
+        ),
     }
 }
 
@@ -47,15 +57,55 @@ fn map_limits() {
             "1.000001e6",
             "obstacles[7].center_m",
         ),
-        ("an obstacle's radius", with("[[obstacles]]\ncenter_m = [900.0, 0.0, 0.0]\nradius_m = {}"), "1e-9", "0.0", "obstacles[7].radius_m"),
-        ("geo.alt_m", with("[geo]\nlat_deg = 47.0\nlon_deg = 8.0\nalt_m = {}"), "9000.0", "9000.1", "geo.alt_m"),
-        ("geo.lat_deg", with("[geo]\nlat_deg = {}\nlon_deg = 8.0\nalt_m = 400.0"), "89.9", "90.1", "geo.lat_deg"),
-        ("geo.lon_deg", with("[geo]\nlat_deg = 47.0\nlon_deg = {}\nalt_m = 400.0"), "180.0", "180.1", "geo.lon_deg"),
+        (
+            "an obstacle's radius",
+            with("[[obstacles]]\ncenter_m = [900.0, 0.0, 0.0]\nradius_m = {}"),
+            "1e-9",
+            "0.0",
+            "obstacles[7].radius_m",
+        ),
+        (
+            "geo.alt_m",
+            with("[geo]\nlat_deg = 47.0\nlon_deg = 8.0\nalt_m = {}"),
+            "9000.0",
+            "9000.1",
+            "geo.alt_m",
+        ),
+        (
+            "geo.lat_deg",
+            with("[geo]\nlat_deg = {}\nlon_deg = 8.0\nalt_m = 400.0"),
+            "89.9",
+            "90.1",
+            "geo.lat_deg",
+        ),
+        (
+            "geo.lon_deg",
+            with("[geo]\nlat_deg = 47.0\nlon_deg = {}\nalt_m = 400.0"),
+            "180.0",
+            "180.1",
+            "geo.lon_deg",
+        ),
     ];
-    let moving = |body: &str| with(&format!("[[moving_obstacles]]\ncenter_m = [-500.0, -500.0, 5.0]\n{body}"));
+    let moving = |body: &str| {
+        with(&format!(
+            "[[moving_obstacles]]\ncenter_m = [-500.0, -500.0, 5.0]\n{body}"
+        ))
+    };
     let moving_cases: Vec<(&str, String, &str, &str, &str)> = vec![
-        ("a moving obstacle's radius", moving("radius_m = {}"), "1e6", "1.0001e6", "moving_obstacles[0].radius_m"),
-        ("appear_s", moving("radius_m = 1.0\nappear_s = {}"), "3600.0", "3600.001", "moving_obstacles[0].appear_s"),
+        (
+            "a moving obstacle's radius",
+            moving("radius_m = {}"),
+            "1e6",
+            "1.0001e6",
+            "moving_obstacles[0].radius_m",
+        ),
+        (
+            "appear_s",
+            moving("radius_m = 1.0\nappear_s = {}"),
+            "3600.0",
+            "3600.001",
+            "moving_obstacles[0].appear_s",
+        ),
         (
             "a velocity",
             moving("radius_m = 1.0\nmotion = { kind = \"velocity\", velocity_m_s = [{}, 0.0, 0.0] }"),
@@ -65,14 +115,18 @@ fn map_limits() {
         ),
         (
             "a keyframe's time",
-            moving("radius_m = 1.0\nmotion = { kind = \"keyframes\", keyframes = [{ t_s = {}, center_m = [-500.0, -500.0, 5.0] }] }"),
+            moving(
+                "radius_m = 1.0\nmotion = { kind = \"keyframes\", keyframes = [{ t_s = {}, center_m = [-500.0, -500.0, 5.0] }] }",
+            ),
             "0.0",
             "-0.001",
             "moving_obstacles[0].motion.keyframes[0].t_s",
         ),
         (
             "a keyframe's centre",
-            moving("radius_m = 1.0\nmotion = { kind = \"keyframes\", keyframes = [{ t_s = 1.0, center_m = [{}, -500.0, 5.0] }] }"),
+            moving(
+                "radius_m = 1.0\nmotion = { kind = \"keyframes\", keyframes = [{ t_s = 1.0, center_m = [{}, -500.0, 5.0] }] }",
+            ),
             "-1e6",
             "-1.000001e6",
             "moving_obstacles[0].motion.keyframes[0].center_m",
@@ -101,13 +155,23 @@ fn map_limits() {
     }
     // Counts: 256 obstacles and 256 keyframes, not one more.
     let obstacles = |n: usize| {
-        (0..n).fold(base.clone(), |t, i| format!("{t}\n[[obstacles]]\ncenter_m = [{}.0, 900.0, 0.0]\nradius_m = 0.1\n", 3 * i))
+        (0..n).fold(base.clone(), |t, i| {
+            format!(
+                "{t}\n[[obstacles]]\ncenter_m = [{}.0, 900.0, 0.0]\nradius_m = 0.1\n",
+                3 * i
+            )
+        })
     };
     assert!(map(&obstacles(256 - 7)).is_ok());
     assert!(map(&obstacles(257 - 7)).unwrap_err().to_string().contains("obstacles"));
     let keyframes = |n: usize| {
-        let k: Vec<String> = (0..n).map(|i| format!("{{ t_s = {i}.0, center_m = [-500.0, -500.0, 5.0] }}")).collect();
-        moving(&format!("radius_m = 1.0\nmotion = {{ kind = \"keyframes\", keyframes = [{}] }}", k.join(", ")))
+        let k: Vec<String> = (0..n)
+            .map(|i| format!("{{ t_s = {i}.0, center_m = [-500.0, -500.0, 5.0] }}"))
+            .collect();
+        moving(&format!(
+            "radius_m = 1.0\nmotion = {{ kind = \"keyframes\", keyframes = [{}] }}",
+            k.join(", ")
+        ))
     };
     assert!(map(&keyframes(256)).is_ok());
     assert!(map(&keyframes(257)).unwrap_err().to_string().contains("keyframes"));
@@ -117,8 +181,20 @@ fn map_limits() {
 fn wind_limits() {
     let wind = |t: &str| WindConfig::from_toml(t).map(|_| ());
     for (what, template, on, past, field) in [
-        ("the steady wind", "steady_m_s = [{}, 0.0, 0.0]", "100.0", "100.1", "wind.steady_m_s"),
-        ("W20", "turbulence = { wind_at_6m_m_s = {} }", "100.0", "100.1", "wind.turbulence.wind_at_6m_m_s"),
+        (
+            "the steady wind",
+            "steady_m_s = [{}, 0.0, 0.0]",
+            "100.0",
+            "100.1",
+            "wind.steady_m_s",
+        ),
+        (
+            "W20",
+            "turbulence = { wind_at_6m_m_s = {} }",
+            "100.0",
+            "100.1",
+            "wind.turbulence.wind_at_6m_m_s",
+        ),
         (
             "a gust's peak",
             "[[gusts]]\npeak_m_s = [{}, 0.0, 0.0]\nstart_s = 1.0\nduration_s = 1.0",
@@ -126,8 +202,20 @@ fn wind_limits() {
             "100.1",
             "wind.gusts[0].peak_m_s",
         ),
-        ("a gust's start", "[[gusts]]\npeak_m_s = [1.0, 0.0, 0.0]\nstart_s = {}\nduration_s = 1.0", "0.0", "-0.001", "wind.gusts[0].start_s"),
-        ("a gust's duration", "[[gusts]]\npeak_m_s = [1.0, 0.0, 0.0]\nstart_s = 1.0\nduration_s = {}", "1e-9", "0.0", "wind.gusts[0].duration_s"),
+        (
+            "a gust's start",
+            "[[gusts]]\npeak_m_s = [1.0, 0.0, 0.0]\nstart_s = {}\nduration_s = 1.0",
+            "0.0",
+            "-0.001",
+            "wind.gusts[0].start_s",
+        ),
+        (
+            "a gust's duration",
+            "[[gusts]]\npeak_m_s = [1.0, 0.0, 0.0]\nstart_s = 1.0\nduration_s = {}",
+            "1e-9",
+            "0.0",
+            "wind.gusts[0].duration_s",
+        ),
     ] {
         both_sides(what, template, on, past, field, &wind);
     }
@@ -138,21 +226,44 @@ fn live_scenario_limits() {
     let base = read("maps/live/map1-drag.toml");
     let scenario = |t: &str| LiveScenario::parse(t).map(|_| ());
     let cruise = base.replace("cruise_speed_m_s = 1.0", "cruise_speed_m_s = {}");
-    both_sides("the cruise speed", &cruise, "0.1", "0.0999", "flight.cruise_speed_m_s", &scenario);
-    both_sides("the cruise speed", &cruise, "20.0", "20.01", "flight.cruise_speed_m_s", &scenario);
+    both_sides(
+        "the cruise speed",
+        &cruise,
+        "0.1",
+        "0.0999",
+        "flight.cruise_speed_m_s",
+        &scenario,
+    );
+    both_sides(
+        "the cruise speed",
+        &cruise,
+        "20.0",
+        "20.01",
+        "flight.cruise_speed_m_s",
+        &scenario,
+    );
     let prediction = base.replace("prediction = \"turn_rate\"", "prediction = \"{}\"");
-    both_sides("the prediction", &prediction, "constant_velocity", "oracle", "replan.prediction", &scenario);
+    both_sides(
+        "the prediction",
+        &prediction,
+        "constant_velocity",
+        "oracle",
+        "replan.prediction",
+        &scenario,
+    );
     let steady = base.replace("steady_m_s = [0.0, 0.0, 0.0]", "steady_m_s = [{}, 0.0, 0.0]");
     both_sides("the wind", &steady, "100.0", "nan", "flight.wind.steady_m_s", &scenario);
 }
 
 #[test]
 fn replan_period_limits() {
-    let period = |p: f64| ReplanConfig {
-        period_s: Some(p),
-        ..ReplanConfig::default()
-    }
-    .validate();
+    let period = |p: f64| {
+        ReplanConfig {
+            period_s: Some(p),
+            ..ReplanConfig::default()
+        }
+        .validate()
+    };
     assert!(period(0.05).is_ok() && period(3600.0).is_ok());
     for p in [0.0499, 3600.1, f64::NAN] {
         assert!(period(p).unwrap_err().to_string().contains("replan.period_s"), "{p}");

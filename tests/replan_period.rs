@@ -9,9 +9,9 @@ use glam::DVec3;
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
 use quadplan::planning::{Map, plan};
-use quadplan::sim::replan::{ReplanConfig, fly_replanning};
 use quadplan::sim::FlightConfig;
 use quadplan::sim::mission::GROUND_TOLERANCE_M;
+use quadplan::sim::replan::{ReplanConfig, fly_replanning};
 use rayon::prelude::*;
 
 const MAPS: [&str; 8] = [

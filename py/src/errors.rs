@@ -69,7 +69,10 @@ impl<T> IntoPy<T> for quadplan::Result<T> {
 pub fn integer(field: &str, obj: &Bound<'_, PyAny>, lo: i64, hi: i64) -> PyResult<i64> {
     use pyo3::types::{PyBool, PyInt};
     if obj.is_instance_of::<PyBool>() || !obj.is_instance_of::<PyInt>() {
-        let ty = obj.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string());
+        let ty = obj
+            .get_type()
+            .name()
+            .map_or_else(|_| "?".to_string(), |n| n.to_string());
         return Err(pyo3::exceptions::PyTypeError::new_err(format!(
             "{field} must be an int, got {ty}"
         )));

@@ -89,7 +89,6 @@ impl PyPlanningProblem {
         })?
         .py_err()
     }
-
 }
 
 #[pymethods]

@@ -137,7 +137,7 @@ impl GeoMission {
                             alt_m,
                         });
                         let range_m = local.x.hypot(local.y);
-                        if !(range_m <= MAX_MISSION_RANGE_M) {
+                        if range_m.is_nan() || range_m > MAX_MISSION_RANGE_M {
                             return Err(Error::invalid(
                                 format!("items[{k}]"),
                                 format!(

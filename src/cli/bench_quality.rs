@@ -90,16 +90,31 @@ pub fn bench_quality(seeds: u64, algos: &[Algorithm], translate: Option<&str>) -
     if let Some(d) = offset {
         outln!(
             "translated: every map moved as a whole by ({}, {}, {}) m",
-            d.x, d.y, d.z
+            d.x,
+            d.y,
+            d.z
         );
         outln!(
             "{:<6} {:<8} {:>11} {:>9} {:>13} {:>9} {:>9}",
-            "map", "algo", "median m", "vs known", "moved med m", "vs known", "free"
+            "map",
+            "algo",
+            "median m",
+            "vs known",
+            "moved med m",
+            "vs known",
+            "free"
         );
     } else {
         outln!(
             "{:<6} {:<8} {:>10} {:>9} {:>10} {:>9} {:>9} {:>8}",
-            "map", "algo", "median m", "vs known", "worst m", "vs known", "free", "known m"
+            "map",
+            "algo",
+            "median m",
+            "vs known",
+            "worst m",
+            "vs known",
+            "free",
+            "known m"
         );
     }
     for (label, problem) in problems.iter() {

@@ -283,13 +283,20 @@ pub fn run(args: &FlyArgs) -> Result<()> {
             if let Some(p) = &value.plan {
                 outln!(
                     "planned with {} seed {}: {:.3} m, min clearance {:.3} m, collision-free {}",
-                    p.algo, p.seed, p.path_length_m, p.min_clearance_m, p.collision_free
+                    p.algo,
+                    p.seed,
+                    p.path_length_m,
+                    p.min_clearance_m,
+                    p.collision_free
                 );
             }
             if let Some(m) = &value.mission {
                 outln!(
                     "mission {}: {} items, {} waypoints, its straight path's clearance {:.3} m",
-                    m.file, m.items, m.waypoints, m.path_clearance_m
+                    m.file,
+                    m.items,
+                    m.waypoints,
+                    m.path_clearance_m
                 );
             }
             if let Some(r) = &value.replan {

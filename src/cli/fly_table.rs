@@ -11,13 +11,25 @@ pub fn print_replans(r: &ReplanJson) -> anyhow::Result<()> {
     for m in &r.moves {
         outln!(
             "obstacle {} moved at {:6.2} s to [{:.2}, {:.2}, {:.2}]",
-            m.obstacle, m.t_s, m.center_m.x, m.center_m.y, m.center_m.z
+            m.obstacle,
+            m.t_s,
+            m.center_m.x,
+            m.center_m.y,
+            m.center_m.z
         );
     }
     for e in &r.events {
         outln!(
             "replan at {:6.2} s ({:<12}) join {:6.2} s at [{:.2}, {:.2}, {:.2}]: {:<7} {:5} evaluations {:6.2} ms",
-            e.t_s, e.trigger, e.join_t_s, e.join_m[0], e.join_m[1], e.join_m[2], e.outcome, e.evaluations, e.wall_ms
+            e.t_s,
+            e.trigger,
+            e.join_t_s,
+            e.join_m[0],
+            e.join_m[1],
+            e.join_m[2],
+            e.outcome,
+            e.evaluations,
+            e.wall_ms
         );
     }
     outln!(
@@ -37,7 +49,12 @@ pub fn print_replans(r: &ReplanJson) -> anyhow::Result<()> {
     Ok(())
 }
 
-pub fn print_table(map: &Map, r: &FlightReport, beside: Option<&FlightReport>, uav_radius_m: f64) -> anyhow::Result<()> {
+pub fn print_table(
+    map: &Map,
+    r: &FlightReport,
+    beside: Option<&FlightReport>,
+    uav_radius_m: f64,
+) -> anyhow::Result<()> {
     match beside {
         Some(_) => outln!(
             "{}: the mission's straight lines beside the plan's spline (UAV radius {uav_radius_m:.3} m)",

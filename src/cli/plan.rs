@@ -196,7 +196,10 @@ fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, 
     }
     outln!(
         "  planned length {:.3} m, energy {:.0} J, violation {:.2e}, cost {:.3}",
-        s.length_m, s.terms.energy_j, s.terms.violation, s.terms.cost
+        s.length_m,
+        s.terms.energy_j,
+        s.terms.violation,
+        s.terms.cost
     );
     outln!(
         "  exact min clearance {:.3} m (UAV radius {:.3} m), lowest point {:.3} m: {}",

@@ -252,8 +252,6 @@ fn print_rows(rows: &[Row], problems: &Problems) -> anyhow::Result<()> {
             p(|x| x.energy_efficiency_pct)
         );
     }
-    outln!(
-        "(paper: planned length, its 'RMSE' (Eq. 52, a mean error), mission time, energy efficiency; single runs)"
-    );
+    outln!("(paper: planned length, its 'RMSE' (Eq. 52, a mean error), mission time, energy efficiency; single runs)");
     Ok(())
 }

@@ -182,7 +182,11 @@ fn print_table(source: &str, r: &Robustness, elapsed_s: f64) -> anyhow::Result<(
     outln!("  min clearance         {}", spread(&r.min_clearance_m, "m", 1.0));
     outln!(
         "  P(collision)          {:.4} ({} of {}), 95 % Wilson {:.4} .. {:.4}",
-        r.collision.estimate, r.collision.count, r.collision.trials, r.collision.ci95_lo, r.collision.ci95_hi
+        r.collision.estimate,
+        r.collision.count,
+        r.collision.trials,
+        r.collision.ci95_lo,
+        r.collision.ci95_hi
     );
     outln!("  mean tracking error   {}", spread(&r.mean_error_m, "m", 1.0));
     outln!("  max tracking error    {}", spread(&r.max_error_m, "m", 1.0));
@@ -194,7 +198,8 @@ fn print_table(source: &str, r: &Robustness, elapsed_s: f64) -> anyhow::Result<(
     );
     outln!(
         "  margin needed         {:.3} m of clearance lost at the 99th percentile: plan with safety_margin_m >= {:.2} for P(collision) <= 1 %",
-        r.margin_needed_m, r.suggested_safety_margin_m
+        r.margin_needed_m,
+        r.suggested_safety_margin_m
     );
     Ok(())
 }

@@ -214,7 +214,10 @@ impl MissionReference {
                 }
                 Stage::Pause(pause_s) => {
                     if !(pause_s.is_finite() && (0.0..=600.0).contains(&pause_s)) {
-                        return Err(Error::invalid("pause_s", format!("must be in [0, 600] s, got {pause_s}")));
+                        return Err(Error::invalid(
+                            "pause_s",
+                            format!("must be in [0, 600] s, got {pause_s}"),
+                        ));
                     }
                     from_join = false;
                     push_pause(&mut knots, pause_s);

@@ -161,7 +161,10 @@ impl ReplanConfig {
         if let Some(p) = self.period_s
             && !(p.is_finite() && (0.05..=3600.0).contains(&p))
         {
-            return Err(Error::invalid("replan.period_s", format!("must be 0.05..3600 s (the check rate is 20 Hz), got {p}")));
+            return Err(Error::invalid(
+                "replan.period_s",
+                format!("must be 0.05..3600 s (the check rate is 20 Hz), got {p}"),
+            ));
         }
         Ok(())
     }

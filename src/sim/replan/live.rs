@@ -80,7 +80,7 @@ impl LiveScenario {
                 format!("expected \"{SCENARIO_FORMAT}\", got \"{}\"", self.format),
             ));
         }
-        self.vehicle.validate()?;
+        self.vehicle.validate().map_err(|e| e.under("vehicle"))?;
         self.map.validate(self.vehicle.uav_radius_m())?;
         self.replan.validate()?;
         if self.waypoints_m.len() != 9 {
@@ -102,7 +102,12 @@ impl LiveScenario {
         let flight = self.flight_config();
         flight.reference.validate().map_err(|e| e.under("flight"))?;
         self.flight.wind.validate().map_err(|e| e.under("flight"))?;
-        validate_moves(&self.map, &self.moves)
+        validate_moves(&self.map, &self.moves)?;
+        // As a vehicle file is: an airframe the controller cannot fly is refused.
+        if self.vehicle != VehicleParams::default().with_payload_kg(self.vehicle.mass.payload_kg)? {
+            crate::sim::check_closed_loop(&self.vehicle)?;
+        }
+        Ok(())
     }
 
     /// Reads and checks a scenario (TOML).

@@ -191,7 +191,13 @@ pub fn fly_replanning_until(
     stop: &AtomicBool,
 ) -> Result<ReplanFlight> {
     // Past the stop the clock reads +inf: the watchdog ends a search at once.
-    let clock = move || if stop.load(Ordering::Relaxed) { f64::INFINITY } else { clock_ms() };
+    let clock = move || {
+        if stop.load(Ordering::Relaxed) {
+            f64::INFINITY
+        } else {
+            clock_ms()
+        }
+    };
     let mut sim = ReplanSim::new(vehicle, problem, waypoints_m, flight, cfg, Box::new(clock))?;
     while sim.step(&mut Unchanged) {
         if stop.load(Ordering::Relaxed) {

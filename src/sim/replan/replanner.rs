@@ -117,7 +117,8 @@ impl Replanner<'_> {
         let mut join_t_s = (t_now + self.cfg.lead_s).max(self.climb_end_s);
         let map = self.problem.map();
         let near = |t_s: f64, point_m: DVec3| {
-            t_s - FINAL_APPROACH_S <= join_t_s || committed.state_at(join_t_s).pos_m.distance(point_m) < FINAL_APPROACH_M
+            t_s - FINAL_APPROACH_S <= join_t_s
+                || committed.state_at(join_t_s).pos_m.distance(point_m) < FINAL_APPROACH_M
         };
         if near(committed.release_time_s(), map.mission.release_m) {
             return; // the release is under way: nothing left to replan
