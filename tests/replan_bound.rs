@@ -9,7 +9,6 @@ use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
 use quadplan::planning::{Map, plan};
 use quadplan::sim::replan::families::{Family, family_scenario};
-use quadplan::sim::replan::tracker::Prediction;
 use quadplan::sim::replan::{FlightStop, ReplanConfig, ReplanFlight, fly_replanning};
 use quadplan::sim::{FlightConfig, MissionReference};
 
@@ -114,18 +113,23 @@ fn the_orbit_below_the_release_ends_and_completes() {
 
 #[test]
 fn a_flight_that_cannot_finish_is_stopped_by_name() {
-    // The constant-velocity prediction sees the orbit sweep over the
-    // release point and never finds a clear way there: it waits.
-    let cv = ReplanConfig {
-        prediction: Prediction::ConstantVelocity,
-        max_obstacle_accel_m_s2: 0.0,
+    // A sphere that pops up over map 1's hold point at 5 s and stays: no
+    // way to the pick-up is ever clear, so the vehicle stops and retries.
+    let mut blocked = load("maps/map1.toml");
+    blocked.moving_obstacles.push(quadplan::planning::moving::MovingObstacle {
+        center_m: DVec3::new(10.0, 7.0, 0.5),
+        radius_m: 1.0,
+        motion: None,
+        appear_s: Some(5.0),
+        vanish_s: None,
+    });
+    let cfg = ReplanConfig {
         overtime_s: 15.0,
         ..ReplanConfig::default()
     };
-    let orbit = load(ORBIT_BELOW_RELEASE);
-    let wps = waypoints(&orbit);
-    let (f, planned_s) = fly_through(orbit.clone(), &wps, &cv);
-    assert_bounded("timeout", &f, planned_s, &cv);
+    let wps = waypoints(&blocked);
+    let (f, planned_s) = fly_through(blocked.clone(), &wps, &cfg);
+    assert_bounded("timeout", &f, planned_s, &cfg);
     assert_eq!(f.stopped_by, Some(FlightStop::Timeout));
     assert!(!f.completed);
     assert!(
@@ -136,9 +140,9 @@ fn a_flight_that_cannot_finish_is_stopped_by_name() {
     // The same with replans capped low: the cap ends it first.
     let capped = ReplanConfig {
         max_replans_per_s: 0.2,
-        ..cv
+        ..cfg
     };
-    let (f, planned_s) = fly_through(orbit, &wps, &capped);
+    let (f, planned_s) = fly_through(blocked, &wps, &capped);
     assert_bounded("replan limit", &f, planned_s, &capped);
     assert_eq!(f.stopped_by, Some(FlightStop::ReplanLimit));
     assert!(!f.completed);

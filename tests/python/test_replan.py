@@ -70,24 +70,24 @@ def test_replay_of_a_saved_live_flight_is_the_cli_s(run_cli, root):
 
 
 def test_a_flight_stopped_by_its_bound_is_named_as_the_cli_names_it(cli, tmp_path):
-    # The orbit below the release, with the constant-velocity prediction:
-    # no clear way to the release is found, and the flight times out.
-    orbit = "tests/scenarios/orbit-release-low.toml"
-    m = quadplan.Map.load(orbit)
+    # A sphere pops up over map 1's hold point at 5 s and stays: no clear
+    # way to the pick-up is ever found, and the flight times out.
+    blocked = tmp_path / "blocked-hold.toml"
+    blocked.write_text((ROOT / "maps" / "map1.toml").read_text()
+                       + "\n[[moving_obstacles]]\ncenter_m = [10.0, 7.0, 0.5]\nradius_m = 1.0\nappear_s = 5.0\n")
+    m = quadplan.Map.load(blocked)
     p = quadplan.plan(m, seed=1)
     wps = tmp_path / "wps.json"
     wps.write_text(json.dumps(p.waypoints.tolist()))
-    f = quadplan.fly(m, p, replan={"prediction": "constant_velocity", "max_obstacle_accel_m_s2": 0.0,
-                                   "overtime_s": 15.0})
+    f = quadplan.fly(m, p, replan={"overtime_s": 15.0})
     assert f.replan["stopped_by"] == "timeout" and not f.replan["completed"]
     out = subprocess.run(
-        [str(cli), "fly", "--map", orbit, "--waypoints", str(wps), "--replan", "--prediction",
-         "constant-velocity", "--obstacle-accel", "0", "--overtime", "15", "--json", "-"],
+        [str(cli), "fly", "--map", str(blocked), "--waypoints", str(wps), "--replan", "--overtime", "15", "--json", "-"],
         cwd=ROOT, capture_output=True, text=True)
     assert out.returncode != 0 and "stopped by its bound (timeout)" in out.stderr
     theirs = json.loads(out.stdout)
     assert theirs["replan"]["stopped_by"] == "timeout"
     assert f.mission_time_s == theirs["flight"]["mission_time_s"]
-    # With the default turn-rate prediction the same mission completes.
-    done = quadplan.fly(m, p, replan=True)
+    # Without the obstacle the same mission completes.
+    done = quadplan.fly(1, p, replan=True)
     assert done.replan["completed"] and done.replan["stopped_by"] is None
