@@ -71,7 +71,8 @@ impl PyMap {
     /// One of the paper's three maps, by number (1-3).
     #[staticmethod]
     fn builtin(number: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let number = integer("number", number, 1, 3)? as usize;
+        // Out of range is the library's refusal ("map"), as for 4.
+        let number = usize::try_from(integer("number", number, i64::MIN, i64::MAX)?).unwrap_or(usize::MAX);
         Ok(Self {
             map: Map::builtin(number, uav_radius_m()).py_err()?,
         })
