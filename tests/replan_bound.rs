@@ -116,13 +116,15 @@ fn a_flight_that_cannot_finish_is_stopped_by_name() {
     // A sphere that pops up over map 1's hold point at 5 s and stays: no
     // way to the pick-up is ever clear, so the vehicle stops and retries.
     let mut blocked = load("maps/map1.toml");
-    blocked.moving_obstacles.push(quadplan::planning::moving::MovingObstacle {
-        center_m: DVec3::new(10.0, 7.0, 0.5),
-        radius_m: 1.0,
-        motion: None,
-        appear_s: Some(5.0),
-        vanish_s: None,
-    });
+    blocked
+        .moving_obstacles
+        .push(quadplan::planning::moving::MovingObstacle {
+            center_m: DVec3::new(10.0, 7.0, 0.5),
+            radius_m: 1.0,
+            motion: None,
+            appear_s: Some(5.0),
+            vanish_s: None,
+        });
     let cfg = ReplanConfig {
         overtime_s: 15.0,
         ..ReplanConfig::default()

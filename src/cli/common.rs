@@ -30,13 +30,21 @@ pub fn load_map(path: &Path, uav_radius_m: f64) -> Result<Map> {
     Ok(map)
 }
 
-/// Reads a JSON array of [x, y, z] points.
+/// Reads a JSON array of [x, y, z] points, or the `waypoints` of an
+/// object that has them (what `plan --json` and `fly --json` write).
 pub fn read_waypoints(path: &Path) -> Result<Vec<DVec3>> {
     let text = quadplan::fsio::read_text(path).with_context(|| format!("cannot read {}", path.display()))?;
     let value: serde_json::Value =
         serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))?;
+    let value = match value.get("waypoints") {
+        Some(w) if value.is_object() => w.clone(),
+        _ => value,
+    };
     let Some(rows) = value.as_array() else {
-        bail!("{}: expected a JSON array of [x, y, z] points", path.display());
+        bail!(
+            "{}: expected a JSON array of [x, y, z] points, or an object with `waypoints` (plan --json)",
+            path.display()
+        );
     };
     rows.iter()
         .enumerate()

@@ -44,8 +44,8 @@ pub struct ExportArgs {
     /// Map file (TOML, see maps/README.md).
     #[arg(long, default_value = "maps/map1.toml")]
     pub map: PathBuf,
-    /// Plan with this optimiser (default: the recommended cma-es).
-    #[arg(long, value_parser = super::common::parse_algorithm, conflicts_with = "waypoints")]
+    /// Plan with this optimiser (default, and `--algo` alone: the recommended cma-es).
+    #[arg(long, value_parser = super::common::parse_algorithm, conflicts_with = "waypoints", num_args = 0..=1, default_missing_value = "cma-es")]
     pub algo: Option<quadplan::optim::Algorithm>,
     /// Optimiser seed.
     #[arg(long, default_value_t = 1, conflicts_with = "waypoints")]

@@ -78,8 +78,9 @@ pub struct FlyArgs {
     #[command(flatten)]
     pub replan: super::replan_args::ReplanArgs,
     /// Replay a live flight saved from the app (with --replan): its map,
-    /// airframe, settings, plan and the obstacles dragged while it flew.
-    #[arg(long, requires = "replan", conflicts_with_all = [
+    /// airframe, settings, plan and the obstacles dragged while it flew;
+    /// without --replan the same flight blind, measured against the drags.
+    #[arg(long, conflicts_with_all = [
         "map", "waypoints", "algo", "payload_kg", "vehicle", "noise_seed", "no_noise", "wind",
         "mission", "sensing_range", "replan_budget", "latency_ms", "replan_period", "prediction",
         "obstacle_accel", "overtime",
@@ -188,15 +189,20 @@ pub fn run(args: &FlyArgs) -> Result<()> {
             out.summary.waypoints_m.to_vec()
         }
         (Some(path), None) => read_waypoints(path)?,
-        (None, None) => map
-            .paper_result("hho-gwo")
-            .map(|p| p.waypoints_m.clone())
-            .with_context(|| {
+        (None, None) => {
+            let paper = map.paper_result("hho-gwo").with_context(|| {
                 format!(
-                    "{}: no --waypoints given and the map has no paper waypoints",
+                    "{}: no --waypoints given and the map has no paper waypoints (plan some with --algo)",
                     args.map.display()
                 )
-            })?,
+            })?;
+            eprintln!(
+                "note: flying the paper's published hho-gwo waypoints for {} (two decimals, as printed); \
+                 --algo plans and flies quadplan's own, --waypoints FILE flies yours",
+                map.name
+            );
+            paper.waypoints_m.clone()
+        }
     };
     let mut cfg = match &scenario {
         Some(s) => s.flight_config(),
@@ -212,13 +218,25 @@ pub fn run(args: &FlyArgs) -> Result<()> {
         cfg.noise = quadplan::control::SensorNoise::NONE;
     }
     let mut replan_value = None;
-    let spline = if replan_cfg.is_some() || !map.moving_obstacles.is_empty() {
+    let spline = if replan_cfg.is_some() || !map.moving_obstacles.is_empty() || scenario.is_some() {
         // Moving obstacles: fly with the replanner, or blind (measured against them).
         let enabled = replan_cfg.is_some();
         let t0 = std::time::Instant::now();
         let clock_ms = || t0.elapsed().as_secs_f64() * 1e3;
         let (flight, rcfg) = match &scenario {
-            Some(s) => (s.replay(&clock_ms)?, s.replan.clone()),
+            Some(s) if enabled => (s.replay(&clock_ms)?, s.replan.clone()),
+            Some(s) => {
+                // Blind: the scenario's settings with the replanning off.
+                let blind = LiveScenario {
+                    replan: ReplanConfig {
+                        triggers: false,
+                        period_s: None,
+                        ..s.replan.clone()
+                    },
+                    ..s.clone()
+                };
+                (blind.replay(&clock_ms)?, blind.replan)
+            }
             None => {
                 let rcfg = replan_cfg.unwrap_or_else(ReplanConfig::off);
                 let problem = super::common::problem_for(map.clone(), &vehicle)?;

@@ -215,5 +215,12 @@ fn open_window(args: &AppArgs) -> anyhow::Result<()> {
         bench_frames: args.bench_frames,
         tab: quadplan::app::BottomTab::from_name(&args.tab).map_err(|e| anyhow::anyhow!("--tab: {e}"))?,
     })
-    .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
+    .map_err(|e| {
+        anyhow::anyhow!(
+            "cannot open the window: {e}\n\
+             Without a display the headless commands work: `quadplan plan`, `quadplan fly`, \
+             `quadplan screenshot --out shot.png` (software rendering), `quadplan report`; \
+             `quadplan --help` lists them all"
+        )
+    })
 }

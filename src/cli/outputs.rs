@@ -281,13 +281,15 @@ pub struct SchemaArgs {
 #[cfg(feature = "schema")]
 pub fn run_schema(args: &SchemaArgs) -> anyhow::Result<()> {
     use anyhow::Context;
-    let mut drifted = Vec::new();
+    let (mut drifted, mut missing) = (Vec::new(), Vec::new());
     for (name, schema) in schemas() {
         let text = serde_json::to_string_pretty(&schema)? + "\n";
         let path = args.out.join(name);
         if args.check {
-            if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
-                drifted.push(path.display().to_string());
+            match std::fs::read_to_string(&path) {
+                Err(_) => missing.push(path.display().to_string()),
+                Ok(committed) if committed != text => drifted.push(path.display().to_string()),
+                Ok(_) => {}
             }
         } else {
             std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
@@ -295,6 +297,12 @@ pub fn run_schema(args: &SchemaArgs) -> anyhow::Result<()> {
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
     }
+    anyhow::ensure!(
+        missing.is_empty(),
+        "these schemas are missing: {} (run `quadplan schema --out {}` to write them, or --out the folder that holds them)",
+        missing.join(", "),
+        args.out.display()
+    );
     anyhow::ensure!(
         drifted.is_empty(),
         "these schemas differ from the output types: {} (run `quadplan schema` and commit them)",

@@ -23,7 +23,7 @@ use super::outputs::PlanJson;
 pub struct PlanOptions {
     /// Optimiser: cma-es (recommended: cooperative CMA-ES restarted from roadmap routes, not in the
     /// paper), or the paper's pso, gwo, hho, hho-gwo.
-    #[arg(long, default_value = "cma-es", value_parser = parse_algorithm)]
+    #[arg(long, default_value = "cma-es", value_parser = parse_algorithm, num_args = 0..=1, default_missing_value = "cma-es")]
     pub algo: Algorithm,
     /// Seed of the optimiser.
     #[arg(long, default_value_t = 1)]

@@ -24,7 +24,7 @@ pub struct ScreenshotArgs {
     #[arg(long, default_value = "maps/map1.toml")]
     pub map: PathBuf,
     /// Optimiser for the swarm, path and flight stages.
-    #[arg(long, default_value = "cma-es", value_parser = parse_algorithm)]
+    #[arg(long, default_value = "cma-es", value_parser = parse_algorithm, num_args = 0..=1, default_missing_value = "cma-es")]
     pub algo: Algorithm,
     /// Optimiser seed.
     #[arg(long, default_value_t = 1)]
