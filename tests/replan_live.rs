@@ -246,8 +246,11 @@ fn fly_replan_scenario_replays_a_saved_live_flight_and_refuses_a_bad_one() {
         r.report.total_path_m,
         "the CLI replays the same flight"
     );
-    // Without --replan, or with a map beside it, it is refused.
-    assert!(!run(&["fly", "--scenario", f]).status.success());
+    // Without --replan it is flown blind (tests/cli_guide_fixes.rs); with a map beside it, refused.
+    assert!(
+        run(&["fly", "--scenario", f, "--json", "-"]).status.success(),
+        "a scenario flies blind without --replan"
+    );
     assert!(
         !run(&["fly", "--replan", "--scenario", f, "--map", "maps/map2.toml"])
             .status
