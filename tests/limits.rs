@@ -1,6 +1,7 @@
 //! Every limit the file formats' reference states is the one the parser
 //! enforces: for each, a value on the limit is accepted and one just past
-//! it is refused, with the field named (docs/reference/file-formats.md,
+//! it is refused, with the field named: maps, wind, live scenarios, the
+//! replan period, vehicle and spec files (docs/reference/file-formats.md,
 //! docs/how-to/missions-and-logs.md, docs/how-to/replanning.md).
 
 use quadplan::model::wind::WindConfig;
@@ -268,4 +269,143 @@ fn replan_period_limits() {
     for p in [0.0499, 3600.1, f64::NAN] {
         assert!(period(p).unwrap_err().to_string().contains("replan.period_s"), "{p}");
     }
+}
+
+#[test]
+fn vehicle_limits() {
+    let base = read("assets/quadcopter.toml");
+    let vehicle = |t: &str| quadplan::model::VehicleParams::from_toml(t).map(|_| ());
+    let field = |line: &str, key: &str| base.replacen(line, &format!("{key} = {{}}"), 1);
+    for (what, line, key, on, past, name) in [
+        (
+            "the motor lag",
+            "motor_time_constant_s = 0.02",
+            "motor_time_constant_s",
+            "0.005",
+            "0.0049",
+            "motor_time_constant_s",
+        ),
+        (
+            "the motor lag",
+            "motor_time_constant_s = 0.02",
+            "motor_time_constant_s",
+            "0.1",
+            "0.1001",
+            "motor_time_constant_s",
+        ),
+        (
+            "the figure of merit",
+            "figure_of_merit = 0.65",
+            "figure_of_merit",
+            "1.0",
+            "1.0001",
+            "figure_of_merit",
+        ),
+        (
+            "the figure of merit",
+            "figure_of_merit = 0.65",
+            "figure_of_merit",
+            "0.01",
+            "0.0",
+            "figure_of_merit",
+        ),
+        (
+            "the motor efficiency",
+            "motor_efficiency = 0.80",
+            "motor_efficiency",
+            "1.0",
+            "1.0001",
+            "motor_efficiency",
+        ),
+        (
+            "the rotor inertia",
+            "rotor_inertia_kg_m2 = 6.0e-5",
+            "rotor_inertia_kg_m2",
+            "0.0",
+            "-1e-9",
+            "rotor_inertia_kg_m2",
+        ),
+        (
+            "the payload",
+            "payload_kg = 1.0",
+            "payload_kg",
+            "0.0",
+            "-0.001",
+            "payload_kg",
+        ),
+        (
+            "the payload",
+            "payload_kg = 1.0",
+            "payload_kg",
+            "2.0",
+            "2.001",
+            "payload_kg",
+        ),
+        (
+            "the air density",
+            "air_density_kg_m3 = 1.225",
+            "air_density_kg_m3",
+            "0.5",
+            "0.0",
+            "air_density_kg_m3",
+        ),
+        (
+            "the battery",
+            "battery_energy_j = 399600.0",
+            "battery_energy_j",
+            "1.0",
+            "0.0",
+            "battery_energy_j",
+        ),
+    ] {
+        let template = field(line, key);
+        assert_ne!(template, base, "{line}");
+        both_sides(what, &template, on, past, name, &vehicle);
+    }
+    let drag = base.replacen(
+        "linear_n_s_per_m = [0.25, 0.25, 0.35]",
+        "linear_n_s_per_m = [{}, 0.25, 0.35]",
+        1,
+    );
+    both_sides("the drag", &drag, "0.0", "-0.001", "linear_n_s_per_m", &vehicle);
+}
+
+#[test]
+fn spec_limits() {
+    let spec = |t: &str| quadplan::experiment::Spec::from_toml(t).map(|_| ());
+    let base = "maps = [\"maps/map1.toml\"]\nalgorithms = [\"pso\"]\nseeds = 1\nagents = 30\niterations = 10\n";
+    let with = |line: &str, key: &str| base.replacen(line, &format!("{key} = {{}}"), 1);
+    both_sides("seeds", &with("seeds = 1", "seeds"), "100000", "100001", "seeds", &spec);
+    both_sides("seeds", &with("seeds = 1", "seeds"), "1", "0", "seeds", &spec);
+    both_sides("agents", &with("agents = 30", "agents"), "2", "1", "agents", &spec);
+    both_sides(
+        "agents",
+        &with("agents = 30", "agents"),
+        "100000",
+        "100001",
+        "agents",
+        &spec,
+    );
+    both_sides(
+        "iterations",
+        &with("iterations = 10", "iterations"),
+        "1000000",
+        "1000001",
+        "iterations",
+        &spec,
+    );
+    let flights = format!("{base}[robustness]\nwind = \"moderate\"\nflights = {{}}\n");
+    both_sides("robustness.flights", &flights, "1000", "1001", "flights", &spec);
+    let offsets = |n: usize| vec!["[1.0, 0.0, 0.0]"; n].join(", ");
+    let translations = format!("{base}translations_m = [{{}}]\n");
+    both_sides(
+        "translations_m",
+        &translations,
+        &offsets(16),
+        &offsets(17),
+        "translations_m",
+        &spec,
+    );
+    let far = format!("{base}translations_m = [[{{}}, 0.0, 0.0]]\n");
+    both_sides("a translation", &far, "1e6", "1.000001e6", "translations_m", &spec);
 }

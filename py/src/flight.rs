@@ -12,7 +12,7 @@ use quadplan::control::SensorNoise;
 use quadplan::model::{VehicleParams, WindConfig};
 use quadplan::planning::Map;
 use quadplan::sim::robust::{fly_many_until, planned_clearance_m};
-use quadplan::sim::{FlightConfig, FlightReport, Robustness, fly_mission};
+use quadplan::sim::{FlightConfig, FlightReport, Robustness, fly_mission_until};
 
 use crate::arrays;
 use crate::errors::{IntoPy, invalid};
@@ -124,7 +124,7 @@ pub fn fly<'py>(
     let (airframe, waypoints, wind) = inputs(py, &map.map, waypoints, payload_kg, wind, vehicle)?;
     let cfg = flight_config(noise_seed, &wind, wind_seed, noise);
     let m = &map.map;
-    let report = interruptible(py, |_| fly_mission(&airframe, m, &waypoints, &cfg))?.py_err()?;
+    let report = interruptible(py, |stop| fly_mission_until(&airframe, m, &waypoints, &cfg, stop))?.py_err()?;
     flight_dict(py, &report, &airframe, &waypoints, &wind, wind_seed, noise_seed)
 }
 

@@ -14,6 +14,8 @@
 //! finite, or a tracking error above [`MAX_TRACKING_ERROR_M`]. The report then
 //! says `diverged`, with the time and the cause.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 
@@ -243,10 +245,22 @@ pub fn fly_mission(
     waypoints_m: &[DVec3],
     cfg: &FlightConfig,
 ) -> Result<FlightReport> {
+    fly_mission_until(params, map, waypoints_m, cfg, &AtomicBool::new(false))
+}
+
+/// [`fly_mission`] that ends with [`Error::Interrupted`] soon after `stop`
+/// is raised (Ctrl-C in a caller: it is checked at every step).
+pub fn fly_mission_until(
+    params: &VehicleParams,
+    map: &Map,
+    waypoints_m: &[DVec3],
+    cfg: &FlightConfig,
+    stop: &AtomicBool,
+) -> Result<FlightReport> {
     let wps = check_waypoints(map, waypoints_m)?;
     check_flight(params, cfg)?;
     let reference = MissionReference::new(map.mission.takeoff_m(), &wps, &cfg.reference)?;
-    fly_mission_reference(params, map, &reference, cfg)
+    fly_measured(params, map, &reference, cfg, stop)
 }
 
 /// The airframe, the sensor noise and the step, checked.
@@ -283,7 +297,27 @@ pub fn fly_mission_reference(
             ),
         ));
     }
-    let mut report = fly_reference(params, reference, cfg, |t| reference.payload_at(t));
+    fly_measured(params, map, reference, cfg, &AtomicBool::new(false))
+}
+
+/// Flies `reference` (the payload at its own times), stopping with
+/// [`Error::Interrupted`] once `stop` is raised, and measures its clearance.
+fn fly_measured(
+    params: &VehicleParams,
+    map: &Map,
+    reference: &MissionReference,
+    cfg: &FlightConfig,
+    stop: &AtomicBool,
+) -> Result<FlightReport> {
+    let payload = |t: f64| reference.payload_at(t);
+    let mut sim = super::stepper::FlightSim::new(params, reference, cfg);
+    let observe = |_: f64, _: &VehicleState, _: &FlightReport| {};
+    while sim.step(reference, payload, observe) {
+        if stop.load(Ordering::Relaxed) {
+            return Err(Error::Interrupted);
+        }
+    }
+    let mut report = sim.finish();
     let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
     report.set_clearance(min_clearance_m(&path, &map.obstacles, params.uav_radius_m()));
     Ok(report)

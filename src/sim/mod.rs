@@ -11,7 +11,7 @@ pub mod vehicle_check;
 
 pub use mission::{
     Divergence, FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_mission_reference,
-    fly_reference,
+    fly_mission_until, fly_reference,
 };
 pub use reference::{JoinState, MissionReference, PayloadStage, ReferenceParams, Stage};
 pub use robust::{FlightOutcome, Robustness, fly_many};

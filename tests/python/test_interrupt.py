@@ -31,7 +31,17 @@ CALLS = {
         "P.evaluate(X)",
     ),
     "minimize 10^4 dimensions": ("", "quadplan.minimize(lambda x: float(x @ x), [(-1.0, 1.0)] * 10_000, iterations=50)"),
+    # An hour-long mission across a 1 km box: about a second of work, so SIGINT comes early.
+    "plain fly": (
+        "m = quadplan.Map.builtin(1).with_bounds([-2, -2, 0], [998, 998, 20]).with_mission("
+        "start=[0, 0, 15], hold=[900, 0, 0], release=[900, 900, 15])\n"
+        "w = np.array([[0, 0, 15], [0, 600, 10], [600, 600, 10], [900, 300, 5], [900, 0, 0], [600, 300, 5],"
+        " [300, 600, 10], [600, 900, 10], [900, 900, 15]], float)",
+        "quadplan.fly(m, w)",
+    ),
 }
+# How long each call runs before SIGINT (s).
+DELAY_S = {"plain fly": 0.3}
 
 CHILD = """
 import signal, sys, time
@@ -55,7 +65,7 @@ def test_ctrl_c_stops_the_call_within_a_second(name):
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert p.stdout.readline().strip() == "ready", p.stderr.read()
-        time.sleep(1.5)
+        time.sleep(DELAY_S.get(name, 1.5))
         sent = time.time()
         p.send_signal(signal.SIGINT)
         out, err = p.communicate(timeout=20)
