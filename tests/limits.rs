@@ -306,7 +306,7 @@ fn vehicle_limits() {
             "figure_of_merit = 0.65",
             "figure_of_merit",
             "0.01",
-            "0.0",
+            "0.0099",
             "figure_of_merit",
         ),
         (
@@ -345,8 +345,8 @@ fn vehicle_limits() {
             "the air density",
             "air_density_kg_m3 = 1.225",
             "air_density_kg_m3",
-            "0.5",
-            "0.0",
+            "0.01",
+            "0.0099",
             "air_density_kg_m3",
         ),
         (
@@ -354,8 +354,24 @@ fn vehicle_limits() {
             "battery_energy_j = 399600.0",
             "battery_energy_j",
             "1.0",
-            "0.0",
+            "0.99",
             "battery_energy_j",
+        ),
+        (
+            "the motor efficiency",
+            "motor_efficiency = 0.80",
+            "motor_efficiency",
+            "0.01",
+            "0.0099",
+            "motor_efficiency",
+        ),
+        (
+            "the propeller",
+            "propeller_radius_m = 0.127",
+            "propeller_radius_m",
+            "0.01",
+            "0.0099",
+            "propeller_radius_m",
         ),
     ] {
         let template = field(line, key);

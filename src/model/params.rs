@@ -155,10 +155,14 @@ impl VehicleParams {
         for (i, k) in self.drag.linear_n_s_per_m.iter().enumerate() {
             non_negative(&format!("drag.linear_n_s_per_m[{i}]"), *k)?;
         }
-        positive("energy.air_density_kg_m3", e.air_density_kg_m3)?;
+        // The power model divides by these: floors keep every figure finite.
+        at_least("rotor.propeller_radius_m", r.propeller_radius_m, 0.01)?;
+        at_least("energy.air_density_kg_m3", e.air_density_kg_m3, 0.01)?;
         fraction("energy.figure_of_merit", e.figure_of_merit)?;
+        at_least("energy.figure_of_merit", e.figure_of_merit, 0.01)?;
         fraction("energy.motor_efficiency", e.motor_efficiency)?;
-        positive("energy.battery_energy_j", e.battery_energy_j)?;
+        at_least("energy.motor_efficiency", e.motor_efficiency, 0.01)?;
+        at_least("energy.battery_energy_j", e.battery_energy_j, 1.0)?;
         if 2.0 * r.propeller_radius_m > std::f64::consts::SQRT_2 * m.arm_length_m {
             return Err(Error::invalid(
                 "rotor.propeller_radius_m",
@@ -306,6 +310,14 @@ fn in_range(field: &str, v: f64, (lo, hi): (f64, f64), why: &str) -> Result<()> 
             field,
             format!("must be in [{lo}, {hi}], got {v}: {why}"),
         ))
+    }
+}
+
+fn at_least(field: &str, v: f64, min: f64) -> Result<()> {
+    if v.is_finite() && v >= min {
+        Ok(())
+    } else {
+        Err(Error::invalid(field, format!("must be a finite number >= {min}, got {v:?}")))
     }
 }
 
