@@ -122,14 +122,19 @@ def test_evaluate_on_finite_rows_is_never_nan(rows):
 
 @settings(max_examples=max(CASES // 2, 1), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
-    payload=floats,
-    wind_seed=ints,
+    # Mostly values a user would pass, so that many calls are flown, and hostile ones.
+    payload=st.one_of(st.floats(0.0, 2.0), floats),
+    wind_seed=st.one_of(st.integers(0, 100), ints),
     replan=st.one_of(
         st.none(),
         st.booleans(),
         st.integers(),
         st.text(max_size=3),
-        st.dictionaries(st.sampled_from(["period_s", "budget", "sensing_range_m", "latency_s", "overtime_s"]), floats, max_size=2),
+        st.dictionaries(
+            st.sampled_from(["period_s", "budget", "sensing_range_m", "latency_s", "overtime_s"]),
+            st.one_of(st.floats(0.05, 10.0), floats),
+            max_size=2,
+        ),
     ),
 )
 def test_fly_is_refused_by_name_or_gives_finite_figures(plan1, payload, wind_seed, replan):
