@@ -317,7 +317,10 @@ fn at_least(field: &str, v: f64, min: f64) -> Result<()> {
     if v.is_finite() && v >= min {
         Ok(())
     } else {
-        Err(Error::invalid(field, format!("must be a finite number >= {min}, got {v:?}")))
+        Err(Error::invalid(
+            field,
+            format!("must be a finite number >= {min}, got {v:?}"),
+        ))
     }
 }
 

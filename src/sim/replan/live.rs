@@ -81,7 +81,9 @@ impl LiveScenario {
             ));
         }
         self.vehicle.validate().map_err(|e| e.under("vehicle"))?;
-        self.map.validate(self.vehicle.uav_radius_m()).map_err(|e| e.under("map"))?;
+        self.map
+            .validate(self.vehicle.uav_radius_m())
+            .map_err(|e| e.under("map"))?;
         self.replan.validate()?;
         if self.waypoints_m.len() != 9 {
             return Err(Error::invalid(
