@@ -287,16 +287,6 @@ pub fn fly_mission_reference(
     cfg: &FlightConfig,
 ) -> Result<FlightReport> {
     check_flight(params, cfg)?;
-    let duration_s = reference.duration_s();
-    if duration_s.is_nan() || duration_s > MAX_MISSION_S {
-        return Err(Error::invalid(
-            "waypoints",
-            format!(
-                "the mission would last {:.0} s, more than the simulator's limit of {MAX_MISSION_S} s",
-                reference.duration_s()
-            ),
-        ));
-    }
     fly_measured(params, map, reference, cfg, &AtomicBool::new(false))
 }
 
@@ -309,6 +299,13 @@ fn fly_measured(
     cfg: &FlightConfig,
     stop: &AtomicBool,
 ) -> Result<FlightReport> {
+    let duration_s = reference.duration_s();
+    if duration_s.is_nan() || duration_s > MAX_MISSION_S {
+        return Err(Error::invalid(
+            "waypoints",
+            format!("the mission would last {duration_s:.0} s, more than the simulator's limit of {MAX_MISSION_S} s"),
+        ));
+    }
     let payload = |t: f64| reference.payload_at(t);
     let mut sim = super::stepper::FlightSim::new(params, reference, cfg);
     let observe = |_: f64, _: &VehicleState, _: &FlightReport| {};
