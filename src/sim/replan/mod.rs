@@ -159,7 +159,15 @@ pub fn fly_replanning(
     cfg: &ReplanConfig,
     clock_ms: &dyn Fn() -> f64,
 ) -> Result<ReplanFlight> {
-    fly_replanning_fed(vehicle, problem, waypoints_m, flight, cfg, clock_ms, &mut Unchanged)
+    fly_replanning_until(
+        vehicle,
+        problem,
+        waypoints_m,
+        flight,
+        cfg,
+        clock_ms,
+        &AtomicBool::new(false),
+    )
 }
 
 /// [`fly_replanning`] in a world that `feed` changes as it flies (obstacles
