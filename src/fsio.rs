@@ -2,7 +2,8 @@
 //! byte-order mark dropped), and, natively, the one place the program
 //! writes a file (JSON, CSV, PNG, maps, reports), without clobbering anything.
 //!
-//! A regular file, or a path where nothing exists yet, is written to a
+//! A regular file, or a path where nothing exists yet (its folders made
+//! if they are missing), is written to a
 //! uniquely named temporary file in the same folder and renamed over the
 //! target, so a reader sees the old file or the new one, never half of
 //! either, and a failed write leaves the old file as it was. A symbolic link
@@ -42,6 +43,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
     let target = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
     let dir = parent_dir(&target);
+    // `--out out/plan.json` into a folder that does not exist yet: make it, as `mkdir -p` would.
+    std::fs::create_dir_all(&dir)?;
     let mut tmp = tempfile::Builder::new()
         .prefix(".quadplan-")
         .suffix(".tmp")

@@ -88,7 +88,7 @@ impl QuadplanApp {
         let mut released = false;
         match self.selection {
             Some(Selection::Obstacle(i)) if i < self.session.map.obstacles.len() => {
-                ui.label(format!("Obstacle {}", i + 1));
+                ui.label(format!("Obstacle {i}"));
                 let o = &mut self.session.map.obstacles[i];
                 xyz_row(ui, &mut o.center_m, &mut changed, &mut released);
                 // `Edits`: a radius outside the slider's range (from a map file) is kept, not clamped.

@@ -342,6 +342,7 @@ pub fn bench_replan(scenarios: usize, family: Option<Family>, base: &ReplanConfi
     let variants = variants(base);
     // Every scenario flown every way; each flight on one thread (the
     // replans' latency is one core's), scenarios side by side.
+    let bar = super::progress::bar(scenarios, "scenarios");
     let per_scenario: Vec<Vec<Run>> = (0..scenarios)
         .into_par_iter()
         .map(|i| -> Result<Vec<Run>> {
@@ -350,12 +351,15 @@ pub fn bench_replan(scenarios: usize, family: Option<Family>, base: &ReplanConfi
             let (map, speed) = family_scenario(base, wps, &params, fam, SCENARIO_SEED, index)
                 .with_context(|| format!("scenario {i} ({} {index})", fam.name()))?;
             let problem = quadplan::experiment::default_problem(map, &vehicle)?;
-            variants
+            let runs = variants
                 .iter()
                 .map(|v| fly_one(&vehicle, &problem, wps, i as u64, (fam, speed), &v.config))
-                .collect()
+                .collect();
+            bar.inc(1);
+            runs
         })
         .collect::<Result<_>>()?;
+    bar.finish_and_clear();
     let columns: Vec<Vec<Run>> = (0..variants.len())
         .map(|k| per_scenario.iter().map(|r| r[k].clone()).collect())
         .collect();
@@ -375,10 +379,18 @@ pub fn bench_replan(scenarios: usize, family: Option<Family>, base: &ReplanConfi
     };
     if let Some(target) = json {
         super::common::write_json(target, &serde_json::to_value(&value)?)?;
-        if target == "-" {
-            return Ok(());
-        }
     }
-    super::bench_replan_table::print_table(&value)?;
+    if json != Some("-") {
+        super::bench_replan_table::print_table(&value)?;
+    }
+    let first = &value.variants[0];
+    summary!(
+        "bench replan: {scenarios} scenarios x {} ways in {:.1} s; {}: success {:.1} %{}",
+        variants.len(),
+        value.wall_s,
+        first.name,
+        100.0 * first.success_rate,
+        super::progress::dest(&[json])
+    );
     Ok(())
 }

@@ -25,7 +25,7 @@ pub fn load_vehicle(path: Option<&PathBuf>, payload_kg: f64) -> Result<VehiclePa
 pub fn load_map(path: &Path, uav_radius_m: f64) -> Result<Map> {
     let (map, embedded) = Map::load_or_embedded(path, uav_radius_m)?;
     if let Some(n) = embedded {
-        eprintln!("note: {} not found here, using the embedded map {n}", path.display());
+        note!("{} not found here, using the embedded map {n}", path.display());
     }
     Ok(map)
 }

@@ -142,6 +142,7 @@ pub fn run(args: &ExportArgs) -> Result<()> {
         acceptance_m: None,
         path_m: None,
     };
+    let mut detail = String::new();
     let text = match args.format {
         Format::Csv => {
             let reference = MissionReference::new(map.mission.takeoff_m(), &waypoints, &ReferenceParams::default())?;
@@ -157,8 +158,8 @@ pub fn run(args: &ExportArgs) -> Result<()> {
             };
             let mission = mission_of(&map, &waypoints, end, args.margin_m)?;
             let geo = GeoMission::from_local(&mission, &origin);
-            eprintln!(
-                "{} items ({} waypoints): path clearance {:.3} m (margin {:.3} m; the planned curve {:.3} m), \
+            detail = format!(
+                ": {} items ({} waypoints), path clearance {:.3} m (margin {:.3} m; the planned curve {:.3} m), \
                  acceptance radii {:.2}-{:.2} m",
                 mission.items.len(),
                 mission.waypoint_count(),
@@ -190,5 +191,10 @@ pub fn run(args: &ExportArgs) -> Result<()> {
     if let Some(target) = &args.json {
         write_json(target, &serde_json::to_value(&report)?)?;
     }
+    summary!(
+        "export: {}{detail}{}",
+        args.format.name(),
+        super::progress::dest(&[Some(args.out.as_str()), args.json.as_deref()])
+    );
     Ok(())
 }

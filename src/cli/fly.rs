@@ -196,8 +196,8 @@ pub fn run(args: &FlyArgs) -> Result<()> {
                     args.map.display()
                 )
             })?;
-            eprintln!(
-                "note: flying the paper's published hho-gwo waypoints for {} (two decimals, as printed); \
+            note!(
+                "flying the paper's published hho-gwo waypoints for {} (two decimals, as printed); \
                  --algo plans and flies quadplan's own, --waypoints FILE flies yours",
                 map.name
             );
@@ -323,6 +323,31 @@ pub fn run(args: &FlyArgs) -> Result<()> {
             super::fly_table::print_table(&map, &report, beside.as_ref(), vehicle.uav_radius_m())?
         }
     }
+    let csv = args.csv.as_ref().map(|p| p.display().to_string());
+    let ulog = args.ulog.as_ref().map(|p| p.display().to_string());
+    let replans = value.replan.as_ref().map_or(String::new(), |r| {
+        format!(
+            ", {} replans ({} adopted), moving clearance {:.3} m, completed {}",
+            r.events.len(),
+            r.adopted,
+            r.moving_clearance_m,
+            r.completed
+        )
+    });
+    summary!(
+        "fly: {}: {}, mission {:.1} s, mean tracking error {:.3} m, min clearance {:.3} m, {:.1} kJ{replans}{}",
+        map.name,
+        match (&report.collision_cause, &report.diverged) {
+            (_, Some(_)) => "diverged".to_string(),
+            (Some(cause), _) => format!("collided ({cause})"),
+            (None, None) => "no collision".to_string(),
+        },
+        report.mission_time_s,
+        report.mean_error_m,
+        report.min_clearance_m,
+        report.energy_j / 1e3,
+        super::progress::dest(&[args.json.as_deref(), csv.as_deref(), ulog.as_deref()])
+    );
     // The figures are out; a flight that did not complete is still a failure.
     if let Some(stop) = value.replan.as_ref().and_then(|r| r.stopped_by) {
         bail!(

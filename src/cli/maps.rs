@@ -82,10 +82,16 @@ fn generate_maps(args: &GenerateArgs) -> Result<()> {
     let vehicle = VehicleParams::default();
     // Everything is generated before anything is written: a request that
     // cannot be met leaves no folder behind.
+    let bar = super::progress::bar(args.count, "maps");
     let maps = (0..args.count)
         .into_par_iter()
-        .map(|i| generate(args.seed, i, args.obstacles, difficulty, &vehicle))
+        .map(|i| {
+            let map = generate(args.seed, i, args.obstacles, difficulty, &vehicle);
+            bar.inc(1);
+            map
+        })
         .collect::<quadplan::Result<Vec<_>>>()?;
+    bar.finish_and_clear();
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     for (i, map) in maps.iter().enumerate() {
         let g = map.generated.as_ref().context("generated maps carry [generated]")?;
@@ -116,7 +122,7 @@ fn generate_maps(args: &GenerateArgs) -> Result<()> {
         .filter_map(|m| m.generated.as_ref())
         .map(|g| g.detour_ratio)
         .collect();
-    eprintln!(
+    summary!(
         "wrote {} {} maps to {}: blocked share median {:.1} %, detour median {:.3}",
         maps.len(),
         difficulty.name(),
@@ -192,7 +198,7 @@ fn generate_moving(args: &GenerateArgs) -> Result<()> {
         quadplan::fsio::write_atomic(&path, text.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    eprintln!(
+    summary!(
         "wrote {} moving-obstacle scenarios to {}",
         maps.len(),
         args.out.display()

@@ -26,6 +26,16 @@ macro_rules! outln_inline {
     }};
 }
 
+/// A command's one summary line on stderr (see [`progress`]): off under `--quiet`.
+macro_rules! summary {
+    ($($arg:tt)*) => { $crate::cli::progress::summary(format_args!($($arg)*)) };
+}
+
+/// A note on stderr (see [`progress`]): written under `--quiet` too.
+macro_rules! note {
+    ($($arg:tt)*) => { $crate::cli::progress::note(format_args!($($arg)*)) };
+}
+
 pub mod bench;
 mod bench_quality;
 mod bench_replan;
@@ -38,6 +48,7 @@ pub mod maps;
 pub mod mission_fly;
 pub mod outputs;
 pub mod plan;
+pub mod progress;
 pub mod replan_args;
 #[cfg(feature = "report")]
 pub mod report;
@@ -58,6 +69,9 @@ pub struct Cli {
     /// without the `app` feature, flies map 1 with the paper's hybrid waypoints).
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// No progress bars and no summary line on stderr (notes and errors are still written).
+    #[arg(long, global = true)]
+    pub quiet: bool,
 }
 
 /// Subcommands.
@@ -99,6 +113,7 @@ pub enum Command {
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
+    progress::set_quiet(cli.quiet);
     match cli.command {
         Some(Command::Fly(args)) => fly::run(&args),
         Some(Command::Plan(args)) => plan::run(&args),

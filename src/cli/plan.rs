@@ -7,7 +7,7 @@ use anyhow::Result;
 
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, GwoLeaderRule, HhoSchedule, OptimizerConfig};
-use quadplan::planning::{PlanOutcome, PlanningProblem, plan};
+use quadplan::planning::{PlanOutcome, PlanningProblem, start};
 
 use super::common::{load_map, parse_algorithm, problem_for, write_json};
 use super::outputs::PlanJson;
@@ -124,12 +124,20 @@ pub struct PlanArgs {
     pub json: Option<String>,
 }
 
-/// Plans and measures the wall time (ms).
+/// Plans as [`quadplan::planning::plan`] does, with a bar of the evaluations
+/// spent, and measures the wall time (ms).
 pub fn timed_plan(problem: &PlanningProblem, config: OptimizerConfig) -> Result<(PlanOutcome, f64)> {
     config.validate_for_dim(problem.space().dim())?;
+    let bar = super::progress::bar(config.budget(), "evaluations");
     let t0 = Instant::now();
-    let out = plan(problem, config, None)?;
-    Ok((out, t0.elapsed().as_secs_f64() * 1e3))
+    let state = start(problem, config, None)?.run_observed(|s| bar.set_position(s.evaluations as u64));
+    let ms = t0.elapsed().as_secs_f64() * 1e3;
+    bar.finish_and_clear();
+    let out = PlanOutcome {
+        summary: problem.summarize(&state.best_position),
+        state,
+    };
+    Ok((out, ms))
 }
 
 /// The plan as the documented JSON object.
@@ -177,6 +185,19 @@ pub fn run(args: &PlanArgs) -> Result<()> {
         Some(target) => write_json(target, &serde_json::to_value(&value)?)?,
         None => print_plan(&problem, &args.plan, &out, ms)?,
     }
+    let s = &out.summary;
+    summary!(
+        "plan: {} {} seed {}: {:.3} m, cost {:.3}, min clearance {:.3} m, collision-free {}, {} evaluations in {ms:.0} ms{}",
+        problem.map().name,
+        args.plan.algo,
+        args.plan.seed,
+        s.length_m,
+        s.terms.cost,
+        s.min_clearance_m,
+        s.collision_free,
+        out.state.evaluations,
+        super::progress::dest(&[args.json.as_deref()])
+    );
     Ok(())
 }
 

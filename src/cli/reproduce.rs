@@ -105,6 +105,7 @@ impl ReproduceArgs {
 
 /// Runs `reproduce`.
 pub fn run(args: &ReproduceArgs) -> Result<()> {
+    let t0 = std::time::Instant::now();
     let spec = args.spec()?;
     let shard = match &args.shard {
         Some(s) => s.parse::<Shard>().context("--shard")?,
@@ -151,6 +152,14 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         None if args.out.is_none() => print_rows(&rows, &problems)?,
         None => {}
     }
+    let csv = args.csv.as_ref().map(|p| p.display().to_string());
+    let out = args.out.as_ref().map(|p| p.display().to_string());
+    summary!(
+        "reproduce: {} runs in {:.1} s{}",
+        records.len(),
+        t0.elapsed().as_secs_f64(),
+        super::progress::dest(&[args.json.as_deref(), csv.as_deref(), out.as_deref()])
+    );
     Ok(())
 }
 
@@ -165,7 +174,7 @@ pub fn run_merge(args: &MergeArgs) -> Result<()> {
         #[cfg(not(feature = "report"))]
         Output::Report => anyhow::bail!("these records are a report's; this build has no report feature"),
     }
-    eprintln!("merged {} records into {}", records.len(), args.out.display());
+    summary!("merged {} records into {}", records.len(), args.out.display());
     Ok(())
 }
 

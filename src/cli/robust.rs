@@ -5,7 +5,6 @@
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
-use indicatif::{ProgressBar, ProgressStyle};
 
 use quadplan::optim::Algorithm;
 use quadplan::sim::replan::ReplanConfig;
@@ -81,11 +80,7 @@ pub fn run(args: &RobustArgs) -> Result<()> {
         wind: wind.clone(),
         ..FlightConfig::default()
     };
-    let bar = ProgressBar::new(args.flights as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} flights, {per_sec}, eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = super::progress::bar(args.flights, "flights");
     let t0 = std::time::Instant::now();
     let replan_cfg = args.replan.config()?;
     let mut replan_value = None;
@@ -153,6 +148,18 @@ pub fn run(args: &RobustArgs) -> Result<()> {
             }
         }
     }
+    let csv = args.csv.as_ref().map(|p| p.display().to_string());
+    summary!(
+        "robust: {} flights of {source} in {elapsed_s:.1} s: P(collision) {:.4} ({} of {}), min clearance median {:.3} m, \
+         margin needed {:.3} m{}",
+        r.flights,
+        r.collision.estimate,
+        r.collision.count,
+        r.collision.trials,
+        r.min_clearance_m.median,
+        r.margin_needed_m,
+        super::progress::dest(&[args.json.as_deref(), csv.as_deref()])
+    );
     Ok(())
 }
 

@@ -175,7 +175,7 @@ pub fn run(args: &ScreenshotArgs) -> Result<()> {
     );
     let (img, _) = target.render(&ctx, &mut renderer, &draw, &camera)?;
     save_png(&img, &args.out).with_context(|| format!("cannot write {}", args.out.display()))?;
-    eprintln!(
+    summary!(
         "wrote {} ({w}x{h}, {}, {}x MSAA)",
         args.out.display(),
         ctx.describe(),

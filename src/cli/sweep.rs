@@ -8,7 +8,6 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Result;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use quadplan::experiment::{Job, Problems, Record, RecordsFile, Shard, Spec, load_spec_maps};
 use quadplan::model::VehicleParams;
@@ -40,7 +39,7 @@ pub fn spec_maps(spec: &Spec, vehicle: &VehicleParams) -> Result<Vec<(String, qu
         .into_iter()
         .map(|(label, problem, embedded)| {
             if let Some(n) = embedded {
-                eprintln!("note: maps/map{n}.toml not found here, using the embedded map {n}");
+                note!("maps/map{n}.toml not found here, using the embedded map {n}");
             }
             (label, problem)
         })
@@ -72,14 +71,7 @@ pub fn run_jobs(
         .into_iter()
         .filter(|j| shard.contains(j) && !done.contains(&j.index))
         .collect();
-    let bar = ProgressBar::new(jobs.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template(&format!(
-            "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {}, {{per_sec}}, eta {{eta}}",
-            options.unit
-        ))
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = super::progress::bar(jobs.len(), options.unit);
     stop_on_ctrl_c();
     let t0 = std::time::Instant::now();
     let clock = move || t0.elapsed().as_secs_f64() * 1e3;
@@ -134,7 +126,7 @@ pub fn run_to_file(
     let (n_kept, n_new) = (file.kept().len(), new.len());
     let all = file.finish(new)?;
     if resume || shard != Shard::ALL {
-        eprintln!("{name}: {n_kept} records kept, {n_new} new");
+        summary!("{name}: {n_kept} records kept, {n_new} new");
     }
     Ok(all)
 }

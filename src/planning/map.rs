@@ -255,11 +255,7 @@ impl Map {
             if !(o.radius_m.is_finite() && o.radius_m > 0.0) {
                 return Err(Error::invalid(
                     format!("obstacles[{i}].radius_m"),
-                    format!(
-                        "obstacle {} radius must be a finite number > 0, got {}",
-                        i + 1,
-                        o.radius_m
-                    ),
+                    format!("obstacle {i} radius must be a finite number > 0, got {}", o.radius_m),
                 ));
             }
         }
@@ -291,10 +287,8 @@ impl Map {
                 return Err(Error::invalid(
                     field,
                     format!(
-                        "{p:?} is inside obstacle {} (centre {:?}, radius {} m) inflated by the UAV radius {uav_radius_m:.3} m",
-                        i + 1,
-                        o.center_m,
-                        o.radius_m
+                        "{p:?} is inside obstacle {i} (centre {:?}, radius {} m) inflated by the UAV radius {uav_radius_m:.3} m",
+                        o.center_m, o.radius_m
                     ),
                 ));
             }
@@ -445,7 +439,7 @@ mod tests {
         let mut m = Map::builtin(1, R).unwrap();
         m.obstacles[0].center_m = m.mission.hold_m + DVec3::new(0.0, 0.0, 2.2);
         let err = m.validate(R).unwrap_err().to_string();
-        assert!(err.contains("mission.hold_m") && err.contains("obstacle 1"), "{err}");
+        assert!(err.contains("mission.hold_m") && err.contains("obstacle 0 "), "{err}");
     }
 
     #[test]

@@ -14,4 +14,4 @@ pub mod roadmap;
 
 pub use map::{Bounds, Map, MissionPoints, Obstacle};
 pub use objective::{CostTerms, ObjectiveWeights, PlanSummary, PlanningProblem};
-pub use planner::{PlanOutcome, plan};
+pub use planner::{PlanOutcome, plan, start};

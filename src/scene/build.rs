@@ -103,10 +103,12 @@ impl SceneBuilder {
     /// the climb from the take-off point, and the ground grid with axes.
     pub fn map(&mut self, map: &Map, uav_radius_m: f64, style: MapStyle) {
         for (i, o) in map.obstacles.iter().enumerate() {
-            // Numbered like the paper's Figure 5, just above each obstacle.
+            // Numbered from 0 as everywhere else (`obstacles[0]` in the map file,
+            // "obstacle 0" in output and errors), just above each obstacle; the
+            // paper's Figure 5 counts from 1.
             self.data.labels.push(super::draw::Label {
                 anchor_m: f3(o.center_m + DVec3::new(0.0, 0.0, o.radius_m + uav_radius_m + 0.6)),
-                text: (i + 1).to_string(),
+                text: i.to_string(),
                 height_m: 0.7,
                 width_px: 2.5 * self.px_scale,
                 color: palette::srgb(120, 40, 30, 1.0),

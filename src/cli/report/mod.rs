@@ -166,7 +166,7 @@ pub fn run(args: &ReportArgs) -> Result<()> {
     let records = run_jobs(&spec, &problems, Shard::ALL, &[], options, &|_| Ok(()))?;
     let images = write_into(staging.path(), &spec, &records, &maps, &vehicle)?;
     output::move_into_place(staging, &args.out)?;
-    eprintln!(
+    summary!(
         "wrote {} (index.md, index.html, results.json, results.csv, records.jsonl, {images} PNGs)",
         args.out.display()
     );

@@ -157,7 +157,7 @@ pub fn run_suite(args: &ReportArgs, dir: &Path) -> Result<()> {
     write_atomic(&out.join("index.md"), doc.markdown())?;
     write_atomic(&out.join("index.html"), &doc.html_page("quadplan suite ranking"))?;
     move_into_place(staging, &args.out)?;
-    eprintln!(
+    summary!(
         "wrote {} (index.md, index.html, results.json, cd_diagram.png)",
         args.out.display()
     );
