@@ -120,17 +120,26 @@ fn bad_screenshot_input_is_a_named_error_and_leaves_no_file() {
     fails_without_file(&["screenshot", "--size", "wide"], &out, "WIDTHxHEIGHT");
     fails_without_file(&["screenshot", "--camera", "1,2"], &out, "three numbers");
     fails_without_file(&["screenshot", "--map", "maps/none.toml"], &out, "maps/none.toml");
+    // A folder that does not exist yet is made (as the guides' `--out out/x.png`)...
     let missing_dir = d.join("no/such/dir/shot.png");
-    let o = quadplan(&[
-        "screenshot",
-        "--stage",
-        "scene",
-        "--size",
-        "64x64",
-        "--out",
-        missing_dir.to_str().unwrap(),
-    ]);
+    let shot = |out: &std::path::Path| {
+        quadplan(&[
+            "screenshot",
+            "--stage",
+            "scene",
+            "--size",
+            "64x64",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let o = shot(&missing_dir);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(missing_dir.is_file());
+    // ...but a path through a file cannot be, and is a named error.
+    let through_file = d.join("no/such/dir/shot.png/inner.png");
+    let o = shot(&through_file);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("cannot write"));
-    assert!(!missing_dir.exists());
+    assert!(!through_file.exists());
 }

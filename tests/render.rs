@@ -227,9 +227,9 @@ fn srgb_and_linear_targets_give_the_same_picture() {
 }
 
 #[test]
-fn obstacles_are_numbered() {
+fn obstacles_are_numbered_from_0_as_in_the_map_file() {
     let (map, r_uav) = map1();
     let draw = scene_frame(&map, r_uav, 1.0).finish();
     let texts: Vec<&str> = draw.labels.iter().map(|l| l.text.as_str()).collect();
-    assert_eq!(texts, ["1", "2", "3", "4", "5", "6", "7"]);
+    assert_eq!(texts, ["0", "1", "2", "3", "4", "5", "6"]);
 }
