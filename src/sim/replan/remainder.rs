@@ -17,6 +17,9 @@ use glam::DVec3;
 use crate::optim::{Objective, SearchSpace};
 use crate::planning::leg_sums::{LEG_POINTS, LegSums};
 use crate::planning::path::{OBJECTIVE_SAMPLES_PER_SEGMENT, spline_into};
+
+/// Most samples one leg of five points has.
+const LEG_SAMPLES: usize = (LEG_POINTS - 1) * OBJECTIVE_SAMPLES_PER_SEGMENT + 1;
 use crate::planning::{Map, Obstacle, PlanningProblem, collision::penetration_depth_m};
 
 /// A predicted obstacle: its radius and where it will be.
@@ -213,41 +216,57 @@ impl Remainder<'_> {
         }
         let inflate = self.problem.uav_radius_m() + self.moving_margin_m;
         let p = &self.params;
+        let two_a = 2.0 * p.max_accel_m_s2;
         let mut t = self.t0_s;
         let mut weighted = 0.0;
-        let mut samples: Vec<(DVec3, f64)> = Vec::with_capacity(4 * OBJECTIVE_SAMPLES_PER_SEGMENT + 1);
-        let mut v: Vec<f64> = Vec::with_capacity(samples.capacity());
+        // A leg's samples on the stack: its position, its speed limit, and
+        // the distance from the sample before (ds[0] unused).
+        let mut pos = [DVec3::ZERO; LEG_SAMPLES];
+        let mut v = [0.0; LEG_SAMPLES];
+        let mut ds = [0.0; LEG_SAMPLES];
         for (k, (leg, pts)) in self.legs.iter().zip(points).enumerate() {
             t += leg.pause_before_s;
-            samples.clear();
+            let mut n = 0;
             spline_into(pts, OBJECTIVE_SAMPLES_PER_SEGMENT, &mut |smp| {
-                samples.push((smp.pos_m, smp.curvature_per_m.length()));
+                if n < LEG_SAMPLES {
+                    let kappa = smp.curvature_per_m.length();
+                    pos[n] = smp.pos_m;
+                    v[n] = if kappa > 1e-9 {
+                        p.cruise_speed_m_s.min((p.max_lateral_accel_m_s2 / kappa).sqrt())
+                    } else {
+                        p.cruise_speed_m_s
+                    };
+                    n += 1;
+                }
             });
-            let n = samples.len();
             if n < 2 {
                 continue;
             }
-            v.clear();
-            v.extend(samples.iter().map(|&(_, kappa)| {
-                if kappa > 1e-9 {
-                    p.cruise_speed_m_s.min((p.max_lateral_accel_m_s2 / kappa).sqrt())
-                } else {
-                    p.cruise_speed_m_s
-                }
-            }));
             v[0] = if k == 0 { self.join_speed_m_s } else { 0.0 };
             v[n - 1] = 0.0;
+            // Each distance once (a.distance(b) and b.distance(a) are the same
+            // to the bit), and each pass's square root only where it can lower
+            // the speed: where v^2 + 2 a ds clears v[i]^2 by more than the
+            // rounding of either, its root is above v[i] and the min keeps v[i].
             for i in 1..n {
-                let ds = samples[i].0.distance(samples[i - 1].0);
-                v[i] = v[i].min((v[i - 1] * v[i - 1] + 2.0 * p.max_accel_m_s2 * ds).sqrt());
+                ds[i] = pos[i].distance(pos[i - 1]);
+            }
+            let lowers = |reach2: f64, vi: f64| !(reach2 >= vi * vi * (1.0 + 1e-12));
+            for i in 1..n {
+                let reach2 = v[i - 1] * v[i - 1] + two_a * ds[i];
+                if lowers(reach2, v[i]) {
+                    v[i] = v[i].min(reach2.sqrt());
+                }
             }
             for i in (1..n - 1).rev() {
-                let ds = samples[i].0.distance(samples[i + 1].0);
-                v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * p.max_accel_m_s2 * ds).sqrt());
+                let reach2 = v[i + 1] * v[i + 1] + two_a * ds[i + 1];
+                if lowers(reach2, v[i]) {
+                    v[i] = v[i].min(reach2.sqrt());
+                }
             }
             for i in 0..n - 1 {
-                let (a, b) = (samples[i].0, samples[i + 1].0);
-                let ds = a.distance(b);
+                let (a, b) = (pos[i], pos[i + 1]);
+                let ds = ds[i + 1];
                 let vsum = v[i] + v[i + 1];
                 let dt = if vsum > 0.0 { 2.0 * ds / vsum } else { 0.0 };
                 let mid_t = t + 0.5 * dt;
