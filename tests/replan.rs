@@ -198,3 +198,34 @@ fn bad_replan_settings_are_refused_by_name() {
         assert!(e.to_string().contains(field), "{e}");
     }
 }
+
+#[test]
+fn a_finished_flight_keeps_the_tubes_predicted_at_each_moment() {
+    let (vehicle, problem) = problem("maps/moving/orbit-hold.toml");
+    let wps = planned(&problem);
+    let cfg = ReplanConfig::default();
+    let mut tubes = quadplan::sim::replan::world::TubeRecorder::new(0.1);
+    let clock = || 0.0;
+    let recorded = quadplan::sim::replan::fly_replanning_fed(
+        &vehicle,
+        &problem,
+        &wps,
+        &FlightConfig::default(),
+        &cfg,
+        &clock,
+        &mut tubes,
+    )
+    .unwrap();
+    // Recording changes nothing of the flight.
+    let plain = fly_replanning(&vehicle, &problem, &wps, &FlightConfig::default(), &cfg, &clock).unwrap();
+    assert_eq!(recorded.report.telemetry, plain.report.telemetry);
+    let first = recorded
+        .replans
+        .first()
+        .expect("the orbit is sensed and replanned around")
+        .t_s;
+    assert!(tubes.at(0.5).is_empty(), "nothing is tracked at take-off");
+    let later = tubes.at(first + 1.0);
+    assert_eq!(later.len(), 1, "{later:?}");
+    assert!(later[0].spheres_m.len() > 3, "{later:?}");
+}

@@ -11,7 +11,8 @@ use quadplan::render::{GpuContext, OffscreenTarget, SceneRenderer, save_png};
 use quadplan::scene::compose::{flight_frame, mission_frame, path_frame, scene_frame, swarm_frame};
 use quadplan::scene::{DrawData, OrbitCamera, Stage, map_extent};
 use quadplan::sim::FlightConfig;
-use quadplan::sim::replan::fly_plan;
+use quadplan::sim::replan::world::TubeRecorder;
+use quadplan::sim::replan::{ReplanConfig, fly_plan, fly_replanning_fed};
 
 use super::common::load_map;
 use super::common::{parse_algorithm, problem_for};
@@ -116,21 +117,44 @@ pub fn build_stage(
                 )?;
                 mission_frame(map, vehicle.uav_radius_m(), &out.summary, &mission.path_m, px_scale)
             } else {
-                // A map with moving obstacles is flown with replanning.
+                // A map with moving obstacles is flown with replanning, as
+                // `fly_plan` flies it, and the tubes predicted at the frame's
+                // moment are drawn.
                 let t0 = std::time::Instant::now();
-                let (flight, trace) = fly_plan(
-                    vehicle,
-                    map,
-                    &out.summary.waypoints_m,
-                    &FlightConfig {
-                        seed: opts.seed,
-                        ..FlightConfig::default()
-                    },
-                    &|| t0.elapsed().as_secs_f64() * 1e3,
-                )?;
+                let clock_ms = || t0.elapsed().as_secs_f64() * 1e3;
+                let config = FlightConfig {
+                    seed: opts.seed,
+                    ..FlightConfig::default()
+                };
+                let mut tubes = TubeRecorder::new(0.1);
+                let (flight, mut trace) = if map.moving_obstacles.is_empty() {
+                    fly_plan(vehicle, map, &out.summary.waypoints_m, &config, &clock_ms)?
+                } else {
+                    let problem = PlanningProblem::new(
+                        map.clone(),
+                        vehicle,
+                        config.reference.cruise_speed_m_s,
+                        Default::default(),
+                    )?;
+                    let cfg = ReplanConfig::default();
+                    let f = fly_replanning_fed(
+                        vehicle,
+                        &problem,
+                        &out.summary.waypoints_m,
+                        &config,
+                        &cfg,
+                        &clock_ms,
+                        &mut tubes,
+                    )?;
+                    let trace = f.trace(&cfg);
+                    (f.report, Some(trace))
+                };
                 let t = time.unwrap_or(0.5 * (flight.hold_time_s + flight.release_time_s));
                 if !(t.is_finite() && t >= 0.0) {
                     bail!("--time {t}: must be a time >= 0 s");
+                }
+                if let Some(trace) = &mut trace {
+                    trace.tubes = tubes.at(t);
                 }
                 flight_frame(map, vehicle, &out.summary, &flight, trace.as_ref(), t, px_scale)
             }

@@ -103,6 +103,47 @@ impl FlightFeed for Unchanged {
     fn moves_at(&mut self, _t_s: f64, _out: &mut Vec<ObstacleMove>) {}
 }
 
+/// Nothing moves, and every `every_s` of flight the predicted tubes a live
+/// flight would publish then are kept: what a picture of one moment of a
+/// finished flight draws ([`TubeRecorder::at`]).
+pub struct TubeRecorder {
+    every_s: f64,
+    next_s: f64,
+    kept: Vec<(f64, Vec<super::remainder::PredictedTube>)>,
+}
+
+impl TubeRecorder {
+    /// A recorder keeping the tubes every `every_s` (s) of flight.
+    pub fn new(every_s: f64) -> Self {
+        Self {
+            every_s,
+            next_s: 0.0,
+            kept: Vec::new(),
+        }
+    }
+
+    /// The tubes kept last at or before `t_s` (none before the first).
+    pub fn at(&self, t_s: f64) -> Vec<super::remainder::PredictedTube> {
+        self.kept
+            .iter()
+            .take_while(|(t, _)| *t <= t_s)
+            .last()
+            .map(|(_, tubes)| tubes.clone())
+            .unwrap_or_default()
+    }
+}
+
+impl FlightFeed for TubeRecorder {
+    fn moves_at(&mut self, _t_s: f64, _out: &mut Vec<ObstacleMove>) {}
+
+    fn progress(&mut self, p: &FlightProgress<'_>) {
+        if p.t_s >= self.next_s {
+            self.kept.push((p.t_s, (p.tubes)()));
+            self.next_s = p.t_s + self.every_s;
+        }
+    }
+}
+
 /// Moves read back (a saved live flight): each handed over at the first
 /// step at or after its time, so a replay makes them at the steps the live
 /// flight did.
