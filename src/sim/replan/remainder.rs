@@ -251,7 +251,8 @@ impl Remainder<'_> {
             for i in 1..n {
                 ds[i] = pos[i].distance(pos[i - 1]);
             }
-            let lowers = |reach2: f64, vi: f64| !(reach2 >= vi * vi * (1.0 + 1e-12));
+            // (A NaN keeps v[i] either way: f64::min drops it.)
+            let lowers = |reach2: f64, vi: f64| reach2 < vi * vi * (1.0 + 1e-12);
             for i in 1..n {
                 let reach2 = v[i - 1] * v[i - 1] + two_a * ds[i];
                 if lowers(reach2, v[i]) {
