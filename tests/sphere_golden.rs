@@ -162,8 +162,10 @@ fn plans_and_flights_on_the_paper_maps() {
 #[test]
 fn plans_on_the_suite() {
     let mut got = serde_json::Map::new();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for path in sphere_maps().iter().skip(3).step_by(4) {
-        let map = path.to_string_lossy();
+        // Relative to the checkout, so the output names the same file anywhere.
+        let map = path.strip_prefix(root).unwrap().to_string_lossy();
         let plan = quadplan_json(&["plan", "--map", &map, "--agents", "10", "--iters", "20", "--json", "-"]);
         got.insert(name_of(path), plan);
     }
