@@ -19,13 +19,34 @@ pub struct Read {
     pub shape: Vec<usize>,
 }
 
+/// Values copied between two looks for Ctrl-C: a large batch (10^7 rows of
+/// 18) is read in about a second, and a signal stops it part way.
+const SIGNAL_CHECK_VALUES: usize = 1 << 20;
+
 /// Reads any array-like of numbers.
 pub fn read(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<Read> {
     let array: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj
         .extract()
         .map_err(|e| invalid(field, format!("must be an array of numbers ({e})")))?;
     let shape = array.shape().to_vec();
-    let values = array.as_array().iter().copied().collect();
+    let view = array.as_array();
+    let mut values = Vec::with_capacity(view.len());
+    match view.as_slice() {
+        Some(flat) => {
+            for part in flat.chunks(SIGNAL_CHECK_VALUES) {
+                obj.py().check_signals()?;
+                values.extend_from_slice(part);
+            }
+        }
+        None => {
+            for (k, v) in view.iter().enumerate() {
+                if k % SIGNAL_CHECK_VALUES == 0 {
+                    obj.py().check_signals()?;
+                }
+                values.push(*v);
+            }
+        }
+    }
     Ok(Read { values, shape })
 }
 
@@ -93,11 +114,14 @@ pub fn rows(field: &str, obj: &Bound<'_, PyAny>, cols: usize, one_row: bool) -> 
         }
     };
     check_finite(field, &r)?;
-    let rows = if cols == 0 {
-        Vec::new()
-    } else {
-        r.values.chunks(cols).map(<[f64]>::to_vec).collect()
-    };
+    let mut rows = Vec::new();
+    if let Some(n) = r.values.len().checked_div(cols) {
+        rows.reserve(n);
+        for part in r.values.chunks(SIGNAL_CHECK_VALUES.next_multiple_of(cols)) {
+            obj.py().check_signals()?;
+            rows.extend(part.chunks(cols).map(<[f64]>::to_vec));
+        }
+    }
     Ok((rows, flat))
 }
 

@@ -67,12 +67,13 @@
 //!   would refresh every generation. All measured quality figures are with
 //!   this rule.
 
-use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use nalgebra::{DMatrix, DVector};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::best::Best;
+use super::eigen;
 use super::engine::{Engine, Step};
 use super::problem::SearchSpace;
 use super::state::Leaders;
@@ -342,15 +343,19 @@ impl Strategy {
         self.sigma *= ((k.cs / k.damps) * (ps_norm / k.chi_n - 1.0)).exp();
         let lazy_gap = k.lambda as f64 / ((k.c1 + k.cmu) * n * 10.0);
         if (self.generation - self.eigen_generation) as f64 >= lazy_gap {
-            self.refresh_eigen();
+            self.refresh_eigen(interrupted);
         }
     }
 
-    fn refresh_eigen(&mut self) {
+    /// Leaves the old basis in place if `interrupted` stops the
+    /// decomposition (the run is then over).
+    fn refresh_eigen(&mut self, interrupted: &dyn Fn() -> bool) {
         self.eigen_generation = self.generation;
         // Symmetrise against round-off before decomposing.
         let sym = 0.5 * (&self.cov + self.cov.transpose());
-        let eig = SymmetricEigen::new(sym);
+        let Some(eig) = eigen::symmetric_eigen(sym, interrupted) else {
+            return;
+        };
         self.cov = eig.recompose();
         self.basis = eig.eigenvectors;
         self.scales = eig.eigenvalues.map(|v| v.max(1e-300).sqrt());

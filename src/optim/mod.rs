@@ -27,6 +27,7 @@
 
 mod best;
 pub mod cmaes;
+mod eigen;
 pub mod engine;
 pub mod gwo;
 pub mod hho;
