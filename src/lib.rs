@@ -63,7 +63,8 @@
 //! - [`model`]: airframe constants, 6-DOF dynamics (RK4), rotors, power, wind.
 //! - [`control`]: cascaded PID, mixer, sensors, Kalman filters.
 //! - [`optim`]: PSO, GWO, HHO, the hybrid and CMA-ES, generic and steppable.
-//! - [`planning`]: maps, the reference curve, the objective, exact clearance (parry3d), roadmaps.
+//! - [`world`]: the static shapes (spheres, cylinders, boxes) and every exact distance to them (parry3d).
+//! - [`planning`]: maps, the reference curve, the objective, roadmaps.
 //! - [`sim`]: the timed reference, the mission runner and its figures, robustness studies.
 //! - [`autopilot`]: MAVLink missions (QGC `.plan`, `QGC WPL 110`), PX4 ULog flight logs.
 //! - [`geo`]: a map's place on Earth, local east-north-up <-> WGS84.
@@ -101,5 +102,6 @@ pub mod serde_inf;
 pub mod sim;
 pub mod stats;
 pub mod ticks;
+pub mod world;
 
 pub use error::{Error, Result};

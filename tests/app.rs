@@ -15,7 +15,7 @@ use glam::DVec3;
 use quadplan::app::edit::Selection;
 use quadplan::app::{PanelCacheCounts, QuadplanApp};
 use quadplan::optim::Algorithm;
-use quadplan::planning::collision::min_clearance_m;
+use quadplan::world::min_clearance_m;
 
 fn harness() -> Harness<'static, QuadplanApp> {
     Harness::builder()

@@ -10,9 +10,9 @@ use quadplan::experiment::default_problem;
 use quadplan::geo::GeoOrigin;
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
-use quadplan::planning::collision::min_clearance_m;
 use quadplan::planning::{Map, plan};
 use quadplan::sim::{FlightConfig, ReferenceParams};
+use quadplan::world::min_clearance_m;
 
 const MARGIN_M: f64 = 0.2;
 

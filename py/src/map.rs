@@ -131,6 +131,21 @@ impl PyMap {
         crate::flight::to_python(py, &self.map.moving_obstacles)
     }
 
+    /// The vertical cylinders (`[[cylinders]]`), each a dict of its
+    /// map-file fields: `center_xy_m`, `radius_m`, `bottom_m`, and `top_m`
+    /// where it has one.
+    #[getter]
+    fn cylinders<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::flight::to_python(py, &self.map.cylinders)
+    }
+
+    /// The boxes (`[[boxes]]`), each a dict of its map-file fields:
+    /// `center_m`, `half_extents_m`, `yaw_deg`.
+    #[getter]
+    fn boxes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::flight::to_python(py, &self.map.boxes)
+    }
+
     /// Waypoint 1, reached by a vertical climb from the ground below it (m).
     #[getter]
     fn start_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

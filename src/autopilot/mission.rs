@@ -25,9 +25,9 @@ use glam::DVec3;
 
 use crate::error::{Error, Result};
 use crate::planning::Map;
-use crate::planning::collision::{distance_to_polyline_m, min_clearance_m};
 use crate::planning::path::{HOLD_INDEX, MISSION_WAYPOINTS, mission_legs};
 use crate::sim::ReferenceParams;
+use crate::world::distance_to_polyline_m;
 
 /// How far the exported lines may stray from the planned curve (m).
 pub const MAX_DEVIATION_M: f64 = 0.25;
@@ -188,7 +188,7 @@ impl Mission {
 /// the ground, and pass within [`MAX_DEVIATION_M`] of every sample in `between`.
 fn keeps(corners: &[DVec3], between: &[DVec3], map: &Map, o: &Options) -> bool {
     corners.iter().all(|p| p.z >= -1e-9)
-        && min_clearance_m(corners, &map.obstacles, o.uav_radius_m) >= o.margin_m
+        && map.clearance_m(corners, o.uav_radius_m) >= o.margin_m
         && between
             .iter()
             .all(|p| distance_to_polyline_m(corners, *p) <= MAX_DEVIATION_M)
@@ -211,7 +211,7 @@ fn along(curve: &[DVec3], map: &Map, o: &Options) -> Result<Vec<DVec3>> {
             }
         }
         let Some(j) = best else {
-            let c = min_clearance_m(&curve[i..=i + 1], &map.obstacles, o.uav_radius_m);
+            let c = map.clearance_m(&curve[i..=i + 1], o.uav_radius_m);
             return Err(Error::invalid(
                 "plan",
                 format!(
@@ -279,7 +279,7 @@ pub fn build(map: &Map, waypoints_m: &[DVec3; MISSION_WAYPOINTS], o: &Options) -
     let leg1 = snapped(&to_hold, waypoints_m[0], waypoints_m[HOLD_INDEX]);
     let leg2 = snapped(&to_release, waypoints_m[HOLD_INDEX], waypoints_m[MISSION_WAYPOINTS - 1]);
     let curve: Vec<DVec3> = leg1.iter().chain(leg2.iter().skip(1)).copied().collect();
-    let plan_clearance_m = min_clearance_m(&curve, &map.obstacles, o.uav_radius_m);
+    let plan_clearance_m = map.clearance_m(&curve, o.uav_radius_m);
     let (start, hold, release) = (
         waypoints_m[0],
         waypoints_m[HOLD_INDEX],
@@ -354,7 +354,7 @@ pub fn build(map: &Map, waypoints_m: &[DVec3; MISSION_WAYPOINTS], o: &Options) -
             path.extend([DVec3::new(home.x, home.y, release.z), home]);
         }
     }
-    let clearance_m = min_clearance_m(&path, &map.obstacles, o.uav_radius_m);
+    let clearance_m = map.clearance_m(&path, o.uav_radius_m);
     if clearance_m < o.margin_m {
         return Err(Error::invalid(
             "end",
@@ -397,7 +397,7 @@ fn set_acceptance_radii(items: &mut [Item], map: &Map, o: &Options) -> (f64, f64
                 None => STOP_ACCEPTANCE_M,
                 Some(next) => {
                     let half = 0.5 * next.distance(p).min(prev.map_or(f64::INFINITY, |q| q.distance(p)));
-                    let ball = min_clearance_m(&[p], &map.obstacles, o.uav_radius_m) - o.margin_m;
+                    let ball = map.clearance_m(&[p], o.uav_radius_m) - o.margin_m;
                     MAX_ACCEPTANCE_M.min(half).min(ball).max(MIN_ACCEPTANCE_M)
                 }
             };

@@ -10,7 +10,6 @@ use quadplan::autopilot::{GeoMission, fly_items, qgc, wpl};
 use super::outputs::MissionJson;
 use quadplan::model::VehicleParams;
 use quadplan::planning::Map;
-use quadplan::planning::collision::min_clearance_m;
 use quadplan::sim::{FlightConfig, FlightReport};
 
 /// Reads a mission file of either format.
@@ -52,7 +51,7 @@ pub fn fly_file(
             .count(),
         cruise_speed_m_s: mission.cruise_speed_m_s,
         origin: [origin.lat_deg, origin.lon_deg, origin.alt_m],
-        path_clearance_m: min_clearance_m(&path_m, &map.obstacles, vehicle.uav_radius_m()),
+        path_clearance_m: map.clearance_m(&path_m, vehicle.uav_radius_m()),
     };
     Ok((report, info))
 }

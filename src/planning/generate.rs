@@ -15,9 +15,10 @@
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 
-use super::map::{BestKnown, Bounds, Map, MissionPoints, Obstacle};
+use super::map::{Bounds, Map, MissionPoints, Obstacle};
+pub use super::map_notes::Difficulty;
+use super::map_notes::{BestKnown, Generated};
 use super::objective::{ObjectiveWeights, PlanningProblem};
 use super::planner::plan;
 use crate::error::{Error, Result};
@@ -38,28 +39,14 @@ const TRIES_PER_OBSTACLE: usize = 2000;
 /// Maps drawn (with the next sub-seed) when a draw has no collision-free path.
 const REDRAWS: u64 = 20;
 
-/// How hard a generated map is meant to be.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Difficulty {
-    /// Radii 1-1.8 m, 20 % of the obstacles on the straight line.
-    Easy,
-    /// Radii 1.5-2.5 m, 50 % on the line.
-    Medium,
-    /// Radii 2-3 m, 80 % on the line (as many as fit there; the rest anywhere).
-    Hard,
+/// The generator's settings of each difficulty.
+trait Settings {
+    fn radii_m(self) -> (f64, f64);
+    fn on_line_share(self) -> f64;
+    fn code(self) -> u64;
 }
 
-impl Difficulty {
-    /// Name as written in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Difficulty::Easy => "easy",
-            Difficulty::Medium => "medium",
-            Difficulty::Hard => "hard",
-        }
-    }
-
+impl Settings for Difficulty {
     fn radii_m(self) -> (f64, f64) {
         match self {
             Difficulty::Easy => (1.0, 1.8),
@@ -83,41 +70,6 @@ impl Difficulty {
             Difficulty::Hard => 3,
         }
     }
-}
-
-impl std::str::FromStr for Difficulty {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self> {
-        match s.to_ascii_lowercase().as_str() {
-            "easy" => Ok(Difficulty::Easy),
-            "medium" => Ok(Difficulty::Medium),
-            "hard" => Ok(Difficulty::Hard),
-            _ => Err(Error::invalid(
-                "difficulty",
-                format!("unknown difficulty {s:?}; use easy, medium or hard"),
-            )),
-        }
-    }
-}
-
-/// How a generated map was made and how hard it measured; the `[generated]` table of its file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Generated {
-    /// The generator's seed.
-    pub seed: u64,
-    /// Index of the map in its series (0-based).
-    pub index: usize,
-    /// Sub-seed drawn (a draw without a collision-free path is replaced by the next).
-    pub draw: u64,
-    /// Requested difficulty.
-    pub difficulty: Difficulty,
-    /// Length of the straight start-hold-release line (m), the path's lower bound.
-    pub straight_length_m: f64,
-    /// Share of that line inside an obstacle grown by the UAV radius and the safety margin.
-    pub blocked_fraction: f64,
-    /// Best path found over the straight line (>= 1).
-    pub detour_ratio: f64,
 }
 
 fn round_mm(v: DVec3) -> DVec3 {
@@ -237,6 +189,8 @@ fn draw_map(rng: &mut ChaCha8Rng, obstacles: usize, difficulty: Difficulty, uav_
             max_m: DVec3::splat(BOX_M + 2.0),
         },
         obstacles: placed,
+        cylinders: Vec::new(),
+        boxes: Vec::new(),
         paper: Vec::new(),
         best_known: None,
         wind: None,

@@ -28,10 +28,11 @@
 
 use glam::DVec3;
 
-use super::collision::penetration_depth_m;
 use super::map::Obstacle;
 use super::path::{HOLD_INDEX, OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, spline_raw_into};
 use crate::model::PowerModel;
+use crate::world::Solid;
+use crate::world::penetration_depth_m;
 
 /// Waypoints of one planned leg (stop, three free, stop).
 pub const LEG_POINTS: usize = HOLD_INDEX + 1;
@@ -46,7 +47,8 @@ pub struct LegSums {
     pub length_m: f64,
     /// Energy times the cruise speed (J m/s): the sum of power times segment length.
     pub energy_x_speed: f64,
-    /// Violation times length: depth / obstacle radius, plus depth below ground, per segment length (m).
+    /// Violation times length: depth / the shape's size (a radius, a box's
+    /// smallest half extent), plus depth below ground, per segment length (m).
     pub weighted_violation: f64,
 }
 
@@ -57,6 +59,8 @@ pub(super) struct LegScorer<'a> {
     pub power: &'a PowerModel,
     /// The map's obstacles.
     pub obstacles: &'a [Obstacle],
+    /// The map's other static shapes (cylinders, boxes).
+    pub solids: &'a [Solid],
     /// UAV radius plus safety margin (m): how far every obstacle is inflated.
     pub inflate_m: f64,
     /// The cruise speed along the curve (m/s).
@@ -119,6 +123,19 @@ impl LegScorer<'_> {
                     }
                 }
                 weighted_violation += depth_x_len / o.radius_m;
+            }
+            for solid in self.solids {
+                if !solid.may_reach_box(bound.lo, bound.hi, inflate) {
+                    continue;
+                }
+                let mut depth_x_len = 0.0;
+                for k in start + 1..=end {
+                    let (lo, hi) = (pos[k - 1].min(pos[k]), pos[k - 1].max(pos[k]));
+                    if solid.may_reach_box(lo, hi, inflate) {
+                        depth_x_len += solid.penetration_depth_m(pos[k - 1], pos[k], inflate) * ds[k];
+                    }
+                }
+                weighted_violation += depth_x_len / solid.size_m();
             }
             if bound.may_dip_below_ground() {
                 for k in start + 1..=end {
@@ -224,6 +241,7 @@ mod tests {
         let scorer = LegScorer {
             power: &power,
             obstacles: &map.obstacles,
+            solids: &[],
             inflate_m: 0.45,
             cruise_speed_m_s: 1.0,
         };

@@ -1,14 +1,17 @@
-//! Map files: spherical obstacles, the mission's start / hold / release points and the search box.
+//! Map files: spherical obstacles, cylinders and boxes, the mission's start / hold / release points and the search box.
 //!
 //! The schema is documented in `maps/README.md`. Parsing reports TOML syntax
 //! errors with line and column; [`Map::validate`] then names the offending
-//! field (`obstacles[2].radius_m`, `mission.hold_m`, ...). A map is only used
+//! field (`obstacles[2].radius_m`, `mission.hold_m`, ...; in `map_check`). A map is only used
 //! after it validates against the vehicle's collision radius.
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_coord3, check_finite3};
+pub use super::map_notes::{BestKnown, PaperResult};
+use crate::error::{Error, Result};
+pub use crate::world::Obstacle;
+use crate::world::{Building, Cylinder, Solid};
 
 /// The most obstacles a map may hold (the planner's cost is linear in it).
 pub const MAX_OBSTACLES: usize = 256;
@@ -20,16 +23,6 @@ pub const MAX_EXTENT_M: f64 = 1000.0;
 /// How far outside the search box a flown waypoint may lie (m): a user's
 /// waypoint file may step a little beyond the planner's box, not kilometres.
 pub const WAYPOINT_MARGIN_M: f64 = 10.0;
-
-/// A spherical obstacle.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Obstacle {
-    /// Centre (m, world).
-    pub center_m: DVec3,
-    /// Radius (m).
-    pub radius_m: f64,
-}
 
 /// The mission's fixed points.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -67,47 +60,6 @@ impl Bounds {
     }
 }
 
-/// A result published in the paper (Tables 2-5), for side-by-side comparison.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PaperResult {
-    /// Algorithm name: `pso`, `gwo`, `hho` or `hho-gwo`.
-    pub algo: String,
-    /// Planned path length, waypoint 1 to 9 (m).
-    pub path_length_m: f64,
-    /// Flown path including the climb (m).
-    pub total_path_m: f64,
-    /// The paper's "RMSE" (Eq. 52 as printed, a mean Euclidean error) (m).
-    pub rmse_m: f64,
-    /// Mission time (s).
-    pub mission_time_s: f64,
-    /// Energy efficiency, Eq. 53 (%).
-    pub energy_efficiency_pct: f64,
-    /// The nine published waypoints (m).
-    pub waypoints_m: Vec<DVec3>,
-}
-
-/// The best-known plan of a map: a reference for judging planners that does
-/// not come from the contest itself (written by `quadplan bench best-known`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BestKnown {
-    /// Planned length, waypoint 1 to 9 (m).
-    pub length_m: f64,
-    /// Objective value J at these waypoints.
-    pub cost: f64,
-    /// Exact clearance of the reference curve (m).
-    pub min_clearance_m: f64,
-    /// Safety margin of the objective it was found with (m).
-    pub safety_margin_m: f64,
-    /// UAV collision radius it was found with (m).
-    pub uav_radius_m: f64,
-    /// How it was found.
-    pub method: String,
-    /// The nine waypoints (m).
-    pub waypoints_m: Vec<DVec3>,
-}
-
 /// A planning map.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -121,6 +73,12 @@ pub struct Map {
     /// Spherical obstacles.
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// Vertical cylinders: masts, poles, trees.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cylinders: Vec<Cylinder>,
+    /// Boxes: buildings.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub boxes: Vec<Building>,
     /// Obstacles that move or appear during the flight (see [`super::moving`]):
     /// not known at take-off, sensed in flight.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -136,7 +94,7 @@ pub struct Map {
     pub wind: Option<crate::model::WindConfig>,
     /// How a generated map was made and how hard it measured (`quadplan maps generate`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub generated: Option<super::generate::Generated>,
+    pub generated: Option<super::map_notes::Generated>,
     /// Where the local frame's origin lies on Earth (east-north-up from it),
     /// for missions and logs in latitude and longitude (`quadplan export`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -202,162 +160,39 @@ impl Map {
         })
     }
 
-    /// Checks every field; the first problem is returned with its field name.
-    pub fn validate(&self, uav_radius_m: f64) -> Result<()> {
-        if let Some(w) = &self.wind {
-            w.validate()?;
-        }
-        if let Some(g) = &self.geo {
-            g.validate("geo")?;
-        }
-        if self.moving_obstacles.len() > super::moving::MAX_MOVING {
-            return Err(Error::invalid(
-                "moving_obstacles",
-                format!(
-                    "{} moving obstacles, at most {} are supported",
-                    self.moving_obstacles.len(),
-                    super::moving::MAX_MOVING
-                ),
-            ));
-        }
-        for (i, o) in self.moving_obstacles.iter().enumerate() {
-            o.validate(&format!("moving_obstacles[{i}]"))?;
-        }
-        if self.obstacles.len() > MAX_OBSTACLES {
-            return Err(Error::invalid(
-                "obstacles",
-                format!(
-                    "{} obstacles, at most {MAX_OBSTACLES} are supported",
-                    self.obstacles.len()
-                ),
-            ));
-        }
-        let b = &self.bounds;
-        check_finite3("bounds.min_m", b.min_m.to_array())?;
-        check_finite3("bounds.max_m", b.max_m.to_array())?;
-        if !b.min_m.cmplt(b.max_m).all() {
-            return Err(Error::invalid(
-                "bounds",
-                format!("min_m {:?} must be below max_m {:?} on every axis", b.min_m, b.max_m),
-            ));
-        }
-        if (b.max_m - b.min_m).max_element() > MAX_EXTENT_M {
-            return Err(Error::invalid(
-                "bounds",
-                format!(
-                    "the box {:?} .. {:?} is larger than {MAX_EXTENT_M} m on a side",
-                    b.min_m, b.max_m
-                ),
-            ));
-        }
-        for (i, o) in self.obstacles.iter().enumerate() {
-            check_coord3(&format!("obstacles[{i}].center_m"), o.center_m.to_array())?;
-            if !(o.radius_m.is_finite() && o.radius_m > 0.0) {
-                return Err(Error::invalid(
-                    format!("obstacles[{i}].radius_m"),
-                    format!("obstacle {i} radius must be a finite number > 0, got {}", o.radius_m),
-                ));
-            }
-        }
-        let m = &self.mission;
-        for (field, p) in [
-            ("mission.start_m", m.start_m),
-            ("mission.hold_m", m.hold_m),
-            ("mission.release_m", m.release_m),
-        ] {
-            check_finite3(field, p.to_array())?;
-            if p.z < 0.0 {
-                return Err(Error::invalid(
-                    field,
-                    format!("{p:?} lies below the ground (z = 0); the world frame is Z up"),
-                ));
-            }
-            if !b.contains(p) {
-                return Err(Error::invalid(
-                    field,
-                    format!("{p:?} lies outside the bounds {:?} .. {:?}", b.min_m, b.max_m),
-                ));
-            }
-            if let Some((i, o)) = self
-                .obstacles
-                .iter()
-                .enumerate()
-                .find(|(_, o)| p.distance(o.center_m) < o.radius_m + uav_radius_m)
-            {
-                return Err(Error::invalid(
-                    field,
-                    format!(
-                        "{p:?} is inside obstacle {i} (centre {:?}, radius {} m) inflated by the UAV radius {uav_radius_m:.3} m",
-                        o.center_m, o.radius_m
-                    ),
-                ));
-            }
-        }
-        if let Some(b) = &self.best_known {
-            check_finite_fields(
-                "best_known",
-                &[
-                    ("length_m", b.length_m),
-                    ("cost", b.cost),
-                    ("min_clearance_m", b.min_clearance_m),
-                    ("safety_margin_m", b.safety_margin_m),
-                    ("uav_radius_m", b.uav_radius_m),
-                ],
-            )?;
-            self.check_waypoint_list("best_known.waypoints_m", &b.waypoints_m)?;
-        }
-        if m.start_m.distance(m.hold_m) < 1e-6
-            || m.hold_m.distance(m.release_m) < 1e-6
-            || m.start_m.distance(m.release_m) < 1e-6
-        {
-            return Err(Error::invalid(
-                "mission",
-                "start, hold and release must be distinct points",
-            ));
-        }
-        for (i, p) in self.paper.iter().enumerate() {
-            check_finite_fields(
-                &format!("paper[{i}]"),
-                &[
-                    ("path_length_m", p.path_length_m),
-                    ("total_path_m", p.total_path_m),
-                    ("rmse_m", p.rmse_m),
-                    ("mission_time_s", p.mission_time_s),
-                    ("energy_efficiency_pct", p.energy_efficiency_pct),
-                ],
-            )?;
-            self.check_waypoint_list(&format!("paper[{i}].waypoints_m"), &p.waypoints_m)?;
-        }
-        Ok(())
+    /// Every static shape, placed: the spheres, then the cylinders, then the boxes.
+    pub fn solids(&self) -> Vec<Solid> {
+        let mut out: Vec<Solid> = self
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Solid::sphere(i, o))
+            .collect();
+        out.extend(self.shaped_solids());
+        out
     }
 
-    /// Nine finite waypoints within the bounds grown by [`WAYPOINT_MARGIN_M`].
-    fn check_waypoint_list(&self, field: &str, waypoints_m: &[DVec3]) -> Result<()> {
-        if waypoints_m.len() != 9 {
-            return Err(Error::invalid(
-                field,
-                format!("need 9 waypoints, got {}", waypoints_m.len()),
-            ));
+    /// Smallest clearance of `polyline` to every static shape, minus
+    /// `uav_radius_m` (m): +inf on a map without obstacles.
+    pub fn clearance_m(&self, polyline: &[DVec3], uav_radius_m: f64) -> f64 {
+        let spheres = crate::world::min_clearance_m(polyline, &self.obstacles, uav_radius_m);
+        match crate::world::min_clearance_to_solids(polyline, &self.shaped_solids(), uav_radius_m) {
+            Some(n) => spheres.min(n.clearance_m),
+            None => spheres,
         }
-        for (i, w) in waypoints_m.iter().enumerate() {
-            self.check_waypoint(&format!("{field}[{i}]"), *w)?;
-        }
-        Ok(())
     }
 
-    /// A flown waypoint: finite, and inside the bounds grown by
-    /// [`WAYPOINT_MARGIN_M`] on every side.
-    pub fn check_waypoint(&self, field: &str, w: DVec3) -> Result<()> {
-        check_finite3(field, w.to_array())?;
-        let grow = DVec3::splat(WAYPOINT_MARGIN_M);
-        let (lo, hi) = (self.bounds.min_m - grow, self.bounds.max_m + grow);
-        if !(w.cmpge(lo).all() && w.cmple(hi).all()) {
-            return Err(Error::invalid(
-                field,
-                format!("{w:?} lies outside the map's bounds grown by {WAYPOINT_MARGIN_M} m ({lo:?} .. {hi:?})"),
-            ));
-        }
-        Ok(())
+    /// The cylinders and boxes, placed (the shapes that are not spheres).
+    pub fn shaped_solids(&self) -> Vec<Solid> {
+        let ceiling_m = self.bounds.max_m.z;
+        let cylinders = self
+            .cylinders
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Solid::cylinder(i, c, ceiling_m));
+        cylinders
+            .chain(self.boxes.iter().enumerate().map(|(i, b)| Solid::building(i, b)))
+            .collect()
     }
 
     /// The same map moved by `offset_m` as a whole: obstacles, mission
@@ -366,6 +201,14 @@ impl Map {
         let mut m = self.clone();
         for o in &mut m.obstacles {
             o.center_m += offset_m;
+        }
+        for c in &mut m.cylinders {
+            c.center_xy_m += offset_m.truncate();
+            c.bottom_m += offset_m.z;
+            c.top_m = c.top_m.map(|t| t + offset_m.z);
+        }
+        for b in &mut m.boxes {
+            b.center_m += offset_m;
         }
         let mp = &mut m.mission;
         for p in [&mut mp.start_m, &mut mp.hold_m, &mut mp.release_m] {
@@ -397,17 +240,6 @@ impl Map {
     /// The paper's published result for `algo`, if the map carries one.
     pub fn paper_result(&self, algo: &str) -> Option<&PaperResult> {
         self.paper.iter().find(|p| p.algo == algo)
-    }
-}
-
-/// Every named number of a table must be finite; the error names `table.field`.
-fn check_finite_fields(table: &str, fields: &[(&str, f64)]) -> Result<()> {
-    match fields.iter().find(|(_, v)| !v.is_finite()) {
-        Some((field, v)) => Err(Error::invalid(
-            format!("{table}.{field}"),
-            format!("must be a finite number, got {v}"),
-        )),
-        None => Ok(()),
     }
 }
 

@@ -2,10 +2,11 @@
 //! checks, the paper's objective and the planner that runs an optimiser on it.
 
 pub mod best_known;
-pub mod collision;
 pub mod generate;
 pub mod leg_sums;
 pub mod map;
+mod map_check;
+pub mod map_notes;
 pub mod moving;
 pub mod objective;
 pub mod path;

@@ -17,7 +17,9 @@
 //!   into metre-equivalents (straight level empty flight scores d + d);
 //! - V is the violation (Eq. 27-28), a length-weighted mean over the curve's
 //!   segments of max(1 - (dist - r_uav - margin) / r_obs, 0) for every
-//!   obstacle, plus the depth below ground (z < 0) per metre. Unlike the
+//!   obstacle, plus the depth below ground (z < 0) per metre. Cylinders and
+//!   boxes add their depth (UAV radius and margin inflating them) over their
+//!   size: a cylinder's radius, a box's smallest half extent. Unlike the
 //!   paper's Eq. 24 (which adds r_uav to the distance and so shrinks the
 //!   obstacles) the obstacles are inflated by the UAV radius, and the
 //!   distance is the exact segment distance, so V = 0 means the sampled
@@ -30,13 +32,13 @@
 
 use glam::DVec3;
 
-use super::collision::min_clearance_m;
 use super::leg_sums::{LEG_POINTS, LegScorer, LegSums};
 use super::map::Map;
 use super::path::{HOLD_INDEX, MISSION_WAYPOINTS, planned_polyline};
 use crate::error::{Error, Result};
 use crate::model::{PowerModel, VehicleParams};
 use crate::optim::{Objective, SearchSpace};
+use crate::world::{Solid, min_clearance_m, min_clearance_to_solids};
 
 /// How far below the ground (z = 0) a planned reference may dip and still be
 /// collision-free (m), the same as the flight's tolerance away from a
@@ -121,7 +123,8 @@ pub struct PlanSummary {
     pub length_m: f64,
     /// Objective terms (scored on the same spline, sampled coarser).
     pub terms: CostTerms,
-    /// Exact smallest clearance of the reference: centre distance - radius - UAV radius (m).
+    /// Exact smallest clearance of the reference to every obstacle, cylinder
+    /// and box, less the UAV radius (m).
     pub min_clearance_m: f64,
     /// Lowest point of the reference (m); the ground is z = 0 and the hold
     /// point is on it, so a spline arriving there can dip a fraction of a
@@ -144,6 +147,8 @@ pub struct PlanningProblem {
     energy_weight_m_per_j: f64,
     weights: ObjectiveWeights,
     space: SearchSpace,
+    /// The map's cylinders and boxes, placed once (spheres are scored from the map's list).
+    shaped: Vec<Solid>,
 }
 
 /// The largest safety margin a problem takes (m): a tenth of the largest
@@ -188,6 +193,7 @@ impl PlanningProblem {
         let space = search_space(&map)?;
         Ok(Self {
             mass_loaded_kg: params.mass_properties(true).mass_kg,
+            shaped: map.shaped_solids(),
             map,
             uav_radius_m,
             power,
@@ -206,6 +212,7 @@ impl PlanningProblem {
         map.validate(self.uav_radius_m)?;
         Ok(Self {
             space: search_space(&map)?,
+            shaped: map.shaped_solids(),
             map,
             ..self.clone()
         })
@@ -324,6 +331,7 @@ impl PlanningProblem {
         LegScorer {
             power: &self.power,
             obstacles: &self.map.obstacles,
+            solids: &self.shaped,
             inflate_m: self.inflate_m(),
             cruise_speed_m_s: self.cruise_speed_m_s,
         }
@@ -361,7 +369,10 @@ impl PlanningProblem {
     pub fn summarize(&self, x: &[f64]) -> PlanSummary {
         let waypoints_m = self.waypoints(x);
         let reference_m = planned_polyline(&waypoints_m);
-        let min_clearance_m = min_clearance_m(&reference_m, &self.map.obstacles, self.uav_radius_m);
+        let min_clearance_m = min_clearance_m(&reference_m, &self.map.obstacles, self.uav_radius_m).min(
+            min_clearance_to_solids(&reference_m, &self.shaped, self.uav_radius_m)
+                .map_or(f64::INFINITY, |n| n.clearance_m),
+        );
         let min_altitude_m = reference_m.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
         PlanSummary {
             waypoints_m,
@@ -427,9 +438,9 @@ fn same_points(a: &[DVec3; LEG_POINTS], b: &[DVec3; LEG_POINTS]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::collision::penetration_depth_m;
     use super::super::path::{OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, spline_raw_into};
     use super::*;
+    use crate::world::penetration_depth_m;
     use rand::SeedableRng;
 
     /// The violation of Eq. 24-25 summed over every segment and every

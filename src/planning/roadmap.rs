@@ -33,9 +33,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::PlanningProblem;
-use super::collision::penetration_depth_m;
 use super::map::{Bounds, Map, Obstacle};
 use super::path::{HOLD_INDEX, MISSION_WAYPOINTS};
+use crate::world::{Solid, penetration_depth_m};
 
 /// Roadmap sizes: small enough that the starts of a map cost a few
 /// milliseconds, large enough that map 2's crease route is found.
@@ -86,6 +86,7 @@ pub fn roadmap_starts(map: &Map, inflate_m: f64, params: &RoadmapParams, seed: u
     let stops = [m.start_m, m.hold_m, m.release_m];
     // The creases are the map's, the same in every roadmap.
     let creases = crease_nodes(&map.bounds, &map.obstacles, inflate_m, params);
+    let solids = map.shaped_solids();
     (0..params.roadmaps)
         .map(|r| {
             let stream = seed ^ 0x0b0a_d4a9_5eed_0000;
@@ -93,6 +94,7 @@ pub fn roadmap_starts(map: &Map, inflate_m: f64, params: &RoadmapParams, seed: u
             let graph = Roadmap::build(
                 &map.bounds,
                 &map.obstacles,
+                &solids,
                 inflate_m,
                 stops,
                 &creases,
@@ -123,13 +125,17 @@ struct Roadmap<'a> {
     nodes: Vec<DVec3>,
     edges: Vec<Vec<(usize, f64)>>,
     obstacles: &'a [Obstacle],
+    /// The map's cylinders and boxes.
+    solids: &'a [Solid],
     inflate_m: f64,
 }
 
 impl<'a> Roadmap<'a> {
+    #[allow(clippy::too_many_arguments)] // the map's parts, borrowed apart so tests can build one
     fn build(
         bounds: &Bounds,
         obstacles: &'a [Obstacle],
+        solids: &'a [Solid],
         inflate_m: f64,
         stops: [DVec3; 3],
         creases: &[DVec3],
@@ -140,6 +146,7 @@ impl<'a> Roadmap<'a> {
             nodes: [&stops[..], creases].concat(),
             edges: Vec::new(),
             obstacles,
+            solids,
             inflate_m,
         };
         let span = bounds.max_m - bounds.min_m;
@@ -182,6 +189,10 @@ impl<'a> Roadmap<'a> {
 
     fn point_free(&self, p: DVec3) -> bool {
         point_free(self.obstacles, self.inflate_m, p)
+            && self
+                .solids
+                .iter()
+                .all(|s| s.signed_distance_to_point_m(p) >= self.inflate_m)
     }
 
     fn segment_free(&self, a: DVec3, b: DVec3) -> bool {
@@ -190,6 +201,8 @@ impl<'a> Roadmap<'a> {
         self.obstacles.iter().all(|o| {
             let far = o.radius_m + self.inflate_m + half;
             mid.distance_squared(o.center_m) >= far * far || penetration_depth_m(a, b, o, self.inflate_m) == 0.0
+        }) && self.solids.iter().all(|s| {
+            !s.may_reach_box(a.min(b), a.max(b), self.inflate_m) || s.penetration_depth_m(a, b, self.inflate_m) == 0.0
         })
     }
 
@@ -388,6 +401,7 @@ mod tests {
         let graph = Roadmap::build(
             &bounds,
             &obstacles,
+            &[],
             0.0,
             stops,
             &crease_nodes(&bounds, &obstacles, 0.0, &params),
@@ -426,6 +440,7 @@ mod tests {
         let graph = Roadmap::build(
             &bounds,
             &obstacles,
+            &[],
             0.5,
             stops,
             &[],

@@ -126,6 +126,7 @@ impl SceneBuilder {
                 });
             }
         }
+        self.solids(map);
         if style.grid {
             self.grid(map);
         }
@@ -326,6 +327,12 @@ pub fn map_extent(map: &Map) -> (Vec3, Vec3) {
     for o in &map.obstacles {
         lo = lo.min(o.center_m - DVec3::splat(o.radius_m));
         hi = hi.max(o.center_m + DVec3::splat(o.radius_m));
+    }
+    for s in map.shaped_solids() {
+        let (a, b) = s.aabb_m();
+        // An open-topped cylinder frames to the top of the map's box.
+        lo = lo.min(a);
+        hi = hi.max(b.min(DVec3::new(b.x, b.y, map.bounds.max_m.z.max(a.z))));
     }
     (lo.as_vec3(), hi.as_vec3())
 }

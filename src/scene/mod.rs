@@ -9,6 +9,7 @@ pub mod compose;
 pub mod draw;
 pub mod glyphs;
 pub mod palette;
+mod solids;
 
 pub use build::{MapStyle, SceneBuilder, map_extent};
 pub use camera::OrbitCamera;

@@ -33,6 +33,10 @@ pub fn background() -> [f32; 4] {
 pub fn obstacle() -> [f32; 4] {
     srgb(214, 96, 77, 0.62)
 }
+/// Edges of cylinders and boxes: the obstacles' terracotta, opaque and darker.
+pub fn solid_edge() -> [f32; 4] {
+    srgb(170, 70, 55, 1.0)
+}
 /// Moving obstacles: violet, translucent (static ones are terracotta).
 pub fn moving_obstacle() -> [f32; 4] {
     srgb(128, 70, 170, 0.6)

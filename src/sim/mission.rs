@@ -24,7 +24,6 @@ use crate::control::{ControllerGains, SensorNoise, Setpoint};
 use crate::error::{Error, Result};
 use crate::model::{VehicleParams, VehicleState, WindConfig};
 use crate::planning::Map;
-use crate::planning::collision::min_clearance_m;
 use crate::planning::path::{HOLD_INDEX, MISSION_WAYPOINTS};
 
 /// How far below the ground (z = 0) the vehicle may dip while it touches
@@ -316,7 +315,7 @@ fn fly_measured(
     }
     let mut report = sim.finish();
     let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
-    report.set_clearance(min_clearance_m(&path, &map.obstacles, params.uav_radius_m()));
+    report.set_clearance(map.clearance_m(&path, params.uav_radius_m()));
     Ok(report)
 }
 

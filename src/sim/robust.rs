@@ -17,7 +17,6 @@ use super::mission::{FlightConfig, check_waypoints, fly_mission};
 use crate::error::{Error, Result};
 use crate::model::VehicleParams;
 use crate::planning::Map;
-use crate::planning::collision::min_clearance_m;
 use crate::planning::path::planned_polyline;
 use crate::stats::quantile;
 
@@ -127,11 +126,7 @@ pub fn fly_many_until(
 /// checked as a flight checks them.
 pub fn planned_clearance_m(map: &Map, waypoints_m: &[DVec3], uav_radius_m: f64) -> Result<f64> {
     let waypoints = check_waypoints(map, waypoints_m)?;
-    Ok(min_clearance_m(
-        &planned_polyline(&waypoints),
-        &map.obstacles,
-        uav_radius_m,
-    ))
+    Ok(map.clearance_m(&planned_polyline(&waypoints), uav_radius_m))
 }
 
 /// Flight `i` of a study whose first seed is `first_seed` (what [`fly_many`]

@@ -116,3 +116,37 @@ def test_a_map_can_be_placed_on_earth(tmp_path):
     with pytest.raises(quadplan.InvalidInput) as e:
         m.with_geo(47.0)
     assert e.value.field == "geo"
+
+
+SHAPES = """
+name = "a mast and a building"
+[mission]
+start_m = [0.0, 5.0, 6.0]
+hold_m = [16.0, 5.0, 0.0]
+release_m = [8.0, 11.0, 8.0]
+[bounds]
+min_m = [-2.0, -2.0, 0.0]
+max_m = [18.0, 13.0, 12.0]
+[[cylinders]]
+center_xy_m = [8.0, 5.0]
+radius_m = 1.5
+[[boxes]]
+center_m = [13.0, 9.0, 2.0]
+half_extents_m = [1.0, 1.0, 2.0]
+yaw_deg = 15.0
+"""
+
+
+def test_cylinders_and_boxes_are_read_and_scored():
+    m = quadplan.Map.from_toml(SHAPES)
+    assert m.cylinders == [{"center_xy_m": [8.0, 5.0], "radius_m": 1.5, "bottom_m": 0.0}]
+    assert m.boxes == [{"center_m": [13.0, 9.0, 2.0], "half_extents_m": [1.0, 1.0, 2.0], "yaw_deg": 15.0}]
+    assert quadplan.Map.from_toml(m.to_toml()) == m
+    # The straight line from the start to the hold runs through the mast: penalised.
+    line = np.concatenate([np.linspace(m.start_m, m.hold_m, 5)[1:4], np.linspace(m.hold_m, m.release_m, 5)[1:4]])
+    free = quadplan.Map.from_toml(SHAPES.split("[[cylinders]]")[0])
+    x = line.reshape(-1)
+    assert quadplan.PlanningProblem(m).evaluate(x) > 5 * quadplan.PlanningProblem(free).evaluate(x)
+    with pytest.raises(quadplan.InvalidInput) as e:
+        quadplan.Map.from_toml(SHAPES.replace("radius_m = 1.5", "radius_m = -1.5"))
+    assert e.value.field == "cylinders[0].radius_m"

@@ -20,7 +20,8 @@ use crate::planning::path::{OBJECTIVE_SAMPLES_PER_SEGMENT, spline_into};
 
 /// Most samples one leg of five points has.
 const LEG_SAMPLES: usize = (LEG_POINTS - 1) * OBJECTIVE_SAMPLES_PER_SEGMENT + 1;
-use crate::planning::{Map, Obstacle, PlanningProblem, collision::penetration_depth_m};
+use crate::planning::{Map, Obstacle, PlanningProblem};
+use crate::world::penetration_depth_m;
 
 /// A predicted obstacle: its radius and where it will be.
 #[derive(Clone, Debug)]

@@ -6,7 +6,6 @@ use glam::DVec3;
 
 use super::replanner::Replanner;
 use crate::error::Result;
-use crate::planning::collision::min_clearance_m;
 use crate::planning::path::{PathSample, SampledLeg};
 use crate::sim::reference::{JoinState, MissionReference, Stage};
 
@@ -77,7 +76,7 @@ impl Replanner<'_> {
             t += 0.05;
         }
         path.push(r.position_with_cursor(r.duration_s(), &mut cursor));
-        let fixed = min_clearance_m(&path, &self.problem.map().obstacles, uav);
+        let fixed = self.problem.map().clearance_m(&path, uav);
         fixed.min(self.predicted_clearance(r, t_now, join_t_s, r.duration_s()))
     }
 }

@@ -17,7 +17,6 @@ use super::{ReplanConfig, ReplanEvent, ReplanFlight};
 use crate::error::{Error, Result};
 use crate::model::VehicleParams;
 use crate::planning::PlanningProblem;
-use crate::planning::collision::min_clearance_m;
 use crate::planning::moving::min_clearance_moving_m;
 use crate::planning::path::SampledLeg;
 use crate::sim::mission::{FlightConfig, MAX_MISSION_S, check_waypoints};
@@ -181,7 +180,7 @@ impl<'a> ReplanSim<'a> {
         let mut report = sim.finish();
         let times: Vec<f64> = report.telemetry.iter().map(|r| r.t_s).collect();
         let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
-        let static_clearance_m = min_clearance_m(&path, &world.unmoved(), uav_radius_m);
+        let static_clearance_m = world.static_clearance_m(&path, uav_radius_m);
         let moving_clearance_m =
             min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav_radius_m);
         report.set_clearance(static_clearance_m.min(moving_clearance_m));

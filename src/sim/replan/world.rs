@@ -171,6 +171,8 @@ impl FlightFeed for Replay<'_> {
 /// The ground truth of the static obstacles as the moves change it.
 pub(super) struct World {
     statics: Vec<Obstacle>,
+    /// The map's cylinders and boxes (they never move).
+    solids: Vec<crate::world::Solid>,
     /// Per static obstacle: the tracker's script entry where it stands now,
     /// once moved.
     current: Vec<Option<usize>>,
@@ -184,6 +186,7 @@ impl World {
     pub fn new(map: &Map) -> Self {
         Self {
             statics: map.obstacles.clone(),
+            solids: map.shaped_solids(),
             current: vec![None; map.obstacles.len()],
             before: Vec::new(),
             moves: Vec::new(),
@@ -221,6 +224,14 @@ impl World {
     }
 
     /// The static obstacles never moved.
+    /// Clearance of `path` to the static shapes as they stand at the end:
+    /// the spheres never moved, the cylinders and boxes (m, UAV radius off).
+    pub fn static_clearance_m(&self, path: &[DVec3], uav_radius_m: f64) -> f64 {
+        let spheres = crate::world::min_clearance_m(path, &self.unmoved(), uav_radius_m);
+        crate::world::min_clearance_to_solids(path, &self.solids, uav_radius_m)
+            .map_or(spheres, |n| spheres.min(n.clearance_m))
+    }
+
     pub fn unmoved(&self) -> Vec<Obstacle> {
         self.statics
             .iter()

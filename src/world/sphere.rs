@@ -1,4 +1,5 @@
-//! Exact clearance between the reference polyline (or a flown trajectory) and the obstacles.
+//! Spherical obstacles, and the exact clearance between a polyline (the
+//! reference, or a flown trajectory) and them.
 //!
 //! Uses parry3d's segment-point projection: the distance from a segment to a
 //! sphere is the distance from the segment to the centre minus the radius,
@@ -7,8 +8,17 @@
 use glam::DVec3;
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::Segment;
+use serde::{Deserialize, Serialize};
 
-use super::map::Obstacle;
+/// A spherical obstacle.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    /// Centre (m, world).
+    pub center_m: DVec3,
+    /// Radius (m).
+    pub radius_m: f64,
+}
 
 /// Smallest clearance of any segment of `polyline` to any obstacle inflated by
 /// `uav_radius_m`: centre distance - radius - UAV radius (m). Negative means the

@@ -1,0 +1,326 @@
+//! Cylinders (masts, poles, trees) and boxes (buildings), as a map file
+//! states them, and [`Solid`]: every static shape of a map behind one type,
+//! with its exact signed distance to a point and to a segment.
+//!
+//! Distances go through parry3d: a sphere in closed form (the distance from
+//! the segment to its centre minus its radius, as the planner always
+//! measured it), a cylinder (parry's [`Cylinder`], whose axis is its local
+//! y, turned upright) and a box (a [`Cuboid`] turned by its yaw) by GJK
+//! outside them; where a segment reaches inside, by its deepest point. A
+//! signed distance is negative inside: minus the penetration depth.
+
+use glam::{DQuat, DVec2, DVec3};
+use parry3d_f64::math::Pose;
+use parry3d_f64::query::{self, PointQuery};
+use parry3d_f64::shape::{Cuboid, Cylinder as ParryCylinder, Segment, Shape};
+use serde::{Deserialize, Serialize};
+
+use super::Obstacle;
+use crate::error::{Error, Result, check_coord3};
+
+/// How far above the search box a cylinder with no top reaches (m): it is
+/// a finite solid for parry, and nothing of a plan or flight goes that high.
+pub const OPEN_TOP_ABOVE_M: f64 = 1000.0;
+
+/// A vertical cylinder: a mast, a pole, a tree, or one of SPSO's threats.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cylinder {
+    /// Where its axis stands (m, world x and y).
+    pub center_xy_m: DVec2,
+    /// Radius (m).
+    pub radius_m: f64,
+    /// Height of its bottom (m, world z); the ground when left out.
+    #[serde(default)]
+    pub bottom_m: f64,
+    /// Height of its top (m, world z); left out, it has none (it reaches
+    /// [`OPEN_TOP_ABOVE_M`] above any map's box).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_m: Option<f64>,
+}
+
+/// A box: a building, turned about the vertical by its yaw.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Building {
+    /// Centre (m, world).
+    pub center_m: DVec3,
+    /// Half its size along its own x, y and z (m).
+    pub half_extents_m: DVec3,
+    /// Turn about the vertical, counter-clockwise from world x (degrees).
+    #[serde(default)]
+    pub yaw_deg: f64,
+}
+
+impl Cylinder {
+    /// Its top, or the open top's stand-in above `ceiling_m`.
+    pub fn top_or_m(&self, ceiling_m: f64) -> f64 {
+        self.top_m.unwrap_or(ceiling_m + OPEN_TOP_ABOVE_M)
+    }
+
+    /// Checks every field, naming it under `field` (`cylinders[2]`).
+    pub fn validate(&self, field: &str) -> Result<()> {
+        check_coord3(
+            &format!("{field}.center_xy_m"),
+            [self.center_xy_m.x, self.center_xy_m.y, 0.0],
+        )?;
+        positive(&format!("{field}.radius_m"), self.radius_m)?;
+        check_coord3(&format!("{field}.bottom_m"), [0.0, 0.0, self.bottom_m])?;
+        if let Some(top) = self.top_m {
+            check_coord3(&format!("{field}.top_m"), [0.0, 0.0, top])?;
+            if top <= self.bottom_m {
+                return Err(Error::invalid(
+                    format!("{field}.top_m"),
+                    format!("the top {top} m must be above the bottom {} m", self.bottom_m),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Building {
+    /// Checks every field, naming it under `field` (`boxes[0]`).
+    pub fn validate(&self, field: &str) -> Result<()> {
+        check_coord3(&format!("{field}.center_m"), self.center_m.to_array())?;
+        let h = self.half_extents_m;
+        check_coord3(&format!("{field}.half_extents_m"), h.to_array())?;
+        if !h.cmpgt(DVec3::ZERO).all() {
+            return Err(Error::invalid(
+                format!("{field}.half_extents_m"),
+                format!("every half extent must be > 0, got {h:?}"),
+            ));
+        }
+        if !(self.yaw_deg.is_finite() && self.yaw_deg.abs() <= 360.0) {
+            return Err(Error::invalid(
+                format!("{field}.yaw_deg"),
+                format!("must be a finite angle within +-360 degrees, got {}", self.yaw_deg),
+            ));
+        }
+        Ok(())
+    }
+
+    fn rotation(&self) -> DQuat {
+        DQuat::from_rotation_z(self.yaw_deg.to_radians())
+    }
+
+    /// Its eight corners (m, world): the bottom four counter-clockwise, then the top four.
+    pub fn corners_m(&self) -> [DVec3; 8] {
+        let (h, r) = (self.half_extents_m, self.rotation());
+        let mut out = [DVec3::ZERO; 8];
+        for (k, c) in out.iter_mut().enumerate() {
+            let sx = if matches!(k % 4, 1 | 2) { 1.0 } else { -1.0 };
+            let sy = if k % 4 >= 2 { 1.0 } else { -1.0 };
+            let sz = if k >= 4 { 1.0 } else { -1.0 };
+            *c = self.center_m + r * DVec3::new(sx * h.x, sy * h.y, sz * h.z);
+        }
+        out
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(field, format!("must be a finite number > 0, got {v}")))
+    }
+}
+
+/// What kind of static shape, and its index in its own list of the map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind", content = "index")]
+pub enum SolidId {
+    /// `obstacles[i]`: a sphere.
+    Obstacle(usize),
+    /// `cylinders[i]`.
+    Cylinder(usize),
+    /// `boxes[i]`.
+    Box(usize),
+}
+
+impl std::fmt::Display for SolidId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Obstacle(i) => write!(f, "obstacle {i}"),
+            Self::Cylinder(i) => write!(f, "cylinder {i}"),
+            Self::Box(i) => write!(f, "box {i}"),
+        }
+    }
+}
+
+/// One static shape of a map, placed: what every distance to it is measured on.
+#[derive(Clone, Debug)]
+pub struct Solid {
+    /// Which one.
+    pub id: SolidId,
+    form: Form,
+    /// Its axis-aligned bounding box (m, world).
+    lo_m: DVec3,
+    hi_m: DVec3,
+    /// Its size for the objective's violation, depth / size (m).
+    size_m: f64,
+}
+
+#[derive(Clone, Debug)]
+enum Form {
+    Sphere { center_m: DVec3, radius_m: f64 },
+    Convex { pose: Pose, shape: ConvexShape },
+}
+
+#[derive(Clone, Debug)]
+enum ConvexShape {
+    Cylinder(ParryCylinder),
+    Cuboid(Cuboid),
+}
+
+impl ConvexShape {
+    fn shape(&self) -> &dyn Shape {
+        match self {
+            Self::Cylinder(c) => c,
+            Self::Cuboid(c) => c,
+        }
+    }
+}
+
+impl Solid {
+    /// A sphere.
+    pub fn sphere(index: usize, o: &Obstacle) -> Self {
+        let r = DVec3::splat(o.radius_m);
+        Self {
+            id: SolidId::Obstacle(index),
+            form: Form::Sphere {
+                center_m: o.center_m,
+                radius_m: o.radius_m,
+            },
+            lo_m: o.center_m - r,
+            hi_m: o.center_m + r,
+            size_m: o.radius_m,
+        }
+    }
+
+    /// A cylinder; an open top stands [`OPEN_TOP_ABOVE_M`] above `ceiling_m`.
+    pub fn cylinder(index: usize, c: &Cylinder, ceiling_m: f64) -> Self {
+        let top = c.top_or_m(ceiling_m);
+        let half_height = 0.5 * (top - c.bottom_m);
+        let center = DVec3::new(c.center_xy_m.x, c.center_xy_m.y, 0.5 * (top + c.bottom_m));
+        let upright = DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2);
+        let r = DVec3::new(c.radius_m, c.radius_m, half_height);
+        Self {
+            id: SolidId::Cylinder(index),
+            form: Form::Convex {
+                pose: Pose::from_parts(center, upright),
+                shape: ConvexShape::Cylinder(ParryCylinder::new(half_height, c.radius_m)),
+            },
+            lo_m: center - r,
+            hi_m: center + r,
+            size_m: c.radius_m,
+        }
+    }
+
+    /// A box.
+    pub fn building(index: usize, b: &Building) -> Self {
+        let corners = b.corners_m();
+        let (lo, hi) = corners
+            .iter()
+            .fold((corners[0], corners[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        Self {
+            id: SolidId::Box(index),
+            form: Form::Convex {
+                pose: Pose::from_parts(b.center_m, b.rotation()),
+                shape: ConvexShape::Cuboid(Cuboid::new(b.half_extents_m)),
+            },
+            lo_m: lo,
+            hi_m: hi,
+            size_m: b.half_extents_m.min_element(),
+        }
+    }
+
+    /// The size the objective divides a depth by (m): a sphere's or a
+    /// cylinder's radius, a box's smallest half extent.
+    pub fn size_m(&self) -> f64 {
+        self.size_m
+    }
+
+    /// Its axis-aligned bounding box (m, world): lower and upper corner.
+    pub fn aabb_m(&self) -> (DVec3, DVec3) {
+        (self.lo_m, self.hi_m)
+    }
+
+    /// Signed distance from `p` to the solid (m): negative inside.
+    pub fn signed_distance_to_point_m(&self, p: DVec3) -> f64 {
+        match &self.form {
+            Form::Sphere { center_m, radius_m } => p.distance(*center_m) - radius_m,
+            Form::Convex { pose, shape } => {
+                let proj = shape.shape().project_point(pose, p, false);
+                let d = proj.point.distance(p);
+                if proj.is_inside { -d } else { d }
+            }
+        }
+    }
+
+    /// Signed distance from the segment `a`-`b` to the solid (m): the
+    /// smallest signed distance of any of its points, so negative where it
+    /// reaches inside, by the depth of its deepest point. Exact for a
+    /// sphere; to parry's GJK tolerance outside the others (micrometres at
+    /// worst, on a cylinder's rim), and inside them to a golden-section
+    /// search's (nanometres).
+    pub fn signed_distance_to_segment_m(&self, a: DVec3, b: DVec3) -> f64 {
+        match &self.form {
+            Form::Sphere { center_m, radius_m } => {
+                Segment::new(a, b).distance_to_local_point(*center_m, true) - radius_m
+            }
+            Form::Convex { pose, shape } => {
+                // A query between two convex shapes is always supported.
+                let gap = query::distance(&Pose::IDENTITY, &Segment::new(a, b), pose, shape.shape())
+                    .map_or(0.0, |d| d.distance);
+                if gap > 0.0 { gap } else { self.deepest_along_m(a, b) }
+            }
+        }
+    }
+
+    /// The smallest signed distance along the segment `a`-`b` (m). The
+    /// signed distance to a convex solid is a convex function of the
+    /// point, so a golden-section search along the segment finds it.
+    fn deepest_along_m(&self, a: DVec3, b: DVec3) -> f64 {
+        const INV_PHI: f64 = 0.618_033_988_749_894_9;
+        let at = |t: f64| self.signed_distance_to_point_m(a.lerp(b, t));
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let mut x1 = hi - INV_PHI * (hi - lo);
+        let mut x2 = lo + INV_PHI * (hi - lo);
+        let (mut f1, mut f2) = (at(x1), at(x2));
+        // 0.618^48 < 1e-10 of the segment's length.
+        for _ in 0..48 {
+            if f1 <= f2 {
+                hi = x2;
+                (x2, f2) = (x1, f1);
+                x1 = hi - INV_PHI * (hi - lo);
+                f1 = at(x1);
+            } else {
+                lo = x1;
+                (x1, f1) = (x2, f2);
+                x2 = lo + INV_PHI * (hi - lo);
+                f2 = at(x2);
+            }
+        }
+        f1.min(f2).min(at(0.0)).min(at(1.0))
+    }
+
+    /// How deep the segment reaches into the solid inflated by `inflate_m`
+    /// (m, never negative).
+    pub fn penetration_depth_m(&self, a: DVec3, b: DVec3, inflate_m: f64) -> f64 {
+        match &self.form {
+            // The sphere's sums in the order the planner always made them.
+            Form::Sphere { center_m, radius_m } => {
+                (radius_m + inflate_m - Segment::new(a, b).distance_to_local_point(*center_m, true)).max(0.0)
+            }
+            Form::Convex { .. } => (inflate_m - self.signed_distance_to_segment_m(a, b)).max(0.0),
+        }
+    }
+
+    /// Whether anything within `reach_m` of the solid may lie in the box
+    /// `lo`..`hi` (a cheap test before an exact one; never a false "no").
+    pub fn may_reach_box(&self, lo: DVec3, hi: DVec3, reach_m: f64) -> bool {
+        let gap = (self.lo_m - hi).max(lo - self.hi_m).max(DVec3::ZERO);
+        gap.length_squared() < (reach_m + 1e-9) * (reach_m + 1e-9)
+    }
+}
