@@ -122,6 +122,15 @@ fn signed_distances_agree_with_the_closed_forms() {
             } else {
                 assert!(seg <= sampled + 1e-6, "{:?} {p} {q}: {seg} vs {sampled}", s.id);
             }
+            // The planner's depth into the shape grown by a UAV's radius:
+            // at least the sampled one, more by at most half a sample step.
+            let depth = s.penetration_depth_m(p, q, 0.3);
+            let want = (0.3 - sampled).max(0.0);
+            assert!(
+                depth >= want - 1e-9 && depth <= want + 1e-3,
+                "{:?} {p} {q}: depth {depth} vs {want}",
+                s.id
+            );
         }
     }
 }

@@ -49,6 +49,9 @@ pub struct BenchArgs {
     /// `replan` only: write its figures as JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
+    /// `plan` only: plan this map file instead of map 1.
+    #[arg(long)]
+    pub map: Option<std::path::PathBuf>,
 }
 
 /// Available benchmarks.
@@ -56,7 +59,7 @@ pub struct BenchArgs {
 pub enum BenchKind {
     /// The paper's map-1 hybrid mission at 1 kHz with control, sensors and filters.
     Flight,
-    /// One plan of map 1 (30 x 500 budget) on one thread, per algorithm.
+    /// One plan of map 1 or --map's (30 x 500 budget) on one thread, per algorithm.
     Plan,
     /// Planning quality: each algorithm's median and worst length over
     /// --seeds seeds against the best-known path stored in each map.
@@ -93,7 +96,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     );
     match args.kind {
         BenchKind::Flight => bench_flight(args.runs),
-        BenchKind::Plan => bench_plan(args.runs, &args.algos),
+        BenchKind::Plan => bench_plan(args.runs, &args.algos, args.map.as_deref()),
         BenchKind::Quality => super::bench_quality::bench_quality(args.seeds, &args.algos, args.translate.as_deref()),
         BenchKind::BestKnown => super::bench_quality::bench_best_known(args.starts),
         BenchKind::Replan => {
@@ -150,23 +153,27 @@ fn bench_flight(runs: usize) -> Result<()> {
     Ok(())
 }
 
-fn bench_plan(runs: usize, algos: &[Algorithm]) -> Result<()> {
+fn bench_plan(runs: usize, algos: &[Algorithm], map_file: Option<&std::path::Path>) -> Result<()> {
+    let vehicle = VehicleParams::default();
+    let (map, label) = match map_file {
+        Some(path) => (super::common::load_map(path, vehicle.uav_radius_m())?, path.display().to_string()),
+        None => (Map::builtin(1, vehicle.uav_radius_m())?, "map 1".to_string()),
+    };
+    let problem = super::common::problem_for(map, &vehicle)?;
     let default = [Algorithm::RECOMMENDED, Algorithm::HhoGwo];
     for &algo in if algos.is_empty() { &default[..] } else { algos } {
-        bench_plan_one(runs, algo)?;
+        bench_plan_one(runs, algo, &problem, &label)?;
     }
     Ok(())
 }
 
-fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
-    let vehicle = VehicleParams::default();
-    let problem = super::common::problem_for(Map::builtin(1, vehicle.uav_radius_m())?, &vehicle)?;
+fn bench_plan_one(runs: usize, algo: Algorithm, problem: &PlanningProblem, label: &str) -> Result<()> {
     let mut times = Vec::with_capacity(runs);
     let mut evals = 0;
     for seed in 0..=runs as u64 {
         let config = OptimizerConfig::new(algo).seed(seed).parallel(false);
         let t0 = Instant::now();
-        let out = plan(&problem, config, None)?;
+        let out = plan(problem, config, None)?;
         let ms = t0.elapsed().as_secs_f64() * 1e3;
         evals = out.state.evaluations;
         if seed > 0 {
@@ -174,12 +181,12 @@ fn bench_plan_one(runs: usize, algo: Algorithm) -> Result<()> {
         }
     }
     let (median, min, max) = summarize_ms(times);
-    outln!("plan: map 1, {algo}, budget 30 agents x (500 + 1) = {evals} evaluations, one thread");
+    outln!("plan: {label}, {algo}, budget 30 agents x (500 + 1) = {evals} evaluations, one thread");
     outln!(
         "  runs {runs}: median {median:.1} ms (min {min:.1}, max {max:.1}), {:.2} us per evaluation",
         median * 1e3 / evals as f64
     );
-    let (objective_ms, candidates) = objective_alone_ms(&problem, OptimizerConfig::new(algo).seed(1), runs)?;
+    let (objective_ms, candidates) = objective_alone_ms(problem, OptimizerConfig::new(algo).seed(1), runs)?;
     let per_eval_us = |ms: f64| ms * 1e3 / candidates as f64;
     outln!(
         "  the objective alone on seed 1's {candidates} candidates, in the run's batches: median {objective_ms:.1} ms, {:.2} us per evaluation, {:.0} % of the run",

@@ -2,12 +2,16 @@
 //! states them, and [`Solid`]: every static shape of a map behind one type,
 //! with its exact signed distance to a point and to a segment.
 //!
-//! Distances go through parry3d: a sphere in closed form (the distance from
-//! the segment to its centre minus its radius, as the planner always
-//! measured it), a cylinder (parry's [`Cylinder`], whose axis is its local
-//! y, turned upright) and a box (a [`Cuboid`] turned by its yaw) by GJK
-//! outside them; where a segment reaches inside, by its deepest point. A
-//! signed distance is negative inside: minus the penetration depth.
+//! A sphere's distances are in closed form (the distance from the segment
+//! to its centre minus its radius, as the planner always measured it). A
+//! cylinder is parry3d's [`Cylinder`] turned upright (its axis is parry's
+//! local y), a box a [`Cuboid`] turned by its yaw. Their distance to a
+//! point is in closed form; a segment's outside them is parry's GJK
+//! distance; where a segment reaches inside, and for the planner's
+//! penetration depth, it is the smallest signed distance along the segment,
+//! found by golden section (the signed distance to a convex solid is convex
+//! along a line). A closed-form test skips the segments that cannot come
+//! near. A signed distance is negative inside: minus the depth.
 
 use glam::{DQuat, DVec2, DVec3};
 use parry3d_f64::math::Pose;
@@ -180,6 +184,71 @@ impl ConvexShape {
             Self::Cuboid(c) => c,
         }
     }
+
+    /// Signed distance from `p` to the shape placed at `pose` (m), in
+    /// closed form: an upright cylinder's radial and vertical excesses, a
+    /// box's excesses over its half extents in its own axes; combined as
+    /// a length outside, the nearer face inside.
+    fn signed_distance_m(&self, pose: &Pose, p: DVec3) -> f64 {
+        let excess = match self {
+            Self::Cylinder(c) => {
+                let d = p - pose.translation;
+                DVec2::new(d.truncate().length() - c.radius, d.z.abs() - c.half_height)
+                    .extend(f64::NEG_INFINITY)
+            }
+            Self::Cuboid(c) => (pose.rotation.inverse() * (p - pose.translation)).abs() - c.half_extents,
+        };
+        let outside = excess.max(DVec3::ZERO).length();
+        if outside > 0.0 { outside } else { excess.max_element() }
+    }
+
+    /// Whether the segment `a`-`b` can come within `reach_m` of the shape
+    /// placed at `pose`, in closed form (never a false "no"): for an
+    /// upright cylinder, its height and the distance of the segment's
+    /// ground track from the axis; for a box, the segment against the box
+    /// grown by `reach_m` on every side, in the box's own axes.
+    fn may_reach_segment(&self, pose: &Pose, a: DVec3, b: DVec3, reach_m: f64) -> bool {
+        let reach_m = reach_m + 1e-9;
+        match self {
+            Self::Cylinder(c) => {
+                let (z_lo, z_hi) = (pose.translation.z - c.half_height, pose.translation.z + c.half_height);
+                if a.z.min(b.z) > z_hi + reach_m || a.z.max(b.z) < z_lo - reach_m {
+                    return false;
+                }
+                let axis = pose.translation.truncate();
+                let (a2, d2) = (a.truncate() - axis, (b - a).truncate());
+                let t = if d2.length_squared() > 0.0 {
+                    (-a2.dot(d2) / d2.length_squared()).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                (a2 + t * d2).length() < c.radius + reach_m
+            }
+            Self::Cuboid(c) => {
+                let to_local = pose.rotation.inverse();
+                let (la, lb) = (to_local * (a - pose.translation), to_local * (b - pose.translation));
+                let half = c.half_extents + DVec3::splat(reach_m);
+                // Slabs: the part of the segment, t in 0..1, inside each pair of faces.
+                let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+                for axis in 0..3 {
+                    let (p, d) = (la[axis], lb[axis] - la[axis]);
+                    if d == 0.0 {
+                        if p.abs() > half[axis] {
+                            return false;
+                        }
+                        continue;
+                    }
+                    let (u, v) = ((-half[axis] - p) / d, (half[axis] - p) / d);
+                    t0 = t0.max(u.min(v));
+                    t1 = t1.min(u.max(v));
+                    if t0 > t1 {
+                        return false;
+                    }
+                }
+                true
+            }
+        }
+    }
 }
 
 impl Solid {
@@ -250,11 +319,7 @@ impl Solid {
     pub fn signed_distance_to_point_m(&self, p: DVec3) -> f64 {
         match &self.form {
             Form::Sphere { center_m, radius_m } => p.distance(*center_m) - radius_m,
-            Form::Convex { pose, shape } => {
-                let proj = shape.shape().project_point(pose, p, false);
-                let d = proj.point.distance(p);
-                if proj.is_inside { -d } else { d }
-            }
+            Form::Convex { pose, shape } => shape.signed_distance_m(pose, p),
         }
     }
 
@@ -313,7 +378,14 @@ impl Solid {
             Form::Sphere { center_m, radius_m } => {
                 (radius_m + inflate_m - Segment::new(a, b).distance_to_local_point(*center_m, true)).max(0.0)
             }
-            Form::Convex { .. } => (inflate_m - self.signed_distance_to_segment_m(a, b)).max(0.0),
+            Form::Convex { pose, shape } => {
+                if !shape.may_reach_segment(pose, a, b, inflate_m) {
+                    return 0.0;
+                }
+                // The closed-form search, cheaper than GJK on the planner's
+                // short segments, and as exact.
+                (inflate_m - self.deepest_along_m(a, b)).max(0.0)
+            }
         }
     }
 
