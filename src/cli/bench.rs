@@ -156,7 +156,10 @@ fn bench_flight(runs: usize) -> Result<()> {
 fn bench_plan(runs: usize, algos: &[Algorithm], map_file: Option<&std::path::Path>) -> Result<()> {
     let vehicle = VehicleParams::default();
     let (map, label) = match map_file {
-        Some(path) => (super::common::load_map(path, vehicle.uav_radius_m())?, path.display().to_string()),
+        Some(path) => (
+            super::common::load_map(path, vehicle.uav_radius_m())?,
+            path.display().to_string(),
+        ),
         None => (Map::builtin(1, vehicle.uav_radius_m())?, "map 1".to_string()),
     };
     let problem = super::common::problem_for(map, &vehicle)?;

@@ -4,7 +4,7 @@
 //!
 //! A sphere's distances are in closed form (the distance from the segment
 //! to its centre minus its radius, as the planner always measured it). A
-//! cylinder is parry3d's [`Cylinder`] turned upright (its axis is parry's
+//! cylinder is parry3d's `Cylinder` turned upright (its axis is parry's
 //! local y), a box a [`Cuboid`] turned by its yaw. Their distance to a
 //! point is in closed form; a segment's outside them is parry's GJK
 //! distance; where a segment reaches inside, and for the planner's
@@ -193,8 +193,7 @@ impl ConvexShape {
         let excess = match self {
             Self::Cylinder(c) => {
                 let d = p - pose.translation;
-                DVec2::new(d.truncate().length() - c.radius, d.z.abs() - c.half_height)
-                    .extend(f64::NEG_INFINITY)
+                DVec2::new(d.truncate().length() - c.radius, d.z.abs() - c.half_height).extend(f64::NEG_INFINITY)
             }
             Self::Cuboid(c) => (pose.rotation.inverse() * (p - pose.translation)).abs() - c.half_extents,
         };
