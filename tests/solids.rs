@@ -9,7 +9,7 @@ use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
 use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
-use quadplan::world::{Building, Cylinder, Solid};
+use quadplan::world::{Building, Cylinder, Obstacle, Solid};
 use rand::{Rng, SeedableRng};
 
 /// Signed distance to an upright cylinder, from its definition: the disc's
@@ -180,7 +180,12 @@ fn the_planner_goes_around_and_the_flight_clears_each_shape() {
             Box::new(|p| cylinder_sd(&mast(), f64::INFINITY, p)),
         ),
     ];
-    for (map, sd) in cases {
+    for ((mut map, sd), nearest) in cases.into_iter().zip(["cylinder 0", "box 0", "cylinder 0"]) {
+        // A sphere in a corner, far from every path: the flight names the shape.
+        map.obstacles.push(Obstacle {
+            center_m: DVec3::new(0.0, 12.0, 11.0),
+            radius_m: 0.5,
+        });
         let problem = PlanningProblem::new(map.clone(), &params, 1.0, ObjectiveWeights::default()).unwrap();
         let config = OptimizerConfig::new(Algorithm::Cmaes)
             .agents(30)
@@ -206,7 +211,50 @@ fn the_planner_goes_around_and_the_flight_clears_each_shape() {
             "{flown} vs {}",
             flight.min_clearance_m
         );
+        assert_eq!(flight.closest_shape.map(|id| id.to_string()).as_deref(), Some(nearest));
     }
+}
+
+/// The depot yard's flight names the shape it came closest to: the one
+/// whose closed-form clearance along the flown path is smallest.
+#[test]
+fn the_flight_names_the_nearest_of_several_shapes() {
+    let params = VehicleParams::default();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/sites/depot-yard.toml");
+    let map = Map::load(&path, params.uav_radius_m()).unwrap();
+    let problem = PlanningProblem::new(map.clone(), &params, 1.0, ObjectiveWeights::default()).unwrap();
+    let config = OptimizerConfig::new(Algorithm::Cmaes)
+        .agents(30)
+        .iterations(200)
+        .seed(1);
+    let s = plan(&problem, config, None).unwrap().summary;
+    let flight = fly_mission(&params, &map, &s.waypoints_m, &FlightConfig::default()).unwrap();
+    let flown: Vec<DVec3> = flight.telemetry.iter().map(|row| row.pos_m).collect();
+    let mut shapes: Vec<(String, f64)> = map
+        .cylinders
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            (
+                format!("cylinder {i}"),
+                dense_min(&flown, &|p| cylinder_sd(c, c.top_m.unwrap(), p)),
+            )
+        })
+        .collect();
+    shapes.extend(
+        map.boxes
+            .iter()
+            .enumerate()
+            .map(|(i, b)| (format!("box {i}"), dense_min(&flown, &|p| box_sd(b, p)))),
+    );
+    let (name, sd) = shapes.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    assert!(!flight.collided, "{flight:?}");
+    assert_eq!(
+        flight.closest_shape.map(|id| id.to_string()),
+        Some(name.clone()),
+        "{shapes:?}"
+    );
+    assert!((sd - params.uav_radius_m() - flight.min_clearance_m).abs() < 2e-3);
 }
 
 #[test]

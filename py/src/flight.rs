@@ -208,6 +208,7 @@ fn figures<'py>(py: Python<'py>, r: &FlightReport) -> PyResult<Bound<'py, PyDict
     d.set_item("energy_efficiency_pct", r.energy_efficiency_pct)?;
     d.set_item("saturated_steps", r.saturated_steps)?;
     d.set_item("min_clearance_m", r.min_clearance_m)?;
+    d.set_item("closest_shape", r.closest_shape.map(|id| id.to_string()))?;
     d.set_item("min_altitude_m", r.min_altitude_m)?;
     d.set_item("collided", r.collided)?;
     d.set_item("collision_cause", r.collision_cause.as_deref())?;

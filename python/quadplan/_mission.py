@@ -187,7 +187,10 @@ class Flight:
     ``position_m`` and ``reference_m`` (world frame, m), ``velocity_m_s``,
     ``quat_xyzw`` (world-from-body attitude, scalar last as in scipy and
     RotorPy), ``motor_rad_s``, ``mass_kg`` and the cumulative ``energy_j``.
-    ``min_clearance_m`` is inf on a map without obstacles; ``diverged`` is
+    ``min_clearance_m`` is inf on a map without obstacles;
+    ``closest_shape`` names the static shape it was measured to
+    (``"cylinder 0"``, ``"box 1"``, ``"obstacle 2"``) on a map with
+    cylinders or boxes, and is None on a sphere-only map; ``diverged`` is
     None or a dict ``{"t_s", "cause"}``; ``hold_time_s`` and
     ``release_time_s`` are NaN when the event did not happen. ``replan``
     is None for a map without moving obstacles flown without replanning,
@@ -210,6 +213,7 @@ class Flight:
     energy_efficiency_pct: float
     saturated_steps: int
     min_clearance_m: float
+    closest_shape: str | None
     min_altitude_m: float
     collided: bool
     collision_cause: str | None

@@ -335,7 +335,7 @@ pub fn run(args: &FlyArgs) -> Result<()> {
         )
     });
     summary!(
-        "fly: {}: {}, mission {:.1} s, mean tracking error {:.3} m, min clearance {:.3} m, {:.1} kJ{replans}{}",
+        "fly: {}: {}, mission {:.1} s, mean tracking error {:.3} m, min clearance {:.3} m{}, {:.1} kJ{replans}{}",
         map.name,
         match (&report.collision_cause, &report.diverged) {
             (_, Some(_)) => "diverged".to_string(),
@@ -345,6 +345,10 @@ pub fn run(args: &FlyArgs) -> Result<()> {
         report.mission_time_s,
         report.mean_error_m,
         report.min_clearance_m,
+        report
+            .closest_shape
+            .as_ref()
+            .map_or(String::new(), |s| format!(" ({s})")),
         report.energy_j / 1e3,
         super::progress::dest(&[args.json.as_deref(), csv.as_deref(), ulog.as_deref()])
     );

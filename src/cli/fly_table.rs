@@ -66,7 +66,7 @@ pub fn print_table(
         ),
     }
     let rows = |r: &FlightReport| -> Vec<(&'static str, String)> {
-        vec![
+        let mut rows = vec![
             ("total path (m, climb included)", format!("{:.2}", r.total_path_m)),
             ("mean tracking error, Eq. 52 (m)", format!("{:.3}", r.mean_error_m)),
             ("RMS tracking error (m)", format!("{:.3}", r.rmse_m)),
@@ -100,7 +100,11 @@ pub fn print_table(
                 "wind speed mean / max (m/s)",
                 format!("{:.2} / {:.2}", r.wind_mean_m_s, r.wind_max_m_s),
             ),
-        ]
+        ];
+        if let Some(shape) = &r.closest_shape {
+            rows.insert(9, ("closest shape", shape.to_string()));
+        }
+        rows
     };
     match beside {
         Some(b) => {

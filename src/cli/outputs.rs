@@ -82,6 +82,11 @@ pub struct FlightJson {
     /// Smallest clearance of the flown trajectory, UAV radius included (m); null on a map without obstacles.
     #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
     pub min_clearance_m: f64,
+    /// On a map with cylinders or boxes only: the static shape that
+    /// clearance was measured to, "obstacle 2", "cylinder 0" or "box 1".
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "schema", schemars(with = "Option<String>"))]
+    pub closest_shape: Option<quadplan::world::SolidId>,
     /// Lowest true altitude (m).
     pub min_altitude_m: f64,
     /// True when the flight hit an obstacle or the ground.
@@ -118,6 +123,7 @@ impl FlightJson {
             energy_efficiency_pct: r.energy_efficiency_pct,
             saturated_steps: r.saturated_steps,
             min_clearance_m: r.min_clearance_m,
+            closest_shape: r.closest_shape,
             min_altitude_m: r.min_altitude_m,
             collided: r.collided,
             collision_cause: r.collision_cause.clone(),

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 pub use super::map_notes::{BestKnown, PaperResult};
 use crate::error::{Error, Result};
 pub use crate::world::Obstacle;
-use crate::world::{Building, Cylinder, Solid};
+use crate::world::{Building, Cylinder, Solid, SolidId};
 
 /// The most obstacles a map may hold (the planner's cost is linear in it).
 pub const MAX_OBSTACLES: usize = 256;
@@ -180,6 +180,16 @@ impl Map {
             Some(n) => spheres.min(n.clearance_m),
             None => spheres,
         }
+    }
+
+    /// Which static shape `polyline` comes closest to, on a map with
+    /// cylinders or boxes (`None` on a sphere-only map, whose reports name
+    /// none, as before).
+    pub fn closest_shape(&self, polyline: &[DVec3], uav_radius_m: f64) -> Option<SolidId> {
+        if self.cylinders.is_empty() && self.boxes.is_empty() {
+            return None;
+        }
+        crate::world::min_clearance_to_solids(polyline, &self.solids(), uav_radius_m).map(|n| n.id)
     }
 
     /// The cylinders and boxes, placed (the shapes that are not spheres).

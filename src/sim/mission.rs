@@ -143,6 +143,11 @@ pub struct FlightReport {
     /// Smallest clearance of the flown trajectory: centre distance - radius -
     /// UAV radius (m); +inf (`null` in JSON) on a map without obstacles.
     pub min_clearance_m: f64,
+    /// Which static shape the flight came closest to (`obstacle 2`,
+    /// `cylinder 0`, `box 1`), on a map with cylinders or boxes; left out
+    /// on a sphere-only map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub closest_shape: Option<crate::world::SolidId>,
     /// Lowest true altitude of the flight (m).
     pub min_altitude_m: f64,
     /// True when the flight hit an obstacle or the ground.
@@ -187,6 +192,7 @@ impl FlightReport {
             energy_efficiency_pct: 100.0,
             saturated_steps: 0,
             min_clearance_m: f64::INFINITY,
+            closest_shape: None,
             min_altitude_m: f64::INFINITY,
             collided: false,
             collision_cause: None,
@@ -316,6 +322,7 @@ fn fly_measured(
     let mut report = sim.finish();
     let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
     report.set_clearance(map.clearance_m(&path, params.uav_radius_m()));
+    report.closest_shape = map.closest_shape(&path, params.uav_radius_m());
     Ok(report)
 }
 

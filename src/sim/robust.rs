@@ -40,6 +40,12 @@ pub struct FlightOutcome {
     #[serde(with = "crate::serde_inf")]
     #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
     pub min_clearance_m: f64,
+    /// Which static shape it came closest to, on a map with cylinders or
+    /// boxes (`cylinder 0`, `box 1`, `obstacle 2`); left out on a
+    /// sphere-only map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "schema", schemars(with = "Option<String>"))]
+    pub closest_shape: Option<crate::world::SolidId>,
     /// The flight touched an obstacle or the ground, or diverged.
     pub collided: bool,
     /// Mean tracking error (m).
@@ -63,6 +69,7 @@ impl FlightOutcome {
             noise_seed: seed,
             wind_seed: seed,
             min_clearance_m: r.min_clearance_m,
+            closest_shape: r.closest_shape,
             collided: r.collided || r.diverged.is_some(),
             mean_error_m: r.mean_error_m,
             max_error_m: r.max_error_m,
@@ -337,6 +344,7 @@ mod tests {
     fn margin_needed_is_the_99th_percentile_of_the_clearance_lost() {
         let outcomes: Vec<FlightOutcome> = (0..101)
             .map(|i| FlightOutcome {
+                closest_shape: None,
                 flight: i,
                 noise_seed: 0,
                 wind_seed: 0,

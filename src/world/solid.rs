@@ -130,9 +130,10 @@ fn positive(field: &str, v: f64) -> Result<()> {
     }
 }
 
-/// What kind of static shape, and its index in its own list of the map.
+/// What kind of static shape, and its index in its own list of the map;
+/// written as its name, `obstacle 2`, `cylinder 0` or `box 1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind", content = "index")]
+#[serde(into = "String", try_from = "String")]
 pub enum SolidId {
     /// `obstacles[i]`: a sphere.
     Obstacle(usize),
@@ -140,6 +141,28 @@ pub enum SolidId {
     Cylinder(usize),
     /// `boxes[i]`.
     Box(usize),
+}
+
+impl From<SolidId> for String {
+    fn from(id: SolidId) -> Self {
+        id.to_string()
+    }
+}
+
+impl TryFrom<String> for SolidId {
+    type Error = String;
+
+    fn try_from(name: String) -> std::result::Result<Self, String> {
+        let bad = || format!("not a shape's name (obstacle N, cylinder N or box N): {name:?}");
+        let (kind, index) = name.split_once(' ').ok_or_else(bad)?;
+        let index: usize = index.parse().map_err(|_| bad())?;
+        match kind {
+            "obstacle" => Ok(Self::Obstacle(index)),
+            "cylinder" => Ok(Self::Cylinder(index)),
+            "box" => Ok(Self::Box(index)),
+            _ => Err(bad()),
+        }
+    }
 }
 
 impl std::fmt::Display for SolidId {

@@ -147,6 +147,10 @@ def test_cylinders_and_boxes_are_read_and_scored():
     free = quadplan.Map.from_toml(SHAPES.split("[[cylinders]]")[0])
     x = line.reshape(-1)
     assert quadplan.PlanningProblem(m).evaluate(x) > 5 * quadplan.PlanningProblem(free).evaluate(x)
+    # A flight names the shape it came closest to; a sphere-only map's names none.
+    f = quadplan.fly(m, quadplan.plan(m, seed=1))
+    assert not f.collided and f.closest_shape in ("cylinder 0", "box 0"), f
+    assert quadplan.fly(1).closest_shape is None
     with pytest.raises(quadplan.InvalidInput) as e:
         quadplan.Map.from_toml(SHAPES.replace("radius_m = 1.5", "radius_m = -1.5"))
     assert e.value.field == "cylinders[0].radius_m"

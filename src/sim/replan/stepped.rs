@@ -184,6 +184,7 @@ impl<'a> ReplanSim<'a> {
         let moving_clearance_m =
             min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav_radius_m);
         report.set_clearance(static_clearance_m.min(moving_clearance_m));
+        report.closest_shape = world.closest_static(&path, uav_radius_m);
         let completed = stopped_by.is_none()
             && !report.collided
             && report.diverged.is_none()

@@ -20,6 +20,7 @@ use crate::planning::moving::MovingObstacle;
 use crate::planning::{Map, Obstacle};
 use crate::sim::FlightReport;
 use crate::sim::reference::MissionReference;
+use crate::world::{Solid, SolidId};
 
 /// A static obstacle moved while flying: from `t_s` on, the map's obstacle
 /// number `obstacle` (0-based) stands at `center_m`.
@@ -223,7 +224,6 @@ impl World {
         self.moves.push(ObstacleMove { t_s, ..m });
     }
 
-    /// The static obstacles never moved.
     /// Clearance of `path` to the static shapes as they stand at the end:
     /// the spheres never moved, the cylinders and boxes (m, UAV radius off).
     pub fn static_clearance_m(&self, path: &[DVec3], uav_radius_m: f64) -> f64 {
@@ -232,6 +232,22 @@ impl World {
             .map_or(spheres, |n| spheres.min(n.clearance_m))
     }
 
+    /// Which static shape `path` comes closest to, where the map has
+    /// cylinders or boxes: a sphere that never moved, by its index in the
+    /// map, or one of them.
+    pub fn closest_static(&self, path: &[DVec3], uav_radius_m: f64) -> Option<SolidId> {
+        if self.solids.is_empty() {
+            return None;
+        }
+        let mut all: Vec<Solid> = (self.statics.iter().zip(&self.current).enumerate())
+            .filter(|(_, (_, c))| c.is_none())
+            .map(|(i, (o, _))| Solid::sphere(i, o))
+            .collect();
+        all.extend(self.solids.iter().cloned());
+        crate::world::min_clearance_to_solids(path, &all, uav_radius_m).map(|n| n.id)
+    }
+
+    /// The static spheres that never moved.
     pub fn unmoved(&self) -> Vec<Obstacle> {
         self.statics
             .iter()
