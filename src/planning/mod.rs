@@ -9,6 +9,7 @@ mod map_check;
 pub mod map_notes;
 pub mod moving;
 pub mod objective;
+mod objective_terms;
 pub mod path;
 pub mod planner;
 pub mod roadmap;

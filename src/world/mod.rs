@@ -8,10 +8,12 @@
 //! obstacles are spheres on a script and keep their space-time clearance in
 //! `planning::moving`.
 
+mod shapes;
 mod solid;
 mod sphere;
 
-pub use solid::{Building, Cylinder, OPEN_TOP_ABOVE_M, Solid, SolidId};
+pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};
+pub use solid::{Solid, SolidId};
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};
 
 use glam::DVec3;
