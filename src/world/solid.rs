@@ -180,7 +180,7 @@ impl Solid {
         }
     }
 
-    /// A cylinder; an open top stands [`OPEN_TOP_ABOVE_M`] above `ceiling_m`.
+    /// A cylinder; an open top stands [`OPEN_TOP_ABOVE_M`](super::OPEN_TOP_ABOVE_M) above `ceiling_m`.
     pub fn cylinder(index: usize, c: &Cylinder, ceiling_m: f64) -> Self {
         let top = c.top_or_m(ceiling_m);
         let half_height = 0.5 * (top - c.bottom_m);
