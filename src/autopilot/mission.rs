@@ -29,6 +29,8 @@ use crate::planning::path::{HOLD_INDEX, MISSION_WAYPOINTS, mission_legs};
 use crate::sim::ReferenceParams;
 use crate::world::distance_to_polyline_m;
 
+pub use super::mavlink::{GRIPPER_GRAB, GRIPPER_RELEASE, WINCH_RELATIVE_LENGTH, cmd, frame};
+
 /// How far the exported lines may stray from the planned curve (m).
 pub const MAX_DEVIATION_M: f64 = 0.25;
 /// The largest acceptance radius given to a waypoint (m).
@@ -40,45 +42,6 @@ pub const MIN_ACCEPTANCE_M: f64 = 0.01;
 pub const GROUND_HOLD_M: f64 = 0.05;
 /// Acceptance radius at the stops (hold and release points) (m).
 pub const STOP_ACCEPTANCE_M: f64 = 0.1;
-
-/// MAVLink commands used (MAV_CMD).
-pub mod cmd {
-    /// MAV_CMD_NAV_WAYPOINT.
-    pub const NAV_WAYPOINT: u16 = 16;
-    /// MAV_CMD_NAV_LOITER_TIME.
-    pub const NAV_LOITER_TIME: u16 = 19;
-    /// MAV_CMD_NAV_RETURN_TO_LAUNCH.
-    pub const NAV_RETURN_TO_LAUNCH: u16 = 20;
-    /// MAV_CMD_NAV_LAND.
-    pub const NAV_LAND: u16 = 21;
-    /// MAV_CMD_NAV_TAKEOFF.
-    pub const NAV_TAKEOFF: u16 = 22;
-    /// MAV_CMD_NAV_DELAY.
-    pub const NAV_DELAY: u16 = 93;
-    /// MAV_CMD_DO_CHANGE_SPEED.
-    pub const DO_CHANGE_SPEED: u16 = 178;
-    /// MAV_CMD_DO_GRIPPER.
-    pub const DO_GRIPPER: u16 = 211;
-    /// MAV_CMD_DO_WINCH.
-    pub const DO_WINCH: u16 = 42600;
-}
-
-/// MAVLink frames used (MAV_FRAME).
-pub mod frame {
-    /// MAV_FRAME_GLOBAL: altitude above mean sea level (the home line of a waypoint file).
-    pub const GLOBAL: u8 = 0;
-    /// MAV_FRAME_MISSION: the item has no position.
-    pub const MISSION: u8 = 2;
-    /// MAV_FRAME_GLOBAL_RELATIVE_ALT: altitude above home.
-    pub const GLOBAL_RELATIVE_ALT: u8 = 3;
-}
-
-/// GRIPPER_ACTION_RELEASE.
-pub const GRIPPER_RELEASE: f64 = 0.0;
-/// GRIPPER_ACTION_GRAB.
-pub const GRIPPER_GRAB: f64 = 1.0;
-/// WINCH_RELATIVE_LENGTH_CONTROL.
-pub const WINCH_RELATIVE_LENGTH: f64 = 1.0;
 
 /// One mission item, with its position in the map's local frame (m,
 /// east-north-up) when it has one; `params` are MAVLink's param1-4.

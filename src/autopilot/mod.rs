@@ -11,6 +11,7 @@
 pub mod csv;
 pub mod fly;
 pub mod geo_mission;
+mod mavlink;
 pub mod mission;
 pub mod qgc;
 pub mod ulog;

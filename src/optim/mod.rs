@@ -27,6 +27,8 @@
 
 mod best;
 pub mod cmaes;
+mod cmaes_params;
+mod cmaes_strategy;
 mod eigen;
 pub mod engine;
 pub mod gwo;
