@@ -175,21 +175,14 @@ impl Map {
     /// Smallest clearance of `polyline` to every static shape, minus
     /// `uav_radius_m` (m): +inf on a map without obstacles.
     pub fn clearance_m(&self, polyline: &[DVec3], uav_radius_m: f64) -> f64 {
-        let spheres = crate::world::min_clearance_m(polyline, &self.obstacles, uav_radius_m);
-        match crate::world::min_clearance_to_solids(polyline, &self.shaped_solids(), uav_radius_m) {
-            Some(n) => spheres.min(n.clearance_m),
-            None => spheres,
-        }
+        crate::world::static_clearance_m(polyline, &self.obstacles, &self.shaped_solids(), uav_radius_m)
     }
 
-    /// Which static shape `polyline` comes closest to, on a map with
+    /// [`Map::clearance_m`], and which static shape holds it on a map with
     /// cylinders or boxes (`None` on a sphere-only map, whose reports name
     /// none, as before).
-    pub fn closest_shape(&self, polyline: &[DVec3], uav_radius_m: f64) -> Option<SolidId> {
-        if self.cylinders.is_empty() && self.boxes.is_empty() {
-            return None;
-        }
-        crate::world::min_clearance_to_solids(polyline, &self.solids(), uav_radius_m).map(|n| n.id)
+    pub fn nearest_static(&self, polyline: &[DVec3], uav_radius_m: f64) -> (f64, Option<SolidId>) {
+        crate::world::nearest_static(polyline, &self.obstacles, &self.shaped_solids(), uav_radius_m)
     }
 
     /// The cylinders and boxes, placed (the shapes that are not spheres).

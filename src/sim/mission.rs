@@ -321,8 +321,9 @@ fn fly_measured(
     }
     let mut report = sim.finish();
     let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
-    report.set_clearance(map.clearance_m(&path, params.uav_radius_m()));
-    report.closest_shape = map.closest_shape(&path, params.uav_radius_m());
+    let (clearance_m, closest_shape) = map.nearest_static(&path, params.uav_radius_m());
+    report.set_clearance(clearance_m);
+    report.closest_shape = closest_shape;
     Ok(report)
 }
 

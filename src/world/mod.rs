@@ -28,6 +28,40 @@ pub struct NearestSolid {
     pub id: SolidId,
 }
 
+/// Smallest clearance of `polyline` to the spheres and the solids together
+/// (m, UAV radius off; +inf with neither).
+pub fn static_clearance_m(polyline: &[DVec3], spheres: &[Obstacle], solids: &[Solid], uav_radius_m: f64) -> f64 {
+    let nearest_sphere = min_clearance_m(polyline, spheres, uav_radius_m);
+    min_clearance_to_solids(polyline, solids, uav_radius_m)
+        .map_or(nearest_sphere, |n| nearest_sphere.min(n.clearance_m))
+}
+
+/// [`static_clearance_m`], and, where there are solids, which shape holds
+/// it: a solid's id, or a sphere's index in `spheres` as
+/// [`SolidId::Obstacle`]. With spheres alone it names none.
+pub fn nearest_static(
+    polyline: &[DVec3],
+    spheres: &[Obstacle],
+    solids: &[Solid],
+    uav_radius_m: f64,
+) -> (f64, Option<SolidId>) {
+    let nearest_sphere = min_clearance_m(polyline, spheres, uav_radius_m);
+    let Some(n) = min_clearance_to_solids(polyline, solids, uav_radius_m) else {
+        return (nearest_sphere, None);
+    };
+    if n.clearance_m < nearest_sphere {
+        return (n.clearance_m, Some(n.id));
+    }
+    // A sphere holds it: each sphere's own clearance, the smallest named.
+    let which = spheres
+        .iter()
+        .map(|o| min_clearance_m(polyline, std::slice::from_ref(o), uav_radius_m))
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| SolidId::Obstacle(i));
+    (nearest_sphere, which)
+}
+
 /// Smallest clearance of any segment of `polyline` (a single point counts
 /// as one) to any of `solids`, minus `uav_radius_m`; `None` without solids.
 /// A solid's box rules it out of a segment only where the segment's box
@@ -59,4 +93,45 @@ pub fn min_clearance_to_solids(polyline: &[DVec3], solids: &[Solid], uav_radius_
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_nearest_static_shape_is_named_and_its_clearance_is_the_minimum() {
+        let path = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(10.0, 0.0, 1.0)];
+        let spheres = [
+            Obstacle {
+                center_m: DVec3::new(5.0, 4.0, 1.0),
+                radius_m: 1.0,
+            },
+            Obstacle {
+                center_m: DVec3::new(5.0, 2.0, 1.0),
+                radius_m: 0.5,
+            },
+        ];
+        let mast = Cylinder {
+            center_xy_m: glam::DVec2::new(5.0, -3.0),
+            radius_m: 0.5,
+            bottom_m: 0.0,
+            top_m: Some(5.0),
+        };
+        let solids = [Solid::cylinder(0, &mast, 10.0)];
+        // Sphere 1 is 1.5 m off the path, the mast 2.5 m, sphere 0 3 m.
+        let (c, id) = nearest_static(&path, &spheres, &solids, 0.25);
+        assert_eq!(id, Some(SolidId::Obstacle(1)));
+        assert_eq!(c, static_clearance_m(&path, &spheres, &solids, 0.25));
+        assert!((c - 1.25).abs() < 1e-12, "{c}");
+        // Nearer than any sphere, the mast is named; spheres alone name none.
+        let near = Cylinder {
+            center_xy_m: glam::DVec2::new(5.0, -1.0),
+            ..mast
+        };
+        let (c, id) = nearest_static(&path, &spheres, &[Solid::cylinder(0, &near, 10.0)], 0.25);
+        assert_eq!(id, Some(SolidId::Cylinder(0)));
+        assert!((c - 0.25).abs() < 1e-6, "{c}");
+        assert_eq!(nearest_static(&path, &spheres, &[], 0.25).1, None);
+    }
 }

@@ -180,11 +180,11 @@ impl<'a> ReplanSim<'a> {
         let mut report = sim.finish();
         let times: Vec<f64> = report.telemetry.iter().map(|r| r.t_s).collect();
         let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
-        let static_clearance_m = world.static_clearance_m(&path, uav_radius_m);
+        let (static_clearance_m, closest_shape) = world.nearest_static(&path, uav_radius_m);
         let moving_clearance_m =
             min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav_radius_m);
         report.set_clearance(static_clearance_m.min(moving_clearance_m));
-        report.closest_shape = world.closest_static(&path, uav_radius_m);
+        report.closest_shape = closest_shape;
         let completed = stopped_by.is_none()
             && !report.collided
             && report.diverged.is_none()

@@ -20,7 +20,7 @@ use crate::planning::moving::MovingObstacle;
 use crate::planning::{Map, Obstacle};
 use crate::sim::FlightReport;
 use crate::sim::reference::MissionReference;
-use crate::world::{Solid, SolidId};
+use crate::world::SolidId;
 
 /// A static obstacle moved while flying: from `t_s` on, the map's obstacle
 /// number `obstacle` (0-based) stands at `center_m`.
@@ -225,26 +225,18 @@ impl World {
     }
 
     /// Clearance of `path` to the static shapes as they stand at the end:
-    /// the spheres never moved, the cylinders and boxes (m, UAV radius off).
-    pub fn static_clearance_m(&self, path: &[DVec3], uav_radius_m: f64) -> f64 {
-        let spheres = crate::world::min_clearance_m(path, &self.unmoved(), uav_radius_m);
-        crate::world::min_clearance_to_solids(path, &self.solids, uav_radius_m)
-            .map_or(spheres, |n| spheres.min(n.clearance_m))
-    }
-
-    /// Which static shape `path` comes closest to, where the map has
-    /// cylinders or boxes: a sphere that never moved, by its index in the
-    /// map, or one of them.
-    pub fn closest_static(&self, path: &[DVec3], uav_radius_m: f64) -> Option<SolidId> {
-        if self.solids.is_empty() {
-            return None;
-        }
-        let mut all: Vec<Solid> = (self.statics.iter().zip(&self.current).enumerate())
-            .filter(|(_, (_, c))| c.is_none())
-            .map(|(i, (o, _))| Solid::sphere(i, o))
-            .collect();
-        all.extend(self.solids.iter().cloned());
-        crate::world::min_clearance_to_solids(path, &all, uav_radius_m).map(|n| n.id)
+    /// the spheres never moved, the cylinders and boxes (m, UAV radius
+    /// off); and which one holds it where the map has cylinders or boxes:
+    /// a sphere by its index in the map, or one of them.
+    pub fn nearest_static(&self, path: &[DVec3], uav_radius_m: f64) -> (f64, Option<SolidId>) {
+        let (clearance_m, id) = crate::world::nearest_static(path, &self.unmoved(), &self.solids, uav_radius_m);
+        // `unmoved` skips the moved spheres: back to the map's numbering.
+        let in_map = |k: usize| (0..self.statics.len()).filter(|&i| self.current[i].is_none()).nth(k);
+        let id = match id {
+            Some(SolidId::Obstacle(k)) => in_map(k).map(SolidId::Obstacle),
+            other => other,
+        };
+        (clearance_m, id)
     }
 
     /// The static spheres that never moved.
