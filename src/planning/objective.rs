@@ -41,7 +41,7 @@ use super::path::{HOLD_INDEX, MISSION_WAYPOINTS, planned_polyline};
 use crate::error::{Error, Result};
 use crate::model::{PowerModel, VehicleParams};
 use crate::optim::{Objective, SearchSpace};
-use crate::world::{Solid, min_clearance_m, min_clearance_to_solids};
+use crate::world::{Solid, static_clearance_m};
 
 /// The planning problem on one map for one airframe.
 #[derive(Clone, Debug)]
@@ -277,10 +277,7 @@ impl PlanningProblem {
     pub fn summarize(&self, x: &[f64]) -> PlanSummary {
         let waypoints_m = self.waypoints(x);
         let reference_m = planned_polyline(&waypoints_m);
-        let min_clearance_m = min_clearance_m(&reference_m, &self.map.obstacles, self.uav_radius_m).min(
-            min_clearance_to_solids(&reference_m, &self.shaped, self.uav_radius_m)
-                .map_or(f64::INFINITY, |n| n.clearance_m),
-        );
+        let min_clearance_m = static_clearance_m(&reference_m, &self.map.obstacles, &self.shaped, self.uav_radius_m);
         let min_altitude_m = reference_m.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
         PlanSummary {
             waypoints_m,
