@@ -191,6 +191,7 @@ fn draw_map(rng: &mut ChaCha8Rng, obstacles: usize, difficulty: Difficulty, uav_
         obstacles: placed,
         cylinders: Vec::new(),
         boxes: Vec::new(),
+        no_fly: Vec::new(),
         paper: Vec::new(),
         best_known: None,
         wind: None,

@@ -1,4 +1,4 @@
-//! Map files: spherical obstacles, cylinders and boxes, the mission's start / hold / release points and the search box.
+//! Map files: spherical obstacles, cylinders, boxes and no-fly zones, the mission's start / hold / release points and the search box.
 //!
 //! The schema is documented in `maps/README.md`. Parsing reports TOML syntax
 //! errors with line and column; [`Map::validate`] then names the offending
@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 pub use super::map_notes::{BestKnown, PaperResult};
 use crate::error::{Error, Result};
 pub use crate::world::Obstacle;
-use crate::world::{Building, Cylinder, Solid, SolidId};
+use crate::world::{Building, Cylinder, NoFlyZone, Solid, SolidId};
 
 /// The most obstacles a map may hold (the planner's cost is linear in it).
 pub const MAX_OBSTACLES: usize = 256;
@@ -79,6 +79,9 @@ pub struct Map {
     /// Boxes: buildings.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub boxes: Vec<Building>,
+    /// No-fly zones: prisms over a polygon, between a floor and a ceiling.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub no_fly: Vec<NoFlyZone>,
     /// Obstacles that move or appear during the flight (see [`super::moving`]):
     /// not known at take-off, sensed in flight.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -160,7 +163,7 @@ impl Map {
         })
     }
 
-    /// Every static shape, placed: the spheres, then the cylinders, then the boxes.
+    /// Every static shape, placed: the spheres, the cylinders, the boxes, then the no-fly zones.
     pub fn solids(&self) -> Vec<Solid> {
         let mut out: Vec<Solid> = self
             .obstacles
@@ -179,13 +182,15 @@ impl Map {
     }
 
     /// [`Map::clearance_m`], and which static shape holds it on a map with
-    /// cylinders or boxes (`None` on a sphere-only map, whose reports name
+    /// cylinders, boxes or no-fly zones (`None` on a sphere-only map, whose reports name
     /// none, as before).
     pub fn nearest_static(&self, polyline: &[DVec3], uav_radius_m: f64) -> (f64, Option<SolidId>) {
         crate::world::nearest_static(polyline, &self.obstacles, &self.shaped_solids(), uav_radius_m)
     }
 
-    /// The cylinders and boxes, placed (the shapes that are not spheres).
+    /// The cylinders, boxes and no-fly zones, placed (the shapes that are
+    /// not spheres). A zone whose corners do not convert (a map that did
+    /// not validate) is left out.
     pub fn shaped_solids(&self) -> Vec<Solid> {
         let ceiling_m = self.bounds.max_m.z;
         let cylinders = self
@@ -193,8 +198,13 @@ impl Map {
             .iter()
             .enumerate()
             .map(|(i, c)| Solid::cylinder(i, c, ceiling_m));
+        let zones = self.no_fly.iter().enumerate().filter_map(|(i, z)| {
+            let ring = z.polygon_m(&format!("no_fly[{i}]"), self.geo.as_ref()).ok()?;
+            (ring.len() >= 3).then(|| Solid::no_fly(i, z, &ring, ceiling_m))
+        });
         cylinders
             .chain(self.boxes.iter().enumerate().map(|(i, b)| Solid::building(i, b)))
+            .chain(zones)
             .collect()
     }
 
@@ -212,6 +222,15 @@ impl Map {
         }
         for b in &mut m.boxes {
             b.center_m += offset_m;
+        }
+        // A zone in latitude and longitude moves as local corners (the origin stays).
+        for (i, z) in m.no_fly.iter_mut().enumerate() {
+            if let Ok(ring) = z.polygon_m(&format!("no_fly[{i}]"), self.geo.as_ref()) {
+                z.polygon_xy_m = Some(ring.iter().map(|&p| p + offset_m.truncate()).collect());
+                z.polygon_lat_lon_deg = None;
+            }
+            z.floor_m += offset_m.z;
+            z.ceiling_m = z.ceiling_m.map(|c| c + offset_m.z);
         }
         let mp = &mut m.mission;
         for p in [&mut mp.start_m, &mut mp.hold_m, &mut mp.release_m] {

@@ -55,7 +55,11 @@ impl Map {
                 ),
             ));
         }
-        for (field, n) in [("cylinders", self.cylinders.len()), ("boxes", self.boxes.len())] {
+        for (field, n) in [
+            ("cylinders", self.cylinders.len()),
+            ("boxes", self.boxes.len()),
+            ("no_fly", self.no_fly.len()),
+        ] {
             if n > MAX_OBSTACLES {
                 return Err(Error::invalid(
                     field,
@@ -77,6 +81,18 @@ impl Map {
         }
         for (i, b) in self.boxes.iter().enumerate() {
             b.validate(&format!("boxes[{i}]"))?;
+        }
+        for (i, z) in self.no_fly.iter().enumerate() {
+            z.validate(&format!("no_fly[{i}]"), self.geo.as_ref())?;
+            if z.ceiling_m.is_none() && z.floor_m >= self.bounds.max_m.z {
+                return Err(Error::invalid(
+                    format!("no_fly[{i}].floor_m"),
+                    format!(
+                        "a zone with no ceiling must start below the top of the bounds ({} m), got {} m",
+                        self.bounds.max_m.z, z.floor_m
+                    ),
+                ));
+            }
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             check_coord3(&format!("obstacles[{i}].center_m"), o.center_m.to_array())?;

@@ -55,7 +55,7 @@ pub struct PlanningProblem {
     energy_weight_m_per_j: f64,
     weights: ObjectiveWeights,
     space: SearchSpace,
-    /// The map's cylinders and boxes, placed once (spheres are scored from the map's list).
+    /// The map's cylinders, boxes and no-fly zones, placed once (spheres are scored from the map's list).
     shaped: Vec<Solid>,
 }
 

@@ -1,5 +1,6 @@
-//! Cylinders and boxes as wire frames: rings and uprights for a cylinder,
-//! the twelve edges of a box, in the obstacles' colour. (Shaded meshes of
+//! Cylinders, boxes and no-fly zones as wire frames: rings and uprights
+//! for a cylinder, the twelve edges of a box, in the obstacles' colour;
+//! a no-fly zone's floor, ceiling and corners in the no-fly colour. (Shaded meshes of
 //! them are still to come; the renderer draws spheres and lines.)
 
 use glam::DVec3;
@@ -45,6 +46,20 @@ impl SceneBuilder {
                 for (u, v) in [(k, next), (k + 4, next + 4), (k, k + 4)] {
                     self.line(p[u], p[v], EDGE_PX, edge, edge);
                 }
+            }
+        }
+        let zone_edge = palette::no_fly_edge();
+        for (i, z) in map.no_fly.iter().enumerate() {
+            let Ok(ring) = z.polygon_m(&format!("no_fly[{i}]"), map.geo.as_ref()) else {
+                continue;
+            };
+            let top = z.ceiling_m.unwrap_or(map.bounds.max_m.z);
+            for height in [z.floor_m, top] {
+                let closed: Vec<DVec3> = ring.iter().chain(ring.first()).map(|p| p.extend(height)).collect();
+                self.polyline(&closed, EDGE_PX, zone_edge);
+            }
+            for p in &ring {
+                self.line(p.extend(z.floor_m), p.extend(top), EDGE_PX, zone_edge, zone_edge);
             }
         }
     }

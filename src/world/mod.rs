@@ -1,5 +1,5 @@
 //! The world's static shapes and every distance to them: spheres,
-//! vertical cylinders and boxes, each placed as a [`Solid`], with exact
+//! vertical cylinders, boxes and no-fly prisms, each placed as a [`Solid`], with exact
 //! signed distances to points and segments through parry3d, and the
 //! clearance of a polyline to all of them ([`min_clearance_to_solids`]).
 //!
@@ -8,10 +8,12 @@
 //! obstacles are spheres on a script and keep their space-time clearance in
 //! `planning::moving`.
 
+mod prism;
 mod shapes;
 mod solid;
 mod sphere;
 
+pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone};
 pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};
 pub use solid::{Solid, SolidId};
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};

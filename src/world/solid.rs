@@ -19,6 +19,7 @@ use parry3d_f64::shape::{Cuboid, Cylinder as ParryCylinder, Segment, Shape};
 use serde::{Deserialize, Serialize};
 
 use super::Obstacle;
+use super::prism::{NoFlyZone, Prism};
 use super::shapes::{Building, Cylinder};
 
 /// What kind of static shape, and its index in its own list of the map;
@@ -32,6 +33,8 @@ pub enum SolidId {
     Cylinder(usize),
     /// `boxes[i]`.
     Box(usize),
+    /// `no_fly[i]`: a no-fly zone.
+    NoFly(usize),
 }
 
 impl From<SolidId> for String {
@@ -44,13 +47,14 @@ impl TryFrom<String> for SolidId {
     type Error = String;
 
     fn try_from(name: String) -> std::result::Result<Self, String> {
-        let bad = || format!("not a shape's name (obstacle N, cylinder N or box N): {name:?}");
+        let bad = || format!("not a shape's name (obstacle N, cylinder N, box N or no-fly N): {name:?}");
         let (kind, index) = name.split_once(' ').ok_or_else(bad)?;
         let index: usize = index.parse().map_err(|_| bad())?;
         match kind {
             "obstacle" => Ok(Self::Obstacle(index)),
             "cylinder" => Ok(Self::Cylinder(index)),
             "box" => Ok(Self::Box(index)),
+            "no-fly" => Ok(Self::NoFly(index)),
             _ => Err(bad()),
         }
     }
@@ -62,6 +66,7 @@ impl std::fmt::Display for SolidId {
             Self::Obstacle(i) => write!(f, "obstacle {i}"),
             Self::Cylinder(i) => write!(f, "cylinder {i}"),
             Self::Box(i) => write!(f, "box {i}"),
+            Self::NoFly(i) => write!(f, "no-fly {i}"),
         }
     }
 }
@@ -83,6 +88,7 @@ pub struct Solid {
 enum Form {
     Sphere { center_m: DVec3, radius_m: f64 },
     Convex { pose: Pose, shape: ConvexShape },
+    Prism(Box<Prism>),
 }
 
 #[derive(Clone, Debug)]
@@ -140,28 +146,57 @@ impl ConvexShape {
             Self::Cuboid(c) => {
                 let to_local = pose.rotation.inverse();
                 let (la, lb) = (to_local * (a - pose.translation), to_local * (b - pose.translation));
-                let half = c.half_extents + DVec3::splat(reach_m);
-                // Slabs: the part of the segment, t in 0..1, inside each pair of faces.
-                let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-                for axis in 0..3 {
-                    let (p, d) = (la[axis], lb[axis] - la[axis]);
-                    if d == 0.0 {
-                        if p.abs() > half[axis] {
-                            return false;
-                        }
-                        continue;
-                    }
-                    let (u, v) = ((-half[axis] - p) / d, (half[axis] - p) / d);
-                    t0 = t0.max(u.min(v));
-                    t1 = t1.min(u.max(v));
-                    if t0 > t1 {
-                        return false;
-                    }
-                }
-                true
+                segment_meets_centered_box(la, lb, c.half_extents + DVec3::splat(reach_m))
             }
         }
     }
+}
+
+/// Whether the segment `la`-`lb` meets the box of half extents `half`
+/// about the origin (its faces included), by slabs: the part of the
+/// segment, t in 0..1, between each pair of faces.
+fn segment_meets_centered_box(la: DVec3, lb: DVec3, half: DVec3) -> bool {
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for axis in 0..3 {
+        let (p, d) = (la[axis], lb[axis] - la[axis]);
+        if d == 0.0 {
+            if p.abs() > half[axis] {
+                return false;
+            }
+            continue;
+        }
+        let (u, v) = ((-half[axis] - p) / d, (half[axis] - p) / d);
+        t0 = t0.max(u.min(v));
+        t1 = t1.min(u.max(v));
+        if t0 > t1 {
+            return false;
+        }
+    }
+    true
+}
+
+/// The smallest of `f` on `lo`..`hi` where it is convex, by golden
+/// section (to 1e-10 of the interval).
+fn golden_min(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let mut x1 = hi - INV_PHI * (hi - lo);
+    let mut x2 = lo + INV_PHI * (hi - lo);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    // 0.618^48 < 1e-10.
+    for _ in 0..48 {
+        if f1 <= f2 {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - INV_PHI * (hi - lo);
+            f1 = f(x1);
+        } else {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + INV_PHI * (hi - lo);
+            f2 = f(x2);
+        }
+    }
+    f1.min(f2)
 }
 
 impl Solid {
@@ -217,8 +252,24 @@ impl Solid {
         }
     }
 
+    /// A no-fly zone over `ring` (its corners in local x, y, from
+    /// [`NoFlyZone::polygon_m`]); an open ceiling stands
+    /// [`OPEN_TOP_ABOVE_M`](super::OPEN_TOP_ABOVE_M) above `box_top_m`.
+    pub fn no_fly(index: usize, zone: &NoFlyZone, ring: &[DVec2], box_top_m: f64) -> Self {
+        let prism = Prism::new(ring, zone.floor_m, zone.ceiling_or_m(box_top_m));
+        let (lo_m, hi_m) = prism.aabb_m();
+        Self {
+            id: SolidId::NoFly(index),
+            size_m: prism.size_m(),
+            form: Form::Prism(Box::new(prism)),
+            lo_m,
+            hi_m,
+        }
+    }
+
     /// The size the objective divides a depth by (m): a sphere's or a
-    /// cylinder's radius, a box's smallest half extent.
+    /// cylinder's radius, a box's smallest half extent, a no-fly zone's
+    /// 2 area / perimeter or half its height.
     pub fn size_m(&self) -> f64 {
         self.size_m
     }
@@ -233,6 +284,7 @@ impl Solid {
         match &self.form {
             Form::Sphere { center_m, radius_m } => p.distance(*center_m) - radius_m,
             Form::Convex { pose, shape } => shape.signed_distance_m(pose, p),
+            Form::Prism(prism) => prism.signed_distance_m(p),
         }
     }
 
@@ -253,34 +305,44 @@ impl Solid {
                     .map_or(0.0, |d| d.distance);
                 if gap > 0.0 { gap } else { self.deepest_along_m(a, b) }
             }
+            Form::Prism(prism) => {
+                let gap = prism.gap_to_segment_m(a, b);
+                if gap > 0.0 { gap } else { self.deepest_along_m(a, b) }
+            }
         }
     }
 
     /// The smallest signed distance along the segment `a`-`b` (m). The
     /// signed distance to a convex solid is a convex function of the
     /// point, so a golden-section search along the segment finds it.
+    /// For a no-fly zone over a polygon that is not convex the function
+    /// may dip more than once: 64 even samples, and a golden-section
+    /// search between the neighbours of every sample lower than both of
+    /// them and lower than one (a dip narrower than a sample step can be
+    /// missed).
     fn deepest_along_m(&self, a: DVec3, b: DVec3) -> f64 {
-        const INV_PHI: f64 = 0.618_033_988_749_894_9;
         let at = |t: f64| self.signed_distance_to_point_m(a.lerp(b, t));
-        let (mut lo, mut hi) = (0.0, 1.0);
-        let mut x1 = hi - INV_PHI * (hi - lo);
-        let mut x2 = lo + INV_PHI * (hi - lo);
-        let (mut f1, mut f2) = (at(x1), at(x2));
-        // 0.618^48 < 1e-10 of the segment's length.
-        for _ in 0..48 {
-            if f1 <= f2 {
-                hi = x2;
-                (x2, f2) = (x1, f1);
-                x1 = hi - INV_PHI * (hi - lo);
-                f1 = at(x1);
-            } else {
-                lo = x1;
-                (x1, f1) = (x2, f2);
-                x2 = lo + INV_PHI * (hi - lo);
-                f2 = at(x2);
+        let ends = at(0.0).min(at(1.0));
+        match &self.form {
+            Form::Prism(prism) if !prism.is_convex() => {
+                const SAMPLES: usize = 64;
+                let step = 1.0 / SAMPLES as f64;
+                let f: Vec<f64> = (0..=SAMPLES).map(|k| at(k as f64 * step)).collect();
+                let mut best = f.iter().copied().fold(ends, f64::min);
+                for k in 0..=SAMPLES {
+                    let (prev, next) = (k.checked_sub(1).map(|j| f[j]), f.get(k + 1).copied());
+                    let below = |g: Option<f64>| g.is_none_or(|g| f[k] <= g);
+                    let dips = |g: Option<f64>| g.is_some_and(|g| f[k] < g);
+                    // A flat run (the floor or the ceiling nearest) needs no search.
+                    if below(prev) && below(next) && (dips(prev) || dips(next)) {
+                        let (lo, hi) = ((k as f64 - 1.0).max(0.0) * step, ((k + 1) as f64 * step).min(1.0));
+                        best = best.min(golden_min(&at, lo, hi));
+                    }
+                }
+                best
             }
+            _ => golden_min(&at, 0.0, 1.0).min(ends),
         }
-        f1.min(f2).min(at(0.0)).min(at(1.0))
     }
 
     /// How deep the segment reaches into the solid inflated by `inflate_m`
@@ -297,6 +359,15 @@ impl Solid {
                 }
                 // The closed-form search, cheaper than GJK on the planner's
                 // short segments, and as exact.
+                (inflate_m - self.deepest_along_m(a, b)).max(0.0)
+            }
+            Form::Prism(_) => {
+                let grow = DVec3::splat(inflate_m + 1e-9);
+                let (lo, hi) = (self.lo_m - grow, self.hi_m + grow);
+                let center = 0.5 * (lo + hi);
+                if !segment_meets_centered_box(a - center, b - center, 0.5 * (hi - lo)) {
+                    return 0.0;
+                }
                 (inflate_m - self.deepest_along_m(a, b)).max(0.0)
             }
         }
