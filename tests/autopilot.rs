@@ -91,6 +91,35 @@ fn exported_lines_keep_the_margin_on_the_papers_maps_and_the_suite() {
     }
 }
 
+/// On the site maps the exported lines keep the margin from every shape:
+/// cylinders, boxes and no-fly zones, sampled every centimetre on their
+/// closed-form distance to a point (not the segment queries the export used).
+#[test]
+fn exported_lines_keep_the_margin_from_every_shape_on_the_site_maps() {
+    let r = VehicleParams::default().uav_radius_m();
+    for name in ["depot-yard", "mast-field", "school-run"] {
+        let map = Map::load(std::path::Path::new(&format!("maps/sites/{name}.toml")), r).unwrap();
+        let mission = autopilot::build(&map, &default_plan(&map), &options(End::Hover)).unwrap();
+        let solids = map.solids();
+        let mut sampled = f64::INFINITY;
+        for w in mission.path_m.windows(2) {
+            let n = (w[0].distance(w[1]) / 0.01).ceil().max(1.0) as usize;
+            for k in 0..=n {
+                let p = w[0].lerp(w[1], k as f64 / n as f64);
+                for s in &solids {
+                    sampled = sampled.min(s.signed_distance_to_point_m(p) - r);
+                }
+            }
+        }
+        assert!(sampled >= MARGIN_M - 1e-9, "{name}: sampled clearance {sampled}");
+        assert!(
+            mission.clearance_m <= sampled + 1e-9 && mission.clearance_m >= MARGIN_M,
+            "{name}: export says {} against {sampled}",
+            mission.clearance_m
+        );
+    }
+}
+
 #[test]
 fn an_end_that_crosses_an_obstacle_is_refused_with_the_reason() {
     // Map 3's release point stands above two obstacles.

@@ -146,6 +146,14 @@ impl PyMap {
         crate::flight::to_python(py, &self.map.boxes)
     }
 
+    /// The no-fly zones (`[[no_fly]]`), each a dict of its map-file
+    /// fields: `polygon_xy_m` or `polygon_lat_lon_deg`, `floor_m`, and
+    /// `ceiling_m` and `name` where it has them.
+    #[getter]
+    fn no_fly<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::flight::to_python(py, &self.map.no_fly)
+    }
+
     /// Waypoint 1, reached by a vertical climb from the ground below it (m).
     #[getter]
     fn start_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

@@ -190,7 +190,7 @@ class Flight:
     ``min_clearance_m`` is inf on a map without obstacles;
     ``closest_shape`` names the static shape it was measured to
     (``"cylinder 0"``, ``"box 1"``, ``"obstacle 2"``) on a map with
-    cylinders or boxes, and is None on a sphere-only map; ``diverged`` is
+    cylinders, boxes or no-fly zones, and is None on a sphere-only map; ``diverged`` is
     None or a dict ``{"t_s", "cause"}``; ``hold_time_s`` and
     ``release_time_s`` are NaN when the event did not happen. ``replan``
     is None for a map without moving obstacles flown without replanning,

@@ -82,8 +82,9 @@ pub struct FlightJson {
     /// Smallest clearance of the flown trajectory, UAV radius included (m); null on a map without obstacles.
     #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
     pub min_clearance_m: f64,
-    /// On a map with cylinders or boxes only: the static shape that
-    /// clearance was measured to, "obstacle 2", "cylinder 0" or "box 1".
+    /// On a map with cylinders, boxes or no-fly zones only: the static shape
+    /// that clearance was measured to, "obstacle 2", "cylinder 0", "box 1"
+    /// or "no-fly 0".
     #[serde(skip_serializing_if = "Option::is_none")]
     #[cfg_attr(feature = "schema", schemars(with = "Option<String>"))]
     pub closest_shape: Option<quadplan::world::SolidId>,

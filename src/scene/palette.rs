@@ -37,9 +37,9 @@ pub fn obstacle() -> [f32; 4] {
 pub fn solid_edge() -> [f32; 4] {
     srgb(170, 70, 55, 1.0)
 }
-/// Edges of no-fly zones: a warning red, opaque (a boundary, not a solid).
+/// Edges of no-fly zones: an airspace amber, opaque (a boundary, not a solid).
 pub fn no_fly_edge() -> [f32; 4] {
-    srgb(200, 30, 45, 1.0)
+    srgb(225, 140, 0, 1.0)
 }
 /// Moving obstacles: violet, translucent (static ones are terracotta).
 pub fn moving_obstacle() -> [f32; 4] {

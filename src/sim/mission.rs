@@ -144,8 +144,8 @@ pub struct FlightReport {
     /// UAV radius (m); +inf (`null` in JSON) on a map without obstacles.
     pub min_clearance_m: f64,
     /// Which static shape the flight came closest to (`obstacle 2`,
-    /// `cylinder 0`, `box 1`), on a map with cylinders or boxes; left out
-    /// on a sphere-only map.
+    /// `cylinder 0`, `box 1`, `no-fly 0`), on a map with cylinders, boxes
+    /// or no-fly zones; left out on a sphere-only map.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub closest_shape: Option<crate::world::SolidId>,
     /// Lowest true altitude of the flight (m).

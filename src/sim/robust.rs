@@ -40,9 +40,9 @@ pub struct FlightOutcome {
     #[serde(with = "crate::serde_inf")]
     #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
     pub min_clearance_m: f64,
-    /// Which static shape it came closest to, on a map with cylinders or
-    /// boxes (`cylinder 0`, `box 1`, `obstacle 2`); left out on a
-    /// sphere-only map.
+    /// Which static shape it came closest to, on a map with cylinders,
+    /// boxes or no-fly zones (`cylinder 0`, `box 1`, `no-fly 0`,
+    /// `obstacle 2`); left out on a sphere-only map.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[cfg_attr(feature = "schema", schemars(with = "Option<String>"))]
     pub closest_shape: Option<crate::world::SolidId>,

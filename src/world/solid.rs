@@ -23,7 +23,7 @@ use super::prism::{NoFlyZone, Prism};
 use super::shapes::{Building, Cylinder};
 
 /// What kind of static shape, and its index in its own list of the map;
-/// written as its name, `obstacle 2`, `cylinder 0` or `box 1`.
+/// written as its name, `obstacle 2`, `cylinder 0`, `box 1` or `no-fly 0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(into = "String", try_from = "String")]
 pub enum SolidId {

@@ -154,3 +154,41 @@ def test_cylinders_and_boxes_are_read_and_scored():
     with pytest.raises(quadplan.InvalidInput) as e:
         quadplan.Map.from_toml(SHAPES.replace("radius_m = 1.5", "radius_m = -1.5"))
     assert e.value.field == "cylinders[0].radius_m"
+
+
+NO_FLY = SHAPES.split("[[cylinders]]")[0] + """
+[geo]
+lat_deg = 47.4
+lon_deg = 8.5
+alt_m = 488.0
+[[no_fly]]
+name = "school yard"
+polygon_xy_m = [[6.0, 2.0], [10.0, 2.0], [10.0, 6.0], [8.0, 6.0], [8.0, 8.0], [6.0, 8.0]]
+ceiling_m = 9.0
+[[no_fly]]
+polygon_lat_lon_deg = [[47.40009, 8.50020], [47.40009, 8.50024], [47.40012, 8.50022]]
+"""
+
+
+def test_no_fly_zones_are_read_scored_and_refused_by_field():
+    m = quadplan.Map.from_toml(NO_FLY)
+    assert m.no_fly[0] == {
+        "name": "school yard",
+        "polygon_xy_m": [[6.0, 2.0], [10.0, 2.0], [10.0, 6.0], [8.0, 6.0], [8.0, 8.0], [6.0, 8.0]],
+        "floor_m": 0.0,
+        "ceiling_m": 9.0,
+    }
+    assert m.no_fly[1]["polygon_lat_lon_deg"][2] == [47.40012, 8.50022]
+    assert quadplan.Map.from_toml(m.to_toml()) == m
+    line = np.concatenate([np.linspace(m.start_m, m.hold_m, 5)[1:4], np.linspace(m.hold_m, m.release_m, 5)[1:4]])
+    free = quadplan.Map.from_toml(NO_FLY.split("[[no_fly]]")[0])
+    x = line.reshape(-1)
+    assert quadplan.PlanningProblem(m).evaluate(x) > 5 * quadplan.PlanningProblem(free).evaluate(x)
+    f = quadplan.fly(m, quadplan.plan(m, seed=1))
+    assert not f.collided and f.closest_shape.startswith("no-fly "), f
+    with pytest.raises(quadplan.InvalidInput) as e:
+        quadplan.Map.from_toml(NO_FLY.replace("[10.0, 2.0], [10.0, 6.0]", "[10.0, 6.0], [10.0, 2.0]"))
+    assert e.value.field == "no_fly[0].polygon_xy_m"
+    with pytest.raises(quadplan.InvalidInput) as e:
+        quadplan.Map.from_toml(NO_FLY.replace("[geo]\nlat_deg = 47.4\nlon_deg = 8.5\nalt_m = 488.0\n", ""))
+    assert e.value.field == "no_fly[1].polygon_lat_lon_deg"

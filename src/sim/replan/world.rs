@@ -226,7 +226,7 @@ impl World {
 
     /// Clearance of `path` to the static shapes as they stand at the end:
     /// the spheres never moved, the cylinders and boxes (m, UAV radius
-    /// off); and which one holds it where the map has cylinders or boxes:
+    /// off); and which one holds it where the map has cylinders, boxes or no-fly zones:
     /// a sphere by its index in the map, or one of them.
     pub fn nearest_static(&self, path: &[DVec3], uav_radius_m: f64) -> (f64, Option<SolidId>) {
         let (clearance_m, id) = crate::world::nearest_static(path, &self.unmoved(), &self.solids, uav_radius_m);
