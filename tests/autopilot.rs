@@ -40,7 +40,7 @@ fn check(map: &Map, mission: &Mission, label: &str) {
     let c = min_clearance_m(&mission.path_m, &map.obstacles, r);
     assert!(c >= MARGIN_M, "{label}: exported path clearance {c}");
     assert_eq!(c, mission.clearance_m, "{label}");
-    assert_eq!(mission.path_m[0], map.mission.takeoff_m(), "{label}: from the home");
+    assert_eq!(mission.path_m[0], map.takeoff_m(), "{label}: from the home");
     assert!(mission.path_m.iter().all(|p| p.z >= -1e-9), "{label}: above the ground");
     for stop in [map.mission.start_m, map.mission.hold_m, map.mission.release_m] {
         assert!(
@@ -192,9 +192,9 @@ fn both_files_read_back_to_the_same_items() {
         "NaN yaw written as null"
     );
     // Read without an origin, the home gives one within a micrometre.
-    let derived = from_plan.origin_from_home(map.mission.takeoff_m()).unwrap();
+    let derived = from_plan.origin_from_home(map.takeoff_m()).unwrap();
     let home = derived.to_local(&from_plan.home);
-    assert!(home.distance(map.mission.takeoff_m()) < 1e-6, "{home}");
+    assert!(home.distance(map.takeoff_m()) < 1e-6, "{home}");
 }
 
 #[test]

@@ -181,7 +181,7 @@ fn fly_mission_text(mission: quadplan::Result<quadplan::autopilot::GeoMission>) 
     let vehicle = VehicleParams::default();
     let map = Map::builtin(1, vehicle.uav_radius_m()).unwrap();
     let flown = mission.and_then(|m| {
-        let origin = m.origin_from_home(map.mission.takeoff_m())?;
+        let origin = m.origin_from_home(map.takeoff_m())?;
         let items = m.to_local(&origin)?;
         fly_items(&vehicle, &map, &items, m.cruise_speed_m_s, &FlightConfig::default())
     });

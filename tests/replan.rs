@@ -104,7 +104,7 @@ fn a_join_state_is_matched_to_1e_9() {
     let wps = planned(&problem);
     let p = quadplan::sim::ReferenceParams::default();
     let wps: [DVec3; 9] = wps.try_into().unwrap();
-    let r = MissionReference::new(problem.map().mission.takeoff_m(), &wps, &p).unwrap();
+    let r = MissionReference::new(problem.map().takeoff_m(), &wps, &p).unwrap();
     for t in [17.5, 22.25, 30.0, 45.0, 55.1] {
         let join = r.state_at(t);
         let rest = quadplan::sim::Stage::Leg {

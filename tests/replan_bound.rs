@@ -37,7 +37,7 @@ fn fly(map: Map, cfg: &ReplanConfig) -> (ReplanFlight, f64) {
 fn fly_through(map: Map, wps: &[DVec3; 9], cfg: &ReplanConfig) -> (ReplanFlight, f64) {
     let vehicle = VehicleParams::default();
     let flight = FlightConfig::default();
-    let planned_s = MissionReference::new(map.mission.takeoff_m(), wps, &flight.reference)
+    let planned_s = MissionReference::new(map.takeoff_m(), wps, &flight.reference)
         .unwrap()
         .duration_s();
     let problem = quadplan::experiment::default_problem(map, &vehicle).unwrap();

@@ -236,10 +236,7 @@ pub fn fly_items(
     cruise_speed_m_s: f64,
     cfg: &FlightConfig,
 ) -> Result<(FlightReport, MissionReference)> {
-    let reference = MissionReference::from_stages(
-        stages(items, map.mission.takeoff_m(), cruise_speed_m_s)?,
-        &cfg.reference,
-    )?;
+    let reference = MissionReference::from_stages(stages(items, map.takeoff_m(), cruise_speed_m_s)?, &cfg.reference)?;
     let report = fly_mission_reference(vehicle, map, &reference, cfg)?;
     Ok((report, reference))
 }

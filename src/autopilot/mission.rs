@@ -248,7 +248,7 @@ pub fn build(map: &Map, waypoints_m: &[DVec3; MISSION_WAYPOINTS], o: &Options) -
         waypoints_m[HOLD_INDEX],
         waypoints_m[MISSION_WAYPOINTS - 1],
     );
-    let home = map.mission.takeoff_m();
+    let home = map.takeoff_m();
     let p = &o.reference;
     let mut items = vec![
         // param1 pitch 0, param4 yaw unchanged.

@@ -202,7 +202,7 @@ fn fly_one(
     let t0 = Instant::now();
     let clock_ms = || t0.elapsed().as_secs_f64() * 1e3;
     let f = fly_replanning(vehicle, problem, wps, &flight, cfg, &clock_ms)?;
-    let planned_s = MissionReference::new(problem.map().mission.takeoff_m(), wps, &flight.reference)?.duration_s();
+    let planned_s = MissionReference::new(problem.map().takeoff_m(), wps, &flight.reference)?.duration_s();
     let end_s = (planned_s + cfg.overtime_s).min(quadplan::sim::mission::MAX_MISSION_S);
     Ok(Run {
         family,

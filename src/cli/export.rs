@@ -145,7 +145,7 @@ pub fn run(args: &ExportArgs) -> Result<()> {
     let mut detail = String::new();
     let text = match args.format {
         Format::Csv => {
-            let reference = MissionReference::new(map.mission.takeoff_m(), &waypoints, &ReferenceParams::default())?;
+            let reference = MissionReference::new(map.takeoff_m(), &waypoints, &ReferenceParams::default())?;
             autopilot::csv::reference_csv(&reference, origin.as_ref(), 50.0)?
         }
         Format::QgcPlan | Format::Wpl => {

@@ -79,7 +79,14 @@ pub fn print_table(
             ),
             ("motor-saturated steps", r.saturated_steps.to_string()),
             ("min clearance (m)", format!("{:.3}", r.min_clearance_m)),
-            ("min altitude (m)", format!("{:.3}", r.min_altitude_m)),
+            (
+                if map.ground.is_some() {
+                    "min height above terrain (m)"
+                } else {
+                    "min altitude (m)"
+                },
+                format!("{:.3}", r.min_altitude_m),
+            ),
             (
                 "collided",
                 match &r.collision_cause {

@@ -35,7 +35,7 @@ pub fn fly_file(
     let origin = match super::export::origin_of(origin, map)? {
         Some(o) => o,
         None => mission
-            .origin_from_home(map.mission.takeoff_m())
+            .origin_from_home(map.takeoff_m())
             .with_context(|| format!("{}: plannedHomePosition", path.display()))?,
     };
     let items = mission.to_local(&origin).with_context(|| path.display().to_string())?;

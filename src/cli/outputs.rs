@@ -47,7 +47,8 @@ pub struct PlanJson {
     /// Exact smallest clearance of the reference, UAV radius included (m); null on a map without obstacles.
     #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
     pub min_clearance_m: f64,
-    /// Lowest point of the reference (m).
+    /// Lowest point of the reference above the ground below it (m; the
+    /// terrain's, or z = 0).
     pub min_altitude_m: f64,
     /// True when the reference clears every obstacle and stays above the ground.
     pub collision_free: bool,
@@ -88,7 +89,7 @@ pub struct FlightJson {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[cfg_attr(feature = "schema", schemars(with = "Option<String>"))]
     pub closest_shape: Option<quadplan::world::SolidId>,
-    /// Lowest true altitude (m).
+    /// Lowest true height above the ground below (m; the terrain's, or z = 0).
     pub min_altitude_m: f64,
     /// True when the flight hit an obstacle or the ground.
     pub collided: bool,

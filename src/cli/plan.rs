@@ -223,10 +223,15 @@ fn print_plan(problem: &PlanningProblem, opts: &PlanOptions, out: &PlanOutcome, 
         s.terms.cost
     );
     outln!(
-        "  exact min clearance {:.3} m (UAV radius {:.3} m), lowest point {:.3} m: {}",
+        "  exact min clearance {:.3} m (UAV radius {:.3} m), lowest point {:.3} m{}: {}",
         s.min_clearance_m,
         problem.uav_radius_m(),
         s.min_altitude_m,
+        if problem.map().ground.is_some() {
+            " above the terrain"
+        } else {
+            ""
+        },
         if s.collision_free {
             "collision-free"
         } else if s.min_clearance_m >= 0.0 {

@@ -192,6 +192,8 @@ fn draw_map(rng: &mut ChaCha8Rng, obstacles: usize, difficulty: Difficulty, uav_
         cylinders: Vec::new(),
         boxes: Vec::new(),
         no_fly: Vec::new(),
+        terrain: None,
+        ground: None,
         paper: Vec::new(),
         best_known: None,
         wind: None,

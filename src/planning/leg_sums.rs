@@ -31,8 +31,8 @@ use glam::DVec3;
 use super::map::Obstacle;
 use super::path::{HOLD_INDEX, OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, spline_raw_into};
 use crate::model::PowerModel;
-use crate::world::Solid;
 use crate::world::penetration_depth_m;
+use crate::world::{Solid, Terrain};
 
 /// Waypoints of one planned leg (stop, three free, stop).
 pub const LEG_POINTS: usize = HOLD_INDEX + 1;
@@ -48,7 +48,8 @@ pub struct LegSums {
     /// Energy times the cruise speed (J m/s): the sum of power times segment length.
     pub energy_x_speed: f64,
     /// Violation times length: depth / the shape's size (a radius, a box's
-    /// smallest half extent), plus depth below ground, per segment length (m).
+    /// smallest half extent), plus depth below the ground (z = 0, or the
+    /// terrain), per segment length (m).
     pub weighted_violation: f64,
 }
 
@@ -59,8 +60,10 @@ pub(super) struct LegScorer<'a> {
     pub power: &'a PowerModel,
     /// The map's obstacles.
     pub obstacles: &'a [Obstacle],
-    /// The map's other static shapes (cylinders, boxes).
+    /// The map's other static shapes (cylinders, boxes, no-fly zones).
     pub solids: &'a [Solid],
+    /// The map's terrain, where the ground is not flat (z = 0).
+    pub ground: Option<&'a Terrain>,
     /// UAV radius plus safety margin (m): how far every obstacle is inflated.
     pub inflate_m: f64,
     /// The cruise speed along the curve (m/s).
@@ -137,10 +140,22 @@ impl LegScorer<'_> {
                 }
                 weighted_violation += depth_x_len / solid.size_m();
             }
-            if bound.may_dip_below_ground() {
-                for k in start + 1..=end {
-                    weighted_violation += (-pos[k - 1].z.min(pos[k].z)).max(0.0) * ds[k];
+            match self.ground {
+                None if bound.may_dip_below_ground() => {
+                    for k in start + 1..=end {
+                        weighted_violation += (-pos[k - 1].z.min(pos[k].z)).max(0.0) * ds[k];
+                    }
                 }
+                None => {}
+                Some(t) if bound.lo.z < t.highest_within_m(bound.lo.truncate(), bound.hi.truncate()) => {
+                    let mut below_prev = -t.height_above_m(pos[start]);
+                    for k in start + 1..=end {
+                        let below = -t.height_above_m(pos[k]);
+                        weighted_violation += below_prev.max(below).max(0.0) * ds[k];
+                        below_prev = below;
+                    }
+                }
+                Some(_) => {}
             }
             start = end;
         }
@@ -242,6 +257,7 @@ mod tests {
             power: &power,
             obstacles: &map.obstacles,
             solids: &[],
+            ground: None,
             inflate_m: 0.45,
             cruise_speed_m_s: 1.0,
         };

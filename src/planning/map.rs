@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 pub use super::map_notes::{BestKnown, PaperResult};
 use crate::error::{Error, Result};
 pub use crate::world::Obstacle;
-use crate::world::{Building, Cylinder, NoFlyZone, Solid, SolidId};
+use crate::world::{Building, Cylinder, NoFlyZone, Solid, SolidId, Terrain, TerrainSpec};
 
 /// The most obstacles a map may hold (the planner's cost is linear in it).
 pub const MAX_OBSTACLES: usize = 256;
@@ -28,7 +28,7 @@ pub const WAYPOINT_MARGIN_M: f64 = 10.0;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MissionPoints {
-    /// Waypoint 1, reached by a vertical climb from (x, y, 0) (m).
+    /// Waypoint 1, reached by a vertical climb from the ground below it (m).
     pub start_m: DVec3,
     /// Waypoint 5: payload pick-up (m).
     pub hold_m: DVec3,
@@ -37,7 +37,8 @@ pub struct MissionPoints {
 }
 
 impl MissionPoints {
-    /// The ground point below the start, where the vehicle takes off.
+    /// The point below the start on a flat ground (z = 0); on a map,
+    /// [`Map::takeoff_m`] stands on its terrain.
     pub fn takeoff_m(&self) -> DVec3 {
         DVec3::new(self.start_m.x, self.start_m.y, 0.0)
     }
@@ -82,6 +83,12 @@ pub struct Map {
     /// No-fly zones: prisms over a polygon, between a floor and a ceiling.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub no_fly: Vec<NoFlyZone>,
+    /// The ground's heights, where it is not flat (z = 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain: Option<TerrainSpec>,
+    /// `terrain` loaded ([`Map::parse_in`] reads it); `None` on a flat ground.
+    #[serde(skip)]
+    pub ground: Option<std::sync::Arc<Terrain>>,
     /// Obstacles that move or appear during the flight (see [`super::moving`]):
     /// not known at take-off, sensed in flight.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -112,12 +119,34 @@ pub const BUILTIN_MAPS: [(&str, &str); 3] = [
 ];
 
 impl Map {
-    /// Parses a TOML document without validating it.
+    /// Parses a TOML document without validating it; a terrain's files are
+    /// read relative to the working directory.
     pub fn parse(text: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| Error::Parse {
+        Self::parse_in(text, std::path::Path::new("."))
+    }
+
+    /// Parses a TOML document and reads its terrain's files relative to
+    /// `dir` (the map file's folder), without validating the rest.
+    pub fn parse_in(text: &str, dir: &std::path::Path) -> Result<Self> {
+        let mut map: Self = toml::from_str(text).map_err(|e| Error::Parse {
             what: "map".into(),
             message: e.to_string(),
-        })
+        })?;
+        if let Some(spec) = &map.terrain {
+            map.ground = Some(std::sync::Arc::new(spec.load(dir)?));
+        }
+        Ok(map)
+    }
+
+    /// The ground's height below `xy` (m): the terrain's, or 0 on a flat ground.
+    pub fn ground_height_m(&self, xy: glam::DVec2) -> f64 {
+        self.ground.as_ref().map_or(0.0, |t| t.height_m(xy))
+    }
+
+    /// Where the vehicle takes off: the ground below the start.
+    pub fn takeoff_m(&self) -> DVec3 {
+        let s = self.mission.start_m;
+        DVec3::new(s.x, s.y, self.ground_height_m(s.truncate()))
     }
 
     /// Parses and validates against a vehicle of collision radius `uav_radius_m`.
@@ -133,7 +162,10 @@ impl Map {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-        Self::from_toml(&text, uav_radius_m).map_err(|e| e.in_file(path))
+        let dir = path.parent().unwrap_or(std::path::Path::new("."));
+        let map = Self::parse_in(&text, dir).map_err(|e| e.in_file(path))?;
+        map.validate(uav_radius_m).map_err(|e| e.in_file(path))?;
+        Ok(map)
     }
 
     /// Like [`Self::load`], except that `maps/map1.toml` .. `maps/map3.toml`
@@ -209,9 +241,11 @@ impl Map {
     }
 
     /// The same map moved by `offset_m` as a whole: obstacles, mission
-    /// points, bounds, and the stored waypoints (the ground stays at z = 0).
+    /// points, bounds, the terrain, and the stored waypoints (a flat ground stays at z = 0).
     pub fn translated(&self, offset_m: DVec3) -> Map {
         let mut m = self.clone();
+        m.terrain = m.terrain.map(|t| t.translated(offset_m));
+        m.ground = m.ground.map(|g| std::sync::Arc::new(g.translated(offset_m)));
         for o in &mut m.obstacles {
             o.center_m += offset_m;
         }

@@ -7,6 +7,39 @@ use super::map::{MAX_EXTENT_M, MAX_OBSTACLES, Map, WAYPOINT_MARGIN_M};
 use crate::error::{Error, Result, check_coord3, check_finite3};
 
 impl Map {
+    /// A terrain must be loaded where the map states one, and cover the
+    /// bounds' x and y.
+    fn check_terrain(&self) -> Result<()> {
+        let (Some(_), ground) = (&self.terrain, &self.ground) else {
+            return if self.ground.is_some() {
+                Err(Error::invalid(
+                    "terrain",
+                    "a ground is loaded but the map states no [terrain]",
+                ))
+            } else {
+                Ok(())
+            };
+        };
+        let Some(ground) = ground else {
+            return Err(Error::invalid(
+                "terrain",
+                "its heights were not read (parse the map with Map::parse_in)",
+            ));
+        };
+        let (lo, hi) = ground.footprint_m();
+        let b = &self.bounds;
+        if lo.x > b.min_m.x || lo.y > b.min_m.y || hi.x < b.max_m.x || hi.y < b.max_m.y {
+            return Err(Error::invalid(
+                "terrain",
+                format!(
+                    "covers x {:.1} .. {:.1} m, y {:.1} .. {:.1} m: it must cover the bounds' x {} .. {} m, y {} .. {} m",
+                    lo.x, hi.x, lo.y, hi.y, b.min_m.x, b.max_m.x, b.min_m.y, b.max_m.y
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks every field; the first problem is returned with its field name.
     pub fn validate(&self, uav_radius_m: f64) -> Result<()> {
         if let Some(w) = &self.wind {
@@ -82,6 +115,7 @@ impl Map {
         for (i, b) in self.boxes.iter().enumerate() {
             b.validate(&format!("boxes[{i}]"))?;
         }
+        self.check_terrain()?;
         for (i, z) in self.no_fly.iter().enumerate() {
             z.validate(&format!("no_fly[{i}]"), self.geo.as_ref())?;
             if z.ceiling_m.is_none() && z.floor_m >= self.bounds.max_m.z {
@@ -110,10 +144,17 @@ impl Map {
             ("mission.release_m", m.release_m),
         ] {
             check_finite3(field, p.to_array())?;
-            if p.z < 0.0 {
+            if self.ground.is_none() && p.z < 0.0 {
                 return Err(Error::invalid(
                     field,
                     format!("{p:?} lies below the ground (z = 0); the world frame is Z up"),
+                ));
+            }
+            let ground_m = self.ground_height_m(p.truncate());
+            if p.z < ground_m {
+                return Err(Error::invalid(
+                    field,
+                    format!("{p:?} lies below the terrain, whose ground there is at z = {ground_m:.3} m"),
                 ));
             }
             if !b.contains(p) {

@@ -17,9 +17,11 @@
 //!   into metre-equivalents (straight level empty flight scores d + d);
 //! - V is the violation (Eq. 27-28), a length-weighted mean over the curve's
 //!   segments of max(1 - (dist - r_uav - margin) / r_obs, 0) for every
-//!   obstacle, plus the depth below ground (z < 0) per metre. Cylinders and
-//!   boxes add their depth (UAV radius and margin inflating them) over their
-//!   size: a cylinder's radius, a box's smallest half extent. Unlike the
+//!   obstacle, plus the depth below ground (z < 0, or below the terrain on a
+//!   map with one: the deeper end of each segment) per metre. Cylinders,
+//!   boxes and no-fly zones add their depth (UAV radius and margin inflating
+//!   them) over their size: a cylinder's radius, a box's smallest half
+//!   extent, a zone's 2 area / perimeter. Unlike the
 //!   paper's Eq. 24 (which adds r_uav to the distance and so shrinks the
 //!   obstacles) the obstacles are inflated by the UAV radius, and the
 //!   distance is the exact segment distance, so V = 0 means the sampled
@@ -240,6 +242,7 @@ impl PlanningProblem {
             power: &self.power,
             obstacles: &self.map.obstacles,
             solids: &self.shaped,
+            ground: self.map.ground.as_deref(),
             inflate_m: self.inflate_m(),
             cruise_speed_m_s: self.cruise_speed_m_s,
         }
@@ -278,7 +281,13 @@ impl PlanningProblem {
         let waypoints_m = self.waypoints(x);
         let reference_m = planned_polyline(&waypoints_m);
         let min_clearance_m = static_clearance_m(&reference_m, &self.map.obstacles, &self.shaped, self.uav_radius_m);
-        let min_altitude_m = reference_m.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        let min_altitude_m = match &self.map.ground {
+            None => reference_m.iter().map(|p| p.z).fold(f64::INFINITY, f64::min),
+            Some(t) => reference_m
+                .iter()
+                .map(|p| t.height_above_m(*p))
+                .fold(f64::INFINITY, f64::min),
+        };
         PlanSummary {
             waypoints_m,
             length_m: reference_m.windows(2).map(|w| w[0].distance(w[1])).sum(),

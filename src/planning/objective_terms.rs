@@ -91,7 +91,8 @@ pub struct PlanSummary {
     /// Exact smallest clearance of the reference to every obstacle, cylinder
     /// and box, less the UAV radius (m).
     pub min_clearance_m: f64,
-    /// Lowest point of the reference (m); the ground is z = 0 and the hold
+    /// Lowest point of the reference above the ground below it (m: its
+    /// height on a flat ground, z = 0, or above the terrain); the hold
     /// point is on it, so a spline arriving there can dip a fraction of a
     /// millimetre below; V penalises it, and it is reported, not hidden.
     pub min_altitude_m: f64,

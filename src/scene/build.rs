@@ -155,7 +155,7 @@ impl SceneBuilder {
         // The climb from the ground.
         let climb = palette::agent();
         self.line(
-            m.takeoff_m(),
+            map.takeoff_m(),
             m.start_m,
             2.0,
             [climb[0], climb[1], climb[2], 0.8],
@@ -192,8 +192,14 @@ impl SceneBuilder {
         });
     }
 
-    /// A 1 m grid on the ground under the map's extent (plus 2 m), and the axes at the origin.
+    /// A 1 m grid on the ground under the map's extent (plus 2 m), or the
+    /// terrain's mesh, and the axes at the origin.
     fn grid(&mut self, map: &Map) {
+        if let Some(t) = &map.ground {
+            self.terrain(t);
+            self.axes(map.ground_height_m(glam::DVec2::ZERO));
+            return;
+        }
         let (lo, hi) = map_extent(map);
         let (x0, x1) = ((f64::from(lo.x) - 2.0).floor(), (f64::from(hi.x) + 2.0).ceil());
         let (y0, y1) = ((f64::from(lo.y) - 2.0).floor(), (f64::from(hi.y) + 2.0).ceil());
@@ -208,13 +214,18 @@ impl SceneBuilder {
             self.line(DVec3::new(x0, y, 0.0), DVec3::new(x1, y, 0.0), GRID_PX, g, g);
             y += 1.0;
         }
+        self.axes(0.0);
+    }
+
+    /// The axes at the origin, on the ground at `ground_m`.
+    fn axes(&mut self, ground_m: f64) {
         let axes = [
             (DVec3::X, palette::srgb(200, 40, 40, 1.0)),
             (DVec3::Y, palette::srgb(40, 150, 40, 1.0)),
             (DVec3::Z, palette::srgb(40, 70, 200, 1.0)),
         ];
         // Lifted 2 cm so the axes do not z-fight with the grid lines under them.
-        let lift = DVec3::new(0.0, 0.0, 0.02);
+        let lift = DVec3::new(0.0, 0.0, ground_m + 0.02);
         for (d, c) in axes {
             self.line(lift, lift + d * 2.0, AXIS_PX, c, c);
         }
@@ -318,7 +329,7 @@ impl SceneBuilder {
 /// The box that holds everything worth framing on a map: obstacles, mission
 /// points and the take-off point.
 pub fn map_extent(map: &Map) -> (Vec3, Vec3) {
-    let mut lo = map.mission.takeoff_m();
+    let mut lo = map.takeoff_m();
     let mut hi = lo;
     for p in [map.mission.start_m, map.mission.hold_m, map.mission.release_m] {
         lo = lo.min(p);

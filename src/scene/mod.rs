@@ -10,6 +10,7 @@ pub mod draw;
 pub mod glyphs;
 pub mod palette;
 mod solids;
+mod terrain;
 
 pub use build::{MapStyle, SceneBuilder, map_extent};
 pub use camera::OrbitCamera;

@@ -4,8 +4,9 @@
 //!
 //! The payload is attached when the reference arrives at the hold point and
 //! detached when it arrives at the release point (deterministic events on the
-//! reference clock). There is no ground-contact model: the hold point at z = 0
-//! is flown like any other point, and the ground is a collision surface: a
+//! reference clock). There is no ground-contact model: the hold point on the
+//! ground (z = 0, or the map's terrain) is flown like any other point, and
+//! the ground is a collision surface: a
 //! vehicle more than [`GROUND_TOLERANCE_M`] below it while touching down, or
 //! [`GROUND_TOLERANCE_AWAY_M`] anywhere else, has crashed, and the flight
 //! ends there.
@@ -148,7 +149,8 @@ pub struct FlightReport {
     /// or no-fly zones; left out on a sphere-only map.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub closest_shape: Option<crate::world::SolidId>,
-    /// Lowest true altitude of the flight (m).
+    /// Lowest true height of the flight above the ground below it (m: its
+    /// altitude on a flat ground, z = 0, or its height above the terrain).
     pub min_altitude_m: f64,
     /// True when the flight hit an obstacle or the ground.
     pub collided: bool,
@@ -264,7 +266,7 @@ pub fn fly_mission_until(
 ) -> Result<FlightReport> {
     let wps = check_waypoints(map, waypoints_m)?;
     check_flight(params, cfg)?;
-    let reference = MissionReference::new(map.mission.takeoff_m(), &wps, &cfg.reference)?;
+    let reference = MissionReference::new(map.takeoff_m(), &wps, &cfg.reference)?;
     fly_measured(params, map, &reference, cfg, stop)
 }
 
@@ -312,7 +314,7 @@ fn fly_measured(
         ));
     }
     let payload = |t: f64| reference.payload_at(t);
-    let mut sim = super::stepper::FlightSim::new(params, reference, cfg);
+    let mut sim = super::stepper::FlightSim::new(params, reference, cfg).with_ground(map.ground.clone());
     let observe = |_: f64, _: &VehicleState, _: &FlightReport| {};
     while sim.step(reference, payload, observe) {
         if stop.load(Ordering::Relaxed) {

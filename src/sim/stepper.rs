@@ -37,6 +37,8 @@ pub struct FlightSim {
     until_record: u64,
     k: u64,
     done: bool,
+    /// The terrain, where the ground is not flat (z = 0).
+    ground: Option<std::sync::Arc<crate::world::Terrain>>,
 }
 
 impl FlightSim {
@@ -83,7 +85,15 @@ impl FlightSim {
             until_record: 0,
             k: 0,
             done: false,
+            ground: None,
         }
+    }
+
+    /// The same flight over a terrain (`None`: a flat ground at z = 0): the
+    /// ground a crash and the lowest altitude are measured from.
+    pub fn with_ground(mut self, ground: Option<std::sync::Arc<crate::world::Terrain>>) -> Self {
+        self.ground = ground;
+        self
     }
 
     /// The time of the next step (s).
@@ -144,7 +154,12 @@ impl FlightSim {
         self.err_sum += err;
         self.err2_sum += err * err;
         r.max_error_m = r.max_error_m.max(err);
-        r.min_altitude_m = r.min_altitude_m.min(state.pos_world_m.z);
+        // Heights above the ground below: z itself on a flat ground.
+        let (altitude_m, ref_altitude_m) = match &self.ground {
+            None => (state.pos_world_m.z, ref_m.z),
+            Some(t) => (t.height_above_m(state.pos_world_m), t.height_above_m(ref_m)),
+        };
+        r.min_altitude_m = r.min_altitude_m.min(altitude_m);
         let stop = if !(err.is_finite() && state.is_finite()) {
             r.diverged = Some(Divergence {
                 t_s: t,
@@ -157,8 +172,8 @@ impl FlightSim {
                 cause: format!("tracking error {err:.1} m beyond {MAX_TRACKING_ERROR_M} m"),
             });
             true
-        } else if state.pos_world_m.z
-            < -if ref_m.z < TOUCHDOWN_HEIGHT_M {
+        } else if altitude_m
+            < -if ref_altitude_m < TOUCHDOWN_HEIGHT_M {
                 GROUND_TOLERANCE_M
             } else {
                 GROUND_TOLERANCE_AWAY_M

@@ -12,11 +12,14 @@ mod prism;
 mod shapes;
 mod solid;
 mod sphere;
+mod terrain;
+mod terrain_files;
 
 pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone};
 pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};
 pub use solid::{Solid, SolidId};
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};
+pub use terrain::{MAX_TERRAIN_CELLS, MAX_TERRAIN_HEIGHT_M, Terrain, TerrainSpec};
 
 use glam::DVec3;
 

@@ -111,7 +111,7 @@ pub fn family_scenario(
     seed: u64,
     index: usize,
 ) -> Result<(Map, f64)> {
-    let reference = MissionReference::new(map.mission.takeoff_m(), waypoints_m, params)?;
+    let reference = MissionReference::new(map.takeoff_m(), waypoints_m, params)?;
     let obstacles = match family {
         Family::Crossing => vec![crossing_obstacle(&reference, params, map, seed, index, None)?],
         _ => draw(

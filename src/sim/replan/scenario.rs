@@ -96,7 +96,7 @@ pub(super) fn flown_windows(
     map: &Map,
 ) -> Result<[(f64, f64); 2]> {
     let (hold_s, release_s) = (reference.hold_time_s(), reference.release_time_s());
-    let climb_s = map.mission.start_m.distance(map.mission.takeoff_m()) / params.cruise_speed_m_s;
+    let climb_s = map.mission.start_m.distance(map.takeoff_m()) / params.cruise_speed_m_s;
     let hold_end_s = hold_s + params.hold_pause_s;
     let windows = [(climb_s + 3.0, hold_s - 4.0), (hold_end_s + 4.0, release_s - 3.0)];
     if windows.iter().map(|(a, b)| (b - a).max(0.0)).sum::<f64>() <= 0.0 {
@@ -131,7 +131,7 @@ pub(super) fn blocks_mission(
 ) -> bool {
     let m = &map.mission;
     let (hold_s, release_s) = (reference.hold_time_s(), reference.release_time_s());
-    let climb_s = m.start_m.distance(m.takeoff_m()) / params.cruise_speed_m_s;
+    let climb_s = m.start_m.distance(map.takeoff_m()) / params.cruise_speed_m_s;
     let hold_end_s = hold_s + params.hold_pause_s;
     let keep_off = o.radius_m + 1.0;
     let near = |p: DVec3, from: f64, to: f64| {
@@ -166,7 +166,7 @@ pub fn crossing_scenario(
     index: usize,
     speed_m_s: Option<f64>,
 ) -> Result<Map> {
-    let reference = MissionReference::new(map.mission.takeoff_m(), waypoints_m, params)?;
+    let reference = MissionReference::new(map.takeoff_m(), waypoints_m, params)?;
     let o = crossing_obstacle(&reference, params, map, seed, index, speed_m_s)?;
     let mut out = map.clone();
     let speed = match &o.motion {
@@ -192,7 +192,7 @@ pub(super) fn map1_hybrid() -> (Map, [DVec3; 9], ReferenceParams, MissionReferen
         .try_into()
         .unwrap();
     let p = ReferenceParams::default();
-    let r = MissionReference::new(map.mission.takeoff_m(), &wps, &p).unwrap();
+    let r = MissionReference::new(map.takeoff_m(), &wps, &p).unwrap();
     (map, wps, p, r)
 }
 

@@ -51,7 +51,7 @@ impl<'a> ReplanSim<'a> {
         cfg.validate()?;
         let map = problem.map();
         let wps = check_waypoints(map, waypoints_m)?;
-        let initial = MissionReference::new(map.mission.takeoff_m(), &wps, &flight.reference)?;
+        let initial = MissionReference::new(map.takeoff_m(), &wps, &flight.reference)?;
         let planned_s = initial.duration_s();
         if planned_s.is_nan() || planned_s > MAX_MISSION_S {
             return Err(Error::invalid(
@@ -62,7 +62,7 @@ impl<'a> ReplanSim<'a> {
             ));
         }
         // The climb ends at the start waypoint, at rest: replans join no earlier.
-        let climb = SampledLeg::through(&[map.mission.takeoff_m(), map.mission.start_m]);
+        let climb = SampledLeg::through(&[map.takeoff_m(), map.mission.start_m]);
         let climb_end_s = MissionReference::from_stages(
             vec![Stage::Leg {
                 leg: climb,
@@ -91,7 +91,7 @@ impl<'a> ReplanSim<'a> {
             clock_ms,
         };
         Ok(Self {
-            sim: FlightSim::new(vehicle, &*committed, flight),
+            sim: FlightSim::new(vehicle, &*committed, flight).with_ground(map.ground.clone()),
             committed,
             planner,
             world: World::new(map),

@@ -1,0 +1,213 @@
+//! Terrain: the same heights read inline, from a 16-bit PNG and from a
+//! GeoTIFF (float32 and int16); the ground's height checked against
+//! parry3d's `HeightField` ray cast; bad terrains refused by field; the
+//! hillside planned and flown above the ground, taking off from it; a
+//! flight into the hill crashes on it; a flat map is as before.
+
+use std::path::{Path, PathBuf};
+
+use glam::{DVec2, DVec3};
+use parry3d_f64::query::{Ray, RayCast};
+use quadplan::model::VehicleParams;
+use quadplan::optim::{Algorithm, OptimizerConfig};
+use quadplan::planning::{Map, ObjectiveWeights, PlanningProblem, plan};
+use quadplan::sim::{FlightConfig, fly_mission};
+
+const R: f64 = 0.377;
+
+fn hillside() -> Map {
+    Map::load(Path::new("maps/sites/hillside.toml"), R).unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadplan-terrain-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The hillside's map text with its `[terrain]` table replaced by `terrain`.
+fn with_terrain(terrain: &str) -> String {
+    let text = std::fs::read_to_string("maps/sites/hillside.toml").unwrap();
+    let head = text.split("[terrain]").next().unwrap();
+    format!("{head}[terrain]\n{terrain}")
+}
+
+/// The hillside's grid heights, rows from the south (m).
+fn grid(map: &Map) -> Vec<Vec<f64>> {
+    let t = map.ground.as_ref().unwrap();
+    let (nx, ny) = t.size();
+    (0..ny)
+        .map(|j| (0..nx).map(|i| t.grid_height_m(i, j)).collect())
+        .collect()
+}
+
+#[test]
+fn inline_png_and_geotiff_heights_agree() {
+    let png = hillside();
+    let rows = grid(&png);
+    let (nx, ny) = (rows[0].len(), rows.len());
+    let dir = scratch("formats");
+    // Inline, rows from the south.
+    let inline = format!("cell_m = 2.0\norigin_xy_m = [-10.0, -10.0]\nheights_m = {:?}\n", rows);
+    let inline = Map::from_toml(&with_terrain(&inline), R).unwrap();
+    assert_eq!(inline.ground, png.ground);
+    // GeoTIFF, float32 in metres and int16 in millimetres, top row north.
+    let north_first = |f: &dyn Fn(f64) -> f64| -> Vec<f64> { rows.iter().rev().flatten().map(|&h| f(h)).collect() };
+    let f32s: Vec<f32> = north_first(&|h| h).into_iter().map(|h| h as f32).collect();
+    let i16s: Vec<i16> = north_first(&|h| (h * 1000.0).round())
+        .into_iter()
+        .map(|h| h as i16)
+        .collect();
+    let file = std::fs::File::create(dir.join("f32.tif")).unwrap();
+    tiff::encoder::TiffEncoder::new(file)
+        .unwrap()
+        .write_image::<tiff::encoder::colortype::Gray32Float>(nx as u32, ny as u32, &f32s)
+        .unwrap();
+    let file = std::fs::File::create(dir.join("i16.tif")).unwrap();
+    tiff::encoder::TiffEncoder::new(file)
+        .unwrap()
+        .write_image::<tiff::encoder::colortype::GrayI16>(nx as u32, ny as u32, &i16s)
+        .unwrap();
+    for (name, scale, tol) in [("f32.tif", "", 1e-5), ("i16.tif", "height_scale_m = 0.001\n", 1e-12)] {
+        let text = with_terrain(&format!(
+            "cell_m = 2.0\norigin_xy_m = [-10.0, -10.0]\ngeotiff = \"{name}\"\n{scale}"
+        ));
+        let map = Map::parse_in(&text, &dir).unwrap();
+        map.validate(R).unwrap();
+        let got = grid(&map);
+        for (a, b) in got.iter().flatten().zip(rows.iter().flatten()) {
+            assert!((a - b).abs() < tol, "{name}: {a} vs {b}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_ground_lies_on_parrys_height_field() {
+    let map = hillside();
+    let t = map.ground.as_ref().unwrap();
+    let (field, pose) = t.height_field();
+    let (lo, hi) = t.footprint_m();
+    for k in 0..500 {
+        let f = DVec2::new((k as f64 * 0.754_877_7).fract(), (k as f64 * 0.569_840_3).fract());
+        let xy = lo + f * (hi - lo);
+        let toi = field
+            .cast_ray(&pose, &Ray::new(xy.extend(200.0), DVec3::NEG_Z), 1000.0, false)
+            .expect("the ground below");
+        assert!((200.0 - toi - map.ground_height_m(xy)).abs() < 1e-9, "{xy}");
+    }
+}
+
+#[test]
+fn bad_terrains_are_refused_by_field() {
+    let dir = scratch("bad");
+    let cases = [
+        ("cell_m = 0.0\nheights_m = [[0.0, 0.0], [0.0, 0.0]]\n", "terrain.cell_m"),
+        (
+            "cell_m = 200.0\nheights_m = [[0.0, 0.0], [0.0, 0.0]]\npng = \"x.png\"\n",
+            "exactly one",
+        ),
+        (
+            "cell_m = 200.0\nheights_m = [[0.0, 0.0], [0.0]]\n",
+            "terrain.heights_m[1]",
+        ),
+        ("cell_m = 200.0\nheights_m = [[0.0, 0.0]]\n", "2 x 2"),
+        (
+            "cell_m = 200.0\nheights_m = [[0.0, 0.0], [0.0, 2e4]]\n",
+            "column 1, row 1",
+        ),
+        (
+            "cell_m = 2.0\nheights_m = [[0.0, 0.0], [0.0, 0.0]]\n",
+            "must cover the bounds",
+        ),
+        ("cell_m = 200.0\npng = \"missing.png\"\n", "missing.png"),
+        ("cell_m = 200.0\ngeotiff = \"not-a.tif\"\n", "terrain.geotiff"),
+    ];
+    std::fs::write(dir.join("not-a.tif"), b"not a tiff").unwrap();
+    for (terrain, says) in cases {
+        let text = with_terrain(&format!("origin_xy_m = [-10.0, -10.0]\n{terrain}"));
+        let e = Map::parse_in(&text, &dir)
+            .and_then(|m| m.validate(R).map(|_| m))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(says), "{says}: {e}");
+    }
+    // A mission point below the ground names the field and the ground's height.
+    let text = std::fs::read_to_string("maps/sites/hillside.toml")
+        .unwrap()
+        .replace("hold_m = [60.0, 30.0, 8.756]", "hold_m = [60.0, 30.0, 8.0]");
+    let e = Map::parse_in(&text, Path::new("maps/sites"))
+        .unwrap()
+        .validate(R)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("mission.hold_m") && e.contains("8.756"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_hillside_is_planned_and_flown_above_the_ground() {
+    let params = VehicleParams::default();
+    let map = hillside();
+    let t = map.ground.clone().unwrap();
+    let problem = PlanningProblem::new(map.clone(), &params, 1.0, ObjectiveWeights::default()).unwrap();
+    let config = OptimizerConfig::new(Algorithm::Cmaes)
+        .agents(30)
+        .iterations(200)
+        .seed(1);
+    let s = plan(&problem, config, None).unwrap().summary;
+    assert!(s.collision_free, "{s:?}");
+    let lowest = s
+        .reference_m
+        .iter()
+        .map(|p| p.z - t.height_m(p.truncate()))
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(lowest, s.min_altitude_m);
+    // The straight line from the start to the hold runs into the hill: the plan climbs over it.
+    let (a, b) = (map.mission.start_m, map.mission.hold_m);
+    let straight_below = (0..=100)
+        .map(|k| a.lerp(b, k as f64 / 100.0))
+        .any(|p| p.z < t.height_m(p.truncate()));
+    assert!(straight_below, "the test needs a hill on the straight line");
+    let flight = fly_mission(&params, &map, &s.waypoints_m, &FlightConfig::default()).unwrap();
+    assert!(!flight.collided && flight.release_time_s.is_finite(), "{flight:?}");
+    let first = flight.telemetry[0].pos_m;
+    assert!(
+        (first - map.takeoff_m()).length() < 1e-9,
+        "takes off from the ground: {first}"
+    );
+    assert!((map.takeoff_m().z - 3.003).abs() < 1e-12);
+    let lowest_flown = flight
+        .telemetry
+        .iter()
+        .map(|r| r.pos_m.z - t.height_m(r.pos_m.truncate()))
+        .fold(f64::INFINITY, f64::min);
+    assert!(lowest_flown > -0.4 && (lowest_flown - flight.min_altitude_m).abs() < 0.05);
+    // Through the hill at the start's height: a crash on the ground.
+    let mut low = s.waypoints_m;
+    for (k, w) in low.iter_mut().enumerate().take(4).skip(1) {
+        *w = a.lerp(b, k as f64 / 4.0);
+    }
+    let crash = fly_mission(&params, &map, &low, &FlightConfig::default()).unwrap();
+    assert!(
+        crash.collided && crash.collision_cause.as_deref() == Some("ground"),
+        "{crash:?}"
+    );
+}
+
+#[test]
+fn a_terrain_map_round_trips_and_moves_with_its_ground() {
+    let map = hillside();
+    let again = Map::parse_in(&map.to_toml().unwrap(), Path::new("maps/sites")).unwrap();
+    assert_eq!(again, map);
+    let offset = DVec3::new(5.0, -3.0, 2.0);
+    let moved = map.translated(offset);
+    moved.validate(R).unwrap();
+    let xy = DVec2::new(31.3, 17.9);
+    assert!((moved.ground_height_m(xy + offset.truncate()) - map.ground_height_m(xy) - 2.0).abs() < 1e-9);
+    let reread = Map::parse_in(&moved.to_toml().unwrap(), Path::new("maps/sites")).unwrap();
+    assert!(
+        (reread.ground_height_m(xy + offset.truncate()) - moved.ground_height_m(xy + offset.truncate())).abs() < 1e-9
+    );
+}
