@@ -125,7 +125,35 @@ fn bad_terrains_are_refused_by_field() {
         ("cell_m = 200.0\ngeotiff = \"not-a.tif\"\n", "terrain.geotiff"),
     ];
     std::fs::write(dir.join("not-a.tif"), b"not a tiff").unwrap();
-    for (terrain, says) in cases {
+    // Three bands; NaN heights; a file cut short; a PNG cut short.
+    let file = std::fs::File::create(dir.join("rgb.tif")).unwrap();
+    tiff::encoder::TiffEncoder::new(file)
+        .unwrap()
+        .write_image::<tiff::encoder::colortype::RGB8>(4, 4, &[7u8; 48])
+        .unwrap();
+    let file = std::fs::File::create(dir.join("nan.tif")).unwrap();
+    let mut nan = vec![1.0f32; 16];
+    nan[5] = f32::NAN;
+    tiff::encoder::TiffEncoder::new(file)
+        .unwrap()
+        .write_image::<tiff::encoder::colortype::Gray32Float>(4, 4, &nan)
+        .unwrap();
+    let file = std::fs::File::create(dir.join("whole.tif")).unwrap();
+    tiff::encoder::TiffEncoder::new(file)
+        .unwrap()
+        .write_image::<tiff::encoder::colortype::Gray32Float>(64, 64, &[1.0f32; 4096])
+        .unwrap();
+    let whole = std::fs::read(dir.join("whole.tif")).unwrap();
+    std::fs::write(dir.join("cut.tif"), &whole[..whole.len() / 2]).unwrap();
+    let png = std::fs::read("maps/sites/terrain/hillside.png").unwrap();
+    std::fs::write(dir.join("cut.png"), &png[..png.len() / 2]).unwrap();
+    let files = [
+        ("cell_m = 200.0\ngeotiff = \"rgb.tif\"\n", "one band"),
+        ("cell_m = 200.0\ngeotiff = \"nan.tif\"\n", "column 1, row 2"),
+        ("cell_m = 200.0\ngeotiff = \"cut.tif\"\n", "terrain.geotiff"),
+        ("cell_m = 200.0\npng = \"cut.png\"\n", "terrain.png"),
+    ];
+    for (terrain, says) in cases.into_iter().chain(files) {
         let text = with_terrain(&format!("origin_xy_m = [-10.0, -10.0]\n{terrain}"));
         let e = Map::parse_in(&text, &dir)
             .and_then(|m| m.validate(R).map(|_| m))

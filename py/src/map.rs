@@ -146,6 +146,40 @@ impl PyMap {
         crate::flight::to_python(py, &self.map.boxes)
     }
 
+    /// The terrain's heights as a (ny, nx) array (m), row j along +y from
+    /// `terrain_origin_xy_m`, column i along +x, `terrain_cell_m` apart;
+    /// None on a flat ground (z = 0).
+    #[getter]
+    fn terrain<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        let Some(t) = &self.map.ground else {
+            return Ok(None);
+        };
+        let (nx, ny) = t.size();
+        let rows = (0..ny).map(|j| (0..nx).map(|i| t.grid_height_m(i, j)).collect::<Vec<f64>>());
+        arrays::array2(py, rows, nx).map(Some)
+    }
+
+    /// The terrain's grid spacing (m); None on a flat ground.
+    #[getter]
+    fn terrain_cell_m(&self) -> Option<f64> {
+        self.map.ground.as_ref().map(|t| t.cell_m())
+    }
+
+    /// The local x, y of the terrain's first height, `terrain[0, 0]` (m);
+    /// None on a flat ground.
+    #[getter]
+    fn terrain_origin_xy_m(&self) -> Option<(f64, f64)> {
+        self.map.ground.as_ref().map(|t| {
+            let (lo, _) = t.footprint_m();
+            (lo.x, lo.y)
+        })
+    }
+
+    /// The ground's height below (x, y) (m): on the terrain's triangles, or 0 on a flat ground.
+    fn ground_height_m(&self, x: f64, y: f64) -> f64 {
+        self.map.ground_height_m(glam::DVec2::new(x, y))
+    }
+
     /// The no-fly zones (`[[no_fly]]`), each a dict of its map-file
     /// fields: `polygon_xy_m` or `polygon_lat_lon_deg`, `floor_m`, and
     /// `ceiling_m` and `name` where it has them.

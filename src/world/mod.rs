@@ -14,6 +14,7 @@ mod solid;
 mod sphere;
 mod terrain;
 mod terrain_files;
+mod terrain_peaks;
 
 pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone};
 pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};

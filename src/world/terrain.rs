@@ -65,6 +65,9 @@ pub struct Terrain {
     heights_m: Vec<f64>,
     lowest_m: f64,
     highest_m: f64,
+    /// Highest heights over blocks of 2^k x 2^k cells, k = 1, 2, ...: level
+    /// k - 1 holds, for each block, the highest of its corner heights.
+    peaks: Vec<super::terrain_peaks::Peaks>,
 }
 
 impl PartialEq for Terrain {
@@ -164,6 +167,7 @@ impl TerrainSpec {
         let lowest_m = heights_m.iter().copied().fold(f64::INFINITY, f64::min);
         let highest_m = heights_m.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         Ok(Terrain {
+            peaks: super::terrain_peaks::peaks(nx, ny, &heights_m),
             nx,
             ny,
             cell_m: self.cell_m,
@@ -196,6 +200,7 @@ impl Terrain {
         t.heights_m.iter_mut().for_each(|h| *h += offset_m.z);
         t.lowest_m += offset_m.z;
         t.highest_m += offset_m.z;
+        t.peaks = super::terrain_peaks::peaks(t.nx, t.ny, &t.heights_m);
         t
     }
 
@@ -254,24 +259,22 @@ impl Terrain {
         xy.extend(self.height_m(xy))
     }
 
-    /// The highest ground within the box `lo`..`hi` of local x, y (m): the
-    /// highest grid height of the cells the box touches.
+    /// The highest ground within the box `lo`..`hi` of local x, y (m), or
+    /// a little more (never less): from the pyramid level whose blocks are
+    /// at least as large as the box, the highest of the at most 2 x 2
+    /// blocks it touches; beyond the footprint, the edge's.
     pub fn highest_within_m(&self, lo: DVec2, hi: DVec2) -> f64 {
         let top = DVec2::new((self.nx - 1) as f64, (self.ny - 1) as f64);
         let a = ((lo - self.origin_xy_m) / self.cell_m).clamp(DVec2::ZERO, top);
         let b = ((hi - self.origin_xy_m) / self.cell_m).clamp(DVec2::ZERO, top);
-        let (i0, j0) = (a.x.floor() as usize, a.y.floor() as usize);
-        let (i1, j1) = (b.x.ceil() as usize, b.y.ceil() as usize);
-        if (i1 - i0 + 1) * (j1 - j0 + 1) > 4096 {
+        if !(a.cmple(b).all()) {
             return self.highest_m;
         }
-        let mut best = f64::NEG_INFINITY;
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                best = best.max(self.grid_height_m(i, j));
-            }
-        }
-        best
+        // Cells i0..=i1, j0..=j1 (cell i spans grid points i and i + 1).
+        let cells = |v: f64, n: usize| (v.floor() as usize).min(n - 2);
+        let (i0, i1) = (cells(a.x, self.nx), cells(b.x, self.nx));
+        let (j0, j1) = (cells(a.y, self.ny), cells(b.y, self.ny));
+        super::terrain_peaks::highest_in_cells(&self.peaks, (i0, i1), (j0, j1)).unwrap_or(self.highest_m)
     }
 
     /// The same grid as parry3d's `HeightField` and where it stands: its
@@ -316,6 +319,54 @@ mod tests {
         }
         .load(Path::new("."))
         .unwrap()
+    }
+
+    #[test]
+    fn the_highest_within_a_box_is_never_below_the_ground_in_it() {
+        let rows: Vec<Vec<f64>> = (0..37)
+            .map(|j| {
+                (0..53)
+                    .map(|i| (((i * 7919 + j * 104_729) % 1000) as f64) * 0.01)
+                    .collect()
+            })
+            .collect();
+        let t = TerrainSpec {
+            cell_m: 1.5,
+            origin_xy_m: DVec2::new(2.0, -1.0),
+            heights_m: Some(rows),
+            png: None,
+            geotiff: None,
+            height_scale_m: None,
+            height_offset_m: None,
+        }
+        .load(Path::new("."))
+        .unwrap();
+        let (lo, hi) = t.footprint_m();
+        let mut tighter = 0;
+        for k in 0..2000 {
+            let f = |s: f64| DVec2::new((k as f64 * s).fract(), (k as f64 * s * 1.37).fract());
+            let p = lo - 3.0 + f(0.618_034) * (hi - lo + 6.0);
+            let q = p + (f(0.414_214) - 0.5) * 12.0;
+            let (a, b) = (p.min(q), p.max(q));
+            let got = t.highest_within_m(a, b);
+            // Brute force: the ground's height at a fine sampling of the box.
+            let mut truth = f64::NEG_INFINITY;
+            for u in 0..=20 {
+                for v in 0..=20 {
+                    let xy = a + (b - a) * DVec2::new(u as f64, v as f64) / 20.0;
+                    truth = truth.max(t.height_m(xy));
+                }
+            }
+            assert!(
+                got >= truth - 1e-12 && got <= t.height_range_m().1,
+                "{a} {b}: {got} < {truth}"
+            );
+            tighter += usize::from(got < t.height_range_m().1);
+        }
+        assert!(
+            tighter > 500,
+            "the pyramid should often beat the global peak: {tighter}"
+        );
     }
 
     #[test]

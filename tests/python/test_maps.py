@@ -192,3 +192,19 @@ def test_no_fly_zones_are_read_scored_and_refused_by_field():
     with pytest.raises(quadplan.InvalidInput) as e:
         quadplan.Map.from_toml(NO_FLY.replace("[geo]\nlat_deg = 47.4\nlon_deg = 8.5\nalt_m = 488.0\n", ""))
     assert e.value.field == "no_fly[1].polygon_lat_lon_deg"
+
+
+def test_a_terrain_is_a_numpy_grid_and_the_ground(root):
+    m = quadplan.Map.load(root / "maps/sites/hillside.toml")
+    t = m.terrain
+    assert t.shape == (46, 56) and m.terrain_cell_m == 2.0 and m.terrain_origin_xy_m == (-10.0, -10.0)
+    # The hold stands on the ground, on grid point (35, 20).
+    assert t[20, 35] == m.hold_m[2] == m.ground_height_m(60.0, 30.0)
+    assert quadplan.Map.from_toml(SHAPES).terrain is None
+    # Planned and flown above it; a path through the hill is penalised.
+    f = quadplan.fly(m, quadplan.plan(m, seed=1))
+    assert not f.collided and f.min_altitude_m > -0.4, f
+    low = np.concatenate([np.linspace(m.start_m, m.hold_m, 5)[1:4], np.linspace(m.hold_m, m.release_m, 5)[1:4]])
+    high = low + [0.0, 0.0, 30.0]
+    p = quadplan.PlanningProblem(m)
+    assert p.evaluate(low.reshape(-1)) > 2 * p.evaluate(high.reshape(-1))
