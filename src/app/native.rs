@@ -18,6 +18,8 @@ pub struct WindowOptions {
     pub tab: super::BottomTab,
     /// Replay this saved live flight live at start (and its label).
     pub live_scenario: Option<(crate::sim::replan::live::LiveScenario, String)>,
+    /// Open on this map (and its label) instead of map 1.
+    pub map: Option<(crate::planning::Map, String)>,
 }
 
 impl Default for WindowOptions {
@@ -28,6 +30,7 @@ impl Default for WindowOptions {
             bench_frames: None,
             tab: super::BottomTab::Convergence,
             live_scenario: None,
+            map: None,
         }
     }
 }
@@ -49,6 +52,9 @@ pub fn run_native(opts: WindowOptions) -> eframe::Result {
             let mut app = QuadplanApp::new(cc);
             app.autoplan = opts.autoplan;
             app.bottom_tab = opts.tab;
+            if let Some((map, label)) = opts.map {
+                app.set_map(map, label);
+            }
             if let Some((scenario, label)) = opts.live_scenario {
                 app.replay_live(scenario, &label);
             }

@@ -139,6 +139,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             bench_frames: None,
             tab: "convergence".into(),
             live_scenario: None,
+            map: None,
         }),
         #[cfg(not(feature = "app"))]
         None => fly::run(&fly::FlyArgs::default_demo()),
@@ -208,6 +209,9 @@ pub struct AppArgs {
     /// vehicle replans as it did.
     #[arg(long)]
     pub live_scenario: Option<std::path::PathBuf>,
+    /// Open on this map file instead of map 1 (TOML, see maps/README.md).
+    #[arg(long)]
+    pub map: Option<std::path::PathBuf>,
 }
 
 #[cfg(feature = "app")]
@@ -223,8 +227,17 @@ fn open_window(args: &AppArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
+    let map = match &args.map {
+        Some(path) => {
+            let radius_m = quadplan::model::VehicleParams::default().uav_radius_m();
+            let map = quadplan::planning::Map::load(path, radius_m)?;
+            Some((map, path.display().to_string()))
+        }
+        None => None,
+    };
     quadplan::app::run_native(quadplan::app::WindowOptions {
         live_scenario,
+        map,
         size: [w as f32, h as f32],
         autoplan: args.autoplan,
         bench_frames: args.bench_frames,
