@@ -93,11 +93,12 @@ fn exported_lines_keep_the_margin_on_the_papers_maps_and_the_suite() {
 
 /// On the site maps the exported lines keep the margin from every shape:
 /// cylinders, boxes and no-fly zones, sampled every centimetre on their
-/// closed-form distance to a point (not the segment queries the export used).
+/// closed-form distance to a point (not the segment queries the export
+/// used), and from the terrain but on the climb and the way down to the hold.
 #[test]
 fn exported_lines_keep_the_margin_from_every_shape_on_the_site_maps() {
     let r = VehicleParams::default().uav_radius_m();
-    for name in ["depot-yard", "mast-field", "school-run"] {
+    for name in ["depot-yard", "mast-field", "school-run", "hillside"] {
         let map = Map::load(std::path::Path::new(&format!("maps/sites/{name}.toml")), r).unwrap();
         let mission = autopilot::build(&map, &default_plan(&map), &options(End::Hover)).unwrap();
         let solids = map.solids();
@@ -108,6 +109,17 @@ fn exported_lines_keep_the_margin_from_every_shape_on_the_site_maps() {
                 let p = w[0].lerp(w[1], k as f64 / n as f64);
                 for s in &solids {
                     sampled = sampled.min(s.signed_distance_to_point_m(p) - r);
+                }
+                // Over a terrain, the UAV radius and the margin above it, or
+                // as much as the lower end of the line has (a line down to
+                // the hold or up from the take-off).
+                if let Some(t) = &map.ground {
+                    let floor = t.height_above_m(w[0]).min(t.height_above_m(w[1])).min(r + MARGIN_M);
+                    assert!(
+                        t.height_above_m(p) >= floor - 1e-9,
+                        "{name}: {p} is {} m above the terrain, below {floor}",
+                        t.height_above_m(p)
+                    );
                 }
             }
         }

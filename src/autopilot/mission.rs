@@ -150,7 +150,7 @@ impl Mission {
 /// Whether the lines through `corners` keep `need_m` of clearance, stay above
 /// the ground, and pass within [`MAX_DEVIATION_M`] of every sample in `between`.
 fn keeps(corners: &[DVec3], between: &[DVec3], map: &Map, o: &Options) -> bool {
-    corners.iter().all(|p| p.z >= -1e-9)
+    super::ground_lines::above_ground(corners, map, o)
         && map.clearance_m(corners, o.uav_radius_m) >= o.margin_m
         && between
             .iter()
@@ -174,6 +174,19 @@ fn along(curve: &[DVec3], map: &Map, o: &Options) -> Result<Vec<DVec3>> {
             }
         }
         let Some(j) = best else {
+            if !super::ground_lines::above_ground(&curve[i..=i + 1], map, o) {
+                return Err(Error::invalid(
+                    "plan",
+                    format!(
+                        "the planned curve near ({:.2}, {:.2}, {:.2}) m comes closer to the terrain than the UAV radius \
+                         and the margin ({:.3} m): plan again or export with a smaller margin",
+                        curve[i].x,
+                        curve[i].y,
+                        curve[i].z,
+                        o.uav_radius_m + o.margin_m
+                    ),
+                ));
+            }
             let c = map.clearance_m(&curve[i..=i + 1], o.uav_radius_m);
             return Err(Error::invalid(
                 "plan",

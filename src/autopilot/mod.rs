@@ -11,6 +11,7 @@
 pub mod csv;
 pub mod fly;
 pub mod geo_mission;
+mod ground_lines;
 mod mavlink;
 pub mod mission;
 pub mod qgc;

@@ -26,7 +26,7 @@
 //!
 //! The values are pinned bit for bit by a test in [`super::objective`].
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 use super::map::Obstacle;
 use super::path::{HOLD_INDEX, OBJECTIVE_SAMPLES_PER_SEGMENT as PER_SEGMENT, spline_raw_into};
@@ -62,8 +62,10 @@ pub(super) struct LegScorer<'a> {
     pub obstacles: &'a [Obstacle],
     /// The map's other static shapes (cylinders, boxes, no-fly zones).
     pub solids: &'a [Solid],
-    /// The map's terrain, where the ground is not flat (z = 0).
-    pub ground: Option<&'a Terrain>,
+    /// The map's terrain, where the ground is not flat (z = 0), and the
+    /// stops on it (local x, y): a terrain is inflated like a shape except
+    /// within the inflation of a stop on the ground, where the vehicle lands.
+    pub ground: Option<(&'a Terrain, &'a [DVec2])>,
     /// UAV radius plus safety margin (m): how far every obstacle is inflated.
     pub inflate_m: f64,
     /// The cruise speed along the curve (m/s).
@@ -147,12 +149,21 @@ impl LegScorer<'_> {
                     }
                 }
                 None => {}
-                Some(t) if bound.lo.z < t.highest_within_m(bound.lo.truncate(), bound.hi.truncate()) => {
-                    let mut below_prev = -t.height_above_m(pos[start]);
+                Some((t, stops))
+                    if bound.lo.z < t.highest_within_m(bound.lo.truncate(), bound.hi.truncate()) + inflate =>
+                {
+                    let landing = |p: DVec3| {
+                        stops
+                            .iter()
+                            .any(|s| s.distance_squared(p.truncate()) < inflate * inflate)
+                    };
                     for k in start + 1..=end {
-                        let below = -t.height_above_m(pos[k]);
-                        weighted_violation += below_prev.max(below).max(0.0) * ds[k];
-                        below_prev = below;
+                        let (a, b) = (pos[k - 1], pos[k]);
+                        let (lo, hi) = (a.min(b), a.max(b));
+                        let floor = if landing(a) || landing(b) { 0.0 } else { inflate };
+                        if lo.z < t.highest_within_m(lo.truncate(), hi.truncate()) + floor {
+                            weighted_violation += (floor - t.lowest_above_along_m(a, b)).max(0.0) * ds[k];
+                        }
                     }
                 }
                 Some(_) => {}

@@ -17,8 +17,10 @@
 //!   into metre-equivalents (straight level empty flight scores d + d);
 //! - V is the violation (Eq. 27-28), a length-weighted mean over the curve's
 //!   segments of max(1 - (dist - r_uav - margin) / r_obs, 0) for every
-//!   obstacle, plus the depth below ground (z < 0, or below the terrain on a
-//!   map with one: the deeper end of each segment) per metre. Cylinders,
+//!   obstacle, plus the depth below ground (z < 0; on a map with a terrain,
+//!   the segment's exact lowest height under the terrain inflated like the
+//!   obstacles, except within the inflation of a stop on the ground, where
+//!   the vehicle lands and the terrain counts bare) per metre. Cylinders,
 //!   boxes and no-fly zones add their depth (UAV radius and margin inflating
 //!   them) over their size: a cylinder's radius, a box's smallest half
 //!   extent, a zone's 2 area / perimeter. Unlike the
@@ -59,6 +61,9 @@ pub struct PlanningProblem {
     space: SearchSpace,
     /// The map's cylinders, boxes and no-fly zones, placed once (spheres are scored from the map's list).
     shaped: Vec<Solid>,
+    /// The mission points that stand on a terrain (within the inflation of
+    /// it), local x, y: the terrain is not inflated around them.
+    ground_stops_xy: Vec<glam::DVec2>,
 }
 
 /// The largest safety margin a problem takes (m): a tenth of the largest
@@ -104,6 +109,7 @@ impl PlanningProblem {
         Ok(Self {
             mass_loaded_kg: params.mass_properties(true).mass_kg,
             shaped: map.shaped_solids(),
+            ground_stops_xy: ground_stops_xy(&map, uav_radius_m + weights.safety_margin_m),
             map,
             uav_radius_m,
             power,
@@ -123,6 +129,7 @@ impl PlanningProblem {
         Ok(Self {
             space: search_space(&map)?,
             shaped: map.shaped_solids(),
+            ground_stops_xy: ground_stops_xy(&map, self.inflate_m()),
             map,
             ..self.clone()
         })
@@ -242,7 +249,7 @@ impl PlanningProblem {
             power: &self.power,
             obstacles: &self.map.obstacles,
             solids: &self.shaped,
-            ground: self.map.ground.as_deref(),
+            ground: self.map.ground.as_deref().map(|t| (t, self.ground_stops_xy.as_slice())),
             inflate_m: self.inflate_m(),
             cruise_speed_m_s: self.cruise_speed_m_s,
         }
@@ -298,6 +305,20 @@ impl PlanningProblem {
             reference_m,
         }
     }
+}
+
+/// The start, hold and release that stand within `inflate_m` of the
+/// map's terrain (none on a flat ground), local x, y.
+fn ground_stops_xy(map: &Map, inflate_m: f64) -> Vec<glam::DVec2> {
+    let Some(t) = &map.ground else {
+        return Vec::new();
+    };
+    let m = &map.mission;
+    [m.start_m, m.hold_m, m.release_m]
+        .into_iter()
+        .filter(|p| t.height_above_m(*p) < inflate_m)
+        .map(|p| p.truncate())
+        .collect()
 }
 
 /// The box of the six free waypoints: the map's bounds, six times over,

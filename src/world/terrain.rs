@@ -254,6 +254,35 @@ impl Terrain {
         p.z - self.height_m(p.truncate())
     }
 
+    /// The lowest height above the ground of the segment `a`-`b` (m),
+    /// exactly: the ground is flat on each triangle, so the height along the
+    /// segment is linear between the points where its track crosses a grid
+    /// line or a cell's diagonal, and the lowest is at one of them or an end.
+    pub fn lowest_above_along_m(&self, a: DVec3, b: DVec3) -> f64 {
+        let (ua, ub) = (
+            (a.truncate() - self.origin_xy_m) / self.cell_m,
+            (b.truncate() - self.origin_xy_m) / self.cell_m,
+        );
+        let mut lowest = self.height_above_m(a).min(self.height_above_m(b));
+        // Grid lines u = k, v = k and diagonals u - v = k, each linear in t.
+        let tracks = [(ua.x, ub.x), (ua.y, ub.y), (ua.x - ua.y, ub.x - ub.y)];
+        for (s0, s1) in tracks {
+            if s0 == s1 {
+                continue;
+            }
+            let (lo, hi) = (s0.min(s1).ceil(), s0.max(s1).floor());
+            // At most a few times the grid's size: the segment is clamped to it below.
+            let span = (hi - lo).clamp(-1.0, 3.0 * (self.nx + self.ny) as f64);
+            let mut k = lo;
+            while k <= lo + span {
+                let t = (k - s0) / (s1 - s0);
+                lowest = lowest.min(self.height_above_m(a.lerp(b, t)));
+                k += 1.0;
+            }
+        }
+        lowest
+    }
+
     /// The ground below `xy` as a point (m).
     pub fn ground_below_m(&self, xy: DVec2) -> DVec3 {
         xy.extend(self.height_m(xy))
@@ -367,6 +396,25 @@ mod tests {
             tighter > 500,
             "the pyramid should often beat the global peak: {tighter}"
         );
+    }
+
+    #[test]
+    fn the_lowest_height_along_a_segment_is_the_densely_sampled_one() {
+        let t = bumpy();
+        for k in 0..200 {
+            let f = |s: f64| DVec2::new((k as f64 * s).fract(), (k as f64 * s * 1.618).fract());
+            let (lo, hi) = t.footprint_m();
+            let a = (lo + f(0.618_034) * (hi - lo)).extend(3.0 + (k % 5) as f64);
+            let b = (lo + f(0.414_214) * (hi - lo)).extend(1.0 + (k % 7) as f64);
+            let exact = t.lowest_above_along_m(a, b);
+            let dense = (0..=20_000)
+                .map(|i| t.height_above_m(a.lerp(b, i as f64 / 20_000.0)))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                exact <= dense + 1e-12 && exact >= dense - 1e-3,
+                "{a} {b}: {exact} vs {dense}"
+            );
+        }
     }
 
     #[test]
