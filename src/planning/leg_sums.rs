@@ -159,11 +159,8 @@ impl LegScorer<'_> {
                     };
                     for k in start + 1..=end {
                         let (a, b) = (pos[k - 1], pos[k]);
-                        let (lo, hi) = (a.min(b), a.max(b));
                         let floor = if landing(a) || landing(b) { 0.0 } else { inflate };
-                        if lo.z < t.highest_within_m(lo.truncate(), hi.truncate()) + floor {
-                            weighted_violation += (floor - t.lowest_above_along_m(a, b)).max(0.0) * ds[k];
-                        }
+                        weighted_violation += t.depth_below_along_m(a, b, floor) * ds[k];
                     }
                 }
                 Some(_) => {}
