@@ -4,6 +4,9 @@
 //! metres; the planner goes around one and the flight clears it; bad zones
 //! are refused by field.
 
+mod common;
+
+use common::dense_min;
 use glam::{DVec2, DVec3};
 use quadplan::geo::GeoOrigin;
 use quadplan::model::VehicleParams;
@@ -59,31 +62,9 @@ fn prism_sd(ring: &[DVec2], floor: f64, ceiling: f64, p: DVec3) -> f64 {
     }
 }
 
-/// The smallest of `sd` along a polyline, sampled every millimetre.
-fn dense_min(points: &[DVec3], sd: &dyn Fn(DVec3) -> f64) -> f64 {
-    let mut best = f64::INFINITY;
-    for w in points.windows(2) {
-        let n = (w[0].distance(w[1]) / 1e-3).ceil().max(1.0) as usize;
-        for k in 0..=n {
-            best = best.min(sd(w[0].lerp(w[1], k as f64 / n as f64)));
-        }
-    }
-    best
-}
-
 /// A map whose straight line from start to hold runs through the L.
 fn map_with(zones: Vec<NoFlyZone>) -> Map {
-    let text = r#"
-name = "one zone"
-[mission]
-start_m = [0.0, 5.0, 6.0]
-hold_m = [16.0, 5.0, 0.0]
-release_m = [8.0, 11.0, 8.0]
-[bounds]
-min_m = [-2.0, -2.0, 0.0]
-max_m = [18.0, 13.0, 12.0]
-"#;
-    let mut map = Map::parse(text).unwrap();
+    let mut map = common::one_shape_map("one zone");
     map.no_fly = zones;
     map
 }

@@ -4,6 +4,9 @@
 //! Every clearance below is checked against the closed forms (sampled
 //! densely along the segments), not through `quadplan::world`.
 
+mod common;
+
+use common::dense_min;
 use glam::{DVec2, DVec3};
 use quadplan::model::VehicleParams;
 use quadplan::optim::{Algorithm, OptimizerConfig};
@@ -35,19 +38,6 @@ fn box_sd(b: &Building, p: DVec3) -> f64 {
     q.max(DVec3::ZERO).length() + q.max_element().min(0.0)
 }
 
-/// The smallest of `sd` along a polyline, sampled every millimetre (an
-/// upper bound of the exact minimum, within half a millimetre of it).
-fn dense_min(points: &[DVec3], sd: &dyn Fn(DVec3) -> f64) -> f64 {
-    let mut best = f64::INFINITY;
-    for w in points.windows(2) {
-        let n = (w[0].distance(w[1]) / 1e-3).ceil().max(1.0) as usize;
-        for k in 0..=n {
-            best = best.min(sd(w[0].lerp(w[1], k as f64 / n as f64)));
-        }
-    }
-    best
-}
-
 fn mast() -> Cylinder {
     Cylinder {
         center_xy_m: DVec2::new(8.0, 5.0),
@@ -67,17 +57,7 @@ fn building() -> Building {
 
 /// A map whose straight line from start to hold runs through (8, 5).
 fn map_with(cylinders: Vec<Cylinder>, boxes: Vec<Building>) -> Map {
-    let text = r#"
-name = "one shape"
-[mission]
-start_m = [0.0, 5.0, 6.0]
-hold_m = [16.0, 5.0, 0.0]
-release_m = [8.0, 11.0, 8.0]
-[bounds]
-min_m = [-2.0, -2.0, 0.0]
-max_m = [18.0, 13.0, 12.0]
-"#;
-    let mut map = Map::parse(text).unwrap();
+    let mut map = common::one_shape_map("one shape");
     map.cylinders = cylinders;
     map.boxes = boxes;
     map

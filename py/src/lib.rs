@@ -13,6 +13,7 @@ mod arrays;
 mod asktell;
 mod errors;
 mod flight;
+mod generate;
 mod interrupt;
 mod map;
 mod objective;
@@ -33,7 +34,7 @@ fn _quadplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<map::PyMap>()?;
     m.add_class::<problem::PyPlanningProblem>()?;
     m.add_class::<optimizer::PyOptimizer>()?;
-    m.add_function(wrap_pyfunction!(map::generate_maps, m)?)?;
+    m.add_function(wrap_pyfunction!(generate::generate_maps, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(flight::fly, m)?)?;
     m.add_function(wrap_pyfunction!(flight::robust, m)?)?;

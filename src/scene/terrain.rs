@@ -53,15 +53,7 @@ mod tests {
 
     #[test]
     fn a_large_grid_is_thinned_and_a_small_one_drawn_whole() {
-        let spec = |n: usize| TerrainSpec {
-            cell_m: 1.0,
-            origin_xy_m: DVec2::ZERO,
-            heights_m: Some(vec![vec![1.0; n]; n]),
-            png: None,
-            geotiff: None,
-            height_scale_m: None,
-            height_offset_m: None,
-        };
+        let spec = |n: usize| TerrainSpec::inline(1.0, DVec2::ZERO, vec![vec![1.0; n]; n]);
         let small = spec(5).load(std::path::Path::new(".")).unwrap();
         let mut b = SceneBuilder::new(1.0);
         b.terrain(&small);

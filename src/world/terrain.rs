@@ -180,6 +180,19 @@ impl TerrainSpec {
 }
 
 impl TerrainSpec {
+    /// An inline grid: `rows` along +y from `origin_xy_m`, `cell_m` apart.
+    pub fn inline(cell_m: f64, origin_xy_m: DVec2, rows: Vec<Vec<f64>>) -> Self {
+        Self {
+            cell_m,
+            origin_xy_m,
+            heights_m: Some(rows),
+            png: None,
+            geotiff: None,
+            height_scale_m: None,
+            height_offset_m: None,
+        }
+    }
+
     /// The same grid moved by `offset_m`: its origin in x, y, its heights in z.
     pub fn translated(&self, offset_m: DVec3) -> Self {
         let mut t = self.clone();

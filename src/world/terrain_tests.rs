@@ -12,17 +12,9 @@ fn bumpy() -> Terrain {
                 .collect()
         })
         .collect();
-    TerrainSpec {
-        cell_m: 2.5,
-        origin_xy_m: DVec2::new(-3.0, 4.0),
-        heights_m: Some(rows),
-        png: None,
-        geotiff: None,
-        height_scale_m: None,
-        height_offset_m: None,
-    }
-    .load(Path::new("."))
-    .unwrap()
+    TerrainSpec::inline(2.5, DVec2::new(-3.0, 4.0), rows)
+        .load(Path::new("."))
+        .unwrap()
 }
 
 #[test]
@@ -34,17 +26,9 @@ fn the_highest_within_a_box_is_never_below_the_ground_in_it() {
                 .collect()
         })
         .collect();
-    let t = TerrainSpec {
-        cell_m: 1.5,
-        origin_xy_m: DVec2::new(2.0, -1.0),
-        heights_m: Some(rows),
-        png: None,
-        geotiff: None,
-        height_scale_m: None,
-        height_offset_m: None,
-    }
-    .load(Path::new("."))
-    .unwrap();
+    let t = TerrainSpec::inline(1.5, DVec2::new(2.0, -1.0), rows)
+        .load(Path::new("."))
+        .unwrap();
     let (lo, hi) = t.footprint_m();
     let mut tighter = 0;
     for k in 0..2000 {
