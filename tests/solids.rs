@@ -20,7 +20,7 @@ use rand::{Rng, SeedableRng};
 /// face inside.
 fn cylinder_sd(c: &Cylinder, top_m: f64, p: DVec3) -> f64 {
     let dr = (p.truncate() - c.center_xy_m).length() - c.radius_m;
-    let dz = (c.bottom_m - p.z).max(p.z - top_m);
+    let dz = (c.bottom_m.unwrap_or(0.0) - p.z).max(p.z - top_m);
     if dr <= 0.0 && dz <= 0.0 {
         dr.max(dz)
     } else {
@@ -42,7 +42,7 @@ fn mast() -> Cylinder {
     Cylinder {
         center_xy_m: DVec2::new(8.0, 5.0),
         radius_m: 1.5,
-        bottom_m: 0.0,
+        bottom_m: None,
         top_m: Some(10.0),
     }
 }
@@ -70,7 +70,7 @@ type SignedDistance = Box<dyn Fn(DVec3) -> f64>;
 fn signed_distances_agree_with_the_closed_forms() {
     let c = mast();
     let b = building();
-    let solids = [Solid::cylinder(0, &c, 12.0), Solid::building(0, &b)];
+    let solids = [Solid::cylinder(0, &c, 0.0, 12.0), Solid::building(0, &b)];
     let closed: [&dyn Fn(DVec3) -> f64; 2] = [&|p| cylinder_sd(&c, 10.0, p), &|p| box_sd(&b, p)];
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     for _ in 0..400 {
@@ -282,7 +282,7 @@ fn a_mission_point_inside_a_shape_and_bad_shapes_are_refused_by_field() {
         (
             map_with(
                 vec![Cylinder {
-                    bottom_m: 13.0,
+                    bottom_m: Some(13.0),
                     top_m: None,
                     ..mast()
                 }],

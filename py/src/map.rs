@@ -126,8 +126,9 @@ impl PyMap {
     }
 
     /// The vertical cylinders (`[[cylinders]]`), each a dict of its
-    /// map-file fields: `center_xy_m`, `radius_m`, `bottom_m`, and `top_m`
-    /// where it has one.
+    /// map-file fields: `center_xy_m`, `radius_m`, and `bottom_m` and
+    /// `top_m` where the file gives them (with no `bottom_m` it stands on
+    /// the ground, the terrain's lowest under it on a map with terrain).
     #[getter]
     fn cylinders<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         crate::flight::to_python(py, &self.map.cylinders)

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::geo::{ALT_RANGE_M, GeoOrigin, Geodetic};
 
 /// How far from the map's origin a mission item may lie (m, horizontally):
-/// well past any map (at most 1000 m a side), and a bound on the legs the
+/// past any map (at most 5000 m a side), and a bound on the legs the
 /// simulator samples.
 pub const MAX_MISSION_RANGE_M: f64 = 10_000.0;
 

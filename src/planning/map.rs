@@ -16,9 +16,9 @@ use crate::world::{Building, Cylinder, NoFlyZone, Solid, SolidId, Terrain, Terra
 /// The most obstacles a map may hold (the planner's cost is linear in it).
 pub const MAX_OBSTACLES: usize = 256;
 
-/// The largest side of a map's search box (m): a mission across it stays
-/// within the simulator's duration limit at the default cruise speed.
-pub const MAX_EXTENT_M: f64 = 1000.0;
+/// The largest side of a map's search box (m): a site of 5 km a side; a
+/// mission too long for the simulator's duration limit is refused when flown.
+pub const MAX_EXTENT_M: f64 = 5000.0;
 
 /// How far outside the search box a flown waypoint may lie (m): a user's
 /// waypoint file may step a little beyond the planner's box, not kilometres.
@@ -143,6 +143,21 @@ impl Map {
         self.ground.as_ref().map_or(0.0, |t| t.height_m(xy))
     }
 
+    /// Where a cylinder with no `bottom_m` stands (m): z = 0 on a flat
+    /// ground, or the lowest terrain under its disc, so that it meets the
+    /// ground all round.
+    pub fn cylinder_ground_m(&self, c: &crate::world::Cylinder) -> f64 {
+        self.ground.as_ref().map_or(0.0, |t| {
+            let r = glam::DVec2::splat(c.radius_m);
+            t.lowest_within_m(c.center_xy_m - r, c.center_xy_m + r)
+        })
+    }
+
+    /// A cylinder's bottom (m): its own, or the ground's ([`Self::cylinder_ground_m`]).
+    pub fn cylinder_bottom_m(&self, c: &crate::world::Cylinder) -> f64 {
+        c.bottom_or_m(self.cylinder_ground_m(c))
+    }
+
     /// Where the vehicle takes off: the ground below the start.
     pub fn takeoff_m(&self) -> DVec3 {
         let s = self.mission.start_m;
@@ -229,7 +244,7 @@ impl Map {
             .cylinders
             .iter()
             .enumerate()
-            .map(|(i, c)| Solid::cylinder(i, c, ceiling_m));
+            .map(|(i, c)| Solid::cylinder(i, c, self.cylinder_ground_m(c), ceiling_m));
         let zones = self.no_fly.iter().enumerate().filter_map(|(i, z)| {
             let ring = z.polygon_m(&format!("no_fly[{i}]"), self.geo.as_ref()).ok()?;
             (ring.len() >= 3).then(|| Solid::no_fly(i, z, &ring, ceiling_m))
@@ -251,7 +266,7 @@ impl Map {
         }
         for c in &mut m.cylinders {
             c.center_xy_m += offset_m.truncate();
-            c.bottom_m += offset_m.z;
+            c.bottom_m = c.bottom_m.map(|b| b + offset_m.z);
             c.top_m = c.top_m.map(|t| t + offset_m.z);
         }
         for b in &mut m.boxes {

@@ -101,13 +101,14 @@ impl Map {
             }
         }
         for (i, c) in self.cylinders.iter().enumerate() {
-            c.validate(&format!("cylinders[{i}]"))?;
-            if c.top_m.is_none() && c.bottom_m >= self.bounds.max_m.z {
+            c.validate(&format!("cylinders[{i}]"), self.cylinder_ground_m(c))?;
+            let bottom_m = self.cylinder_bottom_m(c);
+            if c.top_m.is_none() && bottom_m >= self.bounds.max_m.z {
                 return Err(Error::invalid(
                     format!("cylinders[{i}].bottom_m"),
                     format!(
                         "a cylinder with no top must start below the top of the bounds ({} m), got {} m",
-                        self.bounds.max_m.z, c.bottom_m
+                        self.bounds.max_m.z, bottom_m
                     ),
                 ));
             }

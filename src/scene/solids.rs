@@ -31,12 +31,13 @@ impl SceneBuilder {
                     z,
                 )
             };
-            for z in [c.bottom_m, top] {
+            let bottom = map.cylinder_bottom_m(c);
+            for z in [bottom, top] {
                 let ring: Vec<DVec3> = (0..=RING_SEGMENTS).map(|k| at(k, z)).collect();
                 self.polyline(&ring, EDGE_PX, edge);
             }
             for k in (0..RING_SEGMENTS).step_by(RING_SEGMENTS / UPRIGHTS) {
-                self.line(at(k, c.bottom_m), at(k, top), EDGE_PX, edge, edge);
+                self.line(at(k, bottom), at(k, top), EDGE_PX, edge, edge);
             }
         }
         for b in &map.boxes {
@@ -85,7 +86,7 @@ mod tests {
         map.cylinders.push(Cylinder {
             center_xy_m: glam::DVec2::new(3.0, 3.0),
             radius_m: 0.5,
-            bottom_m: 0.0,
+            bottom_m: None,
             top_m: None,
         });
         let mut b = SceneBuilder::new(1.0);

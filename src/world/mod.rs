@@ -20,7 +20,7 @@ pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone};
 pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};
 pub use solid::{Solid, SolidId};
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};
-pub use terrain::{MAX_TERRAIN_CELLS, MAX_TERRAIN_HEIGHT_M, Terrain, TerrainSpec};
+pub use terrain::{ImageTop, MAX_TERRAIN_CELLS, MAX_TERRAIN_HEIGHT_M, Terrain, TerrainSpec};
 
 use glam::DVec3;
 
@@ -121,10 +121,10 @@ mod tests {
         let mast = Cylinder {
             center_xy_m: glam::DVec2::new(5.0, -3.0),
             radius_m: 0.5,
-            bottom_m: 0.0,
+            bottom_m: None,
             top_m: Some(5.0),
         };
-        let solids = [Solid::cylinder(0, &mast, 10.0)];
+        let solids = [Solid::cylinder(0, &mast, 0.0, 10.0)];
         // Sphere 1 is 1.5 m off the path, the mast 2.5 m, sphere 0 3 m.
         let (c, id) = nearest_static(&path, &spheres, &solids, 0.25);
         assert_eq!(id, Some(SolidId::Obstacle(1)));
@@ -135,7 +135,7 @@ mod tests {
             center_xy_m: glam::DVec2::new(5.0, -1.0),
             ..mast
         };
-        let (c, id) = nearest_static(&path, &spheres, &[Solid::cylinder(0, &near, 10.0)], 0.25);
+        let (c, id) = nearest_static(&path, &spheres, &[Solid::cylinder(0, &near, 0.0, 10.0)], 0.25);
         assert_eq!(id, Some(SolidId::Cylinder(0)));
         assert!((c - 0.25).abs() < 1e-6, "{c}");
         assert_eq!(nearest_static(&path, &spheres, &[], 0.25).1, None);

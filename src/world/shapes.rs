@@ -18,9 +18,11 @@ pub struct Cylinder {
     pub center_xy_m: DVec2,
     /// Radius (m).
     pub radius_m: f64,
-    /// Height of its bottom (m, world z); the ground when left out.
-    #[serde(default)]
-    pub bottom_m: f64,
+    /// Height of its bottom (m, world z); left out, it stands on the
+    /// ground: z = 0, or on a map with terrain the lowest ground under it
+    /// (see [`Cylinder::bottom_or_m`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bottom_m: Option<f64>,
     /// Height of its top (m, world z); left out, it has none (it reaches
     /// [`OPEN_TOP_ABOVE_M`] above any map's box).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -46,20 +48,29 @@ impl Cylinder {
         self.top_m.unwrap_or(ceiling_m + OPEN_TOP_ABOVE_M)
     }
 
-    /// Checks every field, naming it under `field` (`cylinders[2]`).
-    pub fn validate(&self, field: &str) -> Result<()> {
+    /// Its bottom, or `ground_m` (the lowest ground under it) where the
+    /// file leaves it out.
+    pub fn bottom_or_m(&self, ground_m: f64) -> f64 {
+        self.bottom_m.unwrap_or(ground_m)
+    }
+
+    /// Checks every field, naming it under `field` (`cylinders[2]`); a
+    /// left-out bottom is checked as `ground_m`.
+    pub fn validate(&self, field: &str, ground_m: f64) -> Result<()> {
         check_coord3(
             &format!("{field}.center_xy_m"),
             [self.center_xy_m.x, self.center_xy_m.y, 0.0],
         )?;
         positive(&format!("{field}.radius_m"), self.radius_m)?;
-        check_coord3(&format!("{field}.bottom_m"), [0.0, 0.0, self.bottom_m])?;
+        let bottom_m = self.bottom_or_m(ground_m);
+        check_coord3(&format!("{field}.bottom_m"), [0.0, 0.0, bottom_m])?;
         if let Some(top) = self.top_m {
             check_coord3(&format!("{field}.top_m"), [0.0, 0.0, top])?;
-            if top <= self.bottom_m {
+            if top <= bottom_m {
+                let which = if self.bottom_m.is_some() { "the bottom" } else { "the ground under it" };
                 return Err(Error::invalid(
                     format!("{field}.top_m"),
-                    format!("the top {top} m must be above the bottom {} m", self.bottom_m),
+                    format!("the top {top} m must be above {which} ({bottom_m} m)"),
                 ));
             }
         }

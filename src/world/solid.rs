@@ -215,11 +215,13 @@ impl Solid {
         }
     }
 
-    /// A cylinder; an open top stands [`OPEN_TOP_ABOVE_M`](super::OPEN_TOP_ABOVE_M) above `ceiling_m`.
-    pub fn cylinder(index: usize, c: &Cylinder, ceiling_m: f64) -> Self {
+    /// A cylinder from `ground_m` where its bottom is left out; an open
+    /// top stands [`OPEN_TOP_ABOVE_M`](super::OPEN_TOP_ABOVE_M) above `ceiling_m`.
+    pub fn cylinder(index: usize, c: &Cylinder, ground_m: f64, ceiling_m: f64) -> Self {
         let top = c.top_or_m(ceiling_m);
-        let half_height = 0.5 * (top - c.bottom_m);
-        let center = DVec3::new(c.center_xy_m.x, c.center_xy_m.y, 0.5 * (top + c.bottom_m));
+        let bottom = c.bottom_or_m(ground_m);
+        let half_height = 0.5 * (top - bottom);
+        let center = DVec3::new(c.center_xy_m.x, c.center_xy_m.y, 0.5 * (top + bottom));
         let upright = DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2);
         let r = DVec3::new(c.radius_m, c.radius_m, half_height);
         Self {

@@ -48,10 +48,26 @@ pub struct TerrainSpec {
     /// Metres per image unit (PNG and GeoTIFF); 1 when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub height_scale_m: Option<f64>,
+    /// Which way an image's top row faces (PNG and GeoTIFF): `north` when
+    /// left out, so `origin_xy_m` is its bottom-left pixel; `south` for a
+    /// grid whose rows run along +y from the top, as MATLAB's `H(y, x)`
+    /// indexes SPSO's terrain, so `origin_xy_m` is its top-left pixel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image_top: Option<ImageTop>,
     /// Metres added to every height (PNG and GeoTIFF; for a GeoTIFF of
     /// heights above sea level, minus the map origin's altitude); 0 when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub height_offset_m: Option<f64>,
+}
+
+/// Which way an image's top row faces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ImageTop {
+    /// The top row is the north (+y): the usual way of maps and DEMs.
+    North,
+    /// The top row is the south: rows run along +y from the top.
+    South,
 }
 
 /// A terrain loaded: its grid, placed.
@@ -112,6 +128,13 @@ impl TerrainSpec {
                 return Err(Error::invalid(field, format!("must be finite, within +-1e4, got {v}")));
             }
         }
+        if self.heights_m.is_some() && self.image_top.is_some() {
+            return Err(Error::invalid(
+                "terrain.image_top",
+                "applies to png and geotiff; inline heights_m rows always run along +y",
+            ));
+        }
+        let north_first = self.image_top != Some(ImageTop::South);
         let (nx, ny, rows_north_first, raw, field) = if let Some(rows) = &self.heights_m {
             let nx = rows.first().map_or(0, Vec::len);
             if let Some(j) = rows.iter().position(|r| r.len() != nx) {
@@ -126,11 +149,11 @@ impl TerrainSpec {
             (nx, rows.len(), false, rows.concat(), "terrain.heights_m".to_string())
         } else if let Some(png) = &self.png {
             let (nx, ny, raw) = super::terrain_files::read_png(&dir.join(png))?;
-            (nx, ny, true, raw, "terrain.png".to_string())
+            (nx, ny, north_first, raw, "terrain.png".to_string())
         } else {
             let tif = self.geotiff.as_ref().expect("one source, checked above");
             let (nx, ny, raw) = super::terrain_files::read_geotiff(&dir.join(tif))?;
-            (nx, ny, true, raw, "terrain.geotiff".to_string())
+            (nx, ny, north_first, raw, "terrain.geotiff".to_string())
         };
         if nx < 2 || ny < 2 || nx.saturating_mul(ny) > MAX_TERRAIN_CELLS {
             return Err(Error::invalid(
@@ -190,6 +213,7 @@ impl TerrainSpec {
             geotiff: None,
             height_scale_m: None,
             height_offset_m: None,
+            image_top: None,
         }
     }
 
@@ -329,6 +353,25 @@ impl Terrain {
         let (i0, i1) = (cells(a.x, self.nx), cells(b.x, self.nx));
         let (j0, j1) = (cells(a.y, self.ny), cells(b.y, self.ny));
         super::terrain_peaks::highest_in_cells(&self.peaks, (i0, i1), (j0, j1)).unwrap_or(self.highest_m)
+    }
+
+    /// The lowest grid height of the cells that the box `lo`..`hi` of local
+    /// x, y touches (m): never above the ground anywhere in the box, since
+    /// the ground is flat between grid heights; beyond the footprint, the
+    /// edge's. A scan of those cells: for a shape's footing, not per candidate.
+    pub fn lowest_within_m(&self, lo: DVec2, hi: DVec2) -> f64 {
+        let top = DVec2::new((self.nx - 1) as f64, (self.ny - 1) as f64);
+        let a = ((lo - self.origin_xy_m) / self.cell_m).clamp(DVec2::ZERO, top);
+        let b = ((hi - self.origin_xy_m) / self.cell_m).clamp(DVec2::ZERO, top);
+        if !(a.cmple(b).all()) {
+            return self.lowest_m;
+        }
+        let (i0, i1) = (a.x.floor() as usize, (b.x.ceil() as usize).min(self.nx - 1));
+        let (j0, j1) = (a.y.floor() as usize, (b.y.ceil() as usize).min(self.ny - 1));
+        (j0..=j1)
+            .flat_map(|j| (i0..=i1).map(move |i| (i, j)))
+            .map(|(i, j)| self.grid_height_m(i, j))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The same grid as parry3d's `HeightField` and where it stands: its

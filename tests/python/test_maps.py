@@ -139,7 +139,7 @@ yaw_deg = 15.0
 
 def test_cylinders_and_boxes_are_read_and_scored():
     m = quadplan.Map.from_toml(SHAPES)
-    assert m.cylinders == [{"center_xy_m": [8.0, 5.0], "radius_m": 1.5, "bottom_m": 0.0}]
+    assert m.cylinders == [{"center_xy_m": [8.0, 5.0], "radius_m": 1.5}]
     assert m.boxes == [{"center_m": [13.0, 9.0, 2.0], "half_extents_m": [1.0, 1.0, 2.0], "yaw_deg": 15.0}]
     assert quadplan.Map.from_toml(m.to_toml()) == m
     # The straight line from the start to the hold runs through the mast: penalised.
