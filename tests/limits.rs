@@ -50,7 +50,7 @@ fn map_limits() {
     let bounds = base.replace("max_m = [16.0, 16.0, 20.0]", "max_m = [{}, 16.0, 20.0]");
     assert_ne!(bounds, base);
     let cases: Vec<(&str, String, &str, &str, &str)> = vec![
-        ("a side of the bounds", bounds, "998.0", "998.01", "bounds"),
+        ("a side of the bounds", bounds, "4998.0", "4998.01", "bounds"),
         (
             "an obstacle's coordinate",
             with("[[obstacles]]\ncenter_m = [{}, 0.0, 0.0]\nradius_m = 1.0"),

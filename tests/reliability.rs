@@ -69,7 +69,7 @@ fn a_mission_longer_than_the_limit_is_refused_before_it_is_flown() {
         .to_string();
     assert!(err.contains("3600 s"), "{err}");
     // Too large a box is refused by the map itself.
-    map.bounds.max_m.x = 2000.0;
+    map.bounds.max_m.x = 6000.0;
     assert!(map.validate(R).unwrap_err().to_string().contains("bounds"));
 }
 

@@ -14,8 +14,9 @@ use quadplan::scene::{DrawData, OrbitCamera, map_extent};
 
 #[test]
 fn composed_shaders_validate_with_naga_and_share_one_prelude() {
+    use quadplan::render::meshes::MESH_WGSL;
     use quadplan::render::renderer::{LINE_WGSL, PRELUDE_WGSL, SPHERE_WGSL};
-    for (name, src) in [("sphere", SPHERE_WGSL), ("line", LINE_WGSL)] {
+    for (name, src) in [("sphere", SPHERE_WGSL), ("line", LINE_WGSL), ("mesh", MESH_WGSL)] {
         assert!(src.starts_with(PRELUDE_WGSL), "{name}: the prelude comes first");
         let module = naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(src)));
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
@@ -39,7 +40,10 @@ fn composed_shaders_validate_with_naga_and_share_one_prelude() {
         .filter(|n| n.ends_with(".wgsl"))
         .collect();
     files.sort();
-    assert_eq!(files, ["compose.wgsl", "line.wgsl", "prelude.wgsl", "sphere.wgsl"]);
+    assert_eq!(
+        files,
+        ["compose.wgsl", "line.wgsl", "mesh.wgsl", "prelude.wgsl", "sphere.wgsl"]
+    );
     // The app's compositing shader stands alone (no camera, no prelude).
     let src = include_str!("../shaders/compose.wgsl");
     let module = naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("compose: {}", e.emit_to_string(src)));

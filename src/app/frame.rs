@@ -20,6 +20,8 @@ pub struct ViewOptions {
     pub show_swarm: bool,
     /// Draw the quadcopter and its trail (when a flight exists).
     pub show_flight: bool,
+    /// Draw contour lines on the terrain (where the map has one).
+    pub contours: bool,
 }
 
 impl Default for ViewOptions {
@@ -28,6 +30,7 @@ impl Default for ViewOptions {
             safety_shell: true,
             show_swarm: false,
             show_flight: true,
+            contours: true,
         }
     }
 }
@@ -84,6 +87,7 @@ fn view_frame(view: &ViewModel<'_>) -> DrawData {
     let style = MapStyle {
         safety_shell: opts.safety_shell,
         grid: true,
+        contours: opts.contours,
     };
     b.map(&session.map, session.vehicle.uav_radius_m(), style);
     add_wind_arrow(&mut b, &session.map, glam::DVec3::from_array(session.wind().steady_m_s));

@@ -294,6 +294,9 @@ impl QuadplanApp {
         ui.checkbox(&mut self.view_options.safety_shell, "UAV-radius safety shells");
         ui.checkbox(&mut self.view_options.show_swarm, "Keep the swarm after planning");
         ui.checkbox(&mut self.view_options.show_flight, "Quadcopter and trail");
+        if self.session.map.ground.is_some() {
+            ui.checkbox(&mut self.view_options.contours, "Contour lines on the terrain");
+        }
         ui.checkbox(&mut self.follow, "Follow the quadcopter");
         if ui.button("Reset view").clicked() {
             self.camera = default_camera(&self.session.map);

@@ -3,8 +3,10 @@
 //! the render targets every view draws into, and off-screen targets that read
 //! images back.
 
+mod buffer;
 pub mod context;
 pub mod mesh;
+pub mod meshes;
 pub mod offscreen;
 pub mod renderer;
 pub mod target;

@@ -2,14 +2,17 @@
 //! [`DrawData`] into a render pass the caller owns.
 //!
 //! [`SceneRenderer::prepare`] uploads one frame's instances and camera;
-//! [`SceneRenderer::paint`] records the draws: opaque spheres, opaque lines,
-//! translucent lines, then translucent spheres back to front. The same two calls serve an off-screen
+//! [`SceneRenderer::paint`] records the draws: opaque spheres,
+//! the terrain, opaque lines, translucent lines, the translucent walls of
+//! shapes, then translucent spheres back to front. The same two calls serve an off-screen
 //! target, a window surface and an egui paint callback.
 
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
+use super::buffer::GrowableBuffer as InstanceBuffer;
 use super::mesh::icosphere;
+use super::meshes::MeshRenderer;
 use crate::scene::glyphs::label_segments;
 use crate::scene::palette::linear_to_srgb;
 use crate::scene::{DrawData, LineSegment, OrbitCamera, SphereInstance};
@@ -26,48 +29,6 @@ struct CameraUniform {
     viewport: [f32; 4],
     fog: [f32; 4],
     background: [f32; 4],
-}
-
-/// A growable instance buffer.
-struct InstanceBuffer {
-    buffer: wgpu::Buffer,
-    capacity_bytes: u64,
-    count: u32,
-    label: &'static str,
-}
-
-impl InstanceBuffer {
-    fn new(device: &wgpu::Device, label: &'static str) -> Self {
-        let capacity_bytes = 4096;
-        Self {
-            buffer: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: capacity_bytes,
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
-            capacity_bytes,
-            count: 0,
-            label,
-        }
-    }
-
-    fn upload<T: Pod>(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, items: &[T]) {
-        let bytes: &[u8] = bytemuck::cast_slice(items);
-        if bytes.len() as u64 > self.capacity_bytes {
-            self.capacity_bytes = (bytes.len() as u64).next_power_of_two();
-            self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(self.label),
-                size: self.capacity_bytes,
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-        }
-        if !bytes.is_empty() {
-            queue.write_buffer(&self.buffer, 0, bytes);
-        }
-        self.count = items.len() as u32;
-    }
 }
 
 /// Pipelines, the sphere mesh and per-frame buffers.
@@ -92,9 +53,12 @@ pub struct SceneRenderer {
     segments: InstanceBuffer,
     faint_segments: InstanceBuffer,
     label_segments: InstanceBuffer,
+    meshes: MeshRenderer,
     background: wgpu::Color,
     encode_srgb: bool,
 }
+
+const VERTEX: wgpu::BufferUsages = wgpu::BufferUsages::VERTEX;
 
 /// Icosphere subdivision levels of the sphere meshes, coarse to fine
 /// (80, 320 and 1280 triangles).
@@ -317,11 +281,12 @@ impl SceneRenderer {
             translucent_runs: Vec::new(),
             camera_buffer,
             camera_bind_group,
-            opaque: InstanceBuffer::new(device, "opaque spheres"),
-            translucent: InstanceBuffer::new(device, "translucent spheres"),
-            segments: InstanceBuffer::new(device, "line segments"),
-            faint_segments: InstanceBuffer::new(device, "translucent line segments"),
-            label_segments: InstanceBuffer::new(device, "label segments"),
+            opaque: InstanceBuffer::new(device, "opaque spheres", VERTEX),
+            translucent: InstanceBuffer::new(device, "translucent spheres", VERTEX),
+            segments: InstanceBuffer::new(device, "line segments", VERTEX),
+            faint_segments: InstanceBuffer::new(device, "translucent line segments", VERTEX),
+            label_segments: InstanceBuffer::new(device, "label segments", VERTEX),
+            meshes: MeshRenderer::new(device, &layout, color_format, multisample),
             background: wgpu::Color::WHITE,
             // Shaders work in linear colour; a non-sRGB target gets the sRGB encoding from the shader.
             encode_srgb: !color_format.is_srgb(),
@@ -351,7 +316,7 @@ impl SceneRenderer {
             view_proj: camera.view_proj(w / h).to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
             light_dir: light.extend(0.0).to_array(),
-            viewport: [w, h, 0.0, 0.0],
+            viewport: [w, h, draw.contour_m, 0.0],
             fog: [
                 camera.distance_m * 0.6,
                 camera.distance_m * 1.6,
@@ -381,6 +346,7 @@ impl SceneRenderer {
         let translucent = draw.translucent_back_to_front(eye);
         self.translucent_runs = level_runs(&translucent, level);
         self.translucent.upload(device, queue, &translucent);
+        self.meshes.prepare(device, queue, draw, eye);
         // The clear colour is stored as given: encode it for a non-sRGB target.
         let enc = |c: f32| f64::from(if self.encode_srgb { linear_to_srgb(c) } else { c });
         self.background = wgpu::Color {
@@ -404,6 +370,7 @@ impl SceneRenderer {
                 pass.draw_indexed(self.mesh_lods[*level].clone(), 0, instances.clone());
             }
         }
+        self.meshes.paint_opaque(pass);
         if self.segments.count > 0 {
             pass.set_pipeline(&self.lines);
             pass.set_vertex_buffer(0, self.segments.buffer.slice(..));
@@ -414,9 +381,11 @@ impl SceneRenderer {
             pass.set_vertex_buffer(0, self.faint_segments.buffer.slice(..));
             pass.draw(0..6, 0..self.faint_segments.count);
         }
+        self.meshes.paint_translucent(pass);
         if self.translucent.count > 0 {
             pass.set_pipeline(&self.sphere_translucent);
             pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
+            pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.set_vertex_buffer(1, self.translucent.buffer.slice(..));
             for (level, instances) in &self.translucent_runs {
                 pass.draw_indexed(self.mesh_lods[*level].clone(), 0, instances.clone());

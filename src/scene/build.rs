@@ -16,6 +16,9 @@ const PATH_PX: f32 = 4.0;
 const GRID_PX: f32 = 1.0;
 const AXIS_PX: f32 = 2.5;
 const MARKER_PX: f32 = 3.0;
+/// The diagonal of a map's extent (m) up to which mission markers keep
+/// their size (about the paper's maps'); beyond it they grow with it.
+const MARKER_SCALE_M: f32 = 40.0;
 /// Shortest segment of a drawn trail (m): about two pixels in a map-sized
 /// view (a 25 m map across 1000 px is 2.5 cm per pixel); a chord that long
 /// leaves a 1 m turn by 0.3 mm, far below a pixel.
@@ -32,6 +35,8 @@ pub struct MapStyle {
     pub safety_shell: bool,
     /// Draw the ground grid and axes.
     pub grid: bool,
+    /// Draw contour lines on the terrain.
+    pub contours: bool,
 }
 
 impl Default for MapStyle {
@@ -39,6 +44,7 @@ impl Default for MapStyle {
         Self {
             safety_shell: true,
             grid: true,
+            contours: true,
         }
     }
 }
@@ -46,7 +52,7 @@ impl Default for MapStyle {
 /// Accumulates draw data for one frame.
 #[derive(Clone, Debug)]
 pub struct SceneBuilder {
-    data: DrawData,
+    pub(super) data: DrawData,
     /// Multiplies every line width (1 at 96 dpi; 2 on a HiDPI screen or a large image).
     pub px_scale: f32,
 }
@@ -127,14 +133,27 @@ impl SceneBuilder {
             }
         }
         self.solids(map);
+        if let Some(t) = &map.ground {
+            // The terrain is the ground: drawn with or without the grid.
+            self.data.terrain = Some(t.clone());
+            let (low_m, high_m) = t.height_range_m();
+            self.data.contour_m = if style.contours {
+                super::contour_interval_m(high_m - low_m)
+            } else {
+                0.0
+            };
+        }
         if style.grid {
             self.grid(map);
         }
         let m = &map.mission;
         let [start_c, hold_c, release_c] = palette::markers();
+        // Markers keep their size on the paper's maps and grow with a site.
+        let (lo, hi) = map_extent(map);
+        let k = f64::from((hi - lo).length() / MARKER_SCALE_M).max(1.0);
         // Start: a star (four crossed horizontal bars and a small ball; no
         // vertical bar, which would lie on the climb line).
-        let r = 0.45;
+        let r = 0.45 * k;
         for d in [
             DVec3::X,
             DVec3::Y,
@@ -143,15 +162,15 @@ impl SceneBuilder {
         ] {
             self.line(m.start_m - r * d, m.start_m + r * d, MARKER_PX, start_c, start_c);
         }
-        self.ball(m.start_m, 0.12, start_c);
+        self.ball(m.start_m, 0.12 * k, start_c);
         // Hold: a square on the ground.
-        let s = 0.45;
+        let s = 0.45 * k;
         let corners = [(-s, -s), (s, -s), (s, s), (-s, s), (-s, -s)].map(|(x, y)| m.hold_m + DVec3::new(x, y, 0.0));
         self.polyline(&corners, MARKER_PX, hold_c);
-        self.ball(m.hold_m, 0.12, hold_c);
+        self.ball(m.hold_m, 0.12 * k, hold_c);
         // Release: a circle facing up.
-        self.circle(m.release_m, 0.45, DVec3::X, DVec3::Y, MARKER_PX, release_c);
-        self.ball(m.release_m, 0.12, release_c);
+        self.circle(m.release_m, 0.45 * k, DVec3::X, DVec3::Y, MARKER_PX, release_c);
+        self.ball(m.release_m, 0.12 * k, release_c);
         // The climb from the ground.
         let climb = palette::agent();
         self.line(
@@ -192,11 +211,10 @@ impl SceneBuilder {
         });
     }
 
-    /// A 1 m grid on the ground under the map's extent (plus 2 m), or the
-    /// terrain's mesh, and the axes at the origin.
+    /// A 1 m grid on the ground under the map's extent (plus 2 m), and the
+    /// axes at the origin (on the terrain, the axes alone).
     fn grid(&mut self, map: &Map) {
-        if let Some(t) = &map.ground {
-            self.terrain(t);
+        if map.ground.is_some() {
             self.axes(map.ground_height_m(glam::DVec2::ZERO));
             return;
         }
@@ -339,11 +357,21 @@ pub fn map_extent(map: &Map) -> (Vec3, Vec3) {
         lo = lo.min(o.center_m - DVec3::splat(o.radius_m));
         hi = hi.max(o.center_m + DVec3::splat(o.radius_m));
     }
+    if let Some(t) = &map.ground {
+        let (a, b) = t.footprint_m();
+        let (low_m, high_m) = t.height_range_m();
+        // The terrain within the bounds, at its heights.
+        let (a, b) = (a.max(map.bounds.min_m.truncate()), b.min(map.bounds.max_m.truncate()));
+        lo = lo.min(a.extend(low_m));
+        hi = hi.max(b.extend(high_m));
+    }
+    // Open-topped cylinders and zones frame up to the top of the rest, not
+    // to their stand-in tops far above.
+    let top_m = hi.z;
     for s in map.shaped_solids() {
         let (a, b) = s.aabb_m();
-        // An open-topped cylinder frames to the top of the map's box.
         lo = lo.min(a);
-        hi = hi.max(b.min(DVec3::new(b.x, b.y, map.bounds.max_m.z.max(a.z))));
+        hi = hi.max(b.min(DVec3::new(b.x, b.y, map.bounds.max_m.z.min(top_m.max(a.z)))));
     }
     (lo.as_vec3(), hi.as_vec3())
 }

@@ -28,17 +28,37 @@ impl OrbitCamera {
     pub const MAX_PITCH_RAD: f32 = 1.55;
 
     /// Frames the axis-aligned box `lo`..`hi` from the paper's usual 3D view
-    /// angle (from the -x, -y side, 25 degrees up).
+    /// angle (from the -x, -y side, 25 degrees up): as near as keeps each of
+    /// its corners within a square view of the vertical field of view, and a margin,
+    /// so a flat 1 km site fills the view as a small cube does.
     pub fn framing(lo: Vec3, hi: Vec3) -> Self {
-        let fov_y_rad = 40f32.to_radians();
-        let radius = 0.5 * (hi - lo).length();
-        Self {
+        let mut cam = Self {
             target_m: 0.5 * (lo + hi),
             yaw_rad: (-125f32).to_radians(),
             pitch_rad: 25f32.to_radians(),
-            distance_m: radius / (0.5 * fov_y_rad).sin() * 1.12,
-            fov_y_rad,
-        }
+            distance_m: 1.0,
+            fov_y_rad: 40f32.to_radians(),
+        };
+        let to_eye = (cam.eye_m() - cam.target_m).normalize();
+        let (right, up) = cam.basis();
+        let tan_half = (0.5 * cam.fov_y_rad).tan();
+        // A corner at v from the target is at depth d - v.u, and off the
+        // axis by v.right and v.up: inside a square view (the narrowest
+        // window the app gives) for d >= v.u + max(|v.right|, |v.up|) / tan(fov / 2).
+        let needed = (0..8)
+            .map(|k| {
+                let corner = Vec3::new(
+                    if k & 1 == 0 { lo.x } else { hi.x },
+                    if k & 2 == 0 { lo.y } else { hi.y },
+                    if k & 4 == 0 { lo.z } else { hi.z },
+                );
+                let v = corner - cam.target_m;
+                let along = v.dot(to_eye);
+                along + v.dot(right).abs().max(v.dot(up).abs()) / tan_half
+            })
+            .fold(0.0f32, f32::max);
+        cam.distance_m = (needed * 1.08).max(1.0);
+        cam
     }
 
     /// Eye position (m, world).
@@ -160,6 +180,35 @@ mod tests {
         let a = cam.projected_radius_px(cam.target_m, 1.0, 720);
         assert!((cam.projected_radius_px(cam.target_m, 1.0, 1440) - 2.0 * a).abs() < 1e-3 * a);
         assert_eq!(cam.projected_radius_px(cam.eye_m(), 0.1, 720), f32::INFINITY);
+    }
+
+    #[test]
+    fn framing_keeps_every_corner_in_view_and_fills_it() {
+        for (lo, hi) in [
+            (Vec3::ZERO, Vec3::splat(10.0)),
+            (Vec3::new(1.0, 1.0, 49.0), Vec3::new(1045.0, 879.0, 367.0)),
+            (Vec3::new(-5.0, -5.0, 0.0), Vec3::new(95.0, 75.0, 50.0)),
+        ] {
+            let cam = OrbitCamera::framing(lo, hi);
+            for (w, h) in [(1280u32, 720u32), (720, 720)] {
+                let (mut x0, mut x1, mut y0, mut y1) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
+                for k in 0..8 {
+                    let c = Vec3::new(
+                        if k & 1 == 0 { lo.x } else { hi.x },
+                        if k & 2 == 0 { lo.y } else { hi.y },
+                        if k & 4 == 0 { lo.z } else { hi.z },
+                    );
+                    let (x, y) = cam.project_px(c, w, h).unwrap();
+                    (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+                }
+                let (w, h) = (w as f32, h as f32);
+                let span = format!("{lo} {hi} in {w} x {h}: {x0} {x1} {y0} {y1}");
+                assert!(x0 >= 0.0 && x1 <= w && y0 >= 0.0 && y1 <= h, "{span}");
+                // Near enough that the box spans most of a square view's height or width.
+                let fill = ((y1 - y0) / h).max((x1 - x0) / w);
+                assert!(fill > if w == h { 0.75 } else { 0.45 }, "{span}");
+            }
+        }
     }
 
     #[test]

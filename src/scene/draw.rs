@@ -36,6 +36,35 @@ pub struct LineSegment {
     pub color_b: [f32; 4],
 }
 
+/// A vertex of a lit triangle mesh (the terrain, the walls of shapes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct MeshVertex {
+    /// Position (m, world).
+    pub position_m: [f32; 3],
+    /// Unit normal (world); the shader lights both sides.
+    pub normal: [f32; 3],
+    /// Linear RGBA.
+    pub color: [f32; 4],
+}
+
+/// A lit triangle mesh: vertices and their triangles as index triples.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// The vertices.
+    pub vertices: Vec<MeshVertex>,
+    /// Three indices into `vertices` a triangle.
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    /// The mean of its vertices (m, world): where it is sorted for blending.
+    pub fn centroid_m(&self) -> glam::Vec3 {
+        let sum: glam::Vec3 = self.vertices.iter().map(|v| glam::Vec3::from(v.position_m)).sum();
+        sum / self.vertices.len().max(1) as f32
+    }
+}
+
 /// A text label (digits) at a world point, turned to face the camera when drawn.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Label {
@@ -67,6 +96,15 @@ pub struct DrawData {
     pub translucent_spheres: Vec<SphereInstance>,
     /// Labels (obstacle numbers), drawn as opaque strokes facing the camera.
     pub labels: Vec<Label>,
+    /// The terrain, drawn opaque and lit after the opaque spheres; the
+    /// renderer meshes it ([`super::terrain_mesh`]) once per terrain.
+    pub terrain: Option<std::sync::Arc<crate::world::Terrain>>,
+    /// Contour interval on the terrain (m); 0 draws none.
+    pub contour_m: f32,
+    /// Translucent meshes (walls of cylinders, boxes and no-fly zones),
+    /// blended back to front after the translucent lines, before the
+    /// translucent spheres.
+    pub translucent_meshes: Vec<Mesh>,
 }
 
 impl DrawData {
@@ -78,5 +116,20 @@ impl DrawData {
         let d = |s: &SphereInstance| glam::Vec3::from_array(s.center_m).distance_squared(eye_m);
         sorted.sort_by(|a, b| d(b).total_cmp(&d(a)));
         sorted
+    }
+
+    /// The translucent meshes merged into one, far to near for the eye at
+    /// `eye_m` (by their centroids).
+    pub fn translucent_meshes_back_to_front(&self, eye_m: glam::Vec3) -> Mesh {
+        let mut order: Vec<&Mesh> = self.translucent_meshes.iter().collect();
+        let d = |m: &Mesh| m.centroid_m().distance_squared(eye_m);
+        order.sort_by(|a, b| d(b).total_cmp(&d(a)));
+        let mut out = Mesh::default();
+        for m in order {
+            let first = out.vertices.len() as u32;
+            out.vertices.extend_from_slice(&m.vertices);
+            out.indices.extend(m.indices.iter().map(|k| k + first));
+        }
+        out
     }
 }

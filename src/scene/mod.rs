@@ -11,8 +11,10 @@ pub mod glyphs;
 pub mod palette;
 mod solids;
 mod terrain;
+mod walls;
 
 pub use build::{MapStyle, SceneBuilder, map_extent};
 pub use camera::OrbitCamera;
 pub use compose::Stage;
-pub use draw::{DrawData, Label, LineSegment, SphereInstance};
+pub use draw::{DrawData, Label, LineSegment, Mesh, MeshVertex, SphereInstance};
+pub use terrain::{MAX_MESH_SIDE, contour_interval_m, terrain_mesh};

@@ -93,6 +93,28 @@ pub fn markers() -> [[f32; 4]; 3] {
 pub fn grid() -> [f32; 4] {
     srgb(200, 202, 208, 1.0)
 }
+/// The terrain at `share` of its height range (0 lowest, 1 highest): a
+/// soft meadow green through sand to a pale stone, light enough for the
+/// path and the shapes to stand out on it.
+pub fn terrain(share: f32) -> [f32; 4] {
+    let stops = [
+        srgb(150, 178, 128, 1.0),
+        srgb(208, 196, 156, 1.0),
+        srgb(236, 232, 224, 1.0),
+    ];
+    let s = share.clamp(0.0, 1.0) * 2.0;
+    let (k, f) = if s >= 1.0 { (1, s - 1.0) } else { (0, s) };
+    let (a, b) = (stops[k], stops[k + 1]);
+    [0, 1, 2, 3].map(|c| a[c] + (b[c] - a[c]) * f)
+}
+/// Walls of cylinders and boxes: the obstacles' terracotta, fainter than a sphere.
+pub fn solid_wall() -> [f32; 4] {
+    srgb(214, 96, 77, 0.30)
+}
+/// Walls of no-fly zones: the zones' amber, faint.
+pub fn no_fly_wall() -> [f32; 4] {
+    srgb(225, 140, 0, 0.16)
+}
 /// Quadcopter body and arms.
 pub fn airframe() -> [f32; 4] {
     srgb(40, 40, 46, 1.0)

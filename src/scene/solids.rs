@@ -1,12 +1,12 @@
-//! Cylinders, boxes and no-fly zones as wire frames: rings and uprights
-//! for a cylinder, the twelve edges of a box, in the obstacles' colour;
-//! a no-fly zone's floor, ceiling and corners in the no-fly colour. (Shaded meshes of
-//! them are still to come; the renderer draws spheres and lines.)
+//! Cylinders, boxes and no-fly zones: translucent walls (`walls.rs`) and
+//! their edges as lines: rings and uprights for a cylinder, the twelve
+//! edges of a box, in the obstacles' colour; a no-fly zone's floor,
+//! ceiling and corners in the no-fly colour.
 
 use glam::DVec3;
 
 use super::build::SceneBuilder;
-use super::palette;
+use super::{palette, walls};
 use crate::planning::Map;
 
 /// Width of a solid's edges (physical pixels at scale 1).
@@ -32,6 +32,13 @@ impl SceneBuilder {
                 )
             };
             let bottom = map.cylinder_bottom_m(c);
+            self.data.translucent_meshes.push(walls::cylinder_walls(
+                c.center_xy_m,
+                c.radius_m,
+                bottom,
+                top,
+                palette::solid_wall(),
+            ));
             for z in [bottom, top] {
                 let ring: Vec<DVec3> = (0..=RING_SEGMENTS).map(|k| at(k, z)).collect();
                 self.polyline(&ring, EDGE_PX, edge);
@@ -42,6 +49,9 @@ impl SceneBuilder {
         }
         for b in &map.boxes {
             let p = b.corners_m();
+            self.data
+                .translucent_meshes
+                .push(walls::box_walls(&p, palette::solid_wall()));
             for k in 0..4 {
                 let next = (k + 1) % 4;
                 for (u, v) in [(k, next), (k + 4, next + 4), (k, k + 4)] {
@@ -55,6 +65,9 @@ impl SceneBuilder {
                 continue;
             };
             let top = z.ceiling_m.unwrap_or(map.bounds.max_m.z);
+            self.data
+                .translucent_meshes
+                .push(walls::prism_walls(&ring, z.floor_m, top, palette::no_fly_wall()));
             for height in [z.floor_m, top] {
                 let closed: Vec<DVec3> = ring.iter().chain(ring.first()).map(|p| p.extend(height)).collect();
                 self.polyline(&closed, EDGE_PX, zone_edge);

@@ -1,49 +1,87 @@
-//! The terrain as a wire mesh in the ground grid's colour: lines along x
-//! and along y through the grid's points, thinned to at most
-//! [`MAX_LINES`] each way and [`MAX_POINTS`] points a line, so a 4096 x
-//! 4096 grid draws as cheaply as a small one. (Shaded terrain is still to
-//! come; the renderer draws spheres and lines.)
+//! The terrain as a lit triangle mesh coloured by height, with the contour
+//! interval its shader draws lines at. A grid larger than
+//! [`MAX_MESH_SIDE`] points a side is thinned to every k-th point (its last
+//! row and column kept), so a 4096 x 4096 grid draws as cheaply as a
+//! 256 x 256 one. The renderer meshes a terrain once, not each frame.
 
-use glam::DVec2;
+use glam::{DVec2, Vec3};
 
-use super::build::SceneBuilder;
+use super::draw::{Mesh, MeshVertex};
 use super::palette;
 use crate::world::Terrain;
 
-/// The most lines drawn along each axis.
-pub const MAX_LINES: usize = 80;
-/// The most points of one line.
-pub const MAX_POINTS: usize = 400;
-/// Width of the mesh's lines (physical pixels at scale 1).
-const LINE_PX: f32 = 1.0;
+/// The most grid points of the drawn mesh along each side.
+pub const MAX_MESH_SIDE: usize = 256;
 
-impl SceneBuilder {
-    /// The terrain's wire mesh.
-    pub fn terrain(&mut self, t: &Terrain) {
-        let (nx, ny) = t.size();
-        let (lo, _) = t.footprint_m();
-        let cell = t.cell_m();
-        let g = palette::grid();
-        let at = |i: usize, j: usize| (lo + DVec2::new(i as f64, j as f64) * cell).extend(t.grid_height_m(i, j));
-        let picks = |n: usize, most: usize| -> Vec<usize> {
-            let step = n.div_ceil(most).max(1);
-            let mut v: Vec<usize> = (0..n).step_by(step).collect();
-            if v.last() != Some(&(n - 1)) {
-                v.push(n - 1);
-            }
-            v
-        };
-        let (xs_line, ys_line) = (picks(nx, MAX_LINES), picks(ny, MAX_LINES));
-        let (xs_pts, ys_pts) = (picks(nx, MAX_POINTS), picks(ny, MAX_POINTS));
-        for &j in &ys_line {
-            let line: Vec<_> = xs_pts.iter().map(|&i| at(i, j)).collect();
-            self.polyline(&line, LINE_PX, g);
-        }
-        for &i in &xs_line {
-            let line: Vec<_> = ys_pts.iter().map(|&j| at(i, j)).collect();
-            self.polyline(&line, LINE_PX, g);
+/// The grid indices drawn along a side of `n` points: every k-th, and the last.
+fn picks(n: usize, most: usize) -> Vec<usize> {
+    let step = (n - 1).div_ceil(most - 1).max(1);
+    let mut v: Vec<usize> = (0..n).step_by(step).collect();
+    if v.last() != Some(&(n - 1)) {
+        v.push(n - 1);
+    }
+    v
+}
+
+/// The terrain's mesh: one vertex per drawn grid point, at the grid's
+/// height, with its normal from the neighbouring drawn points and its
+/// colour by height; two triangles a cell, split south-west to north-east
+/// as the geometry's triangles are.
+pub fn terrain_mesh(t: &Terrain) -> Mesh {
+    let (nx, ny) = t.size();
+    let (lo, _) = t.footprint_m();
+    let (low_m, high_m) = t.height_range_m();
+    let (xs, ys) = (picks(nx, MAX_MESH_SIDE), picks(ny, MAX_MESH_SIDE));
+    let at = |i: usize, j: usize| -> Vec3 {
+        (lo + DVec2::new(i as f64, j as f64) * t.cell_m())
+            .extend(t.grid_height_m(i, j))
+            .as_vec3()
+    };
+    let mut vertices = Vec::with_capacity(xs.len() * ys.len());
+    for (b, &j) in ys.iter().enumerate() {
+        for (a, &i) in xs.iter().enumerate() {
+            let (w, e) = (xs[a.saturating_sub(1)], xs[(a + 1).min(xs.len() - 1)]);
+            let (s, n) = (ys[b.saturating_sub(1)], ys[(b + 1).min(ys.len() - 1)]);
+            let normal = (at(e, j) - at(w, j)).cross(at(i, n) - at(i, s)).normalize_or(Vec3::Z);
+            let h = t.grid_height_m(i, j);
+            let share = if high_m > low_m {
+                (h - low_m) / (high_m - low_m)
+            } else {
+                0.0
+            };
+            vertices.push(MeshVertex {
+                position_m: at(i, j).to_array(),
+                normal: normal.to_array(),
+                color: palette::terrain(share as f32),
+            });
         }
     }
+    let row = xs.len() as u32;
+    let mut indices = Vec::with_capacity(6 * (xs.len() - 1) * (ys.len() - 1));
+    for b in 0..ys.len() as u32 - 1 {
+        for a in 0..row - 1 {
+            let (ll, lr) = (b * row + a, b * row + a + 1);
+            let (ul, ur) = (ll + row, lr + row);
+            indices.extend([ll, lr, ur, ll, ur, ul]);
+        }
+    }
+    Mesh { vertices, indices }
+}
+
+/// A contour interval for heights spanning `range_m`: 1, 2 or 5 times a
+/// power of ten, about fifteen lines over the range (0 on a flat terrain).
+pub fn contour_interval_m(range_m: f64) -> f32 {
+    if !(range_m.is_finite() && range_m > 0.0) {
+        return 0.0;
+    }
+    let rough = range_m / 15.0;
+    let decade = 10f64.powf(rough.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|k| k * decade)
+        .find(|&s| s >= rough)
+        .unwrap_or(10.0 * decade);
+    step as f32
 }
 
 #[cfg(test)]
@@ -51,19 +89,50 @@ mod tests {
     use super::*;
     use crate::world::TerrainSpec;
 
+    fn grid(n: usize, height: impl Fn(usize, usize) -> f64) -> Terrain {
+        let rows = (0..n).map(|j| (0..n).map(|i| height(i, j)).collect()).collect();
+        TerrainSpec::inline(2.0, DVec2::new(-3.0, 5.0), rows)
+            .load(std::path::Path::new("."))
+            .unwrap()
+    }
+
     #[test]
-    fn a_large_grid_is_thinned_and_a_small_one_drawn_whole() {
-        let spec = |n: usize| TerrainSpec::inline(1.0, DVec2::ZERO, vec![vec![1.0; n]; n]);
-        let small = spec(5).load(std::path::Path::new(".")).unwrap();
-        let mut b = SceneBuilder::new(1.0);
-        b.terrain(&small);
-        // Five lines each way of four segments each.
-        assert_eq!(b.finish().lines.len(), 2 * 5 * 4);
-        let big = spec(1000).load(std::path::Path::new(".")).unwrap();
-        let mut b = SceneBuilder::new(1.0);
-        b.terrain(&big);
-        let lines = b.finish().lines;
-        assert!(lines.len() <= 2 * (MAX_LINES + 1) * MAX_POINTS, "{}", lines.len());
-        assert!(lines.iter().all(|l| l.a_m[2] == 1.0 && l.b_m[2] == 1.0));
+    fn a_small_grid_is_meshed_whole_at_its_heights_and_a_large_one_thinned() {
+        let t = grid(5, |i, j| (i + 10 * j) as f64);
+        let m = terrain_mesh(&t);
+        assert_eq!(m.vertices.len(), 25);
+        assert_eq!(m.indices.len(), 6 * 16);
+        // Vertex (i, j) stands at the grid point, at its height.
+        let v = m.vertices[2 * 5 + 3];
+        assert_eq!(v.position_m, [-3.0 + 6.0, 5.0 + 4.0, 23.0]);
+        // A plane z = x / 2 + 5 y: its normal is (-1/2, -5, 1) normalised everywhere.
+        let n = Vec3::new(-0.5, -5.0, 1.0).normalize();
+        assert!(m.vertices.iter().all(|v| Vec3::from(v.normal).distance(n) < 1e-5));
+        // Lowest and highest ends of the colour ramp.
+        assert_eq!(m.vertices[0].color, palette::terrain(0.0));
+        assert_eq!(m.vertices[24].color, palette::terrain(1.0));
+        let big = grid(1000, |i, j| ((i * j) % 7) as f64);
+        let m = terrain_mesh(&big);
+        assert!(
+            m.vertices.len() <= MAX_MESH_SIDE * MAX_MESH_SIDE,
+            "{}",
+            m.vertices.len()
+        );
+        assert!(m.vertices.len() > (MAX_MESH_SIDE / 2).pow(2));
+        // The far corner is kept.
+        assert_eq!(
+            m.vertices.last().unwrap().position_m[..2],
+            [-3.0 + 1998.0, 5.0 + 1998.0]
+        );
+        assert!(m.indices.iter().all(|&k| (k as usize) < m.vertices.len()));
+    }
+
+    #[test]
+    fn contour_intervals_are_round_and_about_fifteen_to_the_range() {
+        assert_eq!(contour_interval_m(247.0), 20.0);
+        assert_eq!(contour_interval_m(17.0), 2.0);
+        assert_eq!(contour_interval_m(1.5), 0.1);
+        assert_eq!(contour_interval_m(0.0), 0.0);
+        assert_eq!(contour_interval_m(f64::NAN), 0.0);
     }
 }

@@ -16,7 +16,7 @@ mod terrain;
 mod terrain_files;
 mod terrain_peaks;
 
-pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone};
+pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone, triangulate_polygon};
 pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};
 pub use solid::{Solid, SolidId};
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};

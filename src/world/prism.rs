@@ -292,6 +292,19 @@ impl Prism {
     }
 }
 
+/// A simple polygon (either sense) as triangles of corner indices, each
+/// counter-clockwise: the pieces the prisms are cut into, and the caps the
+/// view draws.
+pub fn triangulate_polygon(ring: &[DVec2]) -> Vec<[usize; 3]> {
+    if ring.len() < 3 || twice_area(ring) >= 0.0 {
+        return ear_clip(ring);
+    }
+    // The same points counter-clockwise; a triangle keeps its corners' order.
+    let reversed: Vec<DVec2> = ring.iter().rev().copied().collect();
+    let last = ring.len() - 1;
+    ear_clip(&reversed).into_iter().map(|t| t.map(|k| last - k)).collect()
+}
+
 /// Ear clipping of a simple counter-clockwise polygon: its triangles as
 /// corner indices. A corner in line with its neighbours is dropped.
 fn ear_clip(ring: &[DVec2]) -> Vec<[usize; 3]> {

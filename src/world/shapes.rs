@@ -67,7 +67,11 @@ impl Cylinder {
         if let Some(top) = self.top_m {
             check_coord3(&format!("{field}.top_m"), [0.0, 0.0, top])?;
             if top <= bottom_m {
-                let which = if self.bottom_m.is_some() { "the bottom" } else { "the ground under it" };
+                let which = if self.bottom_m.is_some() {
+                    "the bottom"
+                } else {
+                    "the ground under it"
+                };
                 return Err(Error::invalid(
                     format!("{field}.top_m"),
                     format!("the top {top} m must be above {which} ({bottom_m} m)"),
