@@ -12,7 +12,9 @@ extra packages). Checks that:
   - no panic or uncaught error reaches the console,
   - with --live-json, ?live-demo flies maps/live/map1-drag.toml live (the
     frames step it) and its flight is the native replay's (length to 1e-6 m,
-    the same replans and moves).
+    the same replans and moves),
+  - with --site NAME, the embedded site map (?site=NAME, a terrain map such
+    as hillside) plans collision-free and its shaded terrain is on the canvas.
 Prints the .wasm size and the time to the first rendered frame.
 
   python3 tests/web_test.py [--dist web/dist] [--native-json plan.json] [--shot out.png]
@@ -242,6 +244,46 @@ def live_phase(cdp, session, status, page_url, args):
     return failures
 
 
+def site_phase(cdp, session, status, page_url, args):
+    """An embedded site map with terrain (?site=NAME): Plan ends
+    collision-free on it, and the canvas shows the terrain shaded by height
+    (its meadow greens) and the site's shapes (their terracotta)."""
+    t0 = time.time()
+    cdp.events.clear()
+    cdp.send("Page.navigate", {"url": page_url + f"?site={args.site}&autoplan&webgl&pace=0"}, session=session)
+    final = None
+    while time.time() - t0 < args.timeout:
+        cdp.pump(0.5)
+        s = status()
+        if s and s.get("collision_free") is not None and not s.get("planning") and s.get("flown"):
+            final = s
+            break
+        if any(kind in ("error", "exception") for kind, _ in console_texts(cdp.events)):
+            break
+    cdp.pump(1.0)
+    shot = base64.b64decode(cdp.send("Page.captureScreenshot", {"format": "png"}, session=session)["data"])
+    if args.site_shot:
+        with open(args.site_shot, "wb") as f:
+            f.write(shot)
+    failures = [f"site {args.site}: console {kind}: {text[:500]}"
+                for kind, text in console_texts(cdp.events) if kind in ("error", "exception") or "panicked" in text]
+    if final is None:
+        return failures + [f"site {args.site}: no finished plan within {args.timeout:.0f} s; last status: {status()}"]
+    print(f"site {args.site}: plan {final['algo']} length {final['length_m']:.3f} m, "
+          f"clearance {final['min_clearance_m']:.3f} m, collision_free={final['collision_free']} "
+          f"after {time.time() - t0:.1f} s")
+    if final["collision_free"] is not True:
+        failures.append(f"site {args.site}: the web plan is not collision-free")
+    green = count_pixels(shot, lambda r, g, b: g > r + 8 and g > b + 20)
+    reddish = count_pixels(shot, lambda r, g, b: r > 150 and g < 150 and b < 150 and r - g > 40)
+    print(f"site {args.site} screenshot: {green} terrain-green and {reddish} shape-coloured samples")
+    if green < 500:
+        failures.append(f"site {args.site}: no shaded terrain on the canvas ({green} green samples)")
+    if reddish < 50:
+        failures.append(f"site {args.site}: no shapes on the canvas ({reddish} reddish samples)")
+    return failures
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dist", default="web/dist")
@@ -249,6 +291,9 @@ def main():
     ap.add_argument("--live-json", help="output of `quadplan fly --replan --scenario maps/live/map1-drag.toml --json -`: "
                     "then the page's ?live-demo (that scenario flown live, stepped from the frames) must fly the same flight")
     ap.add_argument("--shot", help="write the screenshot here")
+    ap.add_argument("--site", help="then open this embedded site map (?site=NAME, e.g. hillside): "
+                    "Plan must end collision-free and the canvas show its shaded terrain")
+    ap.add_argument("--site-shot", help="write the site's screenshot here")
     ap.add_argument("--timeout", type=float, default=300)
     args = ap.parse_args()
 
@@ -339,6 +384,8 @@ def main():
             failures.append(f"no 3D view background on the canvas ({light} light samples)")
         if args.live_json:
             failures += live_phase(cdp, session, status, url.split("?")[0], args)
+        if args.site:
+            failures += site_phase(cdp, session, status, url.split("?")[0], args)
     finally:
         cdp.close()
         httpd.shutdown()

@@ -24,6 +24,7 @@ pub mod robust_job;
 mod robust_view;
 pub mod session;
 pub mod settings;
+pub mod sites;
 mod status;
 mod tabs;
 mod view;
@@ -119,7 +120,8 @@ impl QuadplanApp {
     /// Builds the app on eframe's wgpu device, showing map 1. On the web, the
     /// page's query may hold `autoplan` (press Plan at once), `pace=MS`,
     /// `tab=NAME` (the bottom panel's tab, as `app --tab`), `speed=X` (the
-    /// playback speed) and `live-demo` (fly `maps/live/map1-drag.toml` live).
+    /// playback speed), `site=NAME` (open an embedded site map, see
+    /// [`sites::SITES`]) and `live-demo` (fly `maps/live/map1-drag.toml` live).
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         #[allow(unused_mut)]
         let mut app = Self::build(cc);
@@ -135,6 +137,11 @@ impl QuadplanApp {
             }
             if let Some(speed) = web::query_value("speed").and_then(|v| v.parse::<f64>().ok()) {
                 app.playback.speed = speed.clamp(0.25, 64.0);
+            }
+            if let Some(name) = web::query_value("site")
+                && let Err(e) = app.open_site(&name)
+            {
+                log::error!("quadplan: ?site={name}: {e}");
             }
             if web::query_has("live-demo") {
                 // The shipped live flight (obstacle 1 dragged onto the path), flown live.

@@ -42,6 +42,7 @@ impl QuadplanApp {
                 }
             }
         });
+        self.sites_row(ui);
         ui.label(format!("Showing: {}", self.session.map_label));
         #[cfg(not(target_arch = "wasm32"))]
         self.file_row(ui);

@@ -128,12 +128,18 @@ impl Map {
     /// Parses a TOML document and reads its terrain's files relative to
     /// `dir` (the map file's folder), without validating the rest.
     pub fn parse_in(text: &str, dir: &std::path::Path) -> Result<Self> {
+        Self::parse_from(text, crate::world::TerrainFiles::Folder(dir))
+    }
+
+    /// Parses a TOML document and reads its terrain's files from `files`
+    /// (a folder, or the bytes of a map embedded with its files).
+    pub fn parse_from(text: &str, files: crate::world::TerrainFiles<'_>) -> Result<Self> {
         let mut map: Self = toml::from_str(text).map_err(|e| Error::Parse {
             what: "map".into(),
             message: e.to_string(),
         })?;
         if let Some(spec) = &map.terrain {
-            map.ground = Some(std::sync::Arc::new(spec.load(dir)?));
+            map.ground = Some(std::sync::Arc::new(spec.load_from(files)?));
         }
         Ok(map)
     }

@@ -20,7 +20,8 @@ pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone, triangulate_polygon
 pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};
 pub use solid::{Solid, SolidId};
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};
-pub use terrain::{ImageTop, MAX_TERRAIN_CELLS, MAX_TERRAIN_HEIGHT_M, Terrain, TerrainSpec};
+pub use terrain::{MAX_TERRAIN_CELLS, MAX_TERRAIN_HEIGHT_M, Terrain, TerrainSpec};
+pub use terrain_files::{ImageTop, TerrainFiles};
 
 use glam::DVec3;
 

@@ -15,6 +15,7 @@ use parry3d_f64::math::Pose;
 use parry3d_f64::shape::HeightField;
 use serde::{Deserialize, Serialize};
 
+use super::terrain_files::{ImageTop, TerrainFiles};
 use crate::error::{Error, Result, check_coord3};
 
 /// The most heights a terrain may hold (a 4096 x 4096 grid).
@@ -60,16 +61,6 @@ pub struct TerrainSpec {
     pub height_offset_m: Option<f64>,
 }
 
-/// Which way an image's top row faces.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ImageTop {
-    /// The top row is the north (+y): the usual way of maps and DEMs.
-    North,
-    /// The top row is the south: rows run along +y from the top.
-    South,
-}
-
 /// A terrain loaded: its grid, placed.
 #[derive(Clone)]
 pub struct Terrain {
@@ -107,6 +98,11 @@ impl TerrainSpec {
     /// Reads the heights (files relative to `dir`) and checks every field,
     /// naming it under `terrain`.
     pub fn load(&self, dir: &Path) -> Result<Terrain> {
+        self.load_from(TerrainFiles::Folder(dir))
+    }
+
+    /// [`Self::load`] with the files from `files`.
+    pub fn load_from(&self, files: TerrainFiles<'_>) -> Result<Terrain> {
         if !(self.cell_m.is_finite() && self.cell_m > 0.0 && self.cell_m <= 1000.0) {
             return Err(Error::invalid(
                 "terrain.cell_m",
@@ -148,11 +144,13 @@ impl TerrainSpec {
             }
             (nx, rows.len(), false, rows.concat(), "terrain.heights_m".to_string())
         } else if let Some(png) = &self.png {
-            let (nx, ny, raw) = super::terrain_files::read_png(&dir.join(png))?;
+            let (name, bytes) = files.read(png, "terrain.png")?;
+            let (nx, ny, raw) = super::terrain_files::read_png(&name, &bytes)?;
             (nx, ny, north_first, raw, "terrain.png".to_string())
         } else {
             let tif = self.geotiff.as_ref().expect("one source, checked above");
-            let (nx, ny, raw) = super::terrain_files::read_geotiff(&dir.join(tif))?;
+            let (name, bytes) = files.read(tif, "terrain.geotiff")?;
+            let (nx, ny, raw) = super::terrain_files::read_geotiff(&name, &bytes)?;
             (nx, ny, north_first, raw, "terrain.geotiff".to_string())
         };
         if nx < 2 || ny < 2 || nx.saturating_mul(ny) > MAX_TERRAIN_CELLS {

@@ -1,9 +1,11 @@
 //! A terrain's heights from a file: a grey PNG (16 or 8 bits) through the
 //! `png` crate, a one-band GeoTIFF (float32, float64, int16 or uint16)
 //! through the `tiff` crate. Each gives its width, height and samples in
-//! the file's order, top row first.
+//! the file's order, top row first. The files come from the map's folder
+//! or, where there is no file system (the browser), from bytes embedded
+//! in the program ([`TerrainFiles`]).
 
-use std::io::BufReader;
+use std::io::Cursor;
 use std::path::Path;
 
 use crate::error::{Error, Result};
@@ -11,17 +13,56 @@ use crate::error::{Error, Result};
 /// Width, height and the samples of a file, row by row from its top.
 pub(super) type Grid = (usize, usize, Vec<f64>);
 
-fn open(path: &Path, field: &str) -> Result<BufReader<std::fs::File>> {
-    std::fs::File::open(path).map(BufReader::new).map_err(|e| Error::Io {
-        path: path.display().to_string(),
-        message: format!("{field}: {e}"),
-    })
+/// Which way an image's top row faces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ImageTop {
+    /// The top row is the north (+y): the usual way of maps and DEMs.
+    North,
+    /// The top row is the south: rows run along +y from the top.
+    South,
 }
 
-/// A grey PNG's samples (16 or 8 bits, one channel).
-pub(super) fn read_png(path: &Path) -> Result<Grid> {
-    let bad = |m: String| Error::invalid("terrain.png", format!("{}: {m}", path.display()));
-    let mut reader = png::Decoder::new(open(path, "terrain.png")?)
+/// Where a map's terrain files are read from.
+#[derive(Clone, Copy, Debug)]
+pub enum TerrainFiles<'a> {
+    /// Relative to this folder (the map file's).
+    Folder(&'a Path),
+    /// From these (path as the map names it, bytes) pairs: a map embedded
+    /// in the program with its files.
+    Embedded(&'a [(&'a str, &'a [u8])]),
+}
+
+impl TerrainFiles<'_> {
+    /// The bytes of `rel` (as the map names it), read for `field`.
+    pub(super) fn read(&self, rel: &Path, field: &str) -> Result<(String, Vec<u8>)> {
+        match self {
+            TerrainFiles::Folder(dir) => {
+                let path = dir.join(rel);
+                let shown = path.display().to_string();
+                std::fs::read(&path).map(|b| (shown.clone(), b)).map_err(|e| Error::Io {
+                    path: shown,
+                    message: format!("{field}: {e}"),
+                })
+            }
+            TerrainFiles::Embedded(files) => files
+                .iter()
+                .find(|(name, _)| Path::new(name) == rel)
+                .map(|(name, bytes)| (name.to_string(), bytes.to_vec()))
+                .ok_or_else(|| {
+                    Error::invalid(
+                        field,
+                        format!("{}: not among the files embedded with this map", rel.display()),
+                    )
+                }),
+        }
+    }
+}
+
+/// A grey PNG's samples (16 or 8 bits, one channel); `name` for messages.
+pub(super) fn read_png(name: &str, bytes: &[u8]) -> Result<Grid> {
+    let bad = |m: String| Error::invalid("terrain.png", format!("{name}: {m}"));
+    let mut reader = png::Decoder::new(Cursor::new(bytes))
         .read_info()
         .map_err(|e| bad(e.to_string()))?;
     let (color, depth) = reader.output_color_type();
@@ -45,11 +86,11 @@ pub(super) fn read_png(path: &Path) -> Result<Grid> {
     Ok((w, h, samples))
 }
 
-/// A one-band GeoTIFF's samples.
-pub(super) fn read_geotiff(path: &Path) -> Result<Grid> {
+/// A one-band GeoTIFF's samples; `name` for messages.
+pub(super) fn read_geotiff(name: &str, bytes: &[u8]) -> Result<Grid> {
     use tiff::decoder::{Decoder, DecodingResult};
-    let bad = |m: String| Error::invalid("terrain.geotiff", format!("{}: {m}", path.display()));
-    let mut dec = Decoder::new(open(path, "terrain.geotiff")?).map_err(|e| bad(e.to_string()))?;
+    let bad = |m: String| Error::invalid("terrain.geotiff", format!("{name}: {m}"));
+    let mut dec = Decoder::new(Cursor::new(bytes)).map_err(|e| bad(e.to_string()))?;
     let (w, h) = dec.dimensions().map_err(|e| bad(e.to_string()))?;
     let color = dec.colortype().map_err(|e| bad(e.to_string()))?;
     if !matches!(color, tiff::ColorType::Gray(_)) {
