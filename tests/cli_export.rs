@@ -219,3 +219,105 @@ fn a_map_with_an_origin_needs_no_origin_argument() {
         "{home:?}"
     );
 }
+
+/// The rows of a waypoint file after the header, as numbers.
+fn wpl_rows(path: &std::path::Path) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split('\t').map(|f| f.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn amsl_altitudes_are_the_relative_ones_plus_the_homes_and_fly_the_same_path() {
+    let d = dir();
+    let map = "maps/sites/hillside.toml";
+    let mut files = Vec::new();
+    for (alt, ext) in [("relative", "waypoints"), ("amsl", "waypoints"), ("amsl", "plan")] {
+        let out = d.join(format!("hillside-{alt}.{ext}"));
+        let format = if ext == "plan" { "qgc-plan" } else { "wpl" };
+        ok(quadplan(&[
+            "export",
+            "--map",
+            map,
+            "--format",
+            format,
+            ORIGIN,
+            "--altitude",
+            alt,
+            "--out",
+            out.to_str().unwrap(),
+        ]));
+        files.push(out);
+    }
+    let (relative, amsl) = (wpl_rows(&files[0]), wpl_rows(&files[1]));
+    let home_alt = relative[0][10];
+    assert_eq!(home_alt, amsl[0][10]);
+    // The home is the take-off, on the terrain 3.003 m above the origin's 488 m.
+    assert!((home_alt - 491.003).abs() < 1e-6, "{home_alt}");
+    assert_eq!(relative.len(), amsl.len());
+    let mut positioned = 0;
+    for (r, a) in relative.iter().zip(&amsl).skip(1) {
+        // Columns: index, current, frame, command, p1-p4, lat, lon, alt, autocontinue.
+        match r[2] as u8 {
+            3 => {
+                positioned += 1;
+                assert_eq!(a[2], 0.0, "MAV_FRAME_GLOBAL in the AMSL file: {a:?}");
+                assert!((a[10] - (r[10] + home_alt)).abs() < 1e-9, "{r:?} vs {a:?}");
+                assert_eq!((a[8], a[9]), (r[8], r[9]));
+            }
+            _ => assert_eq!(r, a),
+        }
+    }
+    assert!(positioned >= 9, "{positioned}");
+    let plan: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&files[2]).unwrap()).unwrap();
+    assert_eq!(plan["mission"]["globalPlanAltitudeMode"], 2);
+    let items = plan["mission"]["items"].as_array().unwrap();
+    assert!(
+        items
+            .iter()
+            .filter(|it| it["frame"] == 0)
+            .all(|it| it["AltitudeMode"] == 2)
+    );
+    // Both files fly back the same straight lines.
+    let flown: Vec<f64> = files[..2]
+        .iter()
+        .map(|f| {
+            let out = quadplan(&[
+                "fly",
+                "--map",
+                map,
+                "--mission",
+                f.to_str().unwrap(),
+                "--algo",
+                "--json",
+                "-",
+            ]);
+            let v: serde_json::Value = serde_json::from_slice(&ok_out(out)).unwrap();
+            assert_eq!(v["flight"]["collided"], false);
+            v["flight"]["total_path_m"].as_f64().unwrap()
+        })
+        .collect();
+    assert!((flown[0] - flown[1]).abs() < 1e-6, "{flown:?}");
+    fails_with(
+        &[
+            "export",
+            "--map",
+            map,
+            "--format",
+            "csv",
+            "--altitude",
+            "amsl",
+            "--out",
+            "-",
+        ],
+        "--altitude amsl applies to qgc-plan and wpl",
+    );
+}
+
+fn ok_out(out: std::process::Output) -> Vec<u8> {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    out.stdout
+}

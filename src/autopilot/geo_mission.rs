@@ -97,6 +97,21 @@ impl GeoMission {
         }
     }
 
+    /// The same mission with every positioned item in the global frame
+    /// (MAV_FRAME_GLOBAL): altitudes above mean sea level, the home's added
+    /// to each relative one. For autopilots and terrain-following set-ups
+    /// that take AMSL altitudes; flown back, it is the same path.
+    pub fn to_amsl(&self) -> Self {
+        let mut out = self.clone();
+        for it in &mut out.items {
+            if it.frame == frame::GLOBAL_RELATIVE_ALT {
+                it.frame = frame::GLOBAL;
+                it.params[6] += self.home.alt_m;
+            }
+        }
+        out
+    }
+
     /// The local items through `origin` (altitudes above home or, in the
     /// global frame, above mean sea level; items without a position keep none).
     pub fn to_local(&self, origin: &GeoOrigin) -> Result<Vec<Item>> {

@@ -8,6 +8,7 @@
 use serde_json::{Value, json};
 
 use super::geo_mission::{Firmware, GeoItem, GeoMission};
+use super::mission::frame;
 use crate::error::{Error, Result};
 use crate::geo::Geodetic;
 
@@ -26,6 +27,8 @@ pub fn to_plan(mission: &GeoMission, firmware: Firmware) -> Value {
         .enumerate()
         .map(|(k, it)| {
             let altitude = it.params[6];
+            // QGC's AltitudeMode: 1 relative to home, 2 above mean sea level.
+            let mode = if it.frame == frame::GLOBAL { 2 } else { 1 };
             json!({
                 "type": "SimpleItem",
                 "autoContinue": true,
@@ -34,11 +37,12 @@ pub fn to_plan(mission: &GeoMission, firmware: Firmware) -> Value {
                 "frame": it.frame,
                 "params": it.params.iter().map(|p| number_or_null(*p)).collect::<Vec<_>>(),
                 "Altitude": altitude,
-                "AltitudeMode": 1,
+                "AltitudeMode": mode,
                 "AMSLAltAboveTerrain": Value::Null,
             })
         })
         .collect();
+    let amsl = mission.items.iter().any(|it| it.frame == frame::GLOBAL);
     json!({
         "fileType": "Plan",
         "version": 1,
@@ -49,7 +53,7 @@ pub fn to_plan(mission: &GeoMission, firmware: Firmware) -> Value {
             "vehicleType": QUADROTOR,
             "cruiseSpeed": mission.cruise_speed_m_s,
             "hoverSpeed": mission.cruise_speed_m_s,
-            "globalPlanAltitudeMode": 1,
+            "globalPlanAltitudeMode": if amsl { 2 } else { 1 },
             "plannedHomePosition": [mission.home.lat_deg, mission.home.lon_deg, mission.home.alt_m],
             "items": items,
         },

@@ -38,6 +38,15 @@ impl Format {
     }
 }
 
+/// How an exported mission gives its altitudes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AltitudeRef {
+    /// Above the home position.
+    Relative,
+    /// Above mean sea level.
+    Amsl,
+}
+
 /// Arguments of `export`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ExportArgs {
@@ -66,6 +75,10 @@ pub struct ExportArgs {
     /// After the release: hover (stay there), land (straight below) or rtl (return to launch).
     #[arg(long, default_value = "hover")]
     pub end: String,
+    /// Altitudes of qgc-plan and wpl items: relative (above home, MAV_FRAME_GLOBAL_RELATIVE_ALT)
+    /// or amsl (above mean sea level through the origin's altitude, MAV_FRAME_GLOBAL).
+    #[arg(long, value_enum, default_value = "relative")]
+    pub altitude: AltitudeRef,
     /// Clearance the exported straight lines must keep beyond the UAV radius (m).
     #[arg(long, default_value_t = 0.2)]
     pub margin_m: f64,
@@ -145,6 +158,11 @@ pub fn run(args: &ExportArgs) -> Result<()> {
     let mut detail = String::new();
     let text = match args.format {
         Format::Csv => {
+            if args.altitude == AltitudeRef::Amsl {
+                bail!(
+                    "--altitude amsl applies to qgc-plan and wpl; the csv gives local z and, with an origin, AMSL altitudes already"
+                );
+            }
             let reference = MissionReference::new(map.takeoff_m(), &waypoints, &ReferenceParams::default())?;
             autopilot::csv::reference_csv(&reference, origin.as_ref(), 50.0)?
         }
@@ -158,6 +176,10 @@ pub fn run(args: &ExportArgs) -> Result<()> {
             };
             let mission = mission_of(&map, &waypoints, end, args.margin_m)?;
             let geo = GeoMission::from_local(&mission, &origin);
+            let geo = match args.altitude {
+                AltitudeRef::Relative => geo,
+                AltitudeRef::Amsl => geo.to_amsl(),
+            };
             detail = format!(
                 ": {} items ({} waypoints), path clearance {:.3} m (margin {:.3} m; the planned curve {:.3} m), \
                  acceptance radii {:.2}-{:.2} m",
