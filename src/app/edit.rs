@@ -1,15 +1,20 @@
 //! Map edits with undo and redo: every committed edit pushes the map as it
 //! was, so nothing a user built is ever lost to a bad drag.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 use crate::planning::{Map, Obstacle};
+use crate::world::{Building, Cylinder, SolidId};
 
 /// What is selected in the 3D view.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Selection {
     /// Obstacle by index.
     Obstacle(usize),
+    /// Cylinder by index (`cylinders[i]`).
+    Cylinder(usize),
+    /// Box by index (`boxes[i]`).
+    Box(usize),
     /// The hold (pick-up) point.
     Hold,
     /// The release point.
@@ -64,22 +69,52 @@ impl EditHistory {
     }
 }
 
-/// The position of a selected item (m).
+impl Selection {
+    /// The selection of a picked shape (no-fly zones are not moved in the view).
+    pub fn of_shape(id: SolidId) -> Option<Self> {
+        match id {
+            SolidId::Obstacle(i) => Some(Self::Obstacle(i)),
+            SolidId::Cylinder(i) => Some(Self::Cylinder(i)),
+            SolidId::Box(i) => Some(Self::Box(i)),
+            SolidId::NoFly(_) => None,
+        }
+    }
+}
+
+/// The position of a selected item (m): a cylinder's axis halfway up what
+/// the view draws of it.
 pub fn selection_position(map: &Map, sel: Selection) -> Option<DVec3> {
     match sel {
         Selection::Obstacle(i) => map.obstacles.get(i).map(|o| o.center_m),
+        Selection::Cylinder(i) => map.cylinders.get(i).map(|c| {
+            let top = c.top_m.unwrap_or(map.bounds.max_m.z);
+            c.center_xy_m.extend(0.5 * (map.cylinder_bottom_m(c) + top))
+        }),
+        Selection::Box(i) => map.boxes.get(i).map(|b| b.center_m),
         Selection::Hold => Some(map.mission.hold_m),
         Selection::Release => Some(map.mission.release_m),
     }
 }
 
-/// Moves a selected item to `pos_m`, kept inside the map bounds (points on the ground stay at z >= 0).
+/// Moves a selected item to `pos_m`, kept inside the map bounds (points on
+/// the ground stay at z >= 0). Cylinders and boxes move across the ground
+/// only: a mast or a building keeps its footing.
 pub fn move_selection(map: &mut Map, sel: Selection, pos_m: DVec3) {
     let p = pos_m.clamp(map.bounds.min_m, map.bounds.max_m);
     match sel {
         Selection::Obstacle(i) => {
             if let Some(o) = map.obstacles.get_mut(i) {
                 o.center_m = p;
+            }
+        }
+        Selection::Cylinder(i) => {
+            if let Some(c) = map.cylinders.get_mut(i) {
+                c.center_xy_m = p.truncate();
+            }
+        }
+        Selection::Box(i) => {
+            if let Some(b) = map.boxes.get_mut(i) {
+                b.center_m = p.truncate().extend(b.center_m.z);
             }
         }
         Selection::Hold => map.mission.hold_m = p,
@@ -95,6 +130,51 @@ pub fn add_obstacle(map: &mut Map) -> usize {
         radius_m: 1.0,
     });
     map.obstacles.len() - 1
+}
+
+/// Adds a mast in the middle of the bounds: a radius of 0.5 m, standing on the ground, 60 % of the box's height tall; returns its index.
+pub fn add_cylinder(map: &mut Map) -> usize {
+    let center_xy_m = 0.5 * (map.bounds.min_m + map.bounds.max_m).truncate();
+    let ground_m = map.ground_height_m(center_xy_m);
+    let height_m = 0.6 * (map.bounds.max_m.z - ground_m.max(map.bounds.min_m.z)).max(1.0);
+    map.cylinders.push(Cylinder {
+        center_xy_m,
+        radius_m: 0.5,
+        bottom_m: None,
+        top_m: Some(ground_m + height_m),
+    });
+    map.cylinders.len() - 1
+}
+
+/// Adds a 4 x 4 m building in the middle of the bounds, a third of the
+/// box's height tall, on the ground; returns its index.
+pub fn add_box(map: &mut Map) -> usize {
+    let xy = 0.5 * (map.bounds.min_m + map.bounds.max_m).truncate();
+    let ground_m = map.ground_height_m(xy);
+    let half_height_m = (map.bounds.max_m.z - ground_m.max(map.bounds.min_m.z)).max(1.0) / 6.0;
+    map.boxes.push(Building {
+        center_m: xy.extend(ground_m + half_height_m),
+        half_extents_m: DVec2::splat(2.0).extend(half_height_m),
+        yaw_deg: 0.0,
+    });
+    map.boxes.len() - 1
+}
+
+/// Removes the selected obstacle, cylinder or box; false when nothing was removed.
+pub fn remove_selection(map: &mut Map, sel: Selection) -> bool {
+    fn take<T>(v: &mut Vec<T>, i: usize) -> bool {
+        let ok = i < v.len();
+        if ok {
+            v.remove(i);
+        }
+        ok
+    }
+    match sel {
+        Selection::Obstacle(i) => take(&mut map.obstacles, i),
+        Selection::Cylinder(i) => take(&mut map.cylinders, i),
+        Selection::Box(i) => take(&mut map.boxes, i),
+        Selection::Hold | Selection::Release => false,
+    }
 }
 
 #[cfg(test)]
@@ -119,6 +199,34 @@ mod tests {
         let again = h.redo(&back).unwrap();
         assert_eq!(again, moved);
         assert!(h.redo(&again).is_none());
+    }
+
+    #[test]
+    fn masts_and_buildings_are_added_on_the_ground_moved_across_it_and_removed() {
+        let mut m = map();
+        let c = add_cylinder(&mut m);
+        let b = add_box(&mut m);
+        assert!(m.validate(0.3).is_ok(), "{:?}", m.validate(0.3));
+        assert_eq!(m.cylinder_bottom_m(&m.cylinders[c]), 0.0);
+        let building = m.boxes[b];
+        assert_eq!(building.center_m.z, building.half_extents_m.z, "stands on z = 0");
+        let to = DVec3::new(3.0, 4.0, 17.0);
+        move_selection(&mut m, Selection::Cylinder(c), to);
+        move_selection(&mut m, Selection::Box(b), to);
+        assert_eq!(m.cylinders[c].center_xy_m, DVec2::new(3.0, 4.0));
+        assert_eq!(
+            m.boxes[b].center_m,
+            DVec3::new(3.0, 4.0, building.center_m.z),
+            "keeps its footing"
+        );
+        let p = selection_position(&m, Selection::Cylinder(c)).unwrap();
+        assert_eq!(p.truncate(), DVec2::new(3.0, 4.0));
+        assert!(remove_selection(&mut m, Selection::Cylinder(c)) && m.cylinders.is_empty());
+        assert!(remove_selection(&mut m, Selection::Box(b)) && m.boxes.is_empty());
+        assert!(!remove_selection(&mut m, Selection::Box(b)));
+        assert!(!remove_selection(&mut m, Selection::Hold));
+        assert_eq!(Selection::of_shape(SolidId::NoFly(0)), None);
+        assert_eq!(Selection::of_shape(SolidId::Box(2)), Some(Selection::Box(2)));
     }
 
     #[test]

@@ -9,7 +9,7 @@ use super::edit::Selection;
 use super::session::Session;
 use crate::planning::PlanningProblem;
 use crate::scene::compose::{add_flight, add_replan, add_swarm, add_wind_arrow};
-use crate::scene::{DrawData, MapStyle, SceneBuilder, SphereInstance, palette};
+use crate::scene::{DrawData, MapStyle, SceneBuilder, SphereInstance, palette, walls};
 
 /// View toggles from the panel.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -155,6 +155,31 @@ fn view_frame(view: &ViewModel<'_>) -> DrawData {
 
 fn highlight(data: &mut DrawData, session: &Session, sel: Selection) {
     let glow = palette::srgb(255, 200, 0, 0.35);
+    let map = &session.map;
+    // A shape's glow: its walls pushed out by the UAV radius and 0.1 m.
+    let grow = session.vehicle.uav_radius_m() + 0.1;
+    match sel {
+        Selection::Cylinder(i) => {
+            if let Some(c) = map.cylinders.get(i) {
+                let top = c.top_m.unwrap_or(map.bounds.max_m.z);
+                let (bottom, r) = (map.cylinder_bottom_m(c), c.radius_m + grow);
+                data.translucent_meshes
+                    .push(walls::cylinder_walls(c.center_xy_m, r, bottom, top + grow, glow));
+            }
+            return;
+        }
+        Selection::Box(i) => {
+            if let Some(b) = map.boxes.get(i) {
+                let grown = crate::world::Building {
+                    half_extents_m: b.half_extents_m + DVec3::splat(grow),
+                    ..*b
+                };
+                data.translucent_meshes.push(walls::box_walls(&grown.corners_m(), glow));
+            }
+            return;
+        }
+        _ => {}
+    }
     let (c, r): (DVec3, f64) = match sel {
         Selection::Obstacle(i) => match session.map.obstacles.get(i) {
             Some(o) => (o.center_m, o.radius_m + session.vehicle.uav_radius_m() + 0.1),
@@ -162,6 +187,7 @@ fn highlight(data: &mut DrawData, session: &Session, sel: Selection) {
         },
         Selection::Hold => (session.map.mission.hold_m, 0.6),
         Selection::Release => (session.map.mission.release_m, 0.6),
+        Selection::Cylinder(_) | Selection::Box(_) => return,
     };
     data.translucent_spheres.push(SphereInstance {
         center_m: c.as_vec3().to_array(),

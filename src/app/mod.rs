@@ -24,6 +24,7 @@ pub mod robust_job;
 mod robust_view;
 pub mod session;
 pub mod settings;
+mod shape_edit;
 pub mod sites;
 mod status;
 mod tabs;

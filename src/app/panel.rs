@@ -3,12 +3,15 @@
 
 use eframe::egui;
 
-use super::edit::{Selection, add_obstacle};
+use super::edit::{Selection, add_box, add_cylinder, add_obstacle};
 use super::session::AlgoChoice;
 use super::{QuadplanApp, default_camera};
 use crate::optim::Algorithm;
 use crate::planning::Map;
 use crate::planning::map::BUILTIN_MAPS;
+
+/// Adds a shape to a map and selects it.
+type AddShape = fn(&mut Map) -> Selection;
 
 impl QuadplanApp {
     pub(super) fn side_panel(&mut self, ui: &mut egui::Ui) {
@@ -74,52 +77,32 @@ impl QuadplanApp {
             {
                 self.session.redo();
             }
-            if ui.button("Add obstacle").clicked() {
-                let before = self.session.map.clone();
-                let i = add_obstacle(&mut self.session.map);
-                self.selection = Some(Selection::Obstacle(i));
-                self.session.commit_edit(before);
+        });
+        ui.horizontal(|ui| {
+            let adds: [(&str, AddShape); 3] = [
+                ("Add obstacle", |m| Selection::Obstacle(add_obstacle(m))),
+                ("Add mast", |m| Selection::Cylinder(add_cylinder(m))),
+                ("Add building", |m| Selection::Box(add_box(m))),
+            ];
+            for (label, add) in adds {
+                if ui.button(label).clicked() {
+                    let before = self.session.map.clone();
+                    self.selection = Some(add(&mut self.session.map));
+                    self.session.commit_edit(before);
+                }
             }
         });
         ui.label(
-            egui::RichText::new("Click an obstacle, hold or release marker in the view; drag it to move.").small(),
+            egui::RichText::new(
+                "Click an obstacle, mast, building, hold or release marker in the view; drag it to move.",
+            )
+            .small(),
         );
         let before = self.session.map.clone();
         let mut changed = false;
         let mut released = false;
-        match self.selection {
-            Some(Selection::Obstacle(i)) if i < self.session.map.obstacles.len() => {
-                ui.label(format!("Obstacle {i}"));
-                let o = &mut self.session.map.obstacles[i];
-                xyz_row(ui, &mut o.center_m, &mut changed, &mut released);
-                // `Edits`: a radius outside the slider's range (from a map file) is kept, not clamped.
-                let resp = ui.add(
-                    egui::Slider::new(&mut o.radius_m, 0.1..=6.0)
-                        .clamping(egui::SliderClamping::Edits)
-                        .text("radius (m)"),
-                );
-                changed |= resp.changed();
-                released |= edit_finished(&resp);
-                if ui.button("Delete obstacle").clicked() {
-                    self.delete_selected();
-                    return;
-                }
-            }
-            Some(sel @ (Selection::Hold | Selection::Release)) => {
-                let m = &mut self.session.map.mission;
-                let (name, p) = match sel {
-                    Selection::Hold => ("Hold (waypoint 5)", &mut m.hold_m),
-                    _ => ("Release (waypoint 9)", &mut m.release_m),
-                };
-                ui.label(name);
-                xyz_row(ui, p, &mut changed, &mut released);
-            }
-            _ => {
-                ui.label(format!(
-                    "{} obstacles; none selected.",
-                    self.session.map.obstacles.len()
-                ));
-            }
+        if self.selection_editor(ui, &mut changed, &mut released) {
+            return;
         }
         if changed {
             self.pending_panel_edit.get_or_insert(before);
@@ -309,7 +292,7 @@ impl QuadplanApp {
 
 /// Three drag values (x, y, z in metres) editing `p`; sets `changed` when a
 /// value moved and `released` when an edit is complete.
-fn xyz_row(ui: &mut egui::Ui, p: &mut glam::DVec3, changed: &mut bool, released: &mut bool) {
+pub(super) fn xyz_row(ui: &mut egui::Ui, p: &mut glam::DVec3, changed: &mut bool, released: &mut bool) {
     let mut c = p.to_array();
     ui.horizontal(|ui| {
         for (v, axis) in c.iter_mut().zip(["x", "y", "z"]) {
@@ -328,7 +311,7 @@ fn xyz_row(ui: &mut egui::Ui, p: &mut glam::DVec3, changed: &mut bool, released:
 
 /// True when a widget's edit is complete: a drag ended, typing ended, or a
 /// click or key changed it outright.
-fn edit_finished(resp: &egui::Response) -> bool {
+pub(super) fn edit_finished(resp: &egui::Response) -> bool {
     resp.drag_stopped() || resp.lost_focus() || (resp.changed() && !resp.dragged() && !resp.has_focus())
 }
 

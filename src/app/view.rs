@@ -1,12 +1,13 @@
 //! The 3D view's part of the app: drawing the view model into the viewport's
-//! texture, the status overlay, camera input, picking and dragging obstacles
-//! and mission points (undoable), and the keyboard shortcuts.
+//! texture, the status overlay, camera input, picking and dragging
+//! obstacles, cylinders, boxes and mission points (undoable), and the
+//! keyboard shortcuts.
 
 use eframe::egui;
 
 use super::QuadplanApp;
 use super::default_camera;
-use super::edit::{Selection, move_selection, selection_position};
+use super::edit::{Selection, move_selection, remove_selection, selection_position};
 use super::frame::ViewModel;
 use super::view3d::camera_input;
 use crate::planning::Map;
@@ -40,12 +41,11 @@ impl QuadplanApp {
         }
     }
 
+    /// Deletes the selected obstacle, cylinder or box (undoable).
     pub(super) fn delete_selected(&mut self) {
-        if let Some(Selection::Obstacle(i)) = self.selection
-            && i < self.session.map.obstacles.len()
-        {
-            let before = self.session.map.clone();
-            self.session.map.obstacles.remove(i);
+        let Some(sel) = self.selection else { return };
+        let before = self.session.map.clone();
+        if remove_selection(&mut self.session.map, sel) {
             self.selection = None;
             self.session.commit_edit(before);
         }
@@ -160,7 +160,8 @@ impl QuadplanApp {
         }
     }
 
-    /// What is under pixel (x, y): the hold or release marker (within 14 px) or an obstacle.
+    /// What is under pixel (x, y): the hold or release marker (within 14 px),
+    /// or the nearest obstacle, cylinder or box on the ray.
     fn pick(&self, x: f32, y: f32, size: [u32; 2]) -> Option<Selection> {
         let m = &self.session.map.mission;
         let near = |p: glam::DVec3| {
@@ -181,7 +182,7 @@ impl QuadplanApp {
             return Some(sel);
         }
         self.camera
-            .pick_obstacle(&self.session.map, x, y, size[0], size[1])
-            .map(Selection::Obstacle)
+            .pick_shape(&self.session.map, x, y, size[0], size[1])
+            .and_then(Selection::of_shape)
     }
 }

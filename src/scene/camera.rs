@@ -135,6 +135,28 @@ impl OrbitCamera {
         point_m + ((right * dx_px - up * dy_px) * metres_per_px).as_dvec3()
     }
 
+    /// The static shape of `map` under pixel (`x_px`, `y_px`) of a `width`
+    /// x `height` view, no-fly zones left out (one looks through them): the
+    /// nearest hit of the view ray with the spheres, cylinders and boxes,
+    /// through the shapes' own ray casts.
+    pub fn pick_shape(
+        &self,
+        map: &Map,
+        x_px: f32,
+        y_px: f32,
+        width: u32,
+        height: u32,
+    ) -> Option<crate::world::SolidId> {
+        let (origin, dir) = self.ray_through_px(x_px, y_px, width, height);
+        let (origin, dir) = (origin.as_dvec3(), dir.as_dvec3().normalize_or(DVec3::X));
+        map.solids()
+            .iter()
+            .filter(|s| !matches!(s.id, crate::world::SolidId::NoFly(_)))
+            .filter_map(|s| s.ray_hit_m(origin, dir, 1e5).map(|t| (s.id, t)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(id, _)| id)
+    }
+
     /// The obstacle of `map` under pixel (`x_px`, `y_px`) of a `width` x
     /// `height` view: the nearest hit of the view ray with the obstacle balls.
     pub fn pick_obstacle(&self, map: &Map, x_px: f32, y_px: f32, width: u32, height: u32) -> Option<usize> {
@@ -267,5 +289,43 @@ mod tests {
         }
         assert_eq!(cam.pick_obstacle(&map, 400.0, 300.0, 800, 600), Some(1));
         assert_eq!(cam.pick_obstacle(&map, 5.0, 5.0, 800, 600), None);
+        // A box nearer still on the same line of sight is picked as a shape;
+        // a no-fly zone there is looked through.
+        let at = eye + 0.2 * (target - eye);
+        map.boxes.push(crate::world::Building {
+            center_m: at,
+            half_extents_m: DVec3::splat(0.3),
+            yaw_deg: 30.0,
+        });
+        let id = cam.pick_shape(&map, 400.0, 300.0, 800, 600);
+        assert_eq!(id, Some(crate::world::SolidId::Box(0)));
+        map.boxes.clear();
+        map.cylinders.push(crate::world::Cylinder {
+            center_xy_m: at.truncate(),
+            radius_m: 0.2,
+            bottom_m: Some(at.z - 1.0),
+            top_m: Some(at.z + 1.0),
+        });
+        assert_eq!(
+            cam.pick_shape(&map, 400.0, 300.0, 800, 600),
+            Some(crate::world::SolidId::Cylinder(0))
+        );
+        map.cylinders.clear();
+        map.no_fly.push(crate::world::NoFlyZone {
+            name: None,
+            polygon_xy_m: Some(vec![
+                at.truncate() - 1.0,
+                at.truncate() + glam::DVec2::new(1.0, -1.0),
+                at.truncate() + 1.0,
+            ]),
+            polygon_lat_lon_deg: None,
+            floor_m: 0.0,
+            ceiling_m: None,
+        });
+        assert_eq!(
+            cam.pick_shape(&map, 400.0, 300.0, 800, 600),
+            Some(crate::world::SolidId::Obstacle(1))
+        );
+        assert_eq!(cam.pick_shape(&map, 5.0, 5.0, 800, 600), None);
     }
 }

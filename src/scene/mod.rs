@@ -11,7 +11,7 @@ pub mod glyphs;
 pub mod palette;
 mod solids;
 mod terrain;
-mod walls;
+pub mod walls;
 
 pub use build::{MapStyle, SceneBuilder, map_extent};
 pub use camera::OrbitCamera;

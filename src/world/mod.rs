@@ -8,6 +8,7 @@
 //! obstacles are spheres on a script and keep their space-time clearance in
 //! `planning::moving`.
 
+mod polygon;
 mod prism;
 mod shapes;
 mod solid;
@@ -16,7 +17,8 @@ mod terrain;
 mod terrain_files;
 mod terrain_peaks;
 
-pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone, triangulate_polygon};
+pub use polygon::triangulate_polygon;
+pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone};
 pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};
 pub use solid::{Solid, SolidId};
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};

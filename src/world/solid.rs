@@ -281,6 +281,21 @@ impl Solid {
         (self.lo_m, self.hi_m)
     }
 
+    /// How far along the ray from `origin` in the unit direction `dir` it
+    /// first meets the solid (m), within `max_m` (0 from inside): what the
+    /// view picks under the pointer.
+    pub fn ray_hit_m(&self, origin: DVec3, dir: DVec3, max_m: f64) -> Option<f64> {
+        use parry3d_f64::query::{Ray, RayCast};
+        let ray = Ray::new(origin, dir);
+        match &self.form {
+            Form::Sphere { center_m, radius_m } => {
+                parry3d_f64::shape::Ball::new(*radius_m).cast_ray(&Pose::from_translation(*center_m), &ray, max_m, true)
+            }
+            Form::Convex { pose, shape } => shape.shape().cast_ray(pose, &ray, max_m, true),
+            Form::Prism(prism) => prism.ray_hit(&ray, max_m),
+        }
+    }
+
     /// Signed distance from `p` to the solid (m): negative inside.
     pub fn signed_distance_to_point_m(&self, p: DVec3) -> f64 {
         match &self.form {
