@@ -14,6 +14,7 @@ mod shapes;
 mod solid;
 mod sphere;
 mod terrain;
+mod terrain_along;
 mod terrain_files;
 mod terrain_peaks;
 

@@ -270,8 +270,10 @@ impl Terrain {
     pub fn height_m(&self, xy: DVec2) -> f64 {
         let g = ((xy - self.origin_xy_m) / self.cell_m)
             .clamp(DVec2::ZERO, DVec2::new((self.nx - 1) as f64, (self.ny - 1) as f64));
-        let i = (g.x.floor() as usize).min(self.nx - 2);
-        let j = (g.y.floor() as usize).min(self.ny - 2);
+        // g is clamped to 0.. (or NaN, which casts to 0): the cast is its floor,
+        // without the call to libm's floor a baseline x86-64 build makes.
+        let i = (g.x as usize).min(self.nx - 2);
+        let j = (g.y as usize).min(self.ny - 2);
         let (u, v) = (g.x - i as f64, g.y - j as f64);
         let ll = self.grid_height_m(i, j);
         let lr = self.grid_height_m(i + 1, j);
@@ -287,47 +289,6 @@ impl Terrain {
     /// How far `p` is above the ground below it (m, negative below).
     pub fn height_above_m(&self, p: DVec3) -> f64 {
         p.z - self.height_m(p.truncate())
-    }
-
-    /// The lowest height above the ground of the segment `a`-`b` (m),
-    /// exactly: the ground is flat on each triangle, so the height along the
-    /// segment is linear between the points where its track crosses a grid
-    /// line or a cell's diagonal, and the lowest is at one of them or an end.
-    pub fn lowest_above_along_m(&self, a: DVec3, b: DVec3) -> f64 {
-        let (ua, ub) = (
-            (a.truncate() - self.origin_xy_m) / self.cell_m,
-            (b.truncate() - self.origin_xy_m) / self.cell_m,
-        );
-        let mut lowest = self.height_above_m(a).min(self.height_above_m(b));
-        // Grid lines u = k, v = k and diagonals u - v = k, each linear in t.
-        let tracks = [(ua.x, ub.x), (ua.y, ub.y), (ua.x - ua.y, ub.x - ub.y)];
-        for (s0, s1) in tracks {
-            if s0 == s1 {
-                continue;
-            }
-            let (lo, hi) = (s0.min(s1).ceil(), s0.max(s1).floor());
-            // At most a few times the grid's size: the segment is clamped to it below.
-            let span = (hi - lo).clamp(-1.0, 3.0 * (self.nx + self.ny) as f64);
-            let mut k = lo;
-            while k <= lo + span {
-                let t = (k - s0) / (s1 - s0);
-                lowest = lowest.min(self.height_above_m(a.lerp(b, t)));
-                k += 1.0;
-            }
-        }
-        lowest
-    }
-
-    /// How far the segment `a`-`b` dips below `floor_m` above the ground
-    /// (m, never negative): `floor_m` less [`Self::lowest_above_along_m`],
-    /// or 0 at once where the segment's lowest point clears the highest
-    /// ground in its box by `floor_m` (the pyramid's bound).
-    pub fn depth_below_along_m(&self, a: DVec3, b: DVec3, floor_m: f64) -> f64 {
-        let (lo, hi) = (a.min(b), a.max(b));
-        if lo.z >= self.highest_within_m(lo.truncate(), hi.truncate()) + floor_m {
-            return 0.0;
-        }
-        (floor_m - self.lowest_above_along_m(a, b)).max(0.0)
     }
 
     /// The ground below `xy` as a point (m).
@@ -347,7 +308,7 @@ impl Terrain {
             return self.highest_m;
         }
         // Cells i0..=i1, j0..=j1 (cell i spans grid points i and i + 1).
-        let cells = |v: f64, n: usize| (v.floor() as usize).min(n - 2);
+        let cells = |v: f64, n: usize| (v as usize).min(n - 2);
         let (i0, i1) = (cells(a.x, self.nx), cells(b.x, self.nx));
         let (j0, j1) = (cells(a.y, self.ny), cells(b.y, self.ny));
         super::terrain_peaks::highest_in_cells(&self.peaks, (i0, i1), (j0, j1)).unwrap_or(self.highest_m)

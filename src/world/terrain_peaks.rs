@@ -57,12 +57,12 @@ pub(super) fn peaks(nx: usize, ny: usize, heights_m: &[f64]) -> Vec<Peaks> {
 
 /// The highest height over cells `i0..=i1` x `j0..=j1` (cell i spans grid
 /// points i and i + 1), or a little more, never less: from the level whose
-/// blocks are at least as wide as the span, so the cells touch at most two
-/// blocks a side. `None` when no level is that wide.
+/// blocks are at least half as wide as the span, so the cells touch at most
+/// three blocks a side. `None` when no level is that wide.
 pub(super) fn highest_in_cells(levels: &[Peaks], (i0, i1): (usize, usize), (j0, j1): (usize, usize)) -> Option<f64> {
     let span = (i1 - i0).max(j1 - j0) + 1;
-    // Level L's blocks are 2^(L + 1) cells a side.
-    let shift = ((usize::BITS - (span - 1).leading_zeros()) as usize).max(1);
+    // Level L's blocks are 2^(L + 1) cells a side: the finest at least span / 2.
+    let shift = ((usize::BITS - (span.div_ceil(2) - 1).leading_zeros()) as usize).max(1);
     let level = levels.get(shift - 1)?;
     let (bi0, bi1) = (i0 >> shift, i1 >> shift);
     let (bj0, bj1) = (j0 >> shift, j1 >> shift);

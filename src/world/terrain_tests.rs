@@ -105,3 +105,41 @@ fn heights_lie_on_parrys_triangles() {
     // On the grid points, the grid's heights.
     assert!((t.height_m(DVec2::new(-3.0 + 2.5 * 3.0, 4.0 + 2.5 * 2.0)) - t.grid_height_m(3, 2)).abs() < 1e-12);
 }
+
+#[test]
+fn the_dip_of_a_long_segment_cut_into_stretches_is_the_whole_measure_to_the_bit() {
+    let rows: Vec<Vec<f64>> = (0..151)
+        .map(|j| {
+            (0..201)
+                .map(|i| {
+                    5.0 * ((i as f64 * 0.07).sin() + (j as f64 * 0.05).cos()) + ((i * 31 + j * 17) % 13) as f64 * 0.1
+                })
+                .collect()
+        })
+        .collect();
+    let t = TerrainSpec::inline(1.0, DVec2::new(-20.0, 7.0), rows)
+        .load(Path::new("."))
+        .unwrap();
+    let (lo, hi) = t.footprint_m();
+    let (mut dipped, mut long) = (0, 0);
+    for k in 0..3000 {
+        let f = |s: f64| DVec2::new((k as f64 * s).fract(), (k as f64 * s * 1.618).fract());
+        let p = lo + f(0.618_034) * (hi - lo);
+        let q = (p + (f(0.414_214) - 0.5) * 120.0).clamp(lo, hi);
+        // Ends from 2 m under to 8 m over the ground, some on it (a landing).
+        let za = t.height_m(p) + [-2.0, 0.0, 1.0, 3.0, 8.0][k % 5];
+        let zb = t.height_m(q) + [0.5, 6.0, 0.0, 2.0][k % 4];
+        let (a, b) = (p.extend(za), q.extend(zb));
+        long += usize::from(a.truncate().distance(b.truncate()) > 16.0);
+        for floor in [0.0, 0.477, 2.0] {
+            let whole = (floor - t.lowest_above_along_m(a, b)).max(0.0);
+            let cut = t.depth_below_along_m(a, b, floor);
+            assert_eq!(cut.to_bits(), whole.to_bits(), "{a} {b} {floor}: {cut} vs {whole}");
+            dipped += usize::from(cut > 0.0);
+        }
+    }
+    assert!(
+        long > 1000 && dipped > 1000 && dipped < 8000,
+        "{long} long, {dipped} dipped"
+    );
+}
