@@ -298,7 +298,7 @@ impl Terrain {
 
     /// The highest ground within the box `lo`..`hi` of local x, y (m), or
     /// a little more (never less): from the pyramid level whose blocks are
-    /// at least as large as the box, the highest of the at most 2 x 2
+    /// at least half as large as the box, the highest of the at most 3 x 3
     /// blocks it touches; beyond the footprint, the edge's.
     pub fn highest_within_m(&self, lo: DVec2, hi: DVec2) -> f64 {
         let top = DVec2::new((self.nx - 1) as f64, (self.ny - 1) as f64);

@@ -1,6 +1,6 @@
 //! A pyramid of highest heights over a terrain's grid, for the objective's
 //! test of whether a chunk of the path may reach below the ground: a box's
-//! highest ground from at most 2 x 2 blocks of one level, not a scan of its
+//! highest ground from at most 3 x 3 blocks of one level, not a scan of its
 //! cells.
 
 /// One level of [`Terrain`]'s pyramid of highest heights.
