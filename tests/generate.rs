@@ -117,3 +117,69 @@ fn impossible_requests_are_named_errors_and_leave_no_folder() {
         assert!(!out.exists(), "{all:?} left {}", out.display());
     }
 }
+
+#[test]
+fn terrain_sites_are_seeded_feasible_by_construction_and_measured() {
+    let out = tmp("terrain");
+    let args = [
+        "maps",
+        "generate",
+        "--terrain",
+        "--count",
+        "3",
+        "--obstacles",
+        "6",
+        "--difficulty",
+        "hard",
+        "--out",
+    ];
+    let run = quadplan(&[&args[..], &[out.to_str().unwrap()]].concat());
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let again = tmp("terrain-again");
+    let run = quadplan(&[&args[..], &[again.to_str().unwrap()]].concat());
+    assert!(run.status.success());
+    let vehicle = VehicleParams::default();
+    let r = vehicle.uav_radius_m();
+    for i in 1..=3 {
+        let name = format!("terrain-hard-{i:02}.toml");
+        let text = std::fs::read_to_string(out.join(&name)).unwrap();
+        assert_eq!(
+            text,
+            std::fs::read_to_string(again.join(&name)).unwrap(),
+            "{name}: seeded"
+        );
+        let map = Map::load(&out.join(&name), r).unwrap();
+        let t = map.ground.as_ref().expect("a terrain");
+        assert_eq!(map.cylinders.len(), 6);
+        assert!(map.obstacles.is_empty());
+        let m = &map.mission;
+        // The hold on the ground, the start and the release above it.
+        assert!(
+            (0.0..1e-3).contains(&t.height_above_m(m.hold_m)),
+            "{name}: {}",
+            t.height_above_m(m.hold_m)
+        );
+        assert!(t.height_above_m(m.start_m) > 7.9 && t.height_above_m(m.release_m) > 5.9);
+        // Every mast stands on the ground and keeps the mission's points and the climb clear, horizontally.
+        for c in &map.cylinders {
+            assert!(c.bottom_m.is_none());
+            for p in [m.start_m, m.hold_m, m.release_m, map.takeoff_m()] {
+                assert!(
+                    p.truncate().distance(c.center_xy_m) >= c.radius_m + r + 0.3 - 1e-9,
+                    "{name}"
+                );
+            }
+        }
+        // Measured: the straight line is blocked somewhere, and the stored best path is collision-free.
+        let g = map.generated.as_ref().unwrap();
+        assert!(g.blocked_fraction > 0.0 && g.detour_ratio >= 1.0, "{g:?}");
+        let best = map.best_known.as_ref().unwrap();
+        let problem = quadplan::planning::PlanningProblem::new(map.clone(), &vehicle, 1.0, Default::default()).unwrap();
+        let wps: [glam::DVec3; 9] = best.waypoints_m.clone().try_into().unwrap();
+        let s = problem.summarize(&quadplan::planning::PlanningProblem::decision_vector(&wps));
+        assert!(
+            s.collision_free && (s.length_m - best.length_m).abs() < 1e-9,
+            "{name}: {s:?}"
+        );
+    }
+}

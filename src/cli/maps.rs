@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
 
 use quadplan::model::VehicleParams;
-use quadplan::planning::generate::{Difficulty, MAX_GENERATED_OBSTACLES, generate};
+use quadplan::planning::generate::{Difficulty, MAX_GENERATED_OBSTACLES, generate, generate_terrain};
 use quadplan::sim::replan::families::{Family, family_scenario};
 
 /// Most maps one call may generate.
@@ -38,6 +38,12 @@ pub struct GenerateArgs {
     /// Output folder (created; existing files of the same names are replaced).
     #[arg(long)]
     pub out: PathBuf,
+    /// Write terrain sites instead: a terrain of seeded hills (an inline
+    /// grid, higher with the difficulty) and --obstacles vertical cylinders
+    /// standing on it (half the spheres' radii; a third with no top), the
+    /// hold on the ground (`terrain-medium-01.toml`, ...).
+    #[arg(long, conflicts_with = "moving")]
+    pub terrain: bool,
     /// Write moving-obstacle scenarios instead: each a built-in map (1, 2,
     /// 3 in turn) with one sphere crossing the recommended planner's path
     /// on a collision course, at --speed or a speed drawn in 0.25-2 m/s
@@ -86,7 +92,11 @@ fn generate_maps(args: &GenerateArgs) -> Result<()> {
     let maps = (0..args.count)
         .into_par_iter()
         .map(|i| {
-            let map = generate(args.seed, i, args.obstacles, difficulty, &vehicle);
+            let map = if args.terrain {
+                generate_terrain(args.seed, i, args.obstacles, difficulty, &vehicle)
+            } else {
+                generate(args.seed, i, args.obstacles, difficulty, &vehicle)
+            };
             bar.inc(1);
             map
         })
@@ -96,7 +106,7 @@ fn generate_maps(args: &GenerateArgs) -> Result<()> {
     for (i, map) in maps.iter().enumerate() {
         let g = map.generated.as_ref().context("generated maps carry [generated]")?;
         let text = format!(
-            "# {}: quadplan maps generate --seed {} --count {} --obstacles {} --difficulty {}\n\
+            "# {}: quadplan maps generate --seed {} --count {} --obstacles {} --difficulty {}{}\n\
              # Measured: {:.1} % of the straight start-hold-release line blocked; best path found {:.3} x that line.\n\
              # Schema: maps/README.md. Units: metres, world frame Z up.\n\n{}",
             map.name,
@@ -104,11 +114,13 @@ fn generate_maps(args: &GenerateArgs) -> Result<()> {
             args.count,
             args.obstacles,
             difficulty.name(),
+            if args.terrain { " --terrain" } else { "" },
             100.0 * g.blocked_fraction,
             g.detour_ratio,
             map.to_toml()?
         );
-        let path = args.out.join(file_name(difficulty, i));
+        let prefix = if args.terrain { "terrain-" } else { "" };
+        let path = args.out.join(format!("{prefix}{}", file_name(difficulty, i)));
         quadplan::fsio::write_atomic(&path, text.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
@@ -123,9 +135,10 @@ fn generate_maps(args: &GenerateArgs) -> Result<()> {
         .map(|g| g.detour_ratio)
         .collect();
     summary!(
-        "wrote {} {} maps to {}: blocked share median {:.1} %, detour median {:.3}",
+        "wrote {} {} {} to {}: blocked share median {:.1} %, detour median {:.3}",
         maps.len(),
         difficulty.name(),
+        if args.terrain { "terrain sites" } else { "maps" },
         args.out.display(),
         100.0 * quadplan::stats::median(&blocked),
         quadplan::stats::median(&detour)

@@ -88,9 +88,11 @@ fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
 }
 
 /// The share of the straight start-hold-release line inside an obstacle
-/// grown by `inflate_m`, sampled every 5 cm.
+/// grown by `inflate_m` (a sphere, a cylinder, a box, a no-fly zone, or the
+/// terrain away from the hold), sampled every 5 cm.
 pub fn blocked_fraction(map: &Map, inflate_m: f64) -> f64 {
     let m = &map.mission;
+    let solids = map.shaped_solids();
     let (mut inside, mut total) = (0usize, 0usize);
     for (a, b) in [(m.start_m, m.hold_m), (m.hold_m, m.release_m)] {
         let n = ((a.distance(b) / 0.05).ceil() as usize).max(1);
@@ -100,11 +102,23 @@ pub fn blocked_fraction(map: &Map, inflate_m: f64) -> f64 {
             inside += usize::from(
                 map.obstacles
                     .iter()
-                    .any(|o| p.distance(o.center_m) < o.radius_m + inflate_m),
+                    .any(|o| p.distance(o.center_m) < o.radius_m + inflate_m)
+                    || shaped_blocked(map, &solids, p, inflate_m),
             );
         }
     }
     inside as f64 / total.max(1) as f64
+}
+
+/// Whether `p` is within `inflate_m` of a cylinder, box or no-fly zone, or
+/// of the terrain away from the hold (where the line lands on it).
+fn shaped_blocked(map: &Map, solids: &[crate::world::Solid], p: DVec3, inflate_m: f64) -> bool {
+    let landing = p.truncate().distance(map.mission.hold_m.truncate()) < inflate_m;
+    solids.iter().any(|s| s.signed_distance_to_point_m(p) < inflate_m)
+        || map
+            .ground
+            .as_ref()
+            .is_some_and(|t| !landing && t.height_above_m(p) < inflate_m)
 }
 
 /// Draws the obstacles and mission points of one map (no planning).
@@ -212,6 +226,34 @@ pub fn generate(
     difficulty: Difficulty,
     vehicle: &VehicleParams,
 ) -> Result<Map> {
+    generate_any(seed, index, obstacles, difficulty, vehicle, false)
+}
+
+/// Site `index` of the series `seed` / `difficulty`: a terrain of seeded
+/// hills with `cylinders` masts standing on it
+/// ([`super::generate_sites`]), with its measured difficulty and its best
+/// path found.
+pub fn generate_terrain(
+    seed: u64,
+    index: usize,
+    cylinders: usize,
+    difficulty: Difficulty,
+    vehicle: &VehicleParams,
+) -> Result<Map> {
+    generate_any(seed, index, cylinders, difficulty, vehicle, true)
+}
+
+/// Sub-seeds of terrain sites start here, apart from the sphere maps'.
+const TERRAIN_SEEDS: u64 = 1 << 40;
+
+fn generate_any(
+    seed: u64,
+    index: usize,
+    obstacles: usize,
+    difficulty: Difficulty,
+    vehicle: &VehicleParams,
+    terrain: bool,
+) -> Result<Map> {
     if !(1..=MAX_GENERATED_OBSTACLES).contains(&obstacles) {
         return Err(Error::invalid(
             "obstacles",
@@ -224,9 +266,18 @@ pub fn generate(
         let sub_seed = seed
             .wrapping_mul(1_000_003)
             .wrapping_add(difficulty.code() * 1_000_000 + index as u64 * 1000 + draw);
-        let mut rng = ChaCha8Rng::seed_from_u64(sub_seed);
-        let mut map = draw_map(&mut rng, obstacles, difficulty, uav_radius_m)?;
-        map.name = format!("Generated {} {:02} (seed {seed})", difficulty.name(), index + 1);
+        let mut map = if terrain {
+            let mut rng = ChaCha8Rng::seed_from_u64(sub_seed.wrapping_add(TERRAIN_SEEDS));
+            // Masts and trees: half the spheres' radii.
+            let (r_lo, r_hi) = difficulty.radii_m();
+            let (radii, share) = ((0.5 * r_lo, 0.5 * r_hi), difficulty.on_line_share());
+            super::generate_sites::draw_site(&mut rng, obstacles, difficulty, radii, share, uav_radius_m)?
+        } else {
+            let mut rng = ChaCha8Rng::seed_from_u64(sub_seed);
+            draw_map(&mut rng, obstacles, difficulty, uav_radius_m)?
+        };
+        let kind = if terrain { "terrain " } else { "" };
+        map.name = format!("Generated {kind}{} {:02} (seed {seed})", difficulty.name(), index + 1);
         map.validate(uav_radius_m)?;
         let problem = PlanningProblem::new(map.clone(), vehicle, 1.0, weights)?;
         let best = (1..=BEST_OF)

@@ -3,6 +3,7 @@
 
 pub mod best_known;
 pub mod generate;
+mod generate_sites;
 pub mod leg_sums;
 pub mod map;
 mod map_check;
