@@ -127,31 +127,7 @@ impl QuadplanApp {
         #[allow(unused_mut)]
         let mut app = Self::build(cc);
         #[cfg(target_arch = "wasm32")]
-        {
-            if let Some(pace) = web::query_value("pace").and_then(|v| v.parse().ok()) {
-                app.session.settings.pace_ms = pace;
-            }
-            match web::query_value("tab").map(|name| BottomTab::from_name(&name)) {
-                Some(Ok(tab)) => app.bottom_tab = tab,
-                Some(Err(e)) => log::error!("quadplan: ?tab: {e}"),
-                None => {}
-            }
-            if let Some(speed) = web::query_value("speed").and_then(|v| v.parse::<f64>().ok()) {
-                app.playback.speed = speed.clamp(0.25, 64.0);
-            }
-            if let Some(name) = web::query_value("site")
-                && let Err(e) = app.open_site(&name)
-            {
-                log::error!("quadplan: ?site={name}: {e}");
-            }
-            if web::query_has("live-demo") {
-                // The shipped live flight (obstacle 1 dragged onto the path), flown live.
-                match crate::sim::replan::live::LiveScenario::parse(include_str!("../../maps/live/map1-drag.toml")) {
-                    Ok(s) => app.replay_live(s, "map1-drag (live flight)"),
-                    Err(e) => log::error!("quadplan: the live demo: {e}"),
-                }
-            }
-        }
+        web::apply_page_query(&mut app);
         app
     }
 

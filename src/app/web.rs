@@ -44,6 +44,33 @@ pub fn start() {
     });
 }
 
+/// Applies the page's query options (see [`QuadplanApp::new`]) to the new app.
+pub fn apply_page_query(app: &mut QuadplanApp) {
+    if let Some(pace) = query_value("pace").and_then(|v| v.parse().ok()) {
+        app.session.settings.pace_ms = pace;
+    }
+    match query_value("tab").map(|name| super::BottomTab::from_name(&name)) {
+        Some(Ok(tab)) => app.bottom_tab = tab,
+        Some(Err(e)) => log::error!("quadplan: ?tab: {e}"),
+        None => {}
+    }
+    if let Some(speed) = query_value("speed").and_then(|v| v.parse::<f64>().ok()) {
+        app.playback.speed = speed.clamp(0.25, 64.0);
+    }
+    if let Some(name) = query_value("site")
+        && let Err(e) = app.open_site(&name)
+    {
+        log::error!("quadplan: ?site={name}: {e}");
+    }
+    if query_has("live-demo") {
+        // The shipped live flight (obstacle 1 dragged onto the path), flown live.
+        match crate::sim::replan::live::LiveScenario::parse(include_str!("../../maps/live/map1-drag.toml")) {
+            Ok(s) => app.replay_live(s, "map1-drag (live flight)"),
+            Err(e) => log::error!("quadplan: the live demo: {e}"),
+        }
+    }
+}
+
 /// Writes `text` into the page's `#quadplan_status` element (read by the browser test).
 pub fn set_status(text: &str) {
     if let Some(el) = web_sys::window()

@@ -11,7 +11,7 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::buffer::GrowableBuffer as InstanceBuffer;
-use super::mesh::icosphere;
+use super::mesh::{SPHERE_LEVELS, icosphere, level_runs, sphere_level};
 use super::meshes::MeshRenderer;
 use crate::scene::glyphs::label_segments;
 use crate::scene::palette::linear_to_srgb;
@@ -59,38 +59,6 @@ pub struct SceneRenderer {
 }
 
 const VERTEX: wgpu::BufferUsages = wgpu::BufferUsages::VERTEX;
-
-/// Icosphere subdivision levels of the sphere meshes, coarse to fine
-/// (80, 320 and 1280 triangles).
-const SPHERE_LEVELS: [u32; 3] = [1, 2, 3];
-/// Largest on-screen radius (px) drawn with each level but the finest. A
-/// level's silhouette is a polygon whose edges subtend about 1.1 / 2^level
-/// rad, so it departs from the circle by r θ² / 8: half a pixel at 12 px for
-/// level 1, 50 px for level 2 and 200 px for level 3. On a software
-/// rasteriser every triangle costs its setup, so small markers and far
-/// obstacles no longer pay for 1280 triangles each.
-const LEVEL_MAX_RADIUS_PX: [f32; SPHERE_LEVELS.len() - 1] = [12.0, 50.0];
-
-/// The mesh level for a sphere `radius_px` across on screen.
-fn sphere_level(radius_px: f32) -> usize {
-    LEVEL_MAX_RADIUS_PX
-        .iter()
-        .position(|&max| radius_px <= max)
-        .unwrap_or(SPHERE_LEVELS.len() - 1)
-}
-
-/// Consecutive runs of equal `level` over `items`, as instance ranges.
-fn level_runs<T>(items: &[T], level: impl Fn(&T) -> usize) -> Vec<(usize, std::ops::Range<u32>)> {
-    let mut runs: Vec<(usize, std::ops::Range<u32>)> = Vec::new();
-    for (i, item) in items.iter().enumerate() {
-        let (l, i) = (level(item), i as u32);
-        match runs.last_mut() {
-            Some((last, range)) if *last == l => range.end = i + 1,
-            _ => runs.push((l, i..i + 1)),
-        }
-    }
-    runs
-}
 
 /// The shared WGSL prelude: the camera uniform and the sRGB encode.
 pub const PRELUDE_WGSL: &str = include_str!("../../shaders/prelude.wgsl");
@@ -396,33 +364,5 @@ impl SceneRenderer {
             pass.set_vertex_buffer(0, self.label_segments.buffer.slice(..));
             pass.draw(0..6, 0..self.label_segments.count);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sphere_level_keeps_the_silhouette_within_half_a_pixel() {
-        assert_eq!(sphere_level(3.0), 0);
-        assert_eq!(sphere_level(12.0), 0);
-        assert_eq!(sphere_level(12.5), 1);
-        assert_eq!(sphere_level(50.0), 1);
-        assert_eq!(sphere_level(51.0), 2);
-        assert_eq!(sphere_level(f32::INFINITY), 2);
-        // The thresholds: r θ^2 / 8 at most half a pixel, θ = 1.107 / 2^level.
-        for (i, max) in LEVEL_MAX_RADIUS_PX.iter().enumerate() {
-            let theta = 1.107f32 / (1u32 << SPHERE_LEVELS[i]) as f32;
-            let sagitta = max * theta * theta / 8.0;
-            assert!(sagitta <= 0.5, "level {}: {sagitta} px", SPHERE_LEVELS[i]);
-        }
-    }
-
-    #[test]
-    fn level_runs_group_consecutive_equal_levels() {
-        let runs = level_runs(&[0, 0, 2, 2, 2, 1, 0], |&l| l);
-        assert_eq!(runs, vec![(0, 0..2), (2, 2..5), (1, 5..6), (0, 6..7)]);
-        assert!(level_runs(&[] as &[usize], |&l| l).is_empty());
     }
 }

@@ -3,8 +3,9 @@
 //! Pure: takes core types, returns plain lists. The same builder serves the
 //! window, the browser and the off-screen screenshots.
 
-use glam::{DQuat, DVec3, Vec3};
+use glam::{DQuat, DVec3};
 
+use super::camera::map_extent;
 use super::draw::{DrawData, LineSegment, SphereInstance};
 use super::palette;
 use crate::model::VehicleParams;
@@ -342,38 +343,6 @@ impl SceneBuilder {
     pub fn finish(self) -> DrawData {
         self.data
     }
-}
-
-/// The box that holds everything worth framing on a map: obstacles, mission
-/// points and the take-off point.
-pub fn map_extent(map: &Map) -> (Vec3, Vec3) {
-    let mut lo = map.takeoff_m();
-    let mut hi = lo;
-    for p in [map.mission.start_m, map.mission.hold_m, map.mission.release_m] {
-        lo = lo.min(p);
-        hi = hi.max(p);
-    }
-    for o in &map.obstacles {
-        lo = lo.min(o.center_m - DVec3::splat(o.radius_m));
-        hi = hi.max(o.center_m + DVec3::splat(o.radius_m));
-    }
-    if let Some(t) = &map.ground {
-        let (a, b) = t.footprint_m();
-        let (low_m, high_m) = t.height_range_m();
-        // The terrain within the bounds, at its heights.
-        let (a, b) = (a.max(map.bounds.min_m.truncate()), b.min(map.bounds.max_m.truncate()));
-        lo = lo.min(a.extend(low_m));
-        hi = hi.max(b.extend(high_m));
-    }
-    // Open-topped cylinders and zones frame up to the top of the rest, not
-    // to their stand-in tops far above.
-    let top_m = hi.z;
-    for s in map.shaped_solids() {
-        let (a, b) = s.aabb_m();
-        lo = lo.min(a);
-        hi = hi.max(b.min(DVec3::new(b.x, b.y, map.bounds.max_m.z.min(top_m.max(a.z)))));
-    }
-    (lo.as_vec3(), hi.as_vec3())
 }
 
 #[cfg(test)]

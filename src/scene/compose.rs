@@ -198,7 +198,7 @@ pub fn add_wind_arrow(b: &mut SceneBuilder, map: &Map, wind_world_m_s: DVec3) ->
     if speed.is_nan() || speed <= 1e-6 {
         return None;
     }
-    let (lo, hi) = super::build::map_extent(map);
+    let (lo, hi) = super::camera::map_extent(map);
     let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
     let width = (hi - lo).truncate().length();
     let length = (0.5 * speed).clamp(1.0, (0.4 * width).max(1.0));

@@ -13,8 +13,8 @@ mod solids;
 mod terrain;
 pub mod walls;
 
-pub use build::{MapStyle, SceneBuilder, map_extent};
-pub use camera::OrbitCamera;
+pub use build::{MapStyle, SceneBuilder};
+pub use camera::{OrbitCamera, map_extent};
 pub use compose::Stage;
 pub use draw::{DrawData, Label, LineSegment, Mesh, MeshVertex, SphereInstance};
 pub use terrain::{MAX_MESH_SIDE, contour_interval_m, terrain_mesh};
