@@ -64,6 +64,52 @@ fn robust_prints_the_figures_as_json_and_one_csv_row_per_flight() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 9, "a header and 8 flights");
     assert!(lines[0].starts_with("flight,noise_seed,wind_seed,min_clearance_m"));
+    assert!(
+        !text.contains("min_above_terrain_m") && r.get("min_above_terrain_m").is_none(),
+        "a flat map"
+    );
+}
+
+#[test]
+fn on_a_terrain_map_each_flight_reports_its_lowest_height_above_the_terrain() {
+    let d = dir("terrain");
+    let csv = d.join("flights.csv");
+    let o = quadplan(&[
+        "robust",
+        "--map",
+        "maps/sites/hillside.toml",
+        "--flights",
+        "6",
+        "--json",
+        "-",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let s = &v["robustness"]["min_above_terrain_m"];
+    let (min, median, max) = (
+        s["min"].as_f64().unwrap(),
+        s["median"].as_f64().unwrap(),
+        s["max"].as_f64().unwrap(),
+    );
+    // Each flight's lowest point is the sag at the pick-up on the slope: a
+    // little under the ground, nowhere near a crash.
+    assert!(min <= median && median <= max && min > -0.4 && max < 0.0, "{s}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let k = header
+        .iter()
+        .position(|h| *h == "min_above_terrain_m")
+        .expect("a column");
+    let column: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(column.len(), 6);
+    assert!(column.iter().all(|&h| h >= min && h <= max));
+    assert!(column.contains(&min) && column.contains(&max));
 }
 
 #[test]

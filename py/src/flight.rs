@@ -279,6 +279,12 @@ pub fn robust<'py>(
         PyArray1::from_vec(py, outcomes.iter().map(|o| o.wind_seed).collect()),
     )?;
     f.set_item("min_clearance_m", column(|o| o.min_clearance_m))?;
+    if m.ground.is_some() {
+        f.set_item(
+            "min_above_terrain_m",
+            column(|o| o.min_above_terrain_m.unwrap_or(f64::NAN)),
+        )?;
+    }
     f.set_item(
         "collided",
         PyArray1::from_vec(py, outcomes.iter().map(|o| o.collided).collect()),

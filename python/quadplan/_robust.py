@@ -36,8 +36,10 @@ class Robustness:
     ``max_error_m``, ``energy_j``, ``wind_mean_m_s`` as spreads with
     ``min``, ``p1``, ``p5``, ``median``, ``p95``, ``max``, ``mean``,
     ``std``; ``collision`` with its 95 % Wilson interval; ``margin_needed_m``
-    and ``suggested_safety_margin_m``; NaN where no value is finite), and
-    ``flights`` one float64 or int array per figure, one entry per flight.
+    and ``suggested_safety_margin_m``; NaN where no value is finite; on a
+    map with terrain also ``min_above_terrain_m``), and ``flights`` one
+    float64 or int array per figure, one entry per flight (on a map with
+    terrain also ``min_above_terrain_m``).
     """
 
     summary: dict[str, Any]

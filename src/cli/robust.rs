@@ -187,6 +187,9 @@ fn print_table(source: &str, r: &Robustness, elapsed_s: f64) -> anyhow::Result<(
     };
     outln!("  planned clearance     {:.3} m", r.planned_clearance_m);
     outln!("  min clearance         {}", spread(&r.min_clearance_m, "m", 1.0));
+    if let Some(above) = &r.min_above_terrain_m {
+        outln!("  min above terrain     {}", spread(above, "m", 1.0));
+    }
     outln!(
         "  P(collision)          {:.4} ({} of {}), 95 % Wilson {:.4} .. {:.4}",
         r.collision.estimate,

@@ -46,6 +46,11 @@ pub struct FlightOutcome {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[cfg_attr(feature = "schema", schemars(with = "Option<String>"))]
     pub closest_shape: Option<crate::world::SolidId>,
+    /// Its lowest height above the terrain (m), on a map with one (negative
+    /// below it: a crash, or the sag at a pick-up on the ground); left out
+    /// on a flat map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_above_terrain_m: Option<f64>,
     /// The flight touched an obstacle or the ground, or diverged.
     pub collided: bool,
     /// Mean tracking error (m).
@@ -61,10 +66,11 @@ pub struct FlightOutcome {
 }
 
 impl FlightOutcome {
-    /// The figures of flight `flight` of a study, flown with noise and
-    /// turbulence seed `seed`; a divergence counts as a collision.
-    pub fn of(flight: usize, seed: u64, r: &super::FlightReport) -> Self {
+    /// The figures of flight `flight` of a study on `map`, flown with
+    /// noise and turbulence seed `seed`; a divergence counts as a collision.
+    pub fn of(flight: usize, seed: u64, r: &super::FlightReport, map: &Map) -> Self {
         Self {
+            min_above_terrain_m: map.ground.is_some().then_some(r.min_altitude_m),
             flight,
             noise_seed: seed,
             wind_seed: seed,
@@ -156,6 +162,7 @@ pub fn fly_one(
         i,
         seed,
         &fly_mission(vehicle, map, waypoints_m, &cfg)?,
+        map,
     ))
 }
 
@@ -256,6 +263,9 @@ pub struct Robustness {
     pub planned_clearance_m: f64,
     /// Minimum clearance per flight (m).
     pub min_clearance_m: Spread,
+    /// Lowest height above the terrain per flight (m), on a map with one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_above_terrain_m: Option<Spread>,
     /// Flights that touched an obstacle or the ground, or diverged.
     pub collision: Proportion,
     /// Mean tracking error per flight (m).
@@ -311,6 +321,11 @@ impl Robustness {
                 quantile(&planned, 0.5)
             },
             min_clearance_m: Spread::of(all.iter().map(|o| o.min_clearance_m)),
+            min_above_terrain_m: all
+                .iter()
+                .all(|o| o.min_above_terrain_m.is_some())
+                .then(|| Spread::of(all.iter().filter_map(|o| o.min_above_terrain_m)))
+                .filter(|_| n > 0),
             collision: Proportion::wilson(collided, n),
             mean_error_m: Spread::of(all.iter().map(|o| o.mean_error_m)),
             max_error_m: Spread::of(all.iter().map(|o| o.max_error_m)),
@@ -345,6 +360,7 @@ mod tests {
         let outcomes: Vec<FlightOutcome> = (0..101)
             .map(|i| FlightOutcome {
                 closest_shape: None,
+                min_above_terrain_m: None,
                 flight: i,
                 noise_seed: 0,
                 wind_seed: 0,

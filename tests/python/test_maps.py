@@ -208,3 +208,8 @@ def test_a_terrain_is_a_numpy_grid_and_the_ground(root):
     high = low + [0.0, 0.0, 30.0]
     p = quadplan.PlanningProblem(m)
     assert p.evaluate(low.reshape(-1)) > 2 * p.evaluate(high.reshape(-1))
+    # A robustness study gives each flight's lowest height above the terrain.
+    r = quadplan.robust(m, quadplan.plan(m, seed=1), flights=4)
+    h = r.flights["min_above_terrain_m"]
+    assert h.shape == (4,) and np.all(h > -0.4) and np.all(h < 0.0), h
+    assert r.summary["min_above_terrain_m"]["min"] == h.min()

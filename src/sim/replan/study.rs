@@ -73,7 +73,7 @@ pub fn fly_many_replanning(
             // Wall-clock time is not reported by a study.
             let f = fly_replanning(vehicle, problem, waypoints_m, &flight, cfg, &|| 0.0)?;
             on_flight();
-            let outcome = FlightOutcome::of(i, seed, &f.report);
+            let outcome = FlightOutcome::of(i, seed, &f.report, problem.map());
             let late = f.replans.iter().filter(|e| e.late).count();
             Ok((outcome, f.completed, f.adopted(), f.stops, late, f.moving_clearance_m))
         })
