@@ -49,7 +49,7 @@ pub struct BenchArgs {
     /// `replan` only: write its figures as JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
-    /// `plan` only: plan this map file instead of map 1.
+    /// `plan` and `render`: this map file instead of map 1.
     #[arg(long)]
     pub map: Option<std::path::PathBuf>,
 }
@@ -113,7 +113,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             super::bench_replan::bench_replan(args.scenarios, family, &base, args.json.as_deref())
         }
         #[cfg(feature = "render")]
-        BenchKind::Render => bench_render(args.runs),
+        BenchKind::Render => bench_render(args.runs, args.map.as_deref()),
     }
 }
 
@@ -153,15 +153,20 @@ fn bench_flight(runs: usize) -> Result<()> {
     Ok(())
 }
 
-fn bench_plan(runs: usize, algos: &[Algorithm], map_file: Option<&std::path::Path>) -> Result<()> {
-    let vehicle = VehicleParams::default();
-    let (map, label) = match map_file {
+/// `--map`'s map and its name, or map 1.
+fn bench_map(map_file: Option<&std::path::Path>, vehicle: &VehicleParams) -> Result<(Map, String)> {
+    Ok(match map_file {
         Some(path) => (
             super::common::load_map(path, vehicle.uav_radius_m())?,
             path.display().to_string(),
         ),
         None => (Map::builtin(1, vehicle.uav_radius_m())?, "map 1".to_string()),
-    };
+    })
+}
+
+fn bench_plan(runs: usize, algos: &[Algorithm], map_file: Option<&std::path::Path>) -> Result<()> {
+    let vehicle = VehicleParams::default();
+    let (map, label) = bench_map(map_file, &vehicle)?;
     let problem = super::common::problem_for(map, &vehicle)?;
     let default = [Algorithm::RECOMMENDED, Algorithm::HhoGwo];
     for &algo in if algos.is_empty() { &default[..] } else { algos } {
@@ -258,14 +263,14 @@ fn recorded_batches(problem: &PlanningProblem, config: OptimizerConfig) -> Resul
 }
 
 #[cfg(feature = "render")]
-fn bench_render(runs: usize) -> Result<()> {
+fn bench_render(runs: usize, map_file: Option<&std::path::Path>) -> Result<()> {
     use glam::DQuat;
     use quadplan::render::GpuContext;
     use quadplan::scene::compose::{QUAD_DRAW_SCALE, TRAIL_RED_AT_M, coarse_path};
     use quadplan::scene::{OrbitCamera, SceneBuilder, map_extent};
 
     let vehicle = VehicleParams::default();
-    let map = Map::builtin(1, vehicle.uav_radius_m())?;
+    let (map, label) = bench_map(map_file, &vehicle)?;
     let problem = super::common::problem_for(map.clone(), &vehicle)?;
     // Everything at once: map, 30-agent swarm with leaders, the plan, the quadcopter and its trail.
     let mut run = quadplan::planning::planner::start(&problem, OptimizerConfig::new(Algorithm::HhoGwo), None)?;
@@ -301,7 +306,7 @@ fn bench_render(runs: usize) -> Result<()> {
     let ctx = GpuContext::headless()?;
     // Screenshots use 4x MSAA; the frame-time target is met with 1x (lines keep their shader AA).
     for msaa in [4, 1] {
-        bench_render_frames(&ctx, &draw, &camera, runs, msaa)?;
+        bench_render_frames(&ctx, &draw, &camera, runs, msaa, &label)?;
     }
     Ok(())
 }
@@ -313,6 +318,7 @@ fn bench_render_frames(
     camera: &quadplan::scene::OrbitCamera,
     runs: usize,
     msaa: u32,
+    label: &str,
 ) -> Result<()> {
     use quadplan::render::{OffscreenTarget, SceneRenderer, offscreen::OFFSCREEN_FORMAT};
     let (ctx, draw, camera) = (ctx, draw, camera);
@@ -330,9 +336,12 @@ fn bench_render_frames(
         encode_ms.push(t0.elapsed().as_secs_f64() * 1e3);
     }
     outln!(
-        "render: 1280x720 full scene ({} spheres, {} line segments), {}, {}x MSAA",
+        "render: 1280x720 full scene of {label} ({} spheres, {} line segments, {} terrain triangles), {}, {}x MSAA",
         draw.opaque_spheres.len() + draw.translucent_spheres.len(),
         draw.lines.len() + draw.translucent_lines.len(),
+        draw.terrain
+            .as_ref()
+            .map_or(0, |t| quadplan::scene::terrain_mesh(t).indices.len() / 3),
         ctx.describe(),
         target.samples()
     );
