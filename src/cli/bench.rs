@@ -339,9 +339,7 @@ fn bench_render_frames(
         "render: 1280x720 full scene of {label} ({} spheres, {} line segments, {} terrain triangles), {}, {}x MSAA",
         draw.opaque_spheres.len() + draw.translucent_spheres.len(),
         draw.lines.len() + draw.translucent_lines.len(),
-        draw.terrain
-            .as_ref()
-            .map_or(0, |t| quadplan::scene::terrain_mesh(t).indices.len() / 3),
+        renderer.terrain_triangles(),
         ctx.describe(),
         target.samples()
     );

@@ -1,6 +1,6 @@
 //! Lit triangle meshes in the scene pass: the terrain, meshed once per
-//! terrain and kept on the GPU, and the translucent walls of the shaped
-//! solids, uploaded each frame back to front.
+//! terrain and level of detail and kept on the GPU, and the translucent
+//! walls of the shaped solids, uploaded each frame back to front.
 
 use std::sync::Arc;
 
@@ -17,9 +17,11 @@ pub const MESH_WGSL: &str = concat!(
     include_str!("../../shaders/mesh.wgsl")
 );
 
-/// The terrain's mesh on the GPU and the terrain it was made from.
+/// A terrain's mesh of one level on the GPU, the terrain it was made from
+/// and its side.
 struct TerrainBuffers {
     source: Arc<Terrain>,
+    side: usize,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
@@ -29,9 +31,10 @@ struct TerrainBuffers {
 pub(super) struct MeshRenderer {
     opaque: wgpu::RenderPipeline,
     translucent: wgpu::RenderPipeline,
-    terrain: Option<TerrainBuffers>,
-    /// Whether the last prepared frame draws the terrain.
-    draw_terrain: bool,
+    /// The levels made so far for the terrain last drawn.
+    terrain: Vec<TerrainBuffers>,
+    /// The level the last prepared frame draws, if any.
+    draw_terrain: Option<usize>,
     walls_vertices: GrowableBuffer,
     walls_indices: GrowableBuffer,
 }
@@ -91,44 +94,68 @@ impl MeshRenderer {
         Self {
             opaque: pipeline("meshes (opaque)", true),
             translucent: pipeline("meshes (translucent)", false),
-            terrain: None,
-            draw_terrain: false,
+            terrain: Vec::new(),
+            draw_terrain: None,
             walls_vertices: GrowableBuffer::new(device, "wall vertices", wgpu::BufferUsages::VERTEX),
             walls_indices: GrowableBuffer::new(device, "wall indices", wgpu::BufferUsages::INDEX),
         }
     }
 
     /// Uploads the walls back to front for the eye at `eye_m`, and the
-    /// terrain's mesh where the frame shows a terrain it does not hold yet.
-    pub(super) fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, draw: &DrawData, eye_m: glam::Vec3) {
-        self.draw_terrain = draw.terrain.is_some();
-        if let Some(t) = &draw.terrain
-            && self.terrain.as_ref().is_none_or(|held| !Arc::ptr_eq(&held.source, t))
-        {
-            let mesh = terrain_mesh(t);
-            self.terrain = Some(TerrainBuffers {
-                source: t.clone(),
-                vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("terrain vertices"),
-                    contents: bytemuck::cast_slice(&mesh.vertices),
-                    usage: wgpu::BufferUsages::VERTEX,
-                }),
-                indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("terrain indices"),
-                    contents: bytemuck::cast_slice(&mesh.indices),
-                    usage: wgpu::BufferUsages::INDEX,
-                }),
-                index_count: mesh.indices.len() as u32,
-            });
+    /// terrain's mesh of `side` points a side where the frame shows a
+    /// terrain whose level it does not hold yet.
+    pub(super) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        draw: &DrawData,
+        eye_m: glam::Vec3,
+        side: usize,
+    ) {
+        self.draw_terrain = None;
+        if let Some(t) = &draw.terrain {
+            if self.terrain.first().is_some_and(|held| !Arc::ptr_eq(&held.source, t)) {
+                self.terrain.clear();
+            }
+            let level = match self.terrain.iter().position(|b| b.side == side) {
+                Some(k) => k,
+                None => {
+                    let mesh = terrain_mesh(t, side);
+                    self.terrain.push(TerrainBuffers {
+                        source: t.clone(),
+                        side,
+                        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                            label: Some("terrain vertices"),
+                            contents: bytemuck::cast_slice(&mesh.vertices),
+                            usage: wgpu::BufferUsages::VERTEX,
+                        }),
+                        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                            label: Some("terrain indices"),
+                            contents: bytemuck::cast_slice(&mesh.indices),
+                            usage: wgpu::BufferUsages::INDEX,
+                        }),
+                        index_count: mesh.indices.len() as u32,
+                    });
+                    self.terrain.len() - 1
+                }
+            };
+            self.draw_terrain = Some(level);
         }
         let walls = draw.translucent_meshes_back_to_front(eye_m);
         self.walls_vertices.upload(device, queue, &walls.vertices);
         self.walls_indices.upload(device, queue, &walls.indices);
     }
 
+    /// Triangles of the terrain the last prepared frame draws.
+    pub(super) fn terrain_triangles(&self) -> u32 {
+        self.draw_terrain
+            .and_then(|k| self.terrain.get(k))
+            .map_or(0, |t| t.index_count / 3)
+    }
+
     /// Draws the terrain (opaque, depth written).
     pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
-        if let Some(t) = self.terrain.as_ref().filter(|_| self.draw_terrain) {
+        if let Some(t) = self.draw_terrain.and_then(|k| self.terrain.get(k)) {
             pass.set_pipeline(&self.opaque);
             pass.set_vertex_buffer(0, t.vertices.slice(..));
             pass.set_index_buffer(t.indices.slice(..), wgpu::IndexFormat::Uint32);

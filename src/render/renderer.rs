@@ -261,6 +261,11 @@ impl SceneRenderer {
         }
     }
 
+    /// Triangles of the terrain the last prepared frame draws (its level of detail).
+    pub fn terrain_triangles(&self) -> u32 {
+        self.meshes.terrain_triangles()
+    }
+
     /// The colour to clear with for the last prepared frame.
     pub fn clear_color(&self) -> wgpu::Color {
         self.background
@@ -314,7 +319,15 @@ impl SceneRenderer {
         let translucent = draw.translucent_back_to_front(eye);
         self.translucent_runs = level_runs(&translucent, level);
         self.translucent.upload(device, queue, &translucent);
-        self.meshes.prepare(device, queue, draw, eye);
+        // The terrain's level of detail by its size on screen.
+        let side = draw.terrain.as_ref().map_or(crate::scene::MAX_MESH_SIDE, |t| {
+            let (lo, hi) = t.footprint_m();
+            let (low, high) = t.height_range_m();
+            let center = (0.5 * (lo + hi)).extend(0.5 * (low + high)).as_vec3();
+            let radius = 0.5 * (hi - lo).length() as f32;
+            crate::scene::mesh_side_for_px(2.0 * camera.projected_radius_px(center, radius, height_px))
+        });
+        self.meshes.prepare(device, queue, draw, eye, side);
         // The clear colour is stored as given: encode it for a non-sRGB target.
         let enc = |c: f32| f64::from(if self.encode_srgb { linear_to_srgb(c) } else { c });
         self.background = wgpu::Color {

@@ -1,8 +1,11 @@
 //! The terrain as a lit triangle mesh coloured by height, with the contour
-//! interval its shader draws lines at. A grid larger than
-//! [`MAX_MESH_SIDE`] points a side is thinned to every k-th point (its last
-//! row and column kept), so a 4096 x 4096 grid draws as cheaply as a
-//! 256 x 256 one. The renderer meshes a terrain once, not each frame.
+//! interval its shader draws lines at. Level of detail: a grid larger than
+//! the side asked for (at most [`MAX_MESH_SIDE`] points) is thinned to
+//! every k-th point (its last row and column kept), and the side is chosen
+//! by the terrain's size on screen ([`mesh_side_for_px`]): no cell is drawn
+//! narrower than [`MIN_CELL_PX`] pixels, so a 4096 x 4096 grid draws as
+//! cheaply as a 256 x 256 one, and a far one cheaper. The renderer meshes a
+//! terrain once per level, not each frame.
 
 use glam::{DVec2, Vec3};
 
@@ -12,6 +15,23 @@ use crate::world::Terrain;
 
 /// The most grid points of the drawn mesh along each side.
 pub const MAX_MESH_SIDE: usize = 256;
+/// The fewest (a terrain of fewer points is drawn whole).
+pub const MIN_MESH_SIDE: usize = 32;
+/// The narrowest a drawn cell may be on screen (px).
+pub const MIN_CELL_PX: f32 = 3.0;
+
+/// The mesh side for a terrain `footprint_px` across on screen: a power of
+/// two from [`MIN_MESH_SIDE`] to [`MAX_MESH_SIDE`], cells at least
+/// [`MIN_CELL_PX`] wide.
+pub fn mesh_side_for_px(footprint_px: f32) -> usize {
+    let wanted = footprint_px / MIN_CELL_PX;
+    if !(wanted.is_finite() && wanted < MAX_MESH_SIDE as f32) {
+        return MAX_MESH_SIDE;
+    }
+    (wanted.max(1.0).ceil() as usize)
+        .next_power_of_two()
+        .clamp(MIN_MESH_SIDE, MAX_MESH_SIDE)
+}
 
 /// The grid indices drawn along a side of `n` points: every k-th, and the last.
 fn picks(n: usize, most: usize) -> Vec<usize> {
@@ -23,15 +43,16 @@ fn picks(n: usize, most: usize) -> Vec<usize> {
     v
 }
 
-/// The terrain's mesh: one vertex per drawn grid point, at the grid's
-/// height, with its normal from the neighbouring drawn points and its
-/// colour by height; two triangles a cell, split south-west to north-east
-/// as the geometry's triangles are.
-pub fn terrain_mesh(t: &Terrain) -> Mesh {
+/// The terrain's mesh of at most `side` points a side: one vertex per
+/// drawn grid point, at the grid's height, with its normal from the
+/// neighbouring drawn points and its colour by height; two triangles a
+/// cell, split south-west to north-east as the geometry's triangles are.
+pub fn terrain_mesh(t: &Terrain, side: usize) -> Mesh {
     let (nx, ny) = t.size();
     let (lo, _) = t.footprint_m();
     let (low_m, high_m) = t.height_range_m();
-    let (xs, ys) = (picks(nx, MAX_MESH_SIDE), picks(ny, MAX_MESH_SIDE));
+    let side = side.max(2);
+    let (xs, ys) = (picks(nx, side), picks(ny, side));
     let at = |i: usize, j: usize| -> Vec3 {
         (lo + DVec2::new(i as f64, j as f64) * t.cell_m())
             .extend(t.grid_height_m(i, j))
@@ -99,7 +120,7 @@ mod tests {
     #[test]
     fn a_small_grid_is_meshed_whole_at_its_heights_and_a_large_one_thinned() {
         let t = grid(5, |i, j| (i + 10 * j) as f64);
-        let m = terrain_mesh(&t);
+        let m = terrain_mesh(&t, MAX_MESH_SIDE);
         assert_eq!(m.vertices.len(), 25);
         assert_eq!(m.indices.len(), 6 * 16);
         // Vertex (i, j) stands at the grid point, at its height.
@@ -112,7 +133,7 @@ mod tests {
         assert_eq!(m.vertices[0].color, palette::terrain(0.0));
         assert_eq!(m.vertices[24].color, palette::terrain(1.0));
         let big = grid(1000, |i, j| ((i * j) % 7) as f64);
-        let m = terrain_mesh(&big);
+        let m = terrain_mesh(&big, MAX_MESH_SIDE);
         assert!(
             m.vertices.len() <= MAX_MESH_SIDE * MAX_MESH_SIDE,
             "{}",
@@ -125,6 +146,27 @@ mod tests {
             [-3.0 + 1998.0, 5.0 + 1998.0]
         );
         assert!(m.indices.iter().all(|&k| (k as usize) < m.vertices.len()));
+    }
+
+    #[test]
+    fn the_side_follows_the_size_on_screen() {
+        assert_eq!(mesh_side_for_px(2000.0), MAX_MESH_SIDE);
+        assert_eq!(mesh_side_for_px(f32::INFINITY), MAX_MESH_SIDE);
+        assert_eq!(mesh_side_for_px(600.0), 256);
+        assert_eq!(mesh_side_for_px(300.0), 128);
+        assert_eq!(mesh_side_for_px(10.0), MIN_MESH_SIDE);
+        assert_eq!(mesh_side_for_px(f32::NAN), MAX_MESH_SIDE);
+        // A far terrain is drawn from fewer points.
+        let big = grid(1000, |i, j| ((i + j) % 5) as f64);
+        let near = terrain_mesh(&big, mesh_side_for_px(900.0));
+        let far = terrain_mesh(&big, mesh_side_for_px(200.0));
+        assert!(
+            far.vertices.len() * 3 < near.vertices.len(),
+            "{} vs {}",
+            far.vertices.len(),
+            near.vertices.len()
+        );
+        assert!(far.vertices.len() <= 128 * 128);
     }
 
     #[test]
