@@ -230,9 +230,9 @@ pub fn generate(
 }
 
 /// Site `index` of the series `seed` / `difficulty`: a terrain of seeded
-/// hills with `cylinders` masts standing on it
-/// ([`super::generate_sites`]), with its measured difficulty and its best
-/// path found.
+/// hills with `cylinders` masts standing on it (drawn in
+/// `generate_sites.rs`), with its measured difficulty and its best path
+/// found.
 pub fn generate_terrain(
     seed: u64,
     index: usize,

@@ -17,4 +17,4 @@ pub use build::{MapStyle, SceneBuilder};
 pub use camera::{OrbitCamera, map_extent};
 pub use compose::Stage;
 pub use draw::{DrawData, Label, LineSegment, Mesh, MeshVertex, SphereInstance};
-pub use terrain::{MAX_MESH_SIDE, contour_interval_m, mesh_side_for_px, terrain_mesh};
+pub use terrain::{MAX_MESH_SIDE, MIN_CELL_PX, MIN_MESH_SIDE, contour_interval_m, mesh_side_for_px, terrain_mesh};

@@ -59,7 +59,7 @@ impl Terrain {
     /// (m, never negative): `floor_m` less [`Self::lowest_above_along_m`],
     /// or 0 at once where the segment's lowest point clears the highest
     /// ground in its box by `floor_m` (the pyramid's bound). A long segment
-    /// is cut into stretches of about [`STRETCH_CELLS`] cells, measured from
+    /// is cut into stretches of about 8 cells (`STRETCH_CELLS`), measured from
     /// the one that may come lowest (by the pyramid) on; a stretch that
     /// cannot come below the floor, or below the lowest point measured so
     /// far, is not measured. The dip is the same to the bit: the lowest point
