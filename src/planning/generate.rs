@@ -121,6 +121,18 @@ fn shaped_blocked(map: &Map, solids: &[crate::world::Solid], p: DVec3, inflate_m
             .is_some_and(|t| !landing && t.height_above_m(p) < inflate_m)
 }
 
+/// The error of a draw that cannot place its next shape: `what` (e.g. "8
+/// hard obstacles") of radii `r_lo`-`r_hi`, `placed` of them after `tries`.
+pub(super) fn cannot_fit(what: &str, (r_lo, r_hi): (f64, f64), placed: usize, tries: usize) -> Error {
+    Error::invalid(
+        "obstacles",
+        format!(
+            "cannot fit {what} (radius {r_lo}-{r_hi} m) in the {BOX_M} m box clear of the mission: only {placed} \
+             placed after {tries} tries for the next; ask for fewer"
+        ),
+    )
+}
+
 /// Draws the obstacles and mission points of one map (no planning).
 fn draw_map(rng: &mut ChaCha8Rng, obstacles: usize, difficulty: Difficulty, uav_radius_m: f64) -> Result<Map> {
     let mut point = |lo: [f64; 3], hi: [f64; 3]| {
@@ -148,14 +160,8 @@ fn draw_map(rng: &mut ChaCha8Rng, obstacles: usize, difficulty: Difficulty, uav_
         loop {
             tries += 1;
             if tries > TRIES_PER_OBSTACLE {
-                return Err(Error::invalid(
-                    "obstacles",
-                    format!(
-                        "cannot fit {obstacles} {} obstacles (radius {r_lo}-{r_hi} m) in the {BOX_M} m box clear of \
-                         the mission: only {k} placed after {TRIES_PER_OBSTACLE} tries for the next; ask for fewer",
-                        difficulty.name()
-                    ),
-                ));
+                let what = format!("{obstacles} {} obstacles", difficulty.name());
+                return Err(cannot_fit(&what, (r_lo, r_hi), k, TRIES_PER_OBSTACLE));
             }
             let radius_m = (rng.random_range(r_lo..r_hi) * 100.0).round() / 100.0;
             // An obstacle meant for the line goes anywhere once the line is full.

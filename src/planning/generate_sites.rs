@@ -11,10 +11,10 @@ use glam::{DVec2, DVec3};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use super::generate::{BOX_M, KEEP_OUT_M};
+use super::generate::{BOX_M, KEEP_OUT_M, cannot_fit};
 use super::map::{Bounds, Map, MissionPoints};
 use super::map_notes::Difficulty;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::world::{Cylinder, TerrainSpec};
 
 /// Hills of a generated site.
@@ -95,14 +95,8 @@ pub(super) fn draw_site(
         let cylinder = loop {
             tries += 1;
             if tries > TRIES_PER_CYLINDER {
-                return Err(Error::invalid(
-                    "obstacles",
-                    format!(
-                        "cannot fit {cylinders} {} cylinders (radius {r_lo}-{r_hi} m) in the {BOX_M} m box clear of \
-                         the mission: only {k} placed after {TRIES_PER_CYLINDER} tries for the next; ask for fewer",
-                        difficulty.name()
-                    ),
-                ));
+                let what = format!("{cylinders} {} cylinders", difficulty.name());
+                return Err(cannot_fit(&what, (r_lo, r_hi), k, TRIES_PER_CYLINDER));
             }
             let radius_m = (rng.random_range(r_lo..r_hi) * 100.0).round() / 100.0;
             let center = if k < on_line && tries <= TRIES_PER_CYLINDER / 4 {
