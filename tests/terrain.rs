@@ -2,7 +2,8 @@
 //! GeoTIFF (float32 and int16); the ground's height checked against
 //! parry3d's `HeightField` ray cast; bad terrains refused by field; the
 //! hillside planned and flown above the ground, taking off from it; a
-//! flight into the hill crashes on it; a flat map is as before.
+//! flight into the hill crashes on it; its clearance to the terrain aloft
+//! and to each shape is reported; a flat map is as before.
 
 use std::path::{Path, PathBuf};
 
@@ -40,6 +41,22 @@ fn grid(map: &Map) -> Vec<Vec<f64>> {
     (0..ny)
         .map(|j| (0..nx).map(|i| t.grid_height_m(i, j)).collect())
         .collect()
+}
+
+/// The ground's height at grid coordinates `u` (cells from the first grid
+/// point) from the grid alone: each cell is cut along its diagonal from the
+/// lower left, and the ground is flat on each triangle.
+fn triangle_height_m(heights: &[Vec<f64>], u: DVec2) -> f64 {
+    let (nx, ny) = (heights[0].len(), heights.len());
+    let u = u.clamp(DVec2::ZERO, DVec2::new((nx - 1) as f64, (ny - 1) as f64));
+    let (i, j) = ((u.x as usize).min(nx - 2), (u.y as usize).min(ny - 2));
+    let (fx, fy) = (u.x - i as f64, u.y - j as f64);
+    let h = |di: usize, dj: usize| heights[j + dj][i + di];
+    if fy > fx {
+        h(0, 0) + fy * (h(0, 1) - h(0, 0)) + fx * (h(1, 1) - h(0, 1))
+    } else {
+        h(0, 0) + fx * (h(1, 0) - h(0, 0)) + fy * (h(1, 1) - h(1, 0))
+    }
 }
 
 #[test]
@@ -212,6 +229,36 @@ fn the_hillside_is_planned_and_flown_above_the_ground() {
         .map(|r| r.pos_m.z - t.height_m(r.pos_m.truncate()))
         .fold(f64::INFINITY, f64::min);
     assert!(lowest_flown > -0.4 && (lowest_flown - flight.min_altitude_m).abs() < 0.05);
+    // Aloft (farther than 1 m across from the take-off and the hold, the
+    // stops on the ground), from the grid by hand: the lowest height less
+    // the UAV radius. Just after lift-off up the slope, with the payload's
+    // weight still sagging it, the vehicle comes within its radius of the
+    // ground there.
+    let heights = grid(&map);
+    let (origin, _) = t.footprint_m();
+    let ground = |xy: DVec2| triangle_height_m(&heights, (xy - origin) / t.cell_m());
+    let stops = [map.takeoff_m().truncate(), map.mission.hold_m.truncate()];
+    let aloft = flight
+        .telemetry
+        .iter()
+        .filter(|r| stops.iter().all(|s| s.distance(r.pos_m.truncate()) > 1.0))
+        .map(|r| r.pos_m.z - ground(r.pos_m.truncate()) - R)
+        .fold(f64::INFINITY, f64::min);
+    let reported = flight.terrain_clearance_m.unwrap();
+    assert!((reported - aloft).abs() < 1e-9, "{reported} vs {aloft}");
+    assert!(reported > -R && reported > flight.min_altitude_m - R, "{reported}");
+    // Each shape's clearance, the terrain's last; the nearest of all named.
+    let each = &flight.shape_clearances;
+    assert_eq!(each.len(), 1 + map.cylinders.len() + map.boxes.len());
+    assert_eq!(each.last().unwrap().shape.to_string(), "terrain");
+    assert_eq!(each.last().unwrap().clearance_m, reported);
+    let shapes = each[..each.len() - 1].iter().map(|s| s.clearance_m);
+    assert_eq!(shapes.fold(f64::INFINITY, f64::min), flight.min_clearance_m);
+    let nearest = each
+        .iter()
+        .min_by(|a, b| a.clearance_m.total_cmp(&b.clearance_m))
+        .unwrap();
+    assert_eq!(flight.closest_shape, Some(nearest.shape));
     // Through the hill at the start's height: a crash on the ground.
     let mut low = s.waypoints_m;
     for (k, w) in low.iter_mut().enumerate().take(4).skip(1) {

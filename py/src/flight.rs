@@ -209,6 +209,12 @@ fn figures<'py>(py: Python<'py>, r: &FlightReport) -> PyResult<Bound<'py, PyDict
     d.set_item("saturated_steps", r.saturated_steps)?;
     d.set_item("min_clearance_m", r.min_clearance_m)?;
     d.set_item("closest_shape", r.closest_shape.map(|id| id.to_string()))?;
+    let each = PyDict::new(py);
+    for s in &r.shape_clearances {
+        each.set_item(s.shape.to_string(), s.clearance_m)?;
+    }
+    d.set_item("shape_clearances", (!r.shape_clearances.is_empty()).then_some(each))?;
+    d.set_item("terrain_clearance_m", r.terrain_clearance_m)?;
     d.set_item("min_altitude_m", r.min_altitude_m)?;
     d.set_item("collided", r.collided)?;
     d.set_item("collision_cause", r.collision_cause.as_deref())?;
@@ -283,6 +289,10 @@ pub fn robust<'py>(
         f.set_item(
             "min_above_terrain_m",
             column(|o| o.min_above_terrain_m.unwrap_or(f64::NAN)),
+        )?;
+        f.set_item(
+            "terrain_clearance_m",
+            column(|o| o.terrain_clearance_m.unwrap_or(f64::NAN)),
         )?;
     }
     f.set_item(

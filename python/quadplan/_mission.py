@@ -188,9 +188,15 @@ class Flight:
     ``quat_xyzw`` (world-from-body attitude, scalar last as in scipy and
     RotorPy), ``motor_rad_s``, ``mass_kg`` and the cumulative ``energy_j``.
     ``min_clearance_m`` is inf on a map without obstacles;
-    ``closest_shape`` names the static shape it was measured to
-    (``"cylinder 0"``, ``"box 1"``, ``"obstacle 2"``) on a map with
-    cylinders, boxes or no-fly zones, and is None on a sphere-only map; ``diverged`` is
+    ``closest_shape`` names the static shape the flight came closest to
+    (``"cylinder 0"``, ``"box 1"``, ``"obstacle 2"``, ``"no-fly 0"``, or
+    ``"terrain"`` by ``terrain_clearance_m``) on a map with cylinders,
+    boxes, no-fly zones or a terrain, and is None on a map of spheres above
+    a flat ground; ``shape_clearances`` then maps each shape's name to its
+    clearance (m, UAV radius off), else is None. ``terrain_clearance_m``
+    is, on a map with a terrain, the lowest height above it less the UAV
+    radius away from the touch-downs (where the reference is at least
+    0.5 m above the ground), else None; ``diverged`` is
     None or a dict ``{"t_s", "cause"}``; ``hold_time_s`` and
     ``release_time_s`` are NaN when the event did not happen. ``replan``
     is None for a map without moving obstacles flown without replanning,
@@ -214,6 +220,8 @@ class Flight:
     saturated_steps: int
     min_clearance_m: float
     closest_shape: str | None
+    shape_clearances: dict[str, float] | None
+    terrain_clearance_m: float | None
     min_altitude_m: float
     collided: bool
     collision_cause: str | None

@@ -37,9 +37,9 @@ class Robustness:
     ``min``, ``p1``, ``p5``, ``median``, ``p95``, ``max``, ``mean``,
     ``std``; ``collision`` with its 95 % Wilson interval; ``margin_needed_m``
     and ``suggested_safety_margin_m``; NaN where no value is finite; on a
-    map with terrain also ``min_above_terrain_m``), and ``flights`` one
+    map with terrain also ``min_above_terrain_m`` and ``terrain_clearance_m``), and ``flights`` one
     float64 or int array per figure, one entry per flight (on a map with
-    terrain also ``min_above_terrain_m``).
+    terrain also ``min_above_terrain_m`` and ``terrain_clearance_m``).
     """
 
     summary: dict[str, Any]

@@ -76,7 +76,7 @@ impl Selection {
             SolidId::Obstacle(i) => Some(Self::Obstacle(i)),
             SolidId::Cylinder(i) => Some(Self::Cylinder(i)),
             SolidId::Box(i) => Some(Self::Box(i)),
-            SolidId::NoFly(_) => None,
+            SolidId::NoFly(_) | SolidId::Terrain => None,
         }
     }
 }

@@ -345,10 +345,10 @@ pub fn run(args: &FlyArgs) -> Result<()> {
         report.mission_time_s,
         report.mean_error_m,
         report.min_clearance_m,
-        report
-            .closest_shape
-            .as_ref()
-            .map_or(String::new(), |s| format!(" ({s})")),
+        report.nearest_solid().map_or(String::new(), |s| format!(" ({s})"))
+            + &report
+                .terrain_clearance_m
+                .map_or(String::new(), |c| format!(", terrain clearance aloft {c:.3} m")),
         report.energy_j / 1e3,
         super::progress::dest(&[args.json.as_deref(), csv.as_deref(), ulog.as_deref()])
     );

@@ -111,6 +111,9 @@ pub fn print_table(
         if let Some(shape) = &r.closest_shape {
             rows.insert(9, ("closest shape", shape.to_string()));
         }
+        if let Some(c) = r.terrain_clearance_m {
+            rows.insert(11, ("terrain clearance aloft (m)", format!("{c:.3}")));
+        }
         rows
     };
     match beside {

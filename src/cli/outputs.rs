@@ -83,12 +83,21 @@ pub struct FlightJson {
     /// Smallest clearance of the flown trajectory, UAV radius included (m); null on a map without obstacles.
     #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
     pub min_clearance_m: f64,
-    /// On a map with cylinders, boxes or no-fly zones only: the static shape
-    /// that clearance was measured to, "obstacle 2", "cylinder 0", "box 1"
-    /// or "no-fly 0".
+    /// On a map with cylinders, boxes, no-fly zones or a terrain only: the
+    /// static shape the flight came closest to, "obstacle 2", "cylinder 0",
+    /// "box 1", "no-fly 0" or "terrain" (by `terrain_clearance_m`).
     #[serde(skip_serializing_if = "Option::is_none")]
     #[cfg_attr(feature = "schema", schemars(with = "Option<String>"))]
     pub closest_shape: Option<quadplan::world::SolidId>,
+    /// Where `closest_shape` is given: each static shape's clearance, UAV
+    /// radius off (m), in the map's order, the terrain's last.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub shape_clearances: Vec<quadplan::sim::ShapeClearance>,
+    /// On a map with a terrain only: the lowest height above it less the UAV
+    /// radius (m), away from the touch-downs (where the reference is at least
+    /// 0.5 m above the ground).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub terrain_clearance_m: Option<f64>,
     /// Lowest true height above the ground below (m; the terrain's, or z = 0).
     pub min_altitude_m: f64,
     /// True when the flight hit an obstacle or the ground.
@@ -126,6 +135,8 @@ impl FlightJson {
             saturated_steps: r.saturated_steps,
             min_clearance_m: r.min_clearance_m,
             closest_shape: r.closest_shape,
+            shape_clearances: r.shape_clearances.clone(),
+            terrain_clearance_m: r.terrain_clearance_m,
             min_altitude_m: r.min_altitude_m,
             collided: r.collided,
             collision_cause: r.collision_cause.clone(),

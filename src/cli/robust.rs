@@ -190,6 +190,9 @@ fn print_table(source: &str, r: &Robustness, elapsed_s: f64) -> anyhow::Result<(
     if let Some(above) = &r.min_above_terrain_m {
         outln!("  min above terrain     {}", spread(above, "m", 1.0));
     }
+    if let Some(aloft) = &r.terrain_clearance_m {
+        outln!("  terrain clear aloft   {}", spread(aloft, "m", 1.0));
+    }
     outln!(
         "  P(collision)          {:.4} ({} of {}), 95 % Wilson {:.4} .. {:.4}",
         r.collision.estimate,

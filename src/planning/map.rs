@@ -241,6 +241,34 @@ impl Map {
         crate::world::nearest_static(polyline, &self.obstacles, &self.shaped_solids(), uav_radius_m)
     }
 
+    /// [`Map::clearance_m`], and each shape's own clearance in the map's
+    /// order (spheres, cylinders, boxes, no-fly zones) on a map with
+    /// cylinders, boxes, no-fly zones or a terrain; none on a map of
+    /// spheres above a flat ground, whose reports name none, as before.
+    pub fn clearance_by_shape(&self, polyline: &[DVec3], uav_radius_m: f64) -> (f64, Vec<(SolidId, f64)>) {
+        let solids = self.shaped_solids();
+        if solids.is_empty() && self.ground.is_none() {
+            return (self.nearest_static(polyline, uav_radius_m).0, Vec::new());
+        }
+        let each = crate::world::clearance_by_shape(polyline, &self.obstacles, &solids, uav_radius_m);
+        (each.iter().map(|s| s.1).fold(f64::INFINITY, f64::min), each)
+    }
+
+    /// The start, hold and release that stand within `within_m` of the
+    /// map's terrain (none on a flat ground), local x, y: where the
+    /// vehicle lands.
+    pub fn stops_on_ground_xy(&self, within_m: f64) -> Vec<glam::DVec2> {
+        let Some(t) = &self.ground else {
+            return Vec::new();
+        };
+        let m = &self.mission;
+        [m.start_m, m.hold_m, m.release_m]
+            .into_iter()
+            .filter(|p| t.height_above_m(*p) < within_m)
+            .map(|p| p.truncate())
+            .collect()
+    }
+
     /// The cylinders, boxes and no-fly zones, placed (the shapes that are
     /// not spheres). A zone whose corners do not convert (a map that did
     /// not validate) is left out.

@@ -109,7 +109,7 @@ impl PlanningProblem {
         Ok(Self {
             mass_loaded_kg: params.mass_properties(true).mass_kg,
             shaped: map.shaped_solids(),
-            ground_stops_xy: ground_stops_xy(&map, uav_radius_m + weights.safety_margin_m),
+            ground_stops_xy: map.stops_on_ground_xy(uav_radius_m + weights.safety_margin_m),
             map,
             uav_radius_m,
             power,
@@ -129,7 +129,7 @@ impl PlanningProblem {
         Ok(Self {
             space: search_space(&map)?,
             shaped: map.shaped_solids(),
-            ground_stops_xy: ground_stops_xy(&map, self.inflate_m()),
+            ground_stops_xy: map.stops_on_ground_xy(self.inflate_m()),
             map,
             ..self.clone()
         })
@@ -305,20 +305,6 @@ impl PlanningProblem {
             reference_m,
         }
     }
-}
-
-/// The start, hold and release that stand within `inflate_m` of the
-/// map's terrain (none on a flat ground), local x, y.
-fn ground_stops_xy(map: &Map, inflate_m: f64) -> Vec<glam::DVec2> {
-    let Some(t) = &map.ground else {
-        return Vec::new();
-    };
-    let m = &map.mission;
-    [m.start_m, m.hold_m, m.release_m]
-        .into_iter()
-        .filter(|p| t.height_above_m(*p) < inflate_m)
-        .map(|p| p.truncate())
-        .collect()
 }
 
 /// The box of the six free waypoints: the map's bounds, six times over,

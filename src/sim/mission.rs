@@ -17,10 +17,10 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use glam::{DQuat, DVec3};
-use serde::{Deserialize, Serialize};
+use glam::DVec3;
 
 use super::reference::{MissionReference, ReferenceParams};
+pub use super::report::{Divergence, FlightReport, ShapeClearance, TelemetryRow};
 use crate::control::{ControllerGains, SensorNoise, Setpoint};
 use crate::error::{Error, Result};
 use crate::model::{VehicleParams, VehicleState, WindConfig};
@@ -50,16 +50,6 @@ pub const MAX_TRACKING_ERROR_M: f64 = 10.0;
 /// The longest mission the simulator flies (s); a longer one is refused
 /// before anything is allocated for it.
 pub const MAX_MISSION_S: f64 = 3600.0;
-
-/// Why the watchdog ended a flight.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct Divergence {
-    /// Time (s).
-    pub t_s: f64,
-    /// What was seen.
-    pub cause: String,
-}
 
 /// How to fly: step, noise, seed, reference limits and gains.
 #[derive(Clone, Debug, PartialEq)]
@@ -93,117 +83,6 @@ impl Default for FlightConfig {
             record_every: 10,
             wind: WindConfig::calm(),
             wind_seed: 1,
-        }
-    }
-}
-
-/// One telemetry row.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TelemetryRow {
-    /// Time (s).
-    pub t_s: f64,
-    /// True position (m).
-    pub pos_m: DVec3,
-    /// True velocity (m/s, world frame).
-    pub vel_m_s: DVec3,
-    /// Reference position (m).
-    pub ref_m: DVec3,
-    /// True mass (kg).
-    pub mass_kg: f64,
-    /// True attitude, rotating body vectors into the world frame (roll,
-    /// pitch, yaw via [`crate::model::dynamics::euler_zyx_rad`]).
-    pub world_from_body: DQuat,
-    /// Motor speeds (rad/s).
-    pub motor_rad_s: [f64; 4],
-    /// Energy used so far (J).
-    pub energy_j: f64,
-}
-
-/// The mission figures (Table 5 and more), all measured on the simulated flight.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FlightReport {
-    /// Flown path length, climb included (m).
-    pub total_path_m: f64,
-    /// Mean Euclidean tracking error, Eq. 52 as printed (m).
-    pub mean_error_m: f64,
-    /// Root-mean-square tracking error (m).
-    pub rmse_m: f64,
-    /// Largest tracking error (m).
-    pub max_error_m: f64,
-    /// Mission time, take-off to the end of the release pause (s).
-    pub mission_time_s: f64,
-    /// Electrical energy used, Eq. 21/23 integrated (J).
-    pub energy_j: f64,
-    /// Eq. 53 with the airframe's battery energy (%).
-    pub energy_efficiency_pct: f64,
-    /// Control steps in which something saturated: the mixer gave up
-    /// demanded thrust or torque, or the altitude loop sat at its output or
-    /// integrator limit (measured on the map-1 mission: none empty or with
-    /// 1 kg, 19 196 with 2 kg, the largest payload accepted).
-    pub saturated_steps: u64,
-    /// Smallest clearance of the flown trajectory: centre distance - radius -
-    /// UAV radius (m); +inf (`null` in JSON) on a map without obstacles.
-    pub min_clearance_m: f64,
-    /// Which static shape the flight came closest to (`obstacle 2`,
-    /// `cylinder 0`, `box 1`, `no-fly 0`), on a map with cylinders, boxes
-    /// or no-fly zones; left out on a sphere-only map.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub closest_shape: Option<crate::world::SolidId>,
-    /// Lowest true height of the flight above the ground below it (m: its
-    /// altitude on a flat ground, z = 0, or its height above the terrain).
-    pub min_altitude_m: f64,
-    /// True when the flight hit an obstacle or the ground.
-    pub collided: bool,
-    /// What it hit: `"obstacle"` or `"ground"` (the flight ends at a ground crash).
-    pub collision_cause: Option<String>,
-    /// Set when the watchdog ended the flight.
-    pub diverged: Option<Divergence>,
-    /// Time the payload was picked up (s).
-    pub hold_time_s: f64,
-    /// Time the payload was released (s).
-    pub release_time_s: f64,
-    /// Mean wind speed met along the flight (m/s; 0 in still air).
-    pub wind_mean_m_s: f64,
-    /// Highest wind speed met (m/s).
-    pub wind_max_m_s: f64,
-    /// Telemetry every `record_every` steps.
-    #[serde(skip)]
-    pub telemetry: Vec<TelemetryRow>,
-}
-
-impl FlightReport {
-    /// Records the flown trajectory's exact clearance (m); a negative one is
-    /// a collision with an obstacle (unless it had already ended on one).
-    pub fn set_clearance(&mut self, min_clearance_m: f64) {
-        self.min_clearance_m = min_clearance_m;
-        if min_clearance_m < 0.0 && !self.collided {
-            self.collided = true;
-            self.collision_cause = Some("obstacle".into());
-        }
-    }
-
-    /// A flight not flown yet: nothing measured, no payload event, no telemetry.
-    pub fn empty() -> Self {
-        Self {
-            total_path_m: 0.0,
-            mean_error_m: 0.0,
-            rmse_m: 0.0,
-            max_error_m: 0.0,
-            mission_time_s: 0.0,
-            energy_j: 0.0,
-            energy_efficiency_pct: 100.0,
-            saturated_steps: 0,
-            min_clearance_m: f64::INFINITY,
-            closest_shape: None,
-            min_altitude_m: f64::INFINITY,
-            collided: false,
-            collision_cause: None,
-            diverged: None,
-            hold_time_s: f64::NAN,
-            release_time_s: f64::NAN,
-            wind_mean_m_s: 0.0,
-            wind_max_m_s: 0.0,
-            telemetry: Vec::new(),
         }
     }
 }
@@ -323,10 +202,21 @@ fn fly_measured(
     }
     let mut report = sim.finish();
     let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
-    let (clearance_m, closest_shape) = map.nearest_static(&path, params.uav_radius_m());
+    let (clearance_m, by_shape) = map.clearance_by_shape(&path, params.uav_radius_m());
     report.set_clearance(clearance_m);
-    report.closest_shape = closest_shape;
+    report.terrain_clearance_m = terrain_clearance_aloft_m(map, &path, params.uav_radius_m());
+    report.set_shape_clearances(by_shape);
     Ok(report)
+}
+
+/// On a map with a terrain: the lowest height of `path` above it less
+/// `uav_radius_m` (m), away from the stops on the ground (farther than
+/// [`crate::world::LANDING_RADIUS_M`] from the take-off and from each
+/// mission stop within [`TOUCHDOWN_HEIGHT_M`] of the ground).
+pub fn terrain_clearance_aloft_m(map: &Map, path: &[DVec3], uav_radius_m: f64) -> Option<f64> {
+    let mut stops = map.stops_on_ground_xy(TOUCHDOWN_HEIGHT_M);
+    stops.push(map.takeoff_m().truncate());
+    (map.ground.as_ref()).map(|t| t.lowest_above_away_m(path, &stops) - uav_radius_m)
 }
 
 /// Payload state requested at a given time.

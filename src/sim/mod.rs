@@ -5,13 +5,14 @@
 pub mod mission;
 pub mod reference;
 pub mod replan;
+pub mod report;
 pub mod robust;
 pub mod stepper;
 pub mod vehicle_check;
 
 pub use mission::{
-    Divergence, FlightConfig, FlightReport, PayloadEvent, Reference, TelemetryRow, fly_mission, fly_mission_reference,
-    fly_mission_until, fly_reference,
+    Divergence, FlightConfig, FlightReport, PayloadEvent, Reference, ShapeClearance, TelemetryRow, fly_mission,
+    fly_mission_reference, fly_mission_until, fly_reference,
 };
 pub use reference::{JoinState, MissionReference, PayloadStage, ReferenceParams, Stage};
 pub use robust::{FlightOutcome, Robustness, fly_many};

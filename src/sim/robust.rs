@@ -51,6 +51,10 @@ pub struct FlightOutcome {
     /// on a flat map.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_above_terrain_m: Option<f64>,
+    /// Its clearance to the terrain aloft, UAV radius off (m), away from the
+    /// touch-downs (`FlightReport::terrain_clearance_m`), on a map with one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain_clearance_m: Option<f64>,
     /// The flight touched an obstacle or the ground, or diverged.
     pub collided: bool,
     /// Mean tracking error (m).
@@ -71,6 +75,7 @@ impl FlightOutcome {
     pub fn of(flight: usize, seed: u64, r: &super::FlightReport, map: &Map) -> Self {
         Self {
             min_above_terrain_m: map.ground.is_some().then_some(r.min_altitude_m),
+            terrain_clearance_m: r.terrain_clearance_m,
             flight,
             noise_seed: seed,
             wind_seed: seed,
@@ -266,6 +271,9 @@ pub struct Robustness {
     /// Lowest height above the terrain per flight (m), on a map with one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_above_terrain_m: Option<Spread>,
+    /// Terrain clearance aloft per flight (m), on a map with a terrain.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain_clearance_m: Option<Spread>,
     /// Flights that touched an obstacle or the ground, or diverged.
     pub collision: Proportion,
     /// Mean tracking error per flight (m).
@@ -321,11 +329,8 @@ impl Robustness {
                 quantile(&planned, 0.5)
             },
             min_clearance_m: Spread::of(all.iter().map(|o| o.min_clearance_m)),
-            min_above_terrain_m: all
-                .iter()
-                .all(|o| o.min_above_terrain_m.is_some())
-                .then(|| Spread::of(all.iter().filter_map(|o| o.min_above_terrain_m)))
-                .filter(|_| n > 0),
+            min_above_terrain_m: spread_where_all(&all, |o| o.min_above_terrain_m),
+            terrain_clearance_m: spread_where_all(&all, |o| o.terrain_clearance_m),
             collision: Proportion::wilson(collided, n),
             mean_error_m: Spread::of(all.iter().map(|o| o.mean_error_m)),
             max_error_m: Spread::of(all.iter().map(|o| o.max_error_m)),
@@ -335,6 +340,13 @@ impl Robustness {
             suggested_safety_margin_m: (margin_needed_m * 100.0).ceil() / 100.0,
         }
     }
+}
+
+/// The spread of `figure` over the flights where every one has it (a
+/// figure of maps with a terrain); `None` otherwise or without flights.
+fn spread_where_all(all: &[&FlightOutcome], figure: impl Fn(&FlightOutcome) -> Option<f64>) -> Option<Spread> {
+    let values: Option<Vec<f64>> = all.iter().map(|o| figure(o)).collect();
+    values.filter(|v| !v.is_empty()).map(Spread::of)
 }
 
 #[cfg(test)]
@@ -361,6 +373,7 @@ mod tests {
             .map(|i| FlightOutcome {
                 closest_shape: None,
                 min_above_terrain_m: None,
+                terrain_clearance_m: None,
                 flight: i,
                 noise_seed: 0,
                 wind_seed: 0,

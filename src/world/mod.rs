@@ -12,6 +12,7 @@ mod polygon;
 mod prism;
 mod shapes;
 mod solid;
+mod solid_id;
 mod sphere;
 mod terrain;
 mod terrain_along;
@@ -21,9 +22,11 @@ mod terrain_peaks;
 pub use polygon::triangulate_polygon;
 pub use prism::{MAX_POLYGON_VERTICES, MIN_EDGE_M, NoFlyZone};
 pub use shapes::{Building, Cylinder, OPEN_TOP_ABOVE_M};
-pub use solid::{Solid, SolidId};
+pub use solid::Solid;
+pub use solid_id::SolidId;
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};
 pub use terrain::{MAX_TERRAIN_CELLS, MAX_TERRAIN_HEIGHT_M, Terrain, TerrainSpec};
+pub use terrain_along::LANDING_RADIUS_M;
 pub use terrain_files::{ImageTop, TerrainFiles};
 
 use glam::DVec3;
@@ -70,6 +73,28 @@ pub fn nearest_static(
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| SolidId::Obstacle(i));
     (nearest_sphere, which)
+}
+
+/// The clearance of `polyline` to each sphere and each solid (m, UAV
+/// radius off), in the map's order: spheres, then the solids as given.
+/// Each is the same exact measure as [`nearest_static`]'s, so the smallest
+/// of them is its clearance.
+pub fn clearance_by_shape(
+    polyline: &[DVec3],
+    spheres: &[Obstacle],
+    solids: &[Solid],
+    uav_radius_m: f64,
+) -> Vec<(SolidId, f64)> {
+    let to_spheres = spheres.iter().enumerate().map(|(i, o)| {
+        (
+            SolidId::Obstacle(i),
+            min_clearance_m(polyline, std::slice::from_ref(o), uav_radius_m),
+        )
+    });
+    let to_solids = solids.iter().filter_map(|s| {
+        min_clearance_to_solids(polyline, std::slice::from_ref(s), uav_radius_m).map(|n| (n.id, n.clearance_m))
+    });
+    to_spheres.chain(to_solids).collect()
 }
 
 /// Smallest clearance of any segment of `polyline` (a single point counts

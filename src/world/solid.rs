@@ -16,60 +16,10 @@ use glam::{DQuat, DVec2, DVec3};
 use parry3d_f64::math::Pose;
 use parry3d_f64::query::{self, PointQuery};
 use parry3d_f64::shape::{Cuboid, Cylinder as ParryCylinder, Segment, Shape};
-use serde::{Deserialize, Serialize};
 
-use super::Obstacle;
 use super::prism::{NoFlyZone, Prism};
 use super::shapes::{Building, Cylinder};
-
-/// What kind of static shape, and its index in its own list of the map;
-/// written as its name, `obstacle 2`, `cylinder 0`, `box 1` or `no-fly 0`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(into = "String", try_from = "String")]
-pub enum SolidId {
-    /// `obstacles[i]`: a sphere.
-    Obstacle(usize),
-    /// `cylinders[i]`.
-    Cylinder(usize),
-    /// `boxes[i]`.
-    Box(usize),
-    /// `no_fly[i]`: a no-fly zone.
-    NoFly(usize),
-}
-
-impl From<SolidId> for String {
-    fn from(id: SolidId) -> Self {
-        id.to_string()
-    }
-}
-
-impl TryFrom<String> for SolidId {
-    type Error = String;
-
-    fn try_from(name: String) -> std::result::Result<Self, String> {
-        let bad = || format!("not a shape's name (obstacle N, cylinder N, box N or no-fly N): {name:?}");
-        let (kind, index) = name.split_once(' ').ok_or_else(bad)?;
-        let index: usize = index.parse().map_err(|_| bad())?;
-        match kind {
-            "obstacle" => Ok(Self::Obstacle(index)),
-            "cylinder" => Ok(Self::Cylinder(index)),
-            "box" => Ok(Self::Box(index)),
-            "no-fly" => Ok(Self::NoFly(index)),
-            _ => Err(bad()),
-        }
-    }
-}
-
-impl std::fmt::Display for SolidId {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Obstacle(i) => write!(f, "obstacle {i}"),
-            Self::Cylinder(i) => write!(f, "cylinder {i}"),
-            Self::Box(i) => write!(f, "box {i}"),
-            Self::NoFly(i) => write!(f, "no-fly {i}"),
-        }
-    }
-}
+use super::{Obstacle, SolidId};
 
 /// One static shape of a map, placed: what every distance to it is measured on.
 #[derive(Clone, Debug)]

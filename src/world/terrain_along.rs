@@ -2,7 +2,8 @@
 //! (at every crossing of its track with a grid line or a cell's diagonal,
 //! where the height along it bends), and for the objective and the export
 //! how far it dips below a floor above the ground, skipping the stretches
-//! the pyramid of highest heights clears.
+//! the pyramid of highest heights clears; and a flown path's lowest
+//! height away from the stops on the ground.
 
 use glam::{DVec2, DVec3};
 
@@ -18,7 +19,23 @@ const MAX_STRETCHES: usize = 64;
 /// coordinates, so a skipped stretch would have measured no dip.
 const CLEAR_MARGIN_M: f64 = 1e-9;
 
+/// Around a mission stop on the ground, within this horizontal distance
+/// (m), the vehicle lands on it: a flight's clearance to the terrain aloft
+/// ([`Terrain::lowest_above_away_m`]) is not measured there.
+pub const LANDING_RADIUS_M: f64 = 1.0;
+
 impl Terrain {
+    /// The lowest height above the ground of the points of `path` (m)
+    /// that stand farther than [`LANDING_RADIUS_M`] horizontally from each
+    /// of `stops_xy`, the stops on the ground; +inf where none does.
+    pub fn lowest_above_away_m(&self, path: &[DVec3], stops_xy: &[DVec2]) -> f64 {
+        let r2 = LANDING_RADIUS_M * LANDING_RADIUS_M;
+        path.iter()
+            .filter(|p| stops_xy.iter().all(|s| s.distance_squared(p.truncate()) > r2))
+            .map(|p| self.height_above_m(*p))
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The segment's track in grid units: where `a` and `b` stand.
     fn grid_track(&self, a: DVec3, b: DVec3) -> (DVec2, DVec2) {
         let (origin, _) = self.footprint_m();

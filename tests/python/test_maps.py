@@ -150,7 +150,7 @@ def test_cylinders_and_boxes_are_read_and_scored():
     # A flight names the shape it came closest to; a sphere-only map's names none.
     f = quadplan.fly(m, quadplan.plan(m, seed=1))
     assert not f.collided and f.closest_shape in ("cylinder 0", "box 0"), f
-    assert quadplan.fly(1).closest_shape is None
+    assert quadplan.fly(1).closest_shape is None and quadplan.fly(1).shape_clearances is None
     with pytest.raises(quadplan.InvalidInput) as e:
         quadplan.Map.from_toml(SHAPES.replace("radius_m = 1.5", "radius_m = -1.5"))
     assert e.value.field == "cylinders[0].radius_m"
@@ -204,6 +204,10 @@ def test_a_terrain_is_a_numpy_grid_and_the_ground(root):
     # Planned and flown above it; a path through the hill is penalised.
     f = quadplan.fly(m, quadplan.plan(m, seed=1))
     assert not f.collided and f.min_altitude_m > -0.4, f
+    # Each shape's clearance, the terrain's (aloft) last; the nearest named.
+    assert list(f.shape_clearances)[-1] == "terrain" and f.shape_clearances["terrain"] == f.terrain_clearance_m
+    assert f.closest_shape == min(f.shape_clearances, key=f.shape_clearances.get)
+    assert min(v for k, v in f.shape_clearances.items() if k != "terrain") == f.min_clearance_m
     low = np.concatenate([np.linspace(m.start_m, m.hold_m, 5)[1:4], np.linspace(m.hold_m, m.release_m, 5)[1:4]])
     high = low + [0.0, 0.0, 30.0]
     p = quadplan.PlanningProblem(m)
@@ -213,3 +217,5 @@ def test_a_terrain_is_a_numpy_grid_and_the_ground(root):
     h = r.flights["min_above_terrain_m"]
     assert h.shape == (4,) and np.all(h > -0.4) and np.all(h < 0.0), h
     assert r.summary["min_above_terrain_m"]["min"] == h.min()
+    aloft = r.flights["terrain_clearance_m"]
+    assert aloft.shape == (4,) and r.summary["terrain_clearance_m"]["min"] == aloft.min(), aloft

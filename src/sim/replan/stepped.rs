@@ -19,7 +19,7 @@ use crate::model::VehicleParams;
 use crate::planning::PlanningProblem;
 use crate::planning::moving::min_clearance_moving_m;
 use crate::planning::path::SampledLeg;
-use crate::sim::mission::{FlightConfig, MAX_MISSION_S, check_waypoints};
+use crate::sim::mission::{FlightConfig, MAX_MISSION_S, check_waypoints, terrain_clearance_aloft_m};
 use crate::sim::reference::{MissionReference, Stage};
 use crate::sim::stepper::FlightSim;
 
@@ -180,11 +180,13 @@ impl<'a> ReplanSim<'a> {
         let mut report = sim.finish();
         let times: Vec<f64> = report.telemetry.iter().map(|r| r.t_s).collect();
         let path: Vec<DVec3> = report.telemetry.iter().map(|r| r.pos_m).collect();
-        let (static_clearance_m, closest_shape) = world.nearest_static(&path, uav_radius_m);
+        report.terrain_clearance_m = terrain_clearance_aloft_m(planner.problem.map(), &path, uav_radius_m);
+        let (static_clearance_m, by_shape) =
+            world.clearance_by_shape(&path, uav_radius_m, report.terrain_clearance_m.is_some());
         let moving_clearance_m =
             min_clearance_moving_m(&times, &path, &world.moving_truth(&planner.tracker), uav_radius_m);
         report.set_clearance(static_clearance_m.min(moving_clearance_m));
-        report.closest_shape = closest_shape;
+        report.set_shape_clearances(by_shape);
         let completed = stopped_by.is_none()
             && !report.collided
             && report.diverged.is_none()

@@ -239,6 +239,25 @@ impl World {
         (clearance_m, id)
     }
 
+    /// [`Self::nearest_static`], and each static shape's own clearance as
+    /// [`crate::planning::Map::clearance_by_shape`] gives it (the moved
+    /// spheres left out), where there are cylinders, boxes, no-fly zones or a terrain.
+    pub fn clearance_by_shape(&self, path: &[DVec3], uav_radius_m: f64, terrain: bool) -> (f64, Vec<(SolidId, f64)>) {
+        if self.solids.is_empty() && !terrain {
+            return (self.nearest_static(path, uav_radius_m).0, Vec::new());
+        }
+        let in_map: Vec<usize> = (0..self.statics.len()).filter(|&i| self.current[i].is_none()).collect();
+        let each: Vec<(SolidId, f64)> =
+            crate::world::clearance_by_shape(path, &self.unmoved(), &self.solids, uav_radius_m)
+                .into_iter()
+                .map(|(id, c)| match id {
+                    SolidId::Obstacle(k) => (SolidId::Obstacle(in_map[k]), c),
+                    other => (other, c),
+                })
+                .collect();
+        (each.iter().map(|s| s.1).fold(f64::INFINITY, f64::min), each)
+    }
+
     /// The static spheres that never moved.
     pub fn unmoved(&self) -> Vec<Obstacle> {
         self.statics
