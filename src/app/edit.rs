@@ -4,7 +4,7 @@
 use glam::{DVec2, DVec3};
 
 use crate::planning::{Map, Obstacle};
-use crate::world::{Building, Cylinder, SolidId};
+use crate::world::{Building, Cylinder, NoFlyZone, SolidId};
 
 /// What is selected in the 3D view.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -15,6 +15,8 @@ pub enum Selection {
     Cylinder(usize),
     /// Box by index (`boxes[i]`).
     Box(usize),
+    /// No-fly zone by index (`no_fly[i]`).
+    NoFly(usize),
     /// The hold (pick-up) point.
     Hold,
     /// The release point.
@@ -70,13 +72,14 @@ impl EditHistory {
 }
 
 impl Selection {
-    /// The selection of a picked shape (no-fly zones are not moved in the view).
+    /// The selection of a picked shape (the terrain is not one).
     pub fn of_shape(id: SolidId) -> Option<Self> {
         match id {
             SolidId::Obstacle(i) => Some(Self::Obstacle(i)),
             SolidId::Cylinder(i) => Some(Self::Cylinder(i)),
             SolidId::Box(i) => Some(Self::Box(i)),
-            SolidId::NoFly(_) | SolidId::Terrain => None,
+            SolidId::NoFly(i) => Some(Self::NoFly(i)),
+            SolidId::Terrain => None,
         }
     }
 }
@@ -91,6 +94,12 @@ pub fn selection_position(map: &Map, sel: Selection) -> Option<DVec3> {
             c.center_xy_m.extend(0.5 * (map.cylinder_bottom_m(c) + top))
         }),
         Selection::Box(i) => map.boxes.get(i).map(|b| b.center_m),
+        Selection::NoFly(i) => {
+            let z = map.no_fly.get(i)?;
+            let ring = z.polygon_m("no_fly", map.geo.as_ref()).ok()?;
+            let top = z.ceiling_m.unwrap_or(map.bounds.max_m.z).min(map.bounds.max_m.z);
+            Some(corner_mean_m(&ring).extend(0.5 * (z.floor_m.max(map.bounds.min_m.z) + top)))
+        }
         Selection::Hold => Some(map.mission.hold_m),
         Selection::Release => Some(map.mission.release_m),
     }
@@ -117,9 +126,38 @@ pub fn move_selection(map: &mut Map, sel: Selection, pos_m: DVec3) {
                 b.center_m = p.truncate().extend(b.center_m.z);
             }
         }
+        Selection::NoFly(i) => {
+            if let Some(at) = selection_position(map, sel) {
+                let geo = map.geo;
+                if let Some(z) = map.no_fly.get_mut(i) {
+                    z.move_across(p.truncate() - at.truncate(), geo.as_ref());
+                }
+            }
+        }
         Selection::Hold => map.mission.hold_m = p,
         Selection::Release => map.mission.release_m = p,
     }
+}
+
+/// The mean of a polygon's corners (m): where a zone is held to drag it.
+fn corner_mean_m(ring: &[DVec2]) -> DVec2 {
+    ring.iter().sum::<DVec2>() / ring.len().max(1) as f64
+}
+
+/// Adds a square no-fly zone in the middle of the bounds, a fifth of their
+/// narrower side across, from the ground up with no ceiling; returns its index.
+pub fn add_no_fly(map: &mut Map) -> usize {
+    let (lo, hi) = (map.bounds.min_m.truncate(), map.bounds.max_m.truncate());
+    let (c, half) = (0.5 * (lo + hi), 0.1 * (hi - lo).min_element().max(1.0));
+    let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    map.no_fly.push(NoFlyZone {
+        name: Some("new zone".into()),
+        polygon_xy_m: Some(corners.iter().map(|&(x, y)| c + half * DVec2::new(x, y)).collect()),
+        polygon_lat_lon_deg: None,
+        floor_m: 0.0,
+        ceiling_m: None,
+    });
+    map.no_fly.len() - 1
 }
 
 /// Adds an obstacle of radius 1 m in the middle of the bounds; returns its index.
@@ -160,7 +198,7 @@ pub fn add_box(map: &mut Map) -> usize {
     map.boxes.len() - 1
 }
 
-/// Removes the selected obstacle, cylinder or box; false when nothing was removed.
+/// Removes the selected obstacle, cylinder, box or no-fly zone; false when nothing was removed.
 pub fn remove_selection(map: &mut Map, sel: Selection) -> bool {
     fn take<T>(v: &mut Vec<T>, i: usize) -> bool {
         let ok = i < v.len();
@@ -173,6 +211,7 @@ pub fn remove_selection(map: &mut Map, sel: Selection) -> bool {
         Selection::Obstacle(i) => take(&mut map.obstacles, i),
         Selection::Cylinder(i) => take(&mut map.cylinders, i),
         Selection::Box(i) => take(&mut map.boxes, i),
+        Selection::NoFly(i) => take(&mut map.no_fly, i),
         Selection::Hold | Selection::Release => false,
     }
 }

@@ -178,6 +178,15 @@ fn highlight(data: &mut DrawData, session: &Session, sel: Selection) {
             }
             return;
         }
+        Selection::NoFly(i) => {
+            let zone = map.no_fly.get(i);
+            if let Some((z, ring)) = zone.and_then(|z| Some((z, z.polygon_m("no_fly", map.geo.as_ref()).ok()?))) {
+                let top = z.ceiling_m.unwrap_or(map.bounds.max_m.z);
+                data.translucent_meshes
+                    .push(walls::prism_walls(&ring, z.floor_m, top, glow));
+            }
+            return;
+        }
         _ => {}
     }
     let (c, r): (DVec3, f64) = match sel {
@@ -187,7 +196,7 @@ fn highlight(data: &mut DrawData, session: &Session, sel: Selection) {
         },
         Selection::Hold => (session.map.mission.hold_m, 0.6),
         Selection::Release => (session.map.mission.release_m, 0.6),
-        Selection::Cylinder(_) | Selection::Box(_) => return,
+        Selection::Cylinder(_) | Selection::Box(_) | Selection::NoFly(_) => return,
     };
     data.translucent_spheres.push(SphereInstance {
         center_m: c.as_vec3().to_array(),

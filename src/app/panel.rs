@@ -3,7 +3,7 @@
 
 use eframe::egui;
 
-use super::edit::{Selection, add_box, add_cylinder, add_obstacle};
+use super::edit::{Selection, add_box, add_cylinder, add_no_fly, add_obstacle};
 use super::session::AlgoChoice;
 use super::{QuadplanApp, default_camera};
 use crate::optim::Algorithm;
@@ -79,10 +79,11 @@ impl QuadplanApp {
             }
         });
         ui.horizontal(|ui| {
-            let adds: [(&str, AddShape); 3] = [
+            let adds: [(&str, AddShape); 4] = [
                 ("Add obstacle", |m| Selection::Obstacle(add_obstacle(m))),
                 ("Add mast", |m| Selection::Cylinder(add_cylinder(m))),
                 ("Add building", |m| Selection::Box(add_box(m))),
+                ("Add no-fly zone", |m| Selection::NoFly(add_no_fly(m))),
             ];
             for (label, add) in adds {
                 if ui.button(label).clicked() {
@@ -94,7 +95,7 @@ impl QuadplanApp {
         });
         ui.label(
             egui::RichText::new(
-                "Click an obstacle, mast, building, hold or release marker in the view; drag it to move.",
+                "Click an obstacle, mast, building, no-fly zone, hold or release marker in the view; drag it to move.",
             )
             .small(),
         );

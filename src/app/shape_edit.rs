@@ -1,6 +1,6 @@
 //! The panel's editor of the selection: an obstacle's centre and radius, a
 //! cylinder's axis, radius and top, a box's centre, half extents and yaw,
-//! the hold and release points. Edits go through the panel's pending edit,
+//! a no-fly zone's floor and ceiling, the hold and release points. Edits go through the panel's pending edit,
 //! so each one is undone as a whole.
 
 use eframe::egui;
@@ -82,6 +82,39 @@ impl QuadplanApp {
                 );
                 ui.button("Delete box").clicked()
             }
+            Some(Selection::NoFly(i)) if i < map.no_fly.len() => {
+                let z = &mut map.no_fly[i];
+                let corners = match (&z.polygon_xy_m, &z.polygon_lat_lon_deg) {
+                    (Some(xy), _) => format!("{} corners", xy.len()),
+                    (None, Some(deg)) => format!("{} corners in latitude and longitude", deg.len()),
+                    (None, None) => "no corners".into(),
+                };
+                let name = z.name.as_ref().map_or(String::new(), |n| format!(" ({n})"));
+                ui.label(format!("No-fly zone {i}{name}: {corners}"));
+                let floor = z.floor_m;
+                let lo = map.bounds.min_m.z.min(floor);
+                note(
+                    slider(ui, &mut z.floor_m, lo..=lo + 2.0 * height_m, "floor (m)"),
+                    changed,
+                    released,
+                );
+                let mut capped = z.ceiling_m.is_some();
+                let resp = ui.checkbox(&mut capped, "ceiling");
+                if resp.changed() {
+                    z.ceiling_m = capped.then_some(z.floor_m + 0.5 * height_m);
+                }
+                note(resp, changed, released);
+                if let Some(top) = &mut z.ceiling_m {
+                    note(
+                        slider(ui, top, z.floor_m + 0.1..=z.floor_m + 2.0 * height_m, "ceiling (m)"),
+                        changed,
+                        released,
+                    );
+                } else {
+                    ui.label("no ceiling (it reaches every height)");
+                }
+                ui.button("Delete no-fly zone").clicked()
+            }
             Some(sel @ (Selection::Hold | Selection::Release)) => {
                 let m = &mut map.mission;
                 let (name, p) = match sel {
@@ -93,10 +126,11 @@ impl QuadplanApp {
                 false
             }
             _ => {
-                let shapes = if map.cylinders.is_empty() && map.boxes.is_empty() {
+                let shapes = if map.cylinders.is_empty() && map.boxes.is_empty() && map.no_fly.is_empty() {
                     String::new()
                 } else {
-                    format!(", {} cylinders, {} boxes", map.cylinders.len(), map.boxes.len())
+                    let (c, b, z) = (map.cylinders.len(), map.boxes.len(), map.no_fly.len());
+                    format!(", {c} cylinders, {b} boxes, {z} no-fly zones")
                 };
                 ui.label(format!("{} obstacles{shapes}; none selected.", map.obstacles.len()));
                 false

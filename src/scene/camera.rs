@@ -136,9 +136,9 @@ impl OrbitCamera {
     }
 
     /// The static shape of `map` under pixel (`x_px`, `y_px`) of a `width`
-    /// x `height` view, no-fly zones left out (one looks through them): the
-    /// nearest hit of the view ray with the spheres, cylinders and boxes,
-    /// through the shapes' own ray casts.
+    /// x `height` view: the nearest hit of the view ray with the spheres,
+    /// cylinders and boxes, through the shapes' own ray casts, else with
+    /// the no-fly zones (one looks through them to what they hold).
     pub fn pick_shape(
         &self,
         map: &Map,
@@ -149,12 +149,17 @@ impl OrbitCamera {
     ) -> Option<crate::world::SolidId> {
         let (origin, dir) = self.ray_through_px(x_px, y_px, width, height);
         let (origin, dir) = (origin.as_dvec3(), dir.as_dvec3().normalize_or(DVec3::X));
-        map.solids()
-            .iter()
-            .filter(|s| !matches!(s.id, crate::world::SolidId::NoFly(_)))
-            .filter_map(|s| s.ray_hit_m(origin, dir, 1e5).map(|t| (s.id, t)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(id, _)| id)
+        // A no-fly zone only where the ray meets nothing else: the shapes
+        // inside and behind its translucent walls stay within reach.
+        let nearest = |zones: bool| {
+            map.solids()
+                .iter()
+                .filter(|s| matches!(s.id, crate::world::SolidId::NoFly(_)) == zones)
+                .filter_map(|s| s.ray_hit_m(origin, dir, 1e5).map(|t| (s.id, t)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(id, _)| id)
+        };
+        nearest(false).or_else(|| nearest(true))
     }
 
     /// The obstacle of `map` under pixel (`x_px`, `y_px`) of a `width` x

@@ -96,6 +96,25 @@ impl NoFlyZone {
         }
     }
 
+    /// Moves the zone across by `offset_m` (local x, y): corners in
+    /// latitude and longitude stay so, each moved through `geo` and back.
+    /// A zone whose corners do not convert is left where it is.
+    pub fn move_across(&mut self, offset_m: DVec2, geo: Option<&GeoOrigin>) {
+        if let Some(xy) = &mut self.polygon_xy_m {
+            xy.iter_mut().for_each(|p| *p += offset_m);
+        } else if let (Some(deg), Some(geo)) = (&mut self.polygon_lat_lon_deg, geo) {
+            for corner in deg.iter_mut() {
+                let at = Geodetic {
+                    lat_deg: corner[0],
+                    lon_deg: corner[1],
+                    alt_m: geo.alt_m,
+                };
+                let moved = geo.to_geodetic(geo.to_local(&at) + offset_m.extend(0.0));
+                *corner = [moved.lat_deg, moved.lon_deg];
+            }
+        }
+    }
+
     /// Checks every field, naming it under `field` (`no_fly[1]`): 3 to
     /// [`MAX_POLYGON_VERTICES`] corners, finite, no edge shorter than
     /// [`MIN_EDGE_M`], no two edges crossing, a ceiling above the floor.
