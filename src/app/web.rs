@@ -9,8 +9,8 @@ use wasm_bindgen::prelude::*;
 
 use super::QuadplanApp;
 
-/// A file the user picked: (name, text), or why it could not be read.
-pub type PickedFile = Rc<RefCell<Option<Result<(String, String), String>>>>;
+/// The files the user picked: (name, bytes) each, or why they could not be read.
+pub type PickedFile = Rc<RefCell<Option<Result<Vec<(String, Vec<u8>)>, String>>>>;
 
 /// Starts the app on the canvas with id `quadplan_canvas`.
 pub fn start() {
@@ -105,7 +105,8 @@ fn query_pairs() -> Vec<(String, String)> {
         .collect()
 }
 
-/// Opens the browser's file picker; the chosen file's text lands in `slot`.
+/// Opens the browser's file picker for a map and, beside it, its
+/// terrain's image; the chosen files' bytes land in `slot`.
 pub fn pick_file(slot: PickedFile) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
@@ -117,19 +118,25 @@ pub fn pick_file(slot: PickedFile) {
         return;
     };
     input.set_type("file");
-    input.set_accept(".toml,text/plain");
+    input.set_multiple(true);
+    input.set_accept(".toml,.png,.tif,.tiff,text/plain,image/png,image/tiff");
     let picked = input.clone();
     let on_change = Closure::once(move || {
-        let Some(file) = picked.files().and_then(|f| f.get(0)) else {
+        let Some(list) = picked.files() else {
             return;
         };
-        let name = file.name();
+        let files: Vec<web_sys::File> = (0..list.length()).filter_map(|i| list.get(i)).collect();
         wasm_bindgen_futures::spawn_local(async move {
-            let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
-            *slot.borrow_mut() = Some(match text.ok().and_then(|t| t.as_string()) {
-                Some(t) => Ok((name, t)),
-                None => Err(format!("cannot read {name}")),
-            });
+            let mut read = Vec::with_capacity(files.len());
+            for file in files {
+                let name = file.name();
+                let Ok(buffer) = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await else {
+                    *slot.borrow_mut() = Some(Err(format!("Cannot read {name}")));
+                    return;
+                };
+                read.push((name, js_sys::Uint8Array::new(&buffer).to_vec()));
+            }
+            *slot.borrow_mut() = Some(Ok(read));
         });
     });
     input.set_onchange(Some(on_change.as_ref().unchecked_ref()));

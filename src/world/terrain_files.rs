@@ -3,7 +3,7 @@
 //! through the `tiff` crate. Each gives its width, height and samples in
 //! the file's order, top row first. The files come from the map's folder
 //! or, where there is no file system (the browser), from bytes embedded
-//! in the program ([`TerrainFiles`]).
+//! in the program or chosen by the user with the map ([`TerrainFiles`]).
 
 use std::io::Cursor;
 use std::path::Path;
@@ -31,6 +31,10 @@ pub enum TerrainFiles<'a> {
     /// From these (path as the map names it, bytes) pairs: a map embedded
     /// in the program with its files.
     Embedded(&'a [(&'a str, &'a [u8])]),
+    /// From these (file name, bytes) pairs, matched by file name alone:
+    /// files the user chose together with the map (the browser's picker
+    /// gives no folders).
+    Chosen(&'a [(&'a str, &'a [u8])]),
 }
 
 impl TerrainFiles<'_> {
@@ -55,6 +59,25 @@ impl TerrainFiles<'_> {
                         format!("{}: not among the files embedded with this map", rel.display()),
                     )
                 }),
+            TerrainFiles::Chosen(files) => {
+                let name = rel
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                files
+                    .iter()
+                    .find(|(chosen, _)| *chosen == name)
+                    .map(|(chosen, bytes)| (chosen.to_string(), bytes.to_vec()))
+                    .ok_or_else(|| {
+                        Error::invalid(
+                            field,
+                            format!(
+                                "{}: choose {name} together with the map file (it was not among the files chosen)",
+                                rel.display()
+                            ),
+                        )
+                    })
+            }
         }
     }
 }
