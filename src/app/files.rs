@@ -16,6 +16,8 @@ use crate::world::TerrainFiles;
 /// The map among files the user chose together (the browser's picker):
 /// the one `.toml` file, read and validated, its terrain's image read from
 /// the others by file name; its name with it, or why not, for the panel.
+/// (The browser build calls it; the native one only tests it.)
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
 pub fn map_of_chosen_files(files: &[(String, Vec<u8>)], uav_radius_m: f64) -> Result<(String, Map), String> {
     let maps: Vec<&(String, Vec<u8>)> = files
         .iter()
