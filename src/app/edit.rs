@@ -241,7 +241,7 @@ mod tests {
     }
 
     #[test]
-    fn masts_and_buildings_are_added_on_the_ground_moved_across_it_and_removed() {
+    fn masts_buildings_and_zones_are_added_on_the_ground_moved_across_it_and_removed() {
         let mut m = map();
         let c = add_cylinder(&mut m);
         let b = add_box(&mut m);
@@ -264,8 +264,22 @@ mod tests {
         assert!(remove_selection(&mut m, Selection::Box(b)) && m.boxes.is_empty());
         assert!(!remove_selection(&mut m, Selection::Box(b)));
         assert!(!remove_selection(&mut m, Selection::Hold));
-        assert_eq!(Selection::of_shape(SolidId::NoFly(0)), None);
+        assert_eq!(Selection::of_shape(SolidId::NoFly(0)), Some(Selection::NoFly(0)));
+        assert_eq!(Selection::of_shape(SolidId::Terrain), None);
         assert_eq!(Selection::of_shape(SolidId::Box(2)), Some(Selection::Box(2)));
+        // A zone moves whole, by where its corners' mean goes.
+        let z = add_no_fly(&mut m);
+        let before = m.no_fly[z].polygon_xy_m.clone().unwrap();
+        let at = selection_position(&m, Selection::NoFly(z)).unwrap();
+        move_selection(&mut m, Selection::NoFly(z), at + DVec3::new(2.0, -1.0, 5.0));
+        let after = m.no_fly[z].polygon_xy_m.clone().unwrap();
+        for (p, q) in before.iter().zip(&after) {
+            assert!((*q - *p - DVec2::new(2.0, -1.0)).length() < 1e-12, "{p} -> {q}");
+        }
+        // Over map 1's hold, it is refused by name until moved or undone.
+        let refused = m.validate(0.3).unwrap_err().to_string();
+        assert!(refused.contains("mission.hold_m") && refused.contains("no-fly 0"), "{refused}");
+        assert!(remove_selection(&mut m, Selection::NoFly(z)) && m.no_fly.is_empty());
     }
 
     #[test]

@@ -163,8 +163,13 @@ fn highlight(data: &mut DrawData, session: &Session, sel: Selection) {
             if let Some(c) = map.cylinders.get(i) {
                 let top = c.top_m.unwrap_or(map.bounds.max_m.z);
                 let (bottom, r) = (map.cylinder_bottom_m(c), c.radius_m + grow);
-                data.translucent_meshes
-                    .push(walls::cylinder_walls(c.center_xy_m, r, bottom, top + grow, glow));
+                data.translucent_meshes.push(walls::cylinder_walls(
+                    c.center_xy_m,
+                    r,
+                    (bottom, top + grow),
+                    c.top_m.is_some(),
+                    glow,
+                ));
             }
             return;
         }
@@ -183,7 +188,7 @@ fn highlight(data: &mut DrawData, session: &Session, sel: Selection) {
             if let Some((z, ring)) = zone.and_then(|z| Some((z, z.polygon_m("no_fly", map.geo.as_ref()).ok()?))) {
                 let top = z.ceiling_m.unwrap_or(map.bounds.max_m.z);
                 data.translucent_meshes
-                    .push(walls::prism_walls(&ring, z.floor_m, top, glow));
+                    .push(walls::prism_walls(&ring, (z.floor_m, top), z.ceiling_m.is_some(), glow));
             }
             return;
         }

@@ -308,6 +308,22 @@ fn bench_render(runs: usize, map_file: Option<&std::path::Path>) -> Result<()> {
     for msaa in [4, 1] {
         bench_render_frames(&ctx, &draw, &camera, runs, msaa, &label)?;
     }
+    if map.ground.is_some() {
+        // Low and near: most tiles off screen, the near ones at every grid point.
+        let close = OrbitCamera {
+            distance_m: 0.25 * camera.distance_m,
+            pitch_rad: 0.35,
+            ..camera
+        };
+        bench_render_frames(
+            &ctx,
+            &draw,
+            &close,
+            runs,
+            1,
+            &format!("{label}, a quarter of the distance, 20 deg up"),
+        )?;
+    }
     Ok(())
 }
 

@@ -1,13 +1,16 @@
-//! Lit triangle meshes in the scene pass: the terrain, meshed once per
-//! terrain and level of detail and kept on the GPU, and the translucent
+//! Lit triangle meshes in the scene pass: the terrain, tile by tile at
+//! each tile's level of detail, each tile meshed once per step and kept on
+//! the GPU (the unused dropped when many pile up), and the translucent
 //! walls of the shaped solids, uploaded each frame back to front.
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use wgpu::util::DeviceExt;
 
 use super::buffer::GrowableBuffer;
-use crate::scene::{DrawData, MeshVertex, terrain_mesh};
+use crate::scene::camera::OrbitCamera;
+use crate::scene::{DrawData, MeshVertex, TerrainTiles, TileKey, tile_mesh};
 use crate::world::Terrain;
 
 /// The mesh pipeline's WGSL, the prelude included.
@@ -17,24 +20,31 @@ pub const MESH_WGSL: &str = concat!(
     include_str!("../../shaders/mesh.wgsl")
 );
 
-/// A terrain's mesh of one level on the GPU, the terrain it was made from
-/// and its side.
-struct TerrainBuffers {
-    source: Arc<Terrain>,
-    side: usize,
+/// One tile of the terrain at one step, on the GPU.
+struct TileBuffers {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
 }
 
+/// The terrain last drawn: its tiles, and the tile meshes made so far.
+struct TerrainOnGpu {
+    source: Arc<Terrain>,
+    tiles: TerrainTiles,
+    meshes: HashMap<TileKey, TileBuffers>,
+}
+
+/// Tile meshes kept beyond those a frame draws, before the unused are dropped.
+const SPARE_TILE_MESHES: usize = 256;
+
 /// The mesh pipelines and their buffers.
 pub(super) struct MeshRenderer {
     opaque: wgpu::RenderPipeline,
     translucent: wgpu::RenderPipeline,
-    /// The levels made so far for the terrain last drawn.
-    terrain: Vec<TerrainBuffers>,
-    /// The level the last prepared frame draws, if any.
-    draw_terrain: Option<usize>,
+    /// The terrain last drawn and its tile meshes.
+    terrain: Option<TerrainOnGpu>,
+    /// The tiles the last prepared frame draws.
+    draw_tiles: Vec<TileKey>,
     walls_vertices: GrowableBuffer,
     walls_indices: GrowableBuffer,
 }
@@ -94,69 +104,85 @@ impl MeshRenderer {
         Self {
             opaque: pipeline("meshes (opaque)", true),
             translucent: pipeline("meshes (translucent)", false),
-            terrain: Vec::new(),
-            draw_terrain: None,
+            terrain: None,
+            draw_tiles: Vec::new(),
             walls_vertices: GrowableBuffer::new(device, "wall vertices", wgpu::BufferUsages::VERTEX),
             walls_indices: GrowableBuffer::new(device, "wall indices", wgpu::BufferUsages::INDEX),
         }
     }
 
     /// Uploads the walls back to front for the eye at `eye_m`, and the
-    /// terrain's mesh of `side` points a side where the frame shows a
-    /// terrain whose level it does not hold yet.
+    /// meshes of the terrain's tiles that the `width` x `height` view from
+    /// `camera` shows, each at its step, where they are not on the GPU yet.
     pub(super) fn prepare(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         draw: &DrawData,
-        eye_m: glam::Vec3,
-        side: usize,
+        camera: &OrbitCamera,
+        (width, height): (u32, u32),
     ) {
-        self.draw_terrain = None;
+        self.draw_tiles.clear();
         if let Some(t) = &draw.terrain {
-            if self.terrain.first().is_some_and(|held| !Arc::ptr_eq(&held.source, t)) {
-                self.terrain.clear();
+            if self.terrain.as_ref().is_none_or(|held| !Arc::ptr_eq(&held.source, t)) {
+                self.terrain = Some(TerrainOnGpu {
+                    source: t.clone(),
+                    tiles: TerrainTiles::new(t),
+                    meshes: HashMap::new(),
+                });
             }
-            let level = match self.terrain.iter().position(|b| b.side == side) {
-                Some(k) => k,
-                None => {
-                    let mesh = terrain_mesh(t, side);
-                    self.terrain.push(TerrainBuffers {
-                        source: t.clone(),
-                        side,
+            let Some(held) = self.terrain.as_mut() else {
+                return;
+            };
+            self.draw_tiles = held.tiles.visible(t, camera, width, height);
+            for &key in &self.draw_tiles {
+                held.meshes.entry(key).or_insert_with(|| {
+                    let mesh = tile_mesh(t, key);
+                    TileBuffers {
                         vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                            label: Some("terrain vertices"),
+                            label: Some("terrain tile vertices"),
                             contents: bytemuck::cast_slice(&mesh.vertices),
                             usage: wgpu::BufferUsages::VERTEX,
                         }),
                         indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                            label: Some("terrain indices"),
+                            label: Some("terrain tile indices"),
                             contents: bytemuck::cast_slice(&mesh.indices),
                             usage: wgpu::BufferUsages::INDEX,
                         }),
                         index_count: mesh.indices.len() as u32,
-                    });
-                    self.terrain.len() - 1
-                }
-            };
-            self.draw_terrain = Some(level);
+                    }
+                });
+            }
+            if held.meshes.len() > self.draw_tiles.len() + SPARE_TILE_MESHES {
+                let drawn: std::collections::HashSet<TileKey> = self.draw_tiles.iter().copied().collect();
+                held.meshes.retain(|k, _| drawn.contains(k));
+            }
         }
-        let walls = draw.translucent_meshes_back_to_front(eye_m);
+        let walls = draw.translucent_meshes_back_to_front(camera.eye_m());
         self.walls_vertices.upload(device, queue, &walls.vertices);
         self.walls_indices.upload(device, queue, &walls.indices);
     }
 
-    /// Triangles of the terrain the last prepared frame draws.
-    pub(super) fn terrain_triangles(&self) -> u32 {
-        self.draw_terrain
-            .and_then(|k| self.terrain.get(k))
-            .map_or(0, |t| t.index_count / 3)
+    /// The terrain's tiles the last prepared frame draws, and their meshes.
+    fn drawn_tiles(&self) -> impl Iterator<Item = &TileBuffers> {
+        let meshes = self.terrain.as_ref().map(|t| &t.meshes);
+        self.draw_tiles
+            .iter()
+            .filter_map(move |k| meshes.and_then(|m| m.get(k)))
     }
 
-    /// Draws the terrain (opaque, depth written).
+    /// Triangles of the terrain the last prepared frame draws.
+    pub(super) fn terrain_triangles(&self) -> u32 {
+        self.drawn_tiles().map(|t| t.index_count / 3).sum()
+    }
+
+    /// Draws the terrain's tiles (opaque, depth written).
     pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
-        if let Some(t) = self.draw_terrain.and_then(|k| self.terrain.get(k)) {
+        let mut tiles = self.drawn_tiles().peekable();
+        if tiles.peek().is_some() {
             pass.set_pipeline(&self.opaque);
+        }
+        for t in tiles {
             pass.set_vertex_buffer(0, t.vertices.slice(..));
             pass.set_index_buffer(t.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..t.index_count, 0, 0..1);

@@ -319,15 +319,8 @@ impl SceneRenderer {
         let translucent = draw.translucent_back_to_front(eye);
         self.translucent_runs = level_runs(&translucent, level);
         self.translucent.upload(device, queue, &translucent);
-        // The terrain's level of detail by its size on screen.
-        let side = draw.terrain.as_ref().map_or(crate::scene::MAX_MESH_SIDE, |t| {
-            let (lo, hi) = t.footprint_m();
-            let (low, high) = t.height_range_m();
-            let center = (0.5 * (lo + hi)).extend(0.5 * (low + high)).as_vec3();
-            let radius = 0.5 * (hi - lo).length() as f32;
-            crate::scene::mesh_side_for_px(2.0 * camera.projected_radius_px(center, radius, height_px))
-        });
-        self.meshes.prepare(device, queue, draw, eye, side);
+        // The terrain's tiles in view, each at its level of detail.
+        self.meshes.prepare(device, queue, draw, camera, (width, height));
         // The clear colour is stored as given: encode it for a non-sRGB target.
         let enc = |c: f32| f64::from(if self.encode_srgb { linear_to_srgb(c) } else { c });
         self.background = wgpu::Color {

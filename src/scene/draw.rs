@@ -97,7 +97,7 @@ pub struct DrawData {
     /// Labels (obstacle numbers), drawn as opaque strokes facing the camera.
     pub labels: Vec<Label>,
     /// The terrain, drawn opaque and lit after the opaque spheres; the
-    /// renderer meshes it ([`super::terrain_mesh`]) once per terrain.
+    /// renderer draws its tiles in view ([`super::tile_mesh`]), each meshed once per step.
     pub terrain: Option<std::sync::Arc<crate::world::Terrain>>,
     /// Contour interval on the terrain (m); 0 draws none.
     pub contour_m: f32,

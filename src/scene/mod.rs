@@ -11,10 +11,12 @@ pub mod glyphs;
 pub mod palette;
 mod solids;
 mod terrain;
+mod terrain_tiles;
 pub mod walls;
 
 pub use build::{MapStyle, SceneBuilder};
 pub use camera::{OrbitCamera, map_extent};
 pub use compose::Stage;
 pub use draw::{DrawData, Label, LineSegment, Mesh, MeshVertex, SphereInstance};
-pub use terrain::{MAX_MESH_SIDE, MIN_CELL_PX, MIN_MESH_SIDE, contour_interval_m, mesh_side_for_px, terrain_mesh};
+pub use terrain::contour_interval_m;
+pub use terrain_tiles::{MIN_CELL_PX, TILE_CELLS, TerrainTiles, TileKey, step_for, tile_mesh};

@@ -17,8 +17,8 @@ const UPRIGHTS: usize = 8;
 const RING_SEGMENTS: usize = 32;
 
 impl SceneBuilder {
-    /// The map's cylinders and boxes; a cylinder with no top is drawn up to
-    /// the top of the map's box.
+    /// The map's cylinders and boxes; a cylinder with no top is drawn open
+    /// up to the top of the map's box, its uprights fading out there.
     pub fn solids(&mut self, map: &Map) {
         let edge = palette::solid_edge();
         for c in &map.cylinders {
@@ -32,19 +32,22 @@ impl SceneBuilder {
                 )
             };
             let bottom = map.cylinder_bottom_m(c);
+            let capped = c.top_m.is_some();
             self.data.translucent_meshes.push(walls::cylinder_walls(
                 c.center_xy_m,
                 c.radius_m,
-                bottom,
-                top,
+                (bottom, top),
+                capped,
                 palette::solid_wall(),
             ));
-            for z in [bottom, top] {
+            for z in std::iter::once(bottom).chain(capped.then_some(top)) {
                 let ring: Vec<DVec3> = (0..=RING_SEGMENTS).map(|k| at(k, z)).collect();
                 self.polyline(&ring, EDGE_PX, edge);
             }
+            // With no top, the uprights fade out where the drawing stops.
+            let top_edge = if capped { edge } else { fade(edge) };
             for k in (0..RING_SEGMENTS).step_by(RING_SEGMENTS / UPRIGHTS) {
-                self.line(at(k, bottom), at(k, top), EDGE_PX, edge, edge);
+                self.line(at(k, bottom), at(k, top), EDGE_PX, edge, top_edge);
             }
         }
         for b in &map.boxes {
@@ -64,19 +67,28 @@ impl SceneBuilder {
             let Ok(ring) = z.polygon_m(&format!("no_fly[{i}]"), map.geo.as_ref()) else {
                 continue;
             };
-            let top = z.ceiling_m.unwrap_or(map.bounds.max_m.z);
-            self.data
-                .translucent_meshes
-                .push(walls::prism_walls(&ring, z.floor_m, top, palette::no_fly_wall()));
-            for height in [z.floor_m, top] {
+            let (top, capped) = (z.ceiling_m.unwrap_or(map.bounds.max_m.z), z.ceiling_m.is_some());
+            self.data.translucent_meshes.push(walls::prism_walls(
+                &ring,
+                (z.floor_m, top),
+                capped,
+                palette::no_fly_wall(),
+            ));
+            for height in std::iter::once(z.floor_m).chain(capped.then_some(top)) {
                 let closed: Vec<DVec3> = ring.iter().chain(ring.first()).map(|p| p.extend(height)).collect();
                 self.polyline(&closed, EDGE_PX, zone_edge);
             }
+            let top_edge = if capped { zone_edge } else { fade(zone_edge) };
             for p in &ring {
-                self.line(p.extend(z.floor_m), p.extend(top), EDGE_PX, zone_edge, zone_edge);
+                self.line(p.extend(z.floor_m), p.extend(top), EDGE_PX, zone_edge, top_edge);
             }
         }
     }
+}
+
+/// `color`, fully transparent: where an open shape's edges fade to.
+fn fade(color: [f32; 4]) -> [f32; 4] {
+    [color[0], color[1], color[2], 0.0]
 }
 
 #[cfg(test)]
@@ -85,7 +97,7 @@ mod tests {
     use crate::world::{Building, Cylinder};
 
     #[test]
-    fn a_box_has_twelve_edges_and_a_cylinder_two_rings_and_its_uprights() {
+    fn a_box_has_twelve_edges_and_a_cylinder_its_rings_and_uprights() {
         let mut map = Map::builtin(1, 0.377).unwrap();
         map.boxes.push(Building {
             center_m: DVec3::new(5.0, 5.0, 2.0),
@@ -104,9 +116,23 @@ mod tests {
         });
         let mut b = SceneBuilder::new(1.0);
         b.solids(&map);
-        let lines = b.finish().lines;
-        assert_eq!(lines.len(), 2 * RING_SEGMENTS + UPRIGHTS);
-        let top = lines.iter().map(|l| l.a_m[2].max(l.b_m[2])).fold(f32::MIN, f32::max);
+        let open = b.finish();
+        // Open: the bottom ring, and uprights fading out at the box's top.
+        assert_eq!(open.lines.len(), RING_SEGMENTS);
+        assert_eq!(open.translucent_lines.len(), UPRIGHTS);
+        let top = open
+            .translucent_lines
+            .iter()
+            .map(|l| l.a_m[2].max(l.b_m[2]))
+            .fold(f32::MIN, f32::max);
         assert_eq!(top, map.bounds.max_m.z as f32, "an open top is drawn to the box's top");
+        map.cylinders[0].top_m = Some(4.0);
+        let mut b = SceneBuilder::new(1.0);
+        b.solids(&map);
+        assert_eq!(
+            b.finish().lines.len(),
+            2 * RING_SEGMENTS + UPRIGHTS,
+            "capped: two rings"
+        );
     }
 }

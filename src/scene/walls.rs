@@ -61,8 +61,15 @@ impl Mesh {
     }
 }
 
-/// A vertical cylinder's side and caps.
-pub fn cylinder_walls(center_xy_m: DVec2, radius_m: f64, bottom_m: f64, top_m: f64, color: [f32; 4]) -> Mesh {
+/// A vertical cylinder's side and caps (the top one only with `capped`:
+/// a cylinder with no top is drawn open up to `top_m`).
+pub fn cylinder_walls(
+    center_xy_m: DVec2,
+    radius_m: f64,
+    (bottom_m, top_m): (f64, f64),
+    capped: bool,
+    color: [f32; 4],
+) -> Mesh {
     let ring: Vec<DVec2> = (0..SIDES)
         .map(|k| {
             let a = std::f64::consts::TAU * k as f64 / SIDES as f64;
@@ -72,7 +79,7 @@ pub fn cylinder_walls(center_xy_m: DVec2, radius_m: f64, bottom_m: f64, top_m: f
     let mut m = Mesh::default();
     m.upright_walls(&ring, bottom_m, top_m, Some(center_xy_m), color);
     let fan: Vec<[usize; 3]> = (1..SIDES - 1).map(|k| [0, k, k + 1]).collect();
-    for z in [bottom_m, top_m] {
+    for z in std::iter::once(bottom_m).chain(capped.then_some(top_m)) {
         let cap: Vec<DVec3> = ring.iter().map(|p| p.extend(z)).collect();
         m.polygon(&cap, &fan, color);
     }
@@ -92,12 +99,13 @@ pub fn box_walls(corners_m: &[DVec3; 8], color: [f32; 4]) -> Mesh {
     m
 }
 
-/// A prism's walls, floor and ceiling over the simple polygon `ring`.
-pub fn prism_walls(ring: &[DVec2], floor_m: f64, ceiling_m: f64, color: [f32; 4]) -> Mesh {
+/// A prism's walls, floor and ceiling over the simple polygon `ring` (the
+/// ceiling only with `capped`: a zone with none is drawn open at the top).
+pub fn prism_walls(ring: &[DVec2], (floor_m, ceiling_m): (f64, f64), capped: bool, color: [f32; 4]) -> Mesh {
     let mut m = Mesh::default();
     m.upright_walls(ring, floor_m, ceiling_m, None, color);
     let tris = crate::world::triangulate_polygon(ring);
-    for z in [floor_m, ceiling_m] {
+    for z in std::iter::once(floor_m).chain(capped.then_some(ceiling_m)) {
         let cap: Vec<DVec3> = ring.iter().map(|p| p.extend(z)).collect();
         m.polygon(&cap, &tris, color);
     }
@@ -132,15 +140,25 @@ mod tests {
         assert!((surface_area_m2(&m) - 52.0).abs() < 1e-4, "{}", surface_area_m2(&m));
         // An L of area 3 and perimeter 8, 2 m high, given clockwise: 2 * 3 + 8 * 2 = 22 m².
         let l = [(0.0, 0.0), (0.0, 2.0), (1.0, 2.0), (1.0, 1.0), (2.0, 1.0), (2.0, 0.0)].map(|(x, y)| DVec2::new(x, y));
-        let m = prism_walls(&l, 1.0, 3.0, [1.0; 4]);
+        let m = prism_walls(&l, (1.0, 3.0), true, [1.0; 4]);
         assert!((surface_area_m2(&m) - 22.0).abs() < 1e-9, "{}", surface_area_m2(&m));
         // A cylinder of radius 1 and height 2, as a 48-gon: within 0.3 % of 2 π r h + 2 π r².
-        let m = cylinder_walls(DVec2::ZERO, 1.0, 0.0, 2.0, [1.0; 4]);
+        let m = cylinder_walls(DVec2::ZERO, 1.0, (0.0, 2.0), true, [1.0; 4]);
         let exact = 2.0 * std::f64::consts::PI * 2.0 + 2.0 * std::f64::consts::PI;
         assert!(
             (surface_area_m2(&m) / exact - 1.0).abs() < 3e-3,
             "{}",
             surface_area_m2(&m)
+        );
+        // Open at the top: one cap of π r² less.
+        let open = cylinder_walls(DVec2::ZERO, 1.0, (0.0, 2.0), false, [1.0; 4]);
+        let less = surface_area_m2(&m) - surface_area_m2(&open);
+        assert!((less / std::f64::consts::PI - 1.0).abs() < 3e-3, "{less}");
+        let open = prism_walls(&l, (1.0, 3.0), false, [1.0; 4]);
+        assert!(
+            (surface_area_m2(&open) - 19.0).abs() < 1e-9,
+            "{}",
+            surface_area_m2(&open)
         );
         assert!(
             m.vertices
