@@ -278,7 +278,10 @@ mod tests {
         }
         // Over map 1's hold, it is refused by name until moved or undone.
         let refused = m.validate(0.3).unwrap_err().to_string();
-        assert!(refused.contains("mission.hold_m") && refused.contains("no-fly 0"), "{refused}");
+        assert!(
+            refused.contains("mission.hold_m") && refused.contains("no-fly 0"),
+            "{refused}"
+        );
         assert!(remove_selection(&mut m, Selection::NoFly(z)) && m.no_fly.is_empty());
     }
 
