@@ -20,10 +20,10 @@ pub struct BenchArgs {
     /// Repetitions, at most 100 000; the median is reported.
     #[arg(long, default_value_t = 21)]
     pub runs: usize,
-    /// Seeds per map and algorithm for `quality`, at most 10 000.
+    /// Seeds per map and algorithm for `quality` and `spso`, at most 10 000.
     #[arg(long, default_value_t = 100)]
     pub seeds: u64,
-    /// Algorithms for `quality` (default: all five) and `plan` (default: cma-es and hho-gwo).
+    /// Algorithms for `quality` and `spso` (default: all five) and `plan` (default: cma-es and hho-gwo).
     #[arg(long, num_args = 1.., value_parser = super::common::parse_algorithm)]
     pub algos: Vec<Algorithm>,
     /// `quality` only: also run every map moved as a whole by DX,DY,DZ metres
@@ -49,7 +49,7 @@ pub struct BenchArgs {
     /// `replan` only: write its figures as JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
-    /// `plan` and `render`: this map file instead of map 1.
+    /// `plan` and `render`: this map file instead of map 1 (`spso`: instead of SPSO's site).
     #[arg(long)]
     pub map: Option<std::path::PathBuf>,
 }
@@ -72,6 +72,10 @@ pub enum BenchKind {
     /// with the constant-velocity prediction alone, with it only on a fixed
     /// period, blind, and by an oracle that knew the motions.
     Replan,
+    /// SPSO's benchmark: each planner (--algos, default all five) and SPSO's
+    /// own PSO over --seeds seeds on SPSO's cost at its budget, and on
+    /// quadplan's J on the same site (--map, default maps/sites/spso-christmas-island.toml).
+    Spso,
     /// A 1280x720 off-screen frame of the full scene: render and readback times.
     #[cfg(feature = "render")]
     Render,
@@ -112,6 +116,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             }
             super::bench_replan::bench_replan(args.scenarios, family, &base, args.json.as_deref())
         }
+        BenchKind::Spso => super::bench_spso::bench_spso(args.seeds, &args.algos, args.map.as_deref()),
         #[cfg(feature = "render")]
         BenchKind::Render => bench_render(args.runs, args.map.as_deref()),
     }

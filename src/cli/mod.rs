@@ -40,6 +40,7 @@ pub mod bench;
 mod bench_quality;
 mod bench_replan;
 mod bench_replan_table;
+mod bench_spso;
 pub mod common;
 pub mod export;
 pub mod fly;
@@ -48,6 +49,7 @@ pub mod maps;
 pub mod mission_fly;
 pub mod outputs;
 pub mod plan;
+pub mod plan_spso;
 pub mod progress;
 pub mod replan_args;
 #[cfg(feature = "report")]

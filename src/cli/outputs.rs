@@ -275,6 +275,10 @@ pub fn schemas() -> Vec<(&'static str, schemars::Schema)> {
     use quadplan::experiment::{Record, RecordsHeader, Spec};
     vec![
         ("plan.schema.json", schemars::schema_for!(PlanJson)),
+        (
+            "plan-spso.schema.json",
+            schemars::schema_for!(super::plan_spso::SpsoPlanJson),
+        ),
         ("fly.schema.json", schemars::schema_for!(FlyJson)),
         ("robust.schema.json", schemars::schema_for!(RobustJson)),
         ("export.schema.json", schemars::schema_for!(ExportJson)),

@@ -119,9 +119,23 @@ pub struct PlanArgs {
     pub map: PathBuf,
     #[command(flatten)]
     pub plan: PlanOptions,
+    /// The objective: the paper's J on the map's mission, or SPSO's
+    /// benchmark cost (Phung and Ha 2021, as their MyCost.m computes it) on
+    /// its Christmas Island scenario (with --map maps/sites/spso-christmas-island.toml).
+    #[arg(long, value_enum, default_value = "paper")]
+    pub objective: ObjectiveArg,
     /// Write JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
+}
+
+/// `--objective`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ObjectiveArg {
+    /// The paper's J: length and energy, times 1 + zeta x the obstacle violation.
+    Paper,
+    /// SPSO's 5 J1 + J2 + 10 J3 + J4 over 10 nodes in spherical coordinates.
+    Spso,
 }
 
 /// Plans as [`quadplan::planning::plan`] does, with a bar of the evaluations
@@ -178,6 +192,9 @@ pub fn plan_json(
 pub fn run(args: &PlanArgs) -> Result<()> {
     let vehicle = VehicleParams::default();
     let map = load_map(&args.map, vehicle.uav_radius_m())?;
+    if args.objective == ObjectiveArg::Spso {
+        return super::plan_spso::run(args, &map);
+    }
     let problem = problem_for(map, &vehicle)?;
     let (out, ms) = timed_plan(&problem, args.plan.config()?)?;
     let value = plan_json(&args.map.display().to_string(), &args.plan, &problem, &out, ms);

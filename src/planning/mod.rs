@@ -14,6 +14,8 @@ mod objective_terms;
 pub mod path;
 pub mod planner;
 pub mod roadmap;
+pub mod spso;
+pub mod spso_pso;
 
 pub use map::{Bounds, Map, MissionPoints, Obstacle};
 pub use objective::{CostTerms, ObjectiveWeights, PlanSummary, PlanningProblem};

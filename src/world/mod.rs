@@ -27,7 +27,7 @@ pub use solid_id::SolidId;
 pub use sphere::{Obstacle, distance_to_polyline_m, min_clearance_m, penetration_depth_m};
 pub use terrain::{MAX_TERRAIN_CELLS, MAX_TERRAIN_HEIGHT_M, Terrain, TerrainSpec};
 pub use terrain_along::LANDING_RADIUS_M;
-pub use terrain_files::{ImageTop, TerrainFiles};
+pub use terrain_files::{ImageTop, TerrainFiles, read_geotiff};
 
 use glam::DVec3;
 

@@ -11,7 +11,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 
 /// Width, height and the samples of a file, row by row from its top.
-pub(super) type Grid = (usize, usize, Vec<f64>);
+pub type Grid = (usize, usize, Vec<f64>);
 
 /// Which way an image's top row faces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -109,8 +109,9 @@ pub(super) fn read_png(name: &str, bytes: &[u8]) -> Result<Grid> {
     Ok((w, h, samples))
 }
 
-/// A one-band GeoTIFF's samples; `name` for messages.
-pub(super) fn read_geotiff(name: &str, bytes: &[u8]) -> Result<Grid> {
+/// A one-band GeoTIFF's width, height and samples, row by row from the
+/// image's top, read as a terrain's are; `name` for messages.
+pub fn read_geotiff(name: &str, bytes: &[u8]) -> Result<Grid> {
     use tiff::decoder::{Decoder, DecodingResult};
     let bad = |m: String| Error::invalid("terrain.geotiff", format!("{name}: {m}"));
     let mut dec = Decoder::new(Cursor::new(bytes)).map_err(|e| bad(e.to_string()))?;

@@ -1,0 +1,118 @@
+//! `quadplan plan --objective spso`: one optimiser on SPSO's benchmark
+//! cost (Phung and Ha 2021, as their MyCost.m computes it), on its
+//! Christmas Island scenario, and the path it finds.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use serde::Serialize;
+
+use quadplan::optim::Run;
+use quadplan::planning::Map;
+use quadplan::planning::spso::{NODES, SpsoModel};
+
+use super::common::write_json;
+use super::plan::PlanArgs;
+
+/// `plan --objective spso --json`.
+#[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct SpsoPlanJson {
+    /// The map file whose terrain is SPSO's DEM.
+    pub map: String,
+    /// Always "spso".
+    pub objective: String,
+    /// Optimiser.
+    pub algo: String,
+    /// Its seed.
+    pub seed: u64,
+    /// Population size.
+    pub agents: usize,
+    /// Evaluations spent.
+    pub evaluations: usize,
+    /// SPSO's cost 5 J1 + J2 + 10 J3 + J4 of the best vector; null when +inf
+    /// (no vector found that misses every threat).
+    #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
+    pub cost: f64,
+    /// J1 (length over the ground's heights at the nodes), J2 (threats),
+    /// J3 (height band), J4 (smoothness); null where +inf.
+    #[cfg_attr(feature = "schema", schemars(with = "[Option<f64>; 4]"))]
+    pub terms: [f64; 4],
+    /// The best decision vector, the reference's own: [r1, psi1, phi1, ..., r10, psi10, phi10].
+    pub vector: Vec<f64>,
+    /// Its 10 nodes as SphericalToCart.m decodes them: [x, y, z above the ground].
+    pub nodes: Vec<[f64; 3]>,
+    /// Best cost after each iteration, from the start population on (null while +inf).
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<Option<f64>>"))]
+    pub convergence: Vec<f64>,
+    /// Wall time (ms).
+    pub elapsed_ms: f64,
+}
+
+/// Runs `plan --objective spso` on `map` (SPSO's site).
+pub fn run(args: &PlanArgs, map: &Map) -> Result<()> {
+    let model = SpsoModel::from_map(map)?;
+    let config = args.plan.config()?;
+    let space = model.search_space();
+    config.validate_for_dim(space.dim())?;
+    let bar = super::progress::bar(config.budget(), "evaluations");
+    let t0 = Instant::now();
+    let state = Run::new(&model, space, config, None)?.run_observed(|s| bar.set_position(s.evaluations as u64));
+    let ms = t0.elapsed().as_secs_f64() * 1e3;
+    bar.finish_and_clear();
+    let nodes = model.decode(&state.best_position);
+    let cost = model.cost(&nodes);
+    let terms = model.terms(&nodes).unwrap_or([f64::INFINITY; 4]);
+    let value = SpsoPlanJson {
+        map: args.map.display().to_string(),
+        objective: "spso".into(),
+        algo: args.plan.algo.name().into(),
+        seed: args.plan.seed,
+        agents: args.plan.agents,
+        evaluations: state.evaluations,
+        cost,
+        terms,
+        vector: state.best_position.clone(),
+        nodes: nodes.to_vec(),
+        convergence: state.history.iter().map(|r| r.best_fitness).collect(),
+        elapsed_ms: ms,
+    };
+    match &args.json {
+        Some(target) => write_json(target, &serde_json::to_value(&value)?)?,
+        None => {
+            outln!(
+                "{}: SPSO's objective (5 J1 + J2 + 10 J3 + J4), {} seed {}, {} agents, {} evaluations, {ms:.1} ms",
+                map.name,
+                args.plan.algo,
+                args.plan.seed,
+                args.plan.agents,
+                state.evaluations
+            );
+            for (i, p) in nodes.iter().enumerate() {
+                outln!(
+                    "  node {:2}: ({:8.3}, {:8.3}, {:7.3} above the ground)",
+                    i + 1,
+                    p[0],
+                    p[1],
+                    p[2]
+                );
+            }
+            let [j1, j2, j3, j4] = terms;
+            outln!(
+                "  cost {cost:.3}: J1 length {j1:.3}, J2 threats {j2:.3}, J3 altitude {j3:.3}, J4 smoothness {j4:.3}"
+            );
+            if cost.is_infinite() {
+                outln!("  no path found that misses every threat (the cost is +inf)");
+            }
+        }
+    }
+    summary!(
+        "plan: {} spso {} seed {}: cost {cost:.3} over {NODES} nodes, {} evaluations in {ms:.0} ms{}",
+        map.name,
+        args.plan.algo,
+        args.plan.seed,
+        state.evaluations,
+        super::progress::dest(&[args.json.as_deref()])
+    );
+    Ok(())
+}
