@@ -45,6 +45,7 @@ SKIP_REASONS = {
     "slurm": "submits to a Slurm cluster (tests/slurm_single_node.sh runs the array job)",
     "build": "builds the program or the tests (the runner is given the built binary)",
     "python": "builds the Python package into a virtual environment (.ci/run does exactly this)",
+    "reference": "runs another project's reference code, which the repository does not ship, in GNU Octave (by hand)",
 }
 # The sizes a page's long runs take here (the pages document the variables):
 # the runs whose figures a page quotes keep the page's own size, so that the

@@ -11,6 +11,7 @@
 
 mod arrays;
 mod asktell;
+mod benchmark;
 mod errors;
 mod flight;
 mod generate;
@@ -34,6 +35,8 @@ fn _quadplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<map::PyMap>()?;
     m.add_class::<problem::PyPlanningProblem>()?;
     m.add_class::<optimizer::PyOptimizer>()?;
+    m.add_class::<benchmark::PySpsoProblem>()?;
+    m.add_function(wrap_pyfunction!(benchmark::benchmark, m)?)?;
     m.add_function(wrap_pyfunction!(generate::generate_maps, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(flight::fly, m)?)?;

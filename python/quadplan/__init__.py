@@ -12,6 +12,12 @@ quadplan's optimisers for any objective::
     res = quadplan.minimize(f, [(-5, 5)] * 10, algorithm="cma-es", seed=1)
     res.x, res.fun, res.history
 
+The field's benchmark, SPSO's cost as its authors' MyCost.m computes it,
+over their own vector layout (r, psi, phi per node)::
+
+    spso = quadplan.benchmark("spso")
+    cost = spso.evaluate(X)            # X: (n, 30) -> (n,)
+
 Plan, fly and study a mission::
 
     plan = quadplan.plan(1, algorithm="cma-es", seed=1)
@@ -26,7 +32,7 @@ Long calls release the GIL and stop on Ctrl-C.
 
 from ._mission import TELEMETRY, Flight, Plan, as_map, fly, generate_maps, plan, replay
 from ._optimize import ALGORITHMS, OptimizeResult, Optimizer, OptimizerState, minimize
-from ._quadplan import InvalidInput, Map, PlanningProblem, __version__
+from ._quadplan import InvalidInput, Map, PlanningProblem, SpsoProblem, __version__, benchmark
 from ._robust import Robustness, robust
 from ._sweep import Records, Spec, merge_records, read_records, run_sweep
 
@@ -44,8 +50,10 @@ __all__ = [
     "Records",
     "Robustness",
     "Spec",
+    "SpsoProblem",
     "__version__",
     "as_map",
+    "benchmark",
     "fly",
     "generate_maps",
     "merge_records",

@@ -119,8 +119,9 @@ fn plan_length(problem: &PlanningProblem, config: OptimizerConfig) -> Result<f64
     Ok(if s.collision_free { s.length_m } else { f64::INFINITY })
 }
 
-/// Prints one row per planner: the share of finite values, then the best,
-/// median and worst of them, and the median wall time.
+/// Prints one row per planner: how many runs found a finite value, then the
+/// best, median and worst over all runs (an infeasible run counts as +inf),
+/// and the median wall time.
 fn table(what: &str, rows: &[Runs]) -> Result<()> {
     outln!(
         "  {:<12} {:>9} {:>12} {:>12} {:>12} {:>10}",
@@ -132,20 +133,21 @@ fn table(what: &str, rows: &[Runs]) -> Result<()> {
         "median ms"
     );
     for r in rows {
-        let finite: Vec<f64> = r.values.iter().copied().filter(|v| v.is_finite()).collect();
-        let (best, median, worst) = if finite.is_empty() {
-            (f64::NAN, f64::NAN, f64::NAN)
+        let finite = r.values.iter().filter(|v| v.is_finite()).count();
+        // Order statistics that keep +inf (an infeasible run) as the largest value.
+        let mut sorted = r.values.clone();
+        sorted.sort_by(f64::total_cmp);
+        let n = sorted.len();
+        let median = if n % 2 == 1 {
+            sorted[n / 2]
         } else {
-            (
-                quantile(&finite, 0.0),
-                quantile(&r.values, 0.5),
-                quantile(&r.values, 1.0),
-            )
+            0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
         };
+        let (best, worst) = (sorted[0], sorted[n - 1]);
         outln!(
             "  {:<12} {:>5}/{:<3} {best:>12.3} {median:>12.3} {worst:>12.3} {:>10.0}",
             r.name,
-            finite.len(),
+            finite,
             r.values.len(),
             quantile(&r.ms, 0.5)
         );

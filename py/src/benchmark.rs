@@ -1,0 +1,130 @@
+//! `quadplan.benchmark("spso")`: SPSO's UAV benchmark (Phung and Ha 2021)
+//! as its authors' MyCost.m computes it, over the reference's own vector
+//! layout, for any Python optimiser. Its DEM (Christmas Island, 1045 x 879
+//! float32, BSD-style licence in the repository's `maps/sites/terrain/`) is
+//! embedded. Batches are scored with the GIL released, in parallel chunks
+//! when large, each value equal to the crate's bit for bit.
+
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+use quadplan::optim::Objective;
+use quadplan::planning::spso::{DIMENSION, SpsoModel};
+
+use crate::arrays;
+use crate::errors::{IntoPy, invalid};
+use crate::interrupt::interruptible;
+
+/// SPSO's DEM, as shipped with the site map.
+const DEM: &[u8] = include_bytes!("../../maps/sites/terrain/ChrismasTerrain.tif");
+/// Batches at least this large are scored on rayon's threads.
+const PARALLEL_FROM: usize = 512;
+/// Rows scored between two looks for Ctrl-C.
+const SCORE_CHUNK: usize = 4096;
+
+/// SPSO's benchmark problem: cost 5 J1 + J2 + 10 J3 + J4 of a vector
+/// [r1, psi1, phi1, ..., r10, psi10, phi10] (+inf where the reference gives
+/// it); `bounds` the reference's box. Calling the problem is `evaluate`.
+#[pyclass(name = "SpsoProblem", module = "quadplan", frozen)]
+pub struct PySpsoProblem {
+    model: Arc<SpsoModel>,
+}
+
+/// The benchmark problem called `name`: "spso" (SPSO's Christmas Island
+/// scenario, its cost and encoding).
+#[pyfunction]
+pub fn benchmark(name: &str) -> PyResult<PySpsoProblem> {
+    match name {
+        "spso" => Ok(PySpsoProblem {
+            model: Arc::new(SpsoModel::christmas_island_tiff(DEM).py_err()?),
+        }),
+        _ => Err(invalid(
+            "name",
+            format!("no benchmark {name:?}: the one there is \"spso\""),
+        )),
+    }
+}
+
+#[pymethods]
+impl PySpsoProblem {
+    /// Number of decision variables: 30.
+    #[getter]
+    fn dim(&self) -> usize {
+        DIMENSION
+    }
+
+    /// The box as a (30, 2) array of (lower, upper): r in [0, 2 |SE| / 10],
+    /// psi within ±pi/4, phi within atan2(dy, dx) ± pi/4, node by node.
+    #[getter]
+    fn bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let space = self.model.search_space();
+        let rows = space.lower().iter().zip(space.upper()).map(|(lo, hi)| [*lo, *hi]);
+        arrays::array2(py, rows, 2)
+    }
+
+    /// The cost at `x`: a float for one vector (30,), a float64 array (n,)
+    /// for rows (n, 30). Out-of-box vectors are decoded as the reference
+    /// decodes them (each node clipped); non-finite input raises `InvalidInput`.
+    fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (rows, single) = arrays::rows("x", x, DIMENSION, true)?;
+        let model = &*self.model;
+        let values = if rows.len() < PARALLEL_FROM {
+            py.detach(|| rows.iter().map(|r| model.evaluate(r)).collect::<Vec<f64>>())
+        } else {
+            interruptible(py, |stop| {
+                let mut out = vec![0.0; rows.len()];
+                out.par_chunks_mut(SCORE_CHUNK)
+                    .zip(rows.par_chunks(SCORE_CHUNK))
+                    .try_for_each(|(out, xs)| {
+                        if stop.load(Ordering::Relaxed) {
+                            return Err(quadplan::Error::Interrupted);
+                        }
+                        xs.iter().zip(out).for_each(|(x, o)| *o = model.evaluate(x));
+                        Ok(())
+                    })
+                    .map(|()| out)
+            })?
+            .py_err()?
+        };
+        if single {
+            Ok(values[0].into_pyobject(py)?.into_any())
+        } else {
+            Ok(PyArray1::from_vec(py, values).into_any())
+        }
+    }
+
+    /// Same as `evaluate`.
+    fn __call__<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.evaluate(py, x)
+    }
+
+    /// The 10 nodes (10, 3) SphericalToCart.m decodes from `x` (30,): x, y,
+    /// and z above the ground.
+    fn nodes<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let x = arrays::vector("x", x, DIMENSION)?;
+        arrays::array2(py, self.model.decode(&x), 3)
+    }
+
+    /// MyCost.m's terms at `x` (30,): a dict of `j1` (length), `j2`
+    /// (threats), `j3` (altitude), `j4` (smoothness) and `cost`.
+    fn terms<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+        let x = arrays::vector("x", x, DIMENSION)?;
+        let nodes = self.model.decode(&x);
+        let j = self.model.terms(&nodes).unwrap_or([f64::INFINITY; 4]);
+        let d = PyDict::new(py);
+        for (k, v) in ["j1", "j2", "j3", "j4"].into_iter().zip(j) {
+            d.set_item(k, v)?;
+        }
+        d.set_item("cost", self.model.cost(&nodes))?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("SpsoProblem(\"spso\", dim={DIMENSION})")
+    }
+}
