@@ -55,16 +55,22 @@ pub fn print_table(
     beside: Option<&FlightReport>,
     uav_radius_m: f64,
 ) -> anyhow::Result<()> {
-    match beside {
-        Some(_) => outln!(
-            "{}: the mission's straight lines beside the plan's spline (UAV radius {uav_radius_m:.3} m)",
-            map.name
-        ),
-        None => outln!(
-            "{}: flight through 9 waypoints (UAV radius {uav_radius_m:.3} m)",
-            map.name
-        ),
-    }
+    let what = match beside {
+        Some(_) => "the mission's straight lines beside the plan's spline",
+        None => "flight through 9 waypoints",
+    };
+    print_titled(map, what, r, beside, uav_radius_m)
+}
+
+/// [`print_table`] under the title `what` (what was flown).
+pub fn print_titled(
+    map: &Map,
+    what: &str,
+    r: &FlightReport,
+    beside: Option<&FlightReport>,
+    uav_radius_m: f64,
+) -> anyhow::Result<()> {
+    outln!("{}: {what} (UAV radius {uav_radius_m:.3} m)", map.name);
     let rows = |r: &FlightReport| -> Vec<(&'static str, String)> {
         let mut rows = vec![
             ("total path (m, climb included)", format!("{:.2}", r.total_path_m)),

@@ -124,6 +124,11 @@ pub struct PlanArgs {
     /// its Christmas Island scenario (with --map maps/sites/spso-christmas-island.toml).
     #[arg(long, value_enum, default_value = "paper")]
     pub objective: ObjectiveArg,
+    /// With --objective spso: fly the path found (straight lines through the
+    /// nodes, from a take-off below the start) at this cruise speed (m/s)
+    /// through the simulator, over the terrain, and report the flight.
+    #[arg(long, value_name = "M_S")]
+    pub fly_speed: Option<f64>,
     /// Write JSON to FILE, or to stdout with `-`.
     #[arg(long)]
     pub json: Option<String>,
@@ -195,6 +200,10 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     if args.objective == ObjectiveArg::Spso {
         return super::plan_spso::run(args, &map);
     }
+    anyhow::ensure!(
+        args.fly_speed.is_none(),
+        "--fly-speed applies to --objective spso only (fly flies the paper's plans)"
+    );
     let problem = problem_for(map, &vehicle)?;
     let (out, ms) = timed_plan(&problem, args.plan.config()?)?;
     let value = plan_json(&args.map.display().to_string(), &args.plan, &problem, &out, ms);

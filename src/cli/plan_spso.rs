@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use quadplan::optim::Run;
 use quadplan::planning::Map;
-use quadplan::planning::spso::{NODES, SpsoModel};
+use quadplan::planning::spso::{NODES, Nodes, SpsoModel};
 
 use super::common::write_json;
 use super::plan::PlanArgs;
@@ -106,6 +106,9 @@ pub fn run(args: &PlanArgs, map: &Map) -> Result<()> {
             }
         }
     }
+    if let Some(speed) = args.fly_speed {
+        fly_path(map, &model, &nodes, speed)?;
+    }
     summary!(
         "plan: {} spso {} seed {}: cost {cost:.3} over {NODES} nodes, {} evaluations in {ms:.0} ms{}",
         map.name,
@@ -114,5 +117,42 @@ pub fn run(args: &PlanArgs, map: &Map) -> Result<()> {
         state.evaluations,
         super::progress::dest(&[args.json.as_deref()])
     );
+    Ok(())
+}
+
+/// Acceptance radius of the nodes when the path is flown (m): corners are
+/// taken on an arc inside it at the speed it allows.
+const ACCEPTANCE_M: f64 = 2.0;
+
+/// Flies the straight lines through the start, the nodes and the goal, at
+/// their heights above sea level as MyCost.m takes them, from a take-off
+/// straight up from the ground below the start, at `speed_m_s`; prints the
+/// flight's figures and its clearance to the threats and the terrain.
+fn fly_path(map: &Map, model: &SpsoModel, nodes: &Nodes, speed_m_s: f64) -> Result<()> {
+    use quadplan::autopilot::fly::fly_items;
+    use quadplan::autopilot::mission::{Item, cmd};
+    let path = model
+        .path_above_sea(nodes)
+        .ok_or_else(|| anyhow::anyhow!("the path leaves the DEM; nothing to fly"))?;
+    let at = |p: &[f64; 3]| Some(glam::DVec3::from_array(*p));
+    let items: Vec<Item> = std::iter::once(Item {
+        command: cmd::NAV_TAKEOFF,
+        params: [0.0, 0.0, 0.0, f64::NAN],
+        pos_m: at(&path[0]),
+    })
+    .chain(path[1..].iter().map(|p| Item {
+        command: cmd::NAV_WAYPOINT,
+        params: [0.0, ACCEPTANCE_M, 0.0, f64::NAN],
+        pos_m: at(p),
+    }))
+    .collect();
+    let vehicle = quadplan::model::VehicleParams::default();
+    let cfg = quadplan::sim::FlightConfig::default();
+    let (report, _) = fly_items(&vehicle, map, &items, speed_m_s, &cfg)?;
+    let what = format!(
+        "SPSO's path flown at {speed_m_s} m/s, straight lines through its {} points",
+        path.len()
+    );
+    super::fly_table::print_titled(map, &what, &report, None, vehicle.uav_radius_m())?;
     Ok(())
 }

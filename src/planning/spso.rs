@@ -207,17 +207,28 @@ impl SpsoModel {
         })
     }
 
+    /// The whole path, start, nodes and goal, with each point's height above
+    /// sea level as `MyCost.m` takes it: `single(z) + H(round(y),
+    /// round(x))`, in single precision, widened; `None` where a height falls
+    /// outside the grid.
+    pub fn path_above_sea(&self, nodes: &Nodes) -> Option<Vec<[f64; 3]>> {
+        std::iter::once(self.start)
+            .chain(nodes.iter().copied())
+            .chain(std::iter::once(self.end))
+            .map(|p| {
+                self.height(p[0], p[1])
+                    .map(|h| [p[0], p[1], f64::from(p[2] as f32 + h)])
+            })
+            .collect()
+    }
+
     /// J1..J4 of `MyCost.m`; `None` where a height falls outside the grid.
     pub fn terms(&self, nodes: &Nodes) -> Option<[f64; 4]> {
         let path: Vec<[f64; 3]> = std::iter::once(self.start)
             .chain(nodes.iter().copied())
             .chain(std::iter::once(self.end))
             .collect();
-        // Heights above sea level: single(z) + H, in single, stored as double.
-        let z_abs: Vec<f64> = path
-            .iter()
-            .map(|p| self.height(p[0], p[1]).map(|h| f64::from(p[2] as f32 + h)))
-            .collect::<Option<_>>()?;
+        let z_abs: Vec<f64> = self.path_above_sea(nodes)?.iter().map(|p| p[2]).collect();
         let n = path.len();
         let j1: f64 = (0..n - 1)
             .map(|i| {
