@@ -11,6 +11,8 @@ use quadplan::planning::planner::start_on;
 use quadplan::planning::{Map, PlanningProblem, plan};
 use quadplan::sim::{FlightConfig, fly_mission};
 
+pub use super::common::summarize_ms;
+
 /// Arguments of `bench`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BenchArgs {
@@ -52,6 +54,9 @@ pub struct BenchArgs {
     /// `plan` and `render`: this map file instead of map 1 (`spso`: instead of SPSO's site).
     #[arg(long)]
     pub map: Option<std::path::PathBuf>,
+    /// `spso` only: render the site with each planner's best path on SPSO's cost to this PNG.
+    #[arg(long)]
+    pub shot: Option<std::path::PathBuf>,
 }
 
 /// Available benchmarks.
@@ -81,16 +86,6 @@ pub enum BenchKind {
     Render,
 }
 
-/// Median, smallest and largest of a list of durations (ms); NaN when empty.
-pub fn summarize_ms(samples: Vec<f64>) -> (f64, f64, f64) {
-    use quadplan::stats::quantile;
-    (
-        quantile(&samples, 0.5),
-        quantile(&samples, 0.0),
-        quantile(&samples, 1.0),
-    )
-}
-
 /// Runs `bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
     anyhow::ensure!(
@@ -116,7 +111,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             }
             super::bench_replan::bench_replan(args.scenarios, family, &base, args.json.as_deref())
         }
-        BenchKind::Spso => super::bench_spso::bench_spso(args.seeds, &args.algos, args.map.as_deref()),
+        BenchKind::Spso => {
+            super::bench_spso::bench_spso(args.seeds, &args.algos, args.map.as_deref(), args.shot.as_deref())
+        }
         #[cfg(feature = "render")]
         BenchKind::Render => bench_render(args.runs, args.map.as_deref()),
     }

@@ -22,35 +22,46 @@ use super::common::{load_map, problem_for};
 /// The site SPSO's scenario is laid on.
 const SITE: &str = "maps/sites/spso-christmas-island.toml";
 
-/// One planner's runs: cost (or length) per seed and wall time per run (ms).
+/// One planner's runs: cost (or length) per seed, wall time per run (ms),
+/// and the best seed's vector (empty where not kept).
 struct Runs {
     name: String,
     values: Vec<f64>,
     ms: Vec<f64>,
+    best: Vec<f64>,
 }
 
-/// Runs `bench spso` over seeds 1..=`seeds` for `algos` (default all five) and SPSO's PSO.
-pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>) -> Result<()> {
+/// A run's value and, where it is drawn, its vector.
+type Outcome = Result<(f64, Vec<f64>)>;
+
+/// Runs `bench spso` over seeds 1..=`seeds` for `algos` (default all five)
+/// and SPSO's PSO; with `shot`, renders each one's best path on SPSO's cost.
+pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Option<&Path>) -> Result<()> {
     anyhow::ensure!((1..=10_000).contains(&seeds), "--seeds must be 1..=10000, got {seeds}");
     let vehicle = VehicleParams::default();
     let map = load_map(map.unwrap_or(Path::new(SITE)), vehicle.uav_radius_m())?;
     let model = SpsoModel::from_map(&map)?;
     let algos = if algos.is_empty() { &Algorithm::ALL[..] } else { algos };
     let spso = SpsoPsoSettings::default();
-    let timed = |f: &dyn Fn() -> Result<f64>| -> Result<(f64, f64)> {
-        let t0 = Instant::now();
-        let v = f()?;
-        Ok((v, t0.elapsed().as_secs_f64() * 1e3))
-    };
-    let each = |name: &str, run: &(dyn Fn(u64) -> Result<f64> + Sync)| -> Result<Runs> {
-        let out: Vec<(f64, f64)> = (1..=seeds)
+    let each = |name: &str, run: &(dyn Fn(u64) -> Outcome + Sync)| -> Result<Runs> {
+        let out: Vec<(f64, Vec<f64>, f64)> = (1..=seeds)
             .into_par_iter()
-            .map(|s| timed(&|| run(s)))
+            .map(|s| {
+                let t0 = Instant::now();
+                let (v, x) = run(s)?;
+                Ok((v, x, t0.elapsed().as_secs_f64() * 1e3))
+            })
             .collect::<Result<_>>()?;
+        let best = out
+            .iter()
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|o| o.1.clone())
+            .unwrap_or_default();
         Ok(Runs {
             name: name.to_string(),
             values: out.iter().map(|o| o.0).collect(),
-            ms: out.iter().map(|o| o.1).collect(),
+            ms: out.iter().map(|o| o.2).collect(),
+            best,
         })
     };
     // SPSO's objective at SPSO's budget: 500 x (200 + 1) evaluations.
@@ -66,11 +77,12 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>) -> Result
         };
         on_spso.push(each(a.name(), &|s| {
             let state = Run::new(&model, space.clone(), config(s), None)?.run();
-            Ok(model.evaluate(&state.best_position))
+            Ok((model.evaluate(&state.best_position), state.best_position))
         })?);
     }
     on_spso.push(each("SPSO's PSO", &|s| {
-        Ok(spso_pso(&model, &space, 3, spso, s)?.best_cost)
+        let r = spso_pso(&model, &space, 3, spso, s)?;
+        Ok((r.best_cost, r.best))
     })?);
     outln!(
         "SPSO's objective (5 J1 + J2 + 10 J3 + J4) on {}: seeds 1..={seeds}, {} x {} (SPSO_MAIN.m's budget)",
@@ -79,6 +91,9 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>) -> Result
         spso.iterations
     );
     table("cost", &on_spso)?;
+    if let Some(path) = shot {
+        shot_paths(&map, &model, &on_spso, algos, path)?;
+    }
     // quadplan's own objective on the same site, at the planner's budget.
     let problem = problem_for(map.clone(), &vehicle)?;
     let mut on_j = Vec::new();
@@ -89,7 +104,7 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>) -> Result
                 .iterations(500)
                 .seed(s)
                 .parallel(false);
-            plan_length(&problem, config)
+            Ok((plan_length(&problem, config)?, Vec::new()))
         })?);
     }
     let small = SpsoPsoSettings {
@@ -100,17 +115,62 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>) -> Result
     on_j.push(each("SPSO's PSO", &|s| {
         let r = spso_pso(&problem, &problem.space(), 3, small, s)?;
         let summary = problem.summarize(&r.best);
-        Ok(if summary.collision_free {
+        let length = if summary.collision_free {
             summary.length_m
         } else {
             f64::INFINITY
-        })
+        };
+        Ok((length, Vec::new()))
     })?);
     outln!(
         "quadplan's objective J on the same site (the terrain along every segment, a UAV radius of {:.3} m, a pick-up on the ground): 30 x 500",
         problem.uav_radius_m()
     );
     table("length m", &on_j)
+}
+
+/// Renders SPSO's site with each planner's best path on SPSO's cost, in its
+/// algorithm's colour (SPSO's PSO in black), to the PNG `path`.
+#[cfg(feature = "render")]
+fn shot_paths(
+    map: &quadplan::planning::Map,
+    model: &SpsoModel,
+    runs: &[Runs],
+    algos: &[Algorithm],
+    path: &Path,
+) -> Result<()> {
+    use quadplan::render::{GpuContext, OffscreenTarget, SceneRenderer, offscreen::OFFSCREEN_FORMAT, save_png};
+    use quadplan::scene::compose::scene_frame;
+    use quadplan::scene::{OrbitCamera, map_extent, palette};
+    let vehicle = VehicleParams::default();
+    let mut b = scene_frame(map, vehicle.uav_radius_m(), 1.0);
+    for (k, r) in runs.iter().enumerate() {
+        let Some(points) = (r.best.len() == quadplan::planning::spso::DIMENSION)
+            .then(|| model.path_above_sea(&model.decode(&r.best)))
+            .flatten()
+        else {
+            continue;
+        };
+        let color = algos
+            .get(k)
+            .map_or(palette::srgb(20, 20, 20, 1.0), |&a| palette::algorithm(a));
+        let line: Vec<glam::DVec3> = points.iter().map(|p| glam::DVec3::from_array(*p)).collect();
+        b.polyline(&line, 3.0, color);
+    }
+    let (lo, hi) = map_extent(map);
+    let camera = super::screenshot::parse_camera("-110,38,1150", OrbitCamera::framing(lo, hi))?;
+    let ctx = GpuContext::headless()?;
+    let target = OffscreenTarget::new(&ctx, 1280, 720)?;
+    let mut renderer = SceneRenderer::new(&ctx.device, OFFSCREEN_FORMAT, target.samples());
+    let (img, _) = target.render(&ctx, &mut renderer, &b.finish(), &camera)?;
+    save_png(&img, path)?;
+    note!("wrote {} (1280x720, {})", path.display(), ctx.describe());
+    Ok(())
+}
+
+#[cfg(not(feature = "render"))]
+fn shot_paths(_: &quadplan::planning::Map, _: &SpsoModel, _: &[Runs], _: &[Algorithm], path: &Path) -> Result<()> {
+    anyhow::bail!("--shot {}: this build has no renderer (feature render)", path.display())
 }
 
 /// The planned length, or +inf where the plan is not collision-free.

@@ -102,3 +102,13 @@ pub fn fly_seeded(
         },
     )?)
 }
+
+/// Median, smallest and largest of a list of durations (ms); NaN when empty.
+pub fn summarize_ms(samples: Vec<f64>) -> (f64, f64, f64) {
+    use quadplan::stats::quantile;
+    (
+        quantile(&samples, 0.5),
+        quantile(&samples, 0.0),
+        quantile(&samples, 1.0),
+    )
+}
