@@ -91,7 +91,7 @@ pub struct FlightJson {
     pub closest_shape: Option<quadplan::world::SolidId>,
     /// Where `closest_shape` is given: each static shape's clearance, UAV
     /// radius off (m), in the map's order, the terrain's last.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub shape_clearances: Vec<quadplan::sim::ShapeClearance>,
     /// On a map with a terrain only: the lowest height above it less the UAV
     /// radius (m), away from the touch-downs (where the reference is at least

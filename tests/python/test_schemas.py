@@ -21,7 +21,7 @@ def schemas(root):
         schema = json.loads(p.read_text())
         jsonschema.Draft202012Validator.check_schema(schema)
         out[p.name.removesuffix(".schema.json")] = jsonschema.Draft202012Validator(schema)
-    assert set(out) == {"plan", "fly", "robust", "export", "records-header", "record", "spec"}
+    assert set(out) == {"plan", "plan-spso", "fly", "robust", "export", "records-header", "record", "spec"}
     return out
 
 
@@ -46,6 +46,19 @@ def test_plan_fly_robust_and_export_outputs_validate(cli, root, schemas, tmp_pat
                           "--json", "-"))
     schemas["fly"].validate(both)
     assert "spline_flight" in both and "mission" in both
+
+
+def test_the_spso_plan_validates_with_an_infinite_cost_as_null(cli, root, schemas):
+    site = "maps/sites/spso-christmas-island.toml"
+    found = json.loads(run(cli, root, "plan", "--objective", "spso", "--map", site, "--algo", "pso",
+                           "--agents", "500", "--iters", "200", "--json", "-"))
+    schemas["plan-spso"].validate(found)
+    assert found["objective"] == "spso" and len(found["vector"]) == 30 and len(found["nodes"]) == 10
+    # Too small a swarm to miss every threat: the cost is +inf, written as null.
+    none = json.loads(run(cli, root, "plan", "--objective", "spso", "--map", site, "--algo", "pso",
+                          "--agents", "5", "--iters", "5", "--json", "-"))
+    schemas["plan-spso"].validate(none)
+    assert none["cost"] is None and None in none["terms"]
 
 
 def test_nulls_are_where_the_schema_allows_them(cli, root, schemas, tmp_path):
