@@ -18,6 +18,11 @@ fn slider(ui: &mut egui::Ui, v: &mut f64, range: std::ops::RangeInclusive<f64>, 
     )
 }
 
+/// `n` and the noun, singular or plural.
+fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// Folds a widget's response into the panel's `changed` and `released`.
 fn note(resp: egui::Response, changed: &mut bool, released: &mut bool) {
     *changed |= resp.changed();
@@ -130,9 +135,17 @@ impl QuadplanApp {
                     String::new()
                 } else {
                     let (c, b, z) = (map.cylinders.len(), map.boxes.len(), map.no_fly.len());
-                    format!(", {c} cylinders, {b} boxes, {z} no-fly zones")
+                    format!(
+                        ", {}, {}, {}",
+                        count(c, "cylinder", "cylinders"),
+                        count(b, "box", "boxes"),
+                        count(z, "no-fly zone", "no-fly zones")
+                    )
                 };
-                ui.label(format!("{} obstacles{shapes}; none selected.", map.obstacles.len()));
+                ui.label(format!(
+                    "{}{shapes}; none selected.",
+                    count(map.obstacles.len(), "obstacle", "obstacles")
+                ));
                 false
             }
         };
