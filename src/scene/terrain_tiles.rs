@@ -6,10 +6,10 @@
 //! covers at least [`MIN_CELL_PX`] squared pixels (about [`MIN_CELL_PX`]
 //! across): the tiles near a low camera are drawn from every grid point,
 //! the far ones and those seen edge-on from few. A tile wholly
-//! outside the view frustum is not drawn. Neighbours of different steps
-//! meet along edges that the finer one bends and the coarser one does
-//! not; each tile hangs a skirt below its edges, as deep as its height
-//! range, which hides the slits between them.
+//! outside the view frustum is not drawn. Where a neighbour is drawn
+//! coarser, the finer tile's points along their shared edge are put on the
+//! coarser one's straight edge (its height there, interpolated), so the two
+//! meet without a slit (up to the T-junctions' rounding).
 
 use glam::{DVec2, Mat4, Vec3, Vec4};
 
