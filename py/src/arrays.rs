@@ -161,3 +161,9 @@ pub fn array2<'py>(
 pub fn points_array<'py>(py: Python<'py>, points: &[DVec3]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     array2(py, points.iter().map(|p| p.to_array()), 3)
 }
+
+/// A search box as a (d, 2) array of (lower, upper) per coordinate.
+pub fn bounds<'py>(py: Python<'py>, space: &quadplan::optim::SearchSpace) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let rows = space.lower().iter().zip(space.upper()).map(|(lo, hi)| [*lo, *hi]);
+    array2(py, rows, 2)
+}

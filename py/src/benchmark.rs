@@ -2,30 +2,22 @@
 //! as its authors' MyCost.m computes it, over the reference's own vector
 //! layout, for any Python optimiser. Its DEM (Christmas Island, 1045 x 879
 //! float32, BSD-style licence in the repository's `maps/sites/terrain/`) is
-//! embedded. Batches are scored with the GIL released, in parallel chunks
-//! when large, each value equal to the crate's bit for bit.
+//! embedded. Batches are scored as the planning objective's are
+//! ([`crate::problem::scores`]).
 
 use std::sync::Arc;
-use std::sync::atomic::Ordering;
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 
-use quadplan::optim::Objective;
 use quadplan::planning::spso::{DIMENSION, SpsoModel};
 
 use crate::arrays;
 use crate::errors::{IntoPy, invalid};
-use crate::interrupt::interruptible;
 
 /// SPSO's DEM, as shipped with the site map.
 const DEM: &[u8] = include_bytes!("../../maps/sites/terrain/ChrismasTerrain.tif");
-/// Batches at least this large are scored on rayon's threads.
-const PARALLEL_FROM: usize = 512;
-/// Rows scored between two looks for Ctrl-C.
-const SCORE_CHUNK: usize = 4096;
 
 /// SPSO's benchmark problem: cost 5 J1 + J2 + 10 J3 + J4 of a vector
 /// [r1, psi1, phi1, ..., r10, psi10, phi10] (+inf where the reference gives
@@ -62,9 +54,7 @@ impl PySpsoProblem {
     /// psi within ±pi/4, phi within atan2(dy, dx) ± pi/4, node by node.
     #[getter]
     fn bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let space = self.model.search_space();
-        let rows = space.lower().iter().zip(space.upper()).map(|(lo, hi)| [*lo, *hi]);
-        arrays::array2(py, rows, 2)
+        arrays::bounds(py, &self.model.search_space())
     }
 
     /// The cost at `x`: a float for one vector (30,), a float64 array (n,)
@@ -72,25 +62,7 @@ impl PySpsoProblem {
     /// decodes them (each node clipped); non-finite input raises `InvalidInput`.
     fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let (rows, single) = arrays::rows("x", x, DIMENSION, true)?;
-        let model = &*self.model;
-        let values = if rows.len() < PARALLEL_FROM {
-            py.detach(|| rows.iter().map(|r| model.evaluate(r)).collect::<Vec<f64>>())
-        } else {
-            interruptible(py, |stop| {
-                let mut out = vec![0.0; rows.len()];
-                out.par_chunks_mut(SCORE_CHUNK)
-                    .zip(rows.par_chunks(SCORE_CHUNK))
-                    .try_for_each(|(out, xs)| {
-                        if stop.load(Ordering::Relaxed) {
-                            return Err(quadplan::Error::Interrupted);
-                        }
-                        xs.iter().zip(out).for_each(|(x, o)| *o = model.evaluate(x));
-                        Ok(())
-                    })
-                    .map(|()| out)
-            })?
-            .py_err()?
-        };
+        let values = crate::problem::scores(py, &*self.model, &rows)?;
         if single {
             Ok(values[0].into_pyobject(py)?.into_any())
         } else {

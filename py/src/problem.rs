@@ -62,33 +62,33 @@ impl PyPlanningProblem {
             map: map.clone(),
         })
     }
+}
 
-    /// Scores rows with the GIL released: in parallel chunks for large
-    /// batches, each chunk through the crate's batch evaluation.
-    pub fn scores(&self, py: Python<'_>, xs: &[Vec<f64>]) -> PyResult<Vec<f64>> {
-        let problem = &*self.problem;
-        if xs.len() < PARALLEL_FROM {
-            let mut out = vec![0.0; xs.len()];
-            py.detach(|| problem.evaluate_batch(xs, &mut out));
-            return Ok(out);
-        }
-        // In chunks on all cores, each checking for Ctrl-C first; a chunk
-        // takes well under a second, and chunking leaves the values' bits alone.
-        interruptible(py, |stop| {
-            let mut out = vec![0.0; xs.len()];
-            out.par_chunks_mut(SCORE_CHUNK)
-                .zip(xs.par_chunks(SCORE_CHUNK))
-                .try_for_each(|(out, xs)| {
-                    if stop.load(Ordering::Relaxed) {
-                        return Err(quadplan::Error::Interrupted);
-                    }
-                    problem.evaluate_batch(xs, out);
-                    Ok(())
-                })
-                .map(|()| out)
-        })?
-        .py_err()
+/// Scores rows of `objective` with the GIL released: in parallel chunks for
+/// large batches, each chunk through the objective's batch evaluation, so
+/// the values equal the crate's bit for bit; Ctrl-C stops a large batch.
+pub fn scores<O: Objective + ?Sized>(py: Python<'_>, objective: &O, xs: &[Vec<f64>]) -> PyResult<Vec<f64>> {
+    if xs.len() < PARALLEL_FROM {
+        let mut out = vec![0.0; xs.len()];
+        py.detach(|| objective.evaluate_batch(xs, &mut out));
+        return Ok(out);
     }
+    // In chunks on all cores, each checking for Ctrl-C first; a chunk
+    // takes well under a second, and chunking leaves the values' bits alone.
+    interruptible(py, |stop| {
+        let mut out = vec![0.0; xs.len()];
+        out.par_chunks_mut(SCORE_CHUNK)
+            .zip(xs.par_chunks(SCORE_CHUNK))
+            .try_for_each(|(out, xs)| {
+                if stop.load(Ordering::Relaxed) {
+                    return Err(quadplan::Error::Interrupted);
+                }
+                objective.evaluate_batch(xs, out);
+                Ok(())
+            })
+            .map(|()| out)
+    })?
+    .py_err()
 }
 
 #[pymethods]
@@ -115,9 +115,7 @@ impl PyPlanningProblem {
     /// the map's search box for each of the six free waypoints.
     #[getter]
     fn bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let space = self.problem.space();
-        let rows = space.lower().iter().zip(space.upper()).map(|(lo, hi)| [*lo, *hi]);
-        arrays::array2(py, rows, 2)
+        arrays::bounds(py, &self.problem.space())
     }
 
     /// Clearance demanded beyond the UAV radius (m).
@@ -164,7 +162,7 @@ impl PyPlanningProblem {
     /// Non-finite input raises `InvalidInput` naming the element.
     fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let (rows, single) = arrays::rows("x", x, DECISION_DIM, true)?;
-        let values = self.scores(py, &rows)?;
+        let values = scores(py, &*self.problem, &rows)?;
         if single {
             Ok(values[0].into_pyobject(py)?.into_any())
         } else {
