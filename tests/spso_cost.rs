@@ -93,3 +93,17 @@ fn the_bounds_and_the_heading_are_the_references() {
     }
     assert_eq!(m.evaluate(&[1.0; 3]), f64::INFINITY, "a vector of the wrong length");
 }
+
+#[test]
+fn a_map_that_lays_the_dem_out_otherwise_is_refused_by_field() {
+    let site =
+        quadplan::planning::Map::load(std::path::Path::new("maps/sites/spso-christmas-island.toml"), 0.377).unwrap();
+    assert!(SpsoModel::from_map(&site).is_ok());
+    let mut north = site.clone();
+    north.terrain.as_mut().unwrap().image_top = Some(quadplan::world::ImageTop::North);
+    let e = SpsoModel::from_map(&north).unwrap_err().to_string();
+    assert!(e.contains("terrain.image_top") && e.contains("south"), "{e}");
+    let mut scaled = site.clone();
+    scaled.terrain.as_mut().unwrap().height_scale_m = Some(2.0);
+    assert!(SpsoModel::from_map(&scaled).is_err());
+}

@@ -132,6 +132,19 @@ impl SpsoModel {
                 "the SPSO objective needs SPSO's terrain (maps/sites/spso-christmas-island.toml)",
             )
         })?;
+        // An image's rows must run along +y from its top, as H's do, and its
+        // heights be the file's own (an inline grid's rows always run so).
+        if let Some(spec) = &map.terrain {
+            let flipped = spec.heights_m.is_none() && spec.image_top != Some(crate::world::ImageTop::South);
+            let scaled =
+                spec.height_scale_m.is_some_and(|s| s != 1.0) || spec.height_offset_m.is_some_and(|o| o != 0.0);
+            if flipped || scaled {
+                return Err(Error::invalid(
+                    "terrain.image_top",
+                    "the SPSO objective reads the DEM as MATLAB's H(y, x): image_top = \"south\", no height scale or offset",
+                ));
+            }
+        }
         let (origin, _) = t.footprint_m();
         if t.cell_m() != 1.0 || origin != glam::DVec2::ONE {
             return Err(Error::invalid(

@@ -157,6 +157,9 @@ impl MeshRenderer {
                 let drawn: std::collections::HashSet<TileKey> = self.draw_tiles.iter().copied().collect();
                 held.meshes.retain(|k, _| drawn.contains(k));
             }
+        } else {
+            // A frame with no terrain: its tiles need not stay on the GPU.
+            self.terrain = None;
         }
         let walls = draw.translucent_meshes_back_to_front(camera.eye_m());
         self.walls_vertices.upload(device, queue, &walls.vertices);

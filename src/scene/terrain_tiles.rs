@@ -281,6 +281,9 @@ fn edge_height(coarse: &[usize], g: usize, height: impl Fn(usize) -> f64) -> f64
     if g <= a || b == a {
         return height(a);
     }
+    if g >= b {
+        return height(b); // the last coarse point itself, exactly
+    }
     let u = (g - a) as f64 / (b - a) as f64;
     height(a) + u * (height(b) - height(a))
 }
