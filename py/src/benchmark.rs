@@ -2,16 +2,20 @@
 //! as its authors' MyCost.m computes it, over the reference's own vector
 //! layout, for any Python optimiser. Its DEM (Christmas Island, 1045 x 879
 //! float32, BSD-style licence in the repository's `maps/sites/terrain/`) is
-//! embedded. Batches are scored as the planning objective's are
-//! ([`crate::problem::scores`]).
+//! embedded. `quadplan.benchmark("shehadeh-kudela", instance=PATH)`: an
+//! instance map of the Shehadeh–Kůdela suite (`maps/suite-sk/`), its cost as
+//! metaevobox 2.0.2's `Terrain.func` computes it. Batches are scored as the
+//! planning objective's are ([`crate::problem::scores`]).
 
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use quadplan::planning::spso::{DIMENSION, SpsoModel};
+use quadplan::planning::Map;
+use quadplan::planning::spso::{DIMENSION, Rules, SpsoModel};
 
 use crate::arrays;
 use crate::errors::{IntoPy, invalid};
@@ -21,25 +25,58 @@ const DEM: &[u8] = include_bytes!("../../maps/sites/terrain/ChrismasTerrain.tif"
 
 /// SPSO's benchmark problem: cost 5 J1 + J2 + 10 J3 + J4 of a vector
 /// [r1, psi1, phi1, ..., r10, psi10, phi10] (+inf where the reference gives
-/// it); `bounds` the reference's box. Calling the problem is `evaluate`.
+/// it), + J5 on a Shehadeh–Kůdela instance (finite penalties there); `bounds`
+/// the reference's box. Calling the problem is `evaluate`.
 #[pyclass(name = "SpsoProblem", module = "quadplan", frozen)]
 pub struct PySpsoProblem {
     model: Arc<SpsoModel>,
+    name: String,
 }
 
 /// The benchmark problem called `name`: "spso" (SPSO's Christmas Island
-/// scenario, its cost and encoding).
+/// scenario, its cost and encoding), or "shehadeh-kudela" on the suite's
+/// instance map `instance` (a path, `maps/suite-sk/sk-01-15.toml`).
 #[pyfunction]
-pub fn benchmark(name: &str) -> PyResult<PySpsoProblem> {
-    match name {
-        "spso" => Ok(PySpsoProblem {
-            model: Arc::new(SpsoModel::christmas_island_tiff(DEM).py_err()?),
-        }),
-        _ => Err(invalid(
-            "name",
-            format!("no benchmark {name:?}: the one there is \"spso\""),
-        )),
-    }
+#[pyo3(signature = (name, instance = None))]
+pub fn benchmark(name: &str, instance: Option<PathBuf>) -> PyResult<PySpsoProblem> {
+    let model = match (name, &instance) {
+        ("spso", None) => SpsoModel::christmas_island_tiff(DEM).py_err()?,
+        ("spso", Some(_)) => {
+            return Err(invalid(
+                "instance",
+                "\"spso\" is SPSO's own scenario; instances belong to \"shehadeh-kudela\"",
+            ));
+        }
+        ("shehadeh-kudela", Some(path)) => {
+            let map = Map::load(path, crate::map::uav_radius_m()).py_err()?;
+            if map.benchmark.is_none() {
+                return Err(invalid(
+                    "instance",
+                    format!(
+                        "{} has no [benchmark] table: not a Shehadeh–Kůdela instance",
+                        path.display()
+                    ),
+                ));
+            }
+            SpsoModel::from_map(&map).py_err()?
+        }
+        ("shehadeh-kudela", None) => {
+            return Err(invalid(
+                "instance",
+                "\"shehadeh-kudela\" needs instance=PATH, an instance map such as maps/suite-sk/sk-01-15.toml",
+            ));
+        }
+        _ => {
+            return Err(invalid(
+                "name",
+                format!("no benchmark {name:?}: there are \"spso\" and \"shehadeh-kudela\""),
+            ));
+        }
+    };
+    Ok(PySpsoProblem {
+        model: Arc::new(model),
+        name: name.to_string(),
+    })
 }
 
 #[pymethods]
@@ -83,20 +120,25 @@ impl PySpsoProblem {
     }
 
     /// MyCost.m's terms at `x` (30,): a dict of `j1` (length), `j2`
-    /// (threats), `j3` (altitude), `j4` (smoothness) and `cost`.
+    /// (threats), `j3` (altitude), `j4` (smoothness), on a Shehadeh–Kůdela
+    /// instance `j5` (terrain), and `cost`.
     fn terms<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         let x = arrays::vector("x", x, DIMENSION)?;
         let nodes = self.model.decode(&x);
-        let j = self.model.terms(&nodes).unwrap_or([f64::INFINITY; 4]);
+        let j = self.model.terms(&nodes).unwrap_or([f64::INFINITY; 5]);
+        let names: &[&str] = match self.model.rules {
+            Rules::Matlab => &["j1", "j2", "j3", "j4"],
+            Rules::MetaEvoBox { .. } => &["j1", "j2", "j3", "j4", "j5"],
+        };
         let d = PyDict::new(py);
-        for (k, v) in ["j1", "j2", "j3", "j4"].into_iter().zip(j) {
-            d.set_item(k, v)?;
+        for (k, v) in names.iter().zip(j) {
+            d.set_item(*k, v)?;
         }
         d.set_item("cost", self.model.cost(&nodes))?;
         Ok(d)
     }
 
     fn __repr__(&self) -> String {
-        format!("SpsoProblem(\"spso\", dim={DIMENSION})")
+        format!("SpsoProblem({:?}, dim={DIMENSION})", self.name)
     }
 }

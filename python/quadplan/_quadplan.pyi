@@ -129,7 +129,7 @@ class PlanningProblem:
 
 @final
 class SpsoProblem:
-    """SPSO's benchmark cost over its own 30-variable spherical vector."""
+    """SPSO's benchmark cost (or a Shehadeh-Kudela instance's) over its own 30-variable spherical vector."""
 
     @property
     def dim(self) -> int: ...
@@ -140,7 +140,7 @@ class SpsoProblem:
     def nodes(self, x: ArrayLike) -> _F64: ...
     def terms(self, x: ArrayLike) -> dict[str, float]: ...
 
-def benchmark(name: str) -> SpsoProblem: ...
+def benchmark(name: str, instance: str | os.PathLike[str] | None = None) -> SpsoProblem: ...
 
 @final
 class NativeOptimizer:

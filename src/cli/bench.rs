@@ -57,6 +57,9 @@ pub struct BenchArgs {
     /// `spso` only: render the site with each planner's best path on SPSO's cost to this PNG.
     #[arg(long)]
     pub shot: Option<std::path::PathBuf>,
+    /// `spso` only: every instance map in this folder (maps/suite-sk), ranked across them.
+    #[arg(long, conflicts_with_all = ["map", "shot"])]
+    pub suite: Option<std::path::PathBuf>,
 }
 
 /// Available benchmarks.
@@ -111,9 +114,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             }
             super::bench_replan::bench_replan(args.scenarios, family, &base, args.json.as_deref())
         }
-        BenchKind::Spso => {
-            super::bench_spso::bench_spso(args.seeds, &args.algos, args.map.as_deref(), args.shot.as_deref())
-        }
+        BenchKind::Spso => match &args.suite {
+            Some(dir) => super::bench_spso_suite::bench_spso_suite(args.seeds, &args.algos, dir),
+            None => super::bench_spso::bench_spso(args.seeds, &args.algos, args.map.as_deref(), args.shot.as_deref()),
+        },
         #[cfg(feature = "render")]
         BenchKind::Render => bench_render(args.runs, args.map.as_deref()),
     }

@@ -85,7 +85,8 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Opt
         Ok((r.best_cost, r.best))
     })?);
     outln!(
-        "SPSO's objective (5 J1 + J2 + 10 J3 + J4) on {}: seeds 1..={seeds}, {} x {} (SPSO_MAIN.m's budget)",
+        "{} on {}: seeds 1..={seeds}, {} x {} (SPSO_MAIN.m's budget)",
+        model.objective_name().1,
         map.name,
         spso.particles,
         spso.iterations

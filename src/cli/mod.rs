@@ -41,6 +41,7 @@ mod bench_quality;
 mod bench_replan;
 mod bench_replan_table;
 mod bench_spso;
+mod bench_spso_suite;
 pub mod common;
 pub mod export;
 pub mod fly;

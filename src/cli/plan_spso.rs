@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use quadplan::optim::Run;
 use quadplan::planning::Map;
-use quadplan::planning::spso::{NODES, Nodes, SpsoModel};
+use quadplan::planning::spso::{NODES, Nodes, Rules, SpsoModel};
 
 use super::common::write_json;
 use super::plan::PlanArgs;
@@ -20,7 +20,8 @@ use super::plan::PlanArgs;
 pub struct SpsoPlanJson {
     /// The map file whose terrain is SPSO's DEM.
     pub map: String,
-    /// Always "spso".
+    /// "spso" (SPSO's MyCost.m on its site) or "shehadeh-kudela" (metaevobox's
+    /// Terrain.func on a suite instance).
     pub objective: String,
     /// Optimiser.
     pub algo: String,
@@ -30,14 +31,16 @@ pub struct SpsoPlanJson {
     pub agents: usize,
     /// Evaluations spent.
     pub evaluations: usize,
-    /// SPSO's cost 5 J1 + J2 + 10 J3 + J4 of the best vector; null when +inf
-    /// (no vector found that misses every threat).
+    /// The cost of the best vector: 5 J1 + J2 + 10 J3 + J4 (SPSO), + J5 on a
+    /// suite instance; null when +inf (no vector found that misses every threat).
     #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
     pub cost: f64,
     /// J1 (length over the ground's heights at the nodes), J2 (threats),
-    /// J3 (height band), J4 (smoothness); null where +inf.
-    #[cfg_attr(feature = "schema", schemars(with = "[Option<f64>; 4]"))]
-    pub terms: [f64; 4],
+    /// J3 (height band), J4 (smoothness), J5 (terrain: 0 under SPSO's own
+    /// rules, the penalty on a suite instance whose path does not clear the
+    /// ground); null where +inf.
+    #[cfg_attr(feature = "schema", schemars(with = "[Option<f64>; 5]"))]
+    pub terms: [f64; 5],
     /// The best decision vector, the reference's own: [r1, psi1, phi1, ..., r10, psi10, phi10].
     pub vector: Vec<f64>,
     /// Its 10 nodes as SphericalToCart.m decodes them: [x, y, z above the ground].
@@ -62,10 +65,11 @@ pub fn run(args: &PlanArgs, map: &Map) -> Result<()> {
     bar.finish_and_clear();
     let nodes = model.decode(&state.best_position);
     let cost = model.cost(&nodes);
-    let terms = model.terms(&nodes).unwrap_or([f64::INFINITY; 4]);
+    let terms = model.terms(&nodes).unwrap_or([f64::INFINITY; 5]);
+    let (objective, formula) = model.objective_name();
     let value = SpsoPlanJson {
         map: args.map.display().to_string(),
-        objective: "spso".into(),
+        objective: objective.into(),
         algo: args.plan.algo.name().into(),
         seed: args.plan.seed,
         agents: args.plan.agents,
@@ -81,7 +85,7 @@ pub fn run(args: &PlanArgs, map: &Map) -> Result<()> {
         Some(target) => write_json(target, &serde_json::to_value(&value)?)?,
         None => {
             outln!(
-                "{}: SPSO's objective (5 J1 + J2 + 10 J3 + J4), {} seed {}, {} agents, {} evaluations, {ms:.1} ms",
+                "{}: {formula}, {} seed {}, {} agents, {} evaluations, {ms:.1} ms",
                 map.name,
                 args.plan.algo,
                 args.plan.seed,
@@ -97,9 +101,13 @@ pub fn run(args: &PlanArgs, map: &Map) -> Result<()> {
                     p[2]
                 );
             }
-            let [j1, j2, j3, j4] = terms;
+            let [j1, j2, j3, j4, j5] = terms;
+            let terrain = match model.rules {
+                Rules::Matlab => String::new(),
+                Rules::MetaEvoBox { .. } => format!(", J5 terrain {j5:.3}"),
+            };
             outln!(
-                "  cost {cost:.3}: J1 length {j1:.3}, J2 threats {j2:.3}, J3 altitude {j3:.3}, J4 smoothness {j4:.3}"
+                "  cost {cost:.3}: J1 length {j1:.3}, J2 threats {j2:.3}, J3 altitude {j3:.3}, J4 smoothness {j4:.3}{terrain}"
             );
             if cost.is_infinite() {
                 outln!("  no path found that misses every threat (the cost is +inf)");
@@ -110,7 +118,7 @@ pub fn run(args: &PlanArgs, map: &Map) -> Result<()> {
         fly_path(map, &model, &nodes, speed)?;
     }
     summary!(
-        "plan: {} spso {} seed {}: cost {cost:.3} over {NODES} nodes, {} evaluations in {ms:.0} ms{}",
+        "plan: {} {objective} {} seed {}: cost {cost:.3} over {NODES} nodes, {} evaluations in {ms:.0} ms{}",
         map.name,
         args.plan.algo,
         args.plan.seed,

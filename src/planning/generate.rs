@@ -219,6 +219,7 @@ fn draw_map(rng: &mut ChaCha8Rng, obstacles: usize, difficulty: Difficulty, uav_
         wind: None,
         generated: None,
         geo: None,
+        benchmark: None,
         moving_obstacles: Vec::new(),
     })
 }

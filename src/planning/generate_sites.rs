@@ -146,6 +146,7 @@ pub(super) fn draw_site(
         wind: None,
         generated: None,
         geo: None,
+        benchmark: None,
         moving_obstacles: Vec::new(),
     })
 }

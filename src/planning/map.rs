@@ -105,6 +105,9 @@ pub struct Map {
     /// How a generated map was made and how hard it measured (`quadplan maps generate`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generated: Option<super::map_notes::Generated>,
+    /// A benchmark instance's own definition (`quadplan plan --objective spso`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub benchmark: Option<super::spso_suite::BenchmarkSpec>,
     /// Where the local frame's origin lies on Earth (east-north-up from it),
     /// for missions and logs in latitude and longitude (`quadplan export`).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -48,6 +48,9 @@ impl Map {
         if let Some(g) = &self.geo {
             g.validate("geo")?;
         }
+        if let Some(b) = &self.benchmark {
+            b.validate()?;
+        }
         if self.moving_obstacles.len() > super::moving::MAX_MOVING {
             return Err(Error::invalid(
                 "moving_obstacles",

@@ -16,6 +16,8 @@ pub mod planner;
 pub mod roadmap;
 pub mod spso;
 pub mod spso_pso;
+pub mod spso_suite;
+mod spso_terms;
 
 pub use map::{Bounds, Map, MissionPoints, Obstacle};
 pub use objective::{CostTerms, ObjectiveWeights, PlanSummary, PlanningProblem};

@@ -26,7 +26,15 @@
 //!   the start-goal line on Christmas Island;
 //! - the smoothness term projects each segment on the ground, reaching back
 //!   (and forward) past segments that project to a point.
+//!
+//! The same model computes the Shehadeh–Kůdela variant (arXiv 2501.14503,
+//! 2025) as metaevobox 2.0.2's `uav_numpy.py` does ([`Rules::MetaEvoBox`],
+//! on a suite instance's map: [`super::spso_suite`]): numpy's rounding
+//! (halves to even) and double-precision heights, a finite penalty where
+//! MATLAB gives +inf, and a terrain term J5, the penalty unless 12 points
+//! along each segment clear the ground ([`super::spso_terms::path_clear`]).
 
+use super::spso_terms::{dist_point_segment, norm3, path_clear, smoothness};
 use crate::error::{Error, Result};
 use crate::optim::{Objective, SearchSpace};
 
@@ -40,9 +48,6 @@ const WEIGHTS: [f64; 4] = [5.0, 1.0, 10.0, 1.0];
 /// The drone's size and the danger distance beyond a threat (m).
 const DRONE_SIZE: f64 = 1.0;
 const DANGER_DIST: f64 = 10.0 * DRONE_SIZE;
-/// Turning and climbing angles allowed without cost (degrees).
-const TURNING_MAX_DEG: f64 = 45.0;
-const CLIMB_MAX_DEG: f64 = 45.0;
 /// The half range of psi and of phi about its centre (rad).
 const ANGLE_RANGE: f64 = std::f64::consts::FRAC_PI_4;
 
@@ -57,14 +62,31 @@ pub struct Threat {
     pub radius: f64,
 }
 
+/// Whose arithmetic the cost follows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rules {
+    /// SPSO's MATLAB code: MATLAB's `round`, single-precision heights, +inf
+    /// through a threat or below the ground, no terrain term.
+    Matlab,
+    /// metaevobox 2.0.2's numpy port (the Shehadeh–Kůdela suite): numpy's
+    /// rounding, double heights, `penalty` (J_pen) where MATLAB gives +inf,
+    /// and J5 = `penalty` unless the path clears the terrain.
+    MetaEvoBox {
+        /// J_pen (1e4 in the suite).
+        penalty: f64,
+    },
+}
+
 /// The scenario: the ground's heights and `CreateModel.m`'s fields.
 #[derive(Clone, Debug)]
 pub struct SpsoModel {
-    /// `H(y, x)`, row y (from 1, the image's top row) by column x (from 1),
-    /// single precision, negatives set to 0.
-    heights: Vec<f32>,
+    /// `H(y, x)`, row y (from 1, the image's top row) by column x (from 1);
+    /// under [`Rules::Matlab`] single-precision values, negatives set to 0.
+    pub(super) heights: Vec<f64>,
     /// Columns (x) and rows (y) of `H`.
-    size: (usize, usize),
+    pub(super) size: (usize, usize),
+    /// Whose arithmetic the cost follows.
+    pub rules: Rules,
     /// Start and goal: x, y, and z above the ground.
     pub start: [f64; 3],
     /// The goal.
@@ -93,8 +115,12 @@ impl SpsoModel {
         }
         let threat = |x: f64, y: f64, radius: f64| Threat { x, y, radius };
         Ok(Self {
-            heights: samples.iter().map(|&h| if h < 0.0 { 0.0 } else { h }).collect(),
+            heights: samples
+                .iter()
+                .map(|&h| f64::from(if h < 0.0 { 0.0 } else { h }))
+                .collect(),
             size: (columns, rows),
+            rules: Rules::Matlab,
             start: [200.0, 100.0, 150.0],
             end: [800.0, 800.0, 150.0],
             z_band: (100.0, 200.0),
@@ -125,7 +151,24 @@ impl SpsoModel {
     /// `CreateModel.m`'s scenario on a map's terrain laid out as SPSO reads
     /// its DEM (`maps/sites/spso-christmas-island.toml`): one unit a cell,
     /// the first grid point at (1, 1), so grid point (i, j) is `H(j + 1, i + 1)`.
+    /// A map with a `[benchmark]` table is a Shehadeh–Kůdela instance
+    /// ([`super::spso_suite`]).
     pub fn from_map(map: &super::Map) -> Result<Self> {
+        if let Some(spec) = &map.benchmark {
+            return super::spso_suite::model(map, spec);
+        }
+        Self::check_layout(map)?;
+        let t = map.ground.as_ref().expect("checked by check_layout");
+        let (columns, rows) = t.size();
+        let heights: Vec<f32> = (0..rows)
+            .flat_map(|j| (0..columns).map(move |i| (i, j)))
+            .map(|(i, j)| t.grid_height_m(i, j) as f32)
+            .collect();
+        Self::christmas_island(columns, rows, &heights)
+    }
+
+    /// Refuses, by field, a map whose terrain is not laid out as `H(y, x)`.
+    pub(super) fn check_layout(map: &super::Map) -> Result<()> {
         let t = map.ground.as_ref().ok_or_else(|| {
             Error::invalid(
                 "terrain",
@@ -155,23 +198,34 @@ impl SpsoModel {
                 ),
             ));
         }
-        let (columns, rows) = t.size();
-        let heights: Vec<f32> = (0..rows)
-            .flat_map(|j| (0..columns).map(move |i| (i, j)))
-            .map(|(i, j)| t.grid_height_m(i, j) as f32)
-            .collect();
-        Self::christmas_island(columns, rows, &heights)
+        Ok(())
     }
 
-    /// `H(round(y), round(x))`: `None` outside the grid (MATLAB would stop
-    /// with an index error; the cost is then +inf).
-    fn height(&self, x: f64, y: f64) -> Option<f32> {
-        let (c, r) = (x.round(), y.round());
+    /// `H(round(y), round(x))` (numpy: `H[round(y) - 1, round(x) - 1]`):
+    /// `None` outside the grid (MATLAB would stop with an index error; the
+    /// cost is then +inf).
+    fn height(&self, x: f64, y: f64) -> Option<f64> {
+        let (c, r) = match self.rules {
+            Rules::Matlab => (x.round(), y.round()),
+            Rules::MetaEvoBox { .. } => (x.round_ties_even(), y.round_ties_even()),
+        };
         let (columns, rows) = self.size;
         if !(c >= 1.0 && r >= 1.0 && c <= columns as f64 && r <= rows as f64) {
             return None;
         }
         Some(self.heights[(r as usize - 1) * columns + (c as usize - 1)])
+    }
+
+    /// The objective's name and formula: `("spso", "SPSO's objective (5 J1
+    /// + J2 + 10 J3 + J4)")`, or the Shehadeh–Kůdela suite's.
+    pub fn objective_name(&self) -> (&'static str, &'static str) {
+        match self.rules {
+            Rules::Matlab => ("spso", "SPSO's objective (5 J1 + J2 + 10 J3 + J4)"),
+            Rules::MetaEvoBox { .. } => (
+                "shehadeh-kudela",
+                "Shehadeh-Kudela's objective (5 J1 + J2 + 10 J3 + J4 + J5)",
+            ),
+        }
     }
 
     /// The reference's bounds, interleaved: r in [0, 2 |SE| / n], psi
@@ -213,30 +267,41 @@ impl SpsoModel {
     }
 
     /// `MyCost.m` on decoded nodes: `5 J1 + J2 + 10 J3 + J4`, +inf where
-    /// the reference gives it.
+    /// the reference gives it; the port adds `+ J5`.
     pub fn cost(&self, nodes: &Nodes) -> f64 {
         self.terms(nodes).map_or(f64::INFINITY, |j| {
-            WEIGHTS[0] * j[0] + WEIGHTS[1] * j[1] + WEIGHTS[2] * j[2] + WEIGHTS[3] * j[3]
+            let spso = WEIGHTS[0] * j[0] + WEIGHTS[1] * j[1] + WEIGHTS[2] * j[2] + WEIGHTS[3] * j[3];
+            match self.rules {
+                Rules::Matlab => spso,
+                Rules::MetaEvoBox { .. } => spso + j[4],
+            }
         })
     }
 
     /// The whole path, start, nodes and goal, with each point's height above
     /// sea level as `MyCost.m` takes it: `single(z) + H(round(y),
-    /// round(x))`, in single precision, widened; `None` where a height falls
-    /// outside the grid.
+    /// round(x))`, in single precision, widened (the port: `z + H`, double);
+    /// `None` where a height falls outside the grid.
     pub fn path_above_sea(&self, nodes: &Nodes) -> Option<Vec<[f64; 3]>> {
         std::iter::once(self.start)
             .chain(nodes.iter().copied())
             .chain(std::iter::once(self.end))
             .map(|p| {
-                self.height(p[0], p[1])
-                    .map(|h| [p[0], p[1], f64::from(p[2] as f32 + h)])
+                self.height(p[0], p[1]).map(|h| match self.rules {
+                    Rules::Matlab => [p[0], p[1], f64::from(p[2] as f32 + h as f32)],
+                    Rules::MetaEvoBox { .. } => [p[0], p[1], p[2] + h],
+                })
             })
             .collect()
     }
 
-    /// J1..J4 of `MyCost.m`; `None` where a height falls outside the grid.
-    pub fn terms(&self, nodes: &Nodes) -> Option<[f64; 4]> {
+    /// J1..J4 of `MyCost.m` and the port's J5 (0 under [`Rules::Matlab`]);
+    /// `None` where a height falls outside the grid.
+    pub fn terms(&self, nodes: &Nodes) -> Option<[f64; 5]> {
+        let worst = match self.rules {
+            Rules::Matlab => f64::INFINITY,
+            Rules::MetaEvoBox { penalty } => penalty,
+        };
         let path: Vec<[f64; 3]> = std::iter::once(self.start)
             .chain(nodes.iter().copied())
             .chain(std::iter::once(self.end))
@@ -259,7 +324,7 @@ impl SpsoModel {
                 j2 += if dist > t.radius + DRONE_SIZE + DANGER_DIST {
                     0.0
                 } else if dist < t.radius + DRONE_SIZE {
-                    f64::INFINITY
+                    worst
                 } else {
                     (t.radius + DRONE_SIZE + DANGER_DIST) - dist
                 };
@@ -270,80 +335,23 @@ impl SpsoModel {
             .iter()
             .map(|p| {
                 if p[2] < 0.0 {
-                    f64::INFINITY
+                    worst
                 } else {
                     (p[2] - (zmax + zmin) / 2.0).abs()
                 }
             })
             .sum();
-        Some([j1, j2, j3, smoothness(&path, &z_abs)])
-    }
-}
-
-/// J4: at each inner node, the turning angle between the ground
-/// projections of the segments either side (reaching back, and forward,
-/// past segments that project to a point) and the change of climb angle,
-/// each counted in full where beyond 45 degrees.
-fn smoothness(path: &[[f64; 3]], z_abs: &[f64]) -> f64 {
-    let n = path.len();
-    let proj = |j: usize| [path[j + 1][0] - path[j][0], path[j + 1][1] - path[j][1], 0.0];
-    let nonzero = |s: &[f64; 3]| s.iter().any(|&c| c != 0.0);
-    let mut j4 = 0.0;
-    for i in 0..n - 2 {
-        // MATLAB's `for j = i:-1:1 ... break`: the last one tried when none is non-zero.
-        let mut s1 = proj(i);
-        for j in (0..=i).rev() {
-            s1 = proj(j);
-            if nonzero(&s1) {
-                break;
+        let j5 = match self.rules {
+            Rules::Matlab => 0.0,
+            Rules::MetaEvoBox { penalty } => {
+                if path_clear(&self.heights, self.size.0, &path, &z_abs) {
+                    0.0
+                } else {
+                    penalty
+                }
             }
-        }
-        let mut s2 = proj(i + 1);
-        for j in i..=n - 3 {
-            s2 = proj(j + 1);
-            if nonzero(&s2) {
-                break;
-            }
-        }
-        let climb1 = atan2d(z_abs[i + 1] - z_abs[i], norm3(s1));
-        let climb2 = atan2d(z_abs[i + 2] - z_abs[i + 1], norm3(s2));
-        let cross_z = s1[0] * s2[1] - s1[1] * s2[0];
-        let turning = atan2d(norm3([0.0, 0.0, cross_z]), s1[0] * s2[0] + s1[1] * s2[1]);
-        if turning.abs() > TURNING_MAX_DEG {
-            j4 += turning.abs();
-        }
-        if (climb2 - climb1).abs() > CLIMB_MAX_DEG {
-            j4 += (climb2 - climb1).abs();
-        }
-    }
-    j4
-}
-
-/// MATLAB's `atan2d`: `180 / pi * atan2(y, x)`.
-fn atan2d(y: f64, x: f64) -> f64 {
-    180.0 / std::f64::consts::PI * y.atan2(x)
-}
-
-/// The 2-norm of a 3-vector.
-fn norm3(v: [f64; 3]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-}
-
-/// `DistP2S.m`: the distance from `x` to the segment `a`-`b`, the line's
-/// distance where the foot falls on the segment.
-fn dist_point_segment(x: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let sub = |p: [f64; 2], q: [f64; 2]| [p[0] - q[0], p[1] - q[1]];
-    let norm = |p: [f64; 2]| (p[0] * p[0] + p[1] * p[1]).sqrt();
-    let dot = |p: [f64; 2], q: [f64; 2]| p[0] * q[0] + p[1] * q[1];
-    let (d_ab, d_ax, d_bx) = (norm(sub(a, b)), norm(sub(a, x)), norm(sub(b, x)));
-    if d_ab == 0.0 {
-        return d_ax;
-    }
-    if dot(sub(a, b), sub(x, b)) * dot(sub(b, a), sub(x, a)) >= 0.0 {
-        let (u, w) = (sub(b, a), sub(x, a));
-        (u[0] * w[1] - u[1] * w[0]).abs() / d_ab
-    } else {
-        d_ax.min(d_bx)
+        };
+        Some([j1, j2, j3, smoothness(&path, &z_abs), j5])
     }
 }
 
@@ -355,17 +363,5 @@ impl Objective for SpsoModel {
             return f64::INFINITY;
         }
         self.cost(&self.decode(x))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_point_to_segment_distance_is_the_lines_or_an_ends() {
-        assert_eq!(dist_point_segment([0.0, 1.0], [-1.0, 0.0], [1.0, 0.0]), 1.0);
-        assert_eq!(dist_point_segment([3.0, 4.0], [-1.0, 0.0], [0.0, 0.0]), 5.0);
-        assert_eq!(dist_point_segment([3.0, 4.0], [0.0, 0.0], [0.0, 0.0]), 5.0);
     }
 }
