@@ -50,7 +50,7 @@ SKIP_REASONS = {
 # The sizes a page's long runs take here (the pages document the variables):
 # the runs whose figures a page quotes keep the page's own size, so that the
 # figures are checked; the two longest are cut.
-SIZES = "SEEDS=10 SCENARIOS=50"
+SIZES = "SEEDS=10 SCENARIOS=50 SUITE_SEEDS=1"
 FENCE = re.compile(r"^\s*```(\w*)\s*$")
 MARK = re.compile(r"^\s*<!--\s*guide:\s*(.*?)\s*-->\s*$")
 

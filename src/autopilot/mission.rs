@@ -65,7 +65,7 @@ impl Item {
         }
     }
 
-    fn at(command: u16, params: [f64; 4], pos_m: DVec3) -> Self {
+    pub(super) fn at(command: u16, params: [f64; 4], pos_m: DVec3) -> Self {
         Self {
             command,
             params,
@@ -73,7 +73,7 @@ impl Item {
         }
     }
 
-    fn action(command: u16, params: [f64; 4]) -> Self {
+    pub(super) fn action(command: u16, params: [f64; 4]) -> Self {
         Self {
             command,
             params,
@@ -359,7 +359,7 @@ pub fn build(map: &Map, waypoints_m: &[DVec3; MISSION_WAYPOINTS], o: &Options) -
 /// the margin (at least [`MIN_ACCEPTANCE_M`]); a waypoint where the vehicle
 /// stops (the next item is not a waypoint) gets [`STOP_ACCEPTANCE_M`].
 /// Returns the smallest and largest given.
-fn set_acceptance_radii(items: &mut [Item], map: &Map, o: &Options) -> (f64, f64) {
+pub(super) fn set_acceptance_radii(items: &mut [Item], map: &Map, o: &Options) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
     let mut prev: Option<DVec3> = None;
     for i in 0..items.len() {

@@ -14,6 +14,7 @@ pub mod geo_mission;
 mod ground_lines;
 mod mavlink;
 pub mod mission;
+pub mod path_mission;
 pub mod qgc;
 pub mod ulog;
 pub mod wpl;

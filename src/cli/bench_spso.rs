@@ -91,7 +91,12 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Opt
         spso.particles,
         spso.iterations
     );
-    table("cost", &on_spso)?;
+    // Under the suite's rules every cost is finite: a run is feasible below the penalty.
+    let below = match model.rules {
+        quadplan::planning::spso::Rules::Matlab => f64::INFINITY,
+        quadplan::planning::spso::Rules::MetaEvoBox { penalty } => penalty,
+    };
+    table("cost", &on_spso, below)?;
     if let Some(path) = shot {
         shot_paths(&map, &model, &on_spso, algos, path)?;
     }
@@ -127,7 +132,7 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Opt
         "quadplan's objective J on the same site (the terrain along every segment, a UAV radius of {:.3} m, a pick-up on the ground): 30 x 500",
         problem.uav_radius_m()
     );
-    table("length m", &on_j)
+    table("length m", &on_j, f64::INFINITY)
 }
 
 /// Renders SPSO's site with each planner's best path on SPSO's cost, in its
@@ -180,10 +185,10 @@ fn plan_length(problem: &PlanningProblem, config: OptimizerConfig) -> Result<f64
     Ok(if s.collision_free { s.length_m } else { f64::INFINITY })
 }
 
-/// Prints one row per planner: how many runs found a finite value, then the
+/// Prints one row per planner: how many runs found a value below `below`, then the
 /// best, median and worst over all runs (an infeasible run counts as +inf),
 /// and the median wall time.
-fn table(what: &str, rows: &[Runs]) -> Result<()> {
+fn table(what: &str, rows: &[Runs], below: f64) -> Result<()> {
     outln!(
         "  {:<12} {:>9} {:>12} {:>12} {:>12} {:>10}",
         "planner",
@@ -194,7 +199,7 @@ fn table(what: &str, rows: &[Runs]) -> Result<()> {
         "median ms"
     );
     for r in rows {
-        let finite = r.values.iter().filter(|v| v.is_finite()).count();
+        let finite = r.values.iter().filter(|&&v| v < below).count();
         // Order statistics that keep +inf (an infeasible run) as the largest value.
         let mut sorted = r.values.clone();
         sorted.sort_by(f64::total_cmp);

@@ -62,6 +62,11 @@ pub struct ExportArgs {
     /// Export these 9 waypoints (JSON array of [x, y, z]) instead of planning.
     #[arg(long)]
     pub waypoints: Option<PathBuf>,
+    /// Plan on the paper's J, or (spso) on the map's SPSO-family benchmark
+    /// cost at SPSO_MAIN.m's budget and export that path's straight lines
+    /// (qgc-plan and wpl: take-off, a waypoint per node, the end).
+    #[arg(long, value_enum, default_value_t = super::plan::ObjectiveArg::Paper, conflicts_with = "waypoints")]
+    pub objective: super::plan::ObjectiveArg,
     /// qgc-plan, wpl or csv.
     #[arg(long, value_enum)]
     pub format: Format,
@@ -123,17 +128,17 @@ pub fn plan_waypoints(
 
 /// The mission of nine waypoints with the default airframe and reference.
 pub fn mission_of(map: &Map, waypoints: &[DVec3; MISSION_WAYPOINTS], end: End, margin_m: f64) -> Result<Mission> {
-    let vehicle = quadplan::model::VehicleParams::default();
-    Ok(autopilot::build(
-        map,
-        waypoints,
-        &Options {
-            margin_m,
-            uav_radius_m: vehicle.uav_radius_m(),
-            reference: ReferenceParams::default(),
-            end,
-        },
-    )?)
+    Ok(autopilot::build(map, waypoints, &mission_options(end, margin_m))?)
+}
+
+/// A mission's options with the default airframe and reference.
+fn mission_options(end: End, margin_m: f64) -> Options {
+    Options {
+        margin_m,
+        uav_radius_m: quadplan::model::VehicleParams::default().uav_radius_m(),
+        reference: ReferenceParams::default(),
+        end,
+    }
 }
 
 /// Runs `export`.
@@ -143,7 +148,18 @@ pub fn run(args: &ExportArgs) -> Result<()> {
     let origin = origin_of(args.origin.as_deref(), &map)?;
     let end: End = args.end.parse().context("--end")?;
     let firmware: Firmware = args.firmware.parse().context("--firmware")?;
-    let waypoints = plan_waypoints(&map, args.waypoints.as_deref(), args.algo, args.seed)?;
+    if args.objective == super::plan::ObjectiveArg::Spso {
+        anyhow::ensure!(
+            args.format != Format::Csv,
+            "--objective spso exports a mission (qgc-plan or wpl); the csv is a nine-waypoint plan's timed reference"
+        );
+    }
+    let waypoints = match args.objective {
+        super::plan::ObjectiveArg::Paper => {
+            Some(plan_waypoints(&map, args.waypoints.as_deref(), args.algo, args.seed)?)
+        }
+        super::plan::ObjectiveArg::Spso => None,
+    };
     let mut report = ExportJson {
         map: args.map.display().to_string(),
         format: args.format.name().to_string(),
@@ -163,6 +179,7 @@ pub fn run(args: &ExportArgs) -> Result<()> {
                     "--altitude amsl applies to qgc-plan and wpl; the csv gives local z and, with an origin, AMSL altitudes already"
                 );
             }
+            let waypoints = waypoints.expect("planned on J: checked above");
             let reference = MissionReference::new(map.takeoff_m(), &waypoints, &ReferenceParams::default())?;
             autopilot::csv::reference_csv(&reference, origin.as_ref(), 50.0)?
         }
@@ -174,7 +191,14 @@ pub fn run(args: &ExportArgs) -> Result<()> {
                     args.map.display()
                 );
             };
-            let mission = mission_of(&map, &waypoints, end, args.margin_m)?;
+            let mission = match &waypoints {
+                Some(w) => mission_of(&map, w, end, args.margin_m)?,
+                None => {
+                    let algo = args.algo.unwrap_or(quadplan::optim::Algorithm::RECOMMENDED);
+                    let path = super::plan_spso::best_path(&map, algo, args.seed)?;
+                    autopilot::path_mission::through_points(&map, &path, &mission_options(end, args.margin_m))?
+                }
+            };
             let geo = GeoMission::from_local(&mission, &origin);
             let geo = match args.altitude {
                 AltitudeRef::Relative => geo,

@@ -164,3 +164,21 @@ fn fly_path(map: &Map, model: &SpsoModel, nodes: &Nodes, speed_m_s: f64) -> Resu
     super::fly_table::print_titled(map, &what, &report, None, vehicle.uav_radius_m())?;
     Ok(())
 }
+
+/// The best path `algo` finds with `seed` on `map`'s benchmark cost at
+/// SPSO_MAIN.m's budget (500 x 200): the start, the nodes and the goal,
+/// above sea level, as `MyCost.m` (or the suite's cost) takes them.
+pub fn best_path(map: &Map, algo: quadplan::optim::Algorithm, seed: u64) -> Result<Vec<glam::DVec3>> {
+    let model = SpsoModel::from_map(map)?;
+    let settings = quadplan::planning::spso_pso::SpsoPsoSettings::default();
+    let config = quadplan::optim::OptimizerConfig::new(algo)
+        .agents(settings.particles)
+        .iterations(settings.iterations)
+        .seed(seed);
+    let state = Run::new(&model, model.search_space(), config, None)?.run();
+    let nodes = model.decode(&state.best_position);
+    let path = model
+        .path_above_sea(&nodes)
+        .ok_or_else(|| anyhow::anyhow!("the path leaves the DEM; nothing to export"))?;
+    Ok(path.iter().map(|p| glam::DVec3::from_array(*p)).collect())
+}

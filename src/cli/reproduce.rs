@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use quadplan::experiment::{Output, Problems, Record, Row, Shard, Spec, records_csv, records_jsonl, rows};
+use quadplan::experiment::{
+    Output, Problems, Record, Row, Shard, Spec, SpecObjective, records_csv, records_jsonl, rows,
+};
 use quadplan::model::VehicleParams;
 use quadplan::optim::Algorithm;
 
@@ -149,7 +151,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     }
     match &args.json {
         Some(target) => write_json(target, &serde_json::json!({ "rows": rows }))?,
-        None if args.out.is_none() => print_rows(&rows, &problems)?,
+        None if args.out.is_none() => print_rows(&rows, &problems, spec.objective)?,
         None => {}
     }
     let csv = args.csv.as_ref().map(|p| p.display().to_string());
@@ -211,7 +213,7 @@ fn write_text(target: &str, text: &str) -> Result<()> {
     quadplan::fsio::write_atomic(Path::new(target), text.as_bytes()).with_context(|| format!("cannot write {target}"))
 }
 
-fn print_rows(rows: &[Row], problems: &Problems) -> anyhow::Result<()> {
+fn print_rows(rows: &[Row], problems: &Problems, objective: SpecObjective) -> anyhow::Result<()> {
     outln!(
         "{:<6} {:<8} {:>4} {:>7} {:>21} {:>7} {:>8} {:>7} {:>7} {:>6} {:>8} | paper: {:>6} {:>6} {:>6} {:>6}",
         "map",
@@ -262,5 +264,10 @@ fn print_rows(rows: &[Row], problems: &Problems) -> anyhow::Result<()> {
         );
     }
     outln!("(paper: planned length, its 'RMSE' (Eq. 52, a mean error), mission time, energy efficiency; single runs)");
+    if objective == SpecObjective::Spso {
+        outln!(
+            "(objective spso: the length is J1, over the ground's heights at the nodes; success, no term at the penalty; the costs are rows.json's cost_mean)"
+        );
+    }
     Ok(())
 }

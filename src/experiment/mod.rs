@@ -19,12 +19,13 @@ mod aggregate;
 mod files;
 mod record;
 mod run;
+mod spec_check;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::model::WindConfig;
-use crate::optim::{Algorithm, OptimizerConfig};
+use crate::optim::Algorithm;
 
 pub use aggregate::{
     Comparison, RobustRow, Row, TranslationRow, best, comparisons, group, robustness_rows, rows, translation_rows,
@@ -77,6 +78,29 @@ pub struct Spec {
     /// Fly every plan (of the maps as they are) again, many times under wind.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robustness: Option<RobustSpec>,
+    /// What is planned on: the paper's J (default), or `"spso"`, the SPSO
+    /// family's benchmark cost of each map (SPSO's on its site, the suite's on
+    /// an instance map), plans only.
+    #[serde(default, skip_serializing_if = "SpecObjective::is_paper")]
+    pub objective: SpecObjective,
+}
+
+/// The objective of a spec's jobs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub enum SpecObjective {
+    /// The paper's J on the map's mission.
+    #[default]
+    Paper,
+    /// [`crate::planning::spso::SpsoModel::from_map`]'s cost over its 30 variables.
+    Spso,
+}
+
+impl SpecObjective {
+    fn is_paper(&self) -> bool {
+        *self == SpecObjective::Paper
+    }
 }
 
 /// The robustness flights of every plan.
@@ -152,6 +176,7 @@ impl Spec {
             translations_m: Vec::new(),
             output: Output::Rows,
             robustness: None,
+            objective: SpecObjective::Paper,
         }
     }
 
@@ -190,58 +215,6 @@ impl Spec {
             Some(w) => WindConfig::preset(w).map_err(|e| Error::invalid("spec.wind", e.to_string())),
             None => Ok(WindConfig::calm()),
         }
-    }
-
-    /// Rejects empty lists, unknown algorithms and presets, budgets no
-    /// algorithm accepts, and counts out of range.
-    pub fn validate(&self) -> Result<()> {
-        if self.maps.is_empty() {
-            return Err(Error::invalid("spec.maps", "name at least one map file"));
-        }
-        let algos = self.algorithms()?;
-        if algos.is_empty() {
-            return Err(Error::invalid("spec.algorithms", "name at least one algorithm"));
-        }
-        if !(1..=MAX_SEEDS).contains(&self.seeds) {
-            return Err(Error::invalid(
-                "spec.seeds",
-                format!("need 1..={MAX_SEEDS}, got {}", self.seeds),
-            ));
-        }
-        for a in algos {
-            OptimizerConfig::new(a)
-                .agents(self.agents)
-                .iterations(self.iterations)
-                .validate_for_dim(crate::planning::objective::DECISION_DIM)?;
-        }
-        self.flight_wind()?;
-        if self.wind.is_some() && !self.fly {
-            return Err(Error::invalid("spec.wind", "is the wind of the flight: set fly = true"));
-        }
-        if self.translations_m.len() > MAX_TRANSLATIONS {
-            return Err(Error::invalid(
-                "spec.translations_m",
-                format!("at most {MAX_TRANSLATIONS} offsets, got {}", self.translations_m.len()),
-            ));
-        }
-        for (i, t) in self.translations_m.iter().enumerate() {
-            if !t.iter().all(|v| v.is_finite() && v.abs() <= 1e6) {
-                return Err(Error::invalid(
-                    format!("spec.translations_m[{i}]"),
-                    format!("need three finite numbers within 1e6 m, got {t:?}"),
-                ));
-            }
-        }
-        if let Some(r) = &self.robustness {
-            WindConfig::preset(&r.wind).map_err(|e| Error::invalid("spec.robustness.wind", e.to_string()))?;
-            if !(1..=MAX_ROBUST_FLIGHTS).contains(&r.flights) {
-                return Err(Error::invalid(
-                    "spec.robustness.flights",
-                    format!("need 1..={MAX_ROBUST_FLIGHTS}, got {}", r.flights),
-                ));
-            }
-        }
-        Ok(())
     }
 
     /// Every job, numbered in expansion order.

@@ -49,17 +49,21 @@ pub struct Record {
     pub seed: u64,
     /// Evaluations used.
     pub evaluations: usize,
-    /// Planned length (m).
+    /// Planned length (m); under the spso objective J1, the path over the
+    /// ground's heights at the nodes.
     pub path_length_m: f64,
     /// Objective value.
     pub cost: f64,
-    /// Exact clearance of the plan (m); +inf (null) on a map without obstacles.
+    /// Exact clearance of the plan (m); +inf (null) on a map without
+    /// obstacles, and under the spso objective (not measured).
     #[serde(with = "crate::serde_inf")]
     #[cfg_attr(feature = "schema", schemars(with = "Option<f64>"))]
     pub min_clearance_m: f64,
-    /// Plan clear of obstacles and the ground.
+    /// Plan clear of obstacles and the ground (under the spso objective: no
+    /// term at the penalty or +inf).
     pub plan_collision_free: bool,
-    /// The nine waypoints (m).
+    /// The nine waypoints (m); under the spso objective the start, the 10
+    /// nodes and the goal, above sea level.
     pub waypoints_m: Vec<[f64; 3]>,
     /// The one flight, when the spec flies the plans.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -1,6 +1,7 @@
 //! Running jobs: the loaded maps of a spec (and their moved copies for the
-//! translation test), one job planned and flown into its [`Record`], and a
-//! parallel run of many jobs that hands each record on as it completes.
+//! translation test, or their SPSO-family benchmark models), one job planned
+//! and flown into its [`Record`], and a parallel run of many jobs that hands
+//! each record on as it completes.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -8,10 +9,11 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use super::record::{FlightFigures, Record};
-use super::{Job, Spec};
+use super::{Job, Spec, SpecObjective};
 use crate::error::{Error, Result};
 use crate::model::{VehicleParams, WindConfig};
-use crate::optim::OptimizerConfig;
+use crate::optim::{Objective, OptimizerConfig, Run};
+use crate::planning::spso::SpsoModel;
 use crate::planning::{PlanningProblem, plan};
 use crate::sim::{FlightConfig, fly_many, fly_mission};
 
@@ -20,6 +22,8 @@ use crate::sim::{FlightConfig, fly_many, fly_mission};
 #[derive(Debug)]
 pub struct Problems {
     maps: Vec<(String, PlanningProblem, Vec<PlanningProblem>)>,
+    /// Under the spso objective, each map's benchmark model.
+    benchmarks: Vec<SpsoModel>,
 }
 
 impl Problems {
@@ -41,8 +45,18 @@ impl Problems {
                     .collect::<Result<Vec<_>>>()?;
                 Ok((label, problem, moved))
             })
-            .collect::<Result<_>>()?;
-        Ok(Self { maps })
+            .collect::<Result<Vec<_>>>()?;
+        let benchmarks = match spec.objective {
+            SpecObjective::Paper => Vec::new(),
+            SpecObjective::Spso => maps
+                .iter()
+                .map(|(label, p, _)| {
+                    SpsoModel::from_map(p.map())
+                        .map_err(|e| Error::invalid(format!("spec.maps ({label})"), e.to_string()))
+                })
+                .collect::<Result<_>>()?,
+        };
+        Ok(Self { maps, benchmarks })
     }
 
     /// The label and the problem of map `i` as it is.
@@ -80,6 +94,9 @@ pub fn run_job(
         .iterations(spec.iterations)
         .seed(job.seed)
         .parallel(false);
+    if spec.objective == SpecObjective::Spso {
+        return benchmark_job(spec, &problems.benchmarks[job.map], label, job, config, clock_ms);
+    }
     let t0 = clock_ms.map(|c| c());
     let out = plan(problem, config, None)?;
     let plan_ms = clock_ms.zip(t0).map(|(c, t0)| c() - t0);
@@ -148,6 +165,47 @@ pub fn run_job(
             Vec::new()
         },
         robust_flights,
+        plan_ms,
+    })
+}
+
+/// A job under the spso objective: the optimiser on the map's benchmark
+/// model; the record's length is J1 (the path over the ground's heights at
+/// the nodes), its waypoints the start, the nodes and the goal above sea
+/// level, its clearance not measured (+inf), and the plan collision-free
+/// when no term is at the penalty (or +inf).
+fn benchmark_job(
+    spec: &Spec,
+    model: &SpsoModel,
+    label: &str,
+    job: &Job,
+    config: OptimizerConfig,
+    clock_ms: Option<&(dyn Fn() -> f64 + Sync)>,
+) -> Result<Record> {
+    let t0 = clock_ms.map(|c| c());
+    let state = Run::new(model, model.search_space(), config, None)?.run();
+    let plan_ms = clock_ms.zip(t0).map(|(c, t0)| c() - t0);
+    let nodes = model.decode(&state.best_position);
+    let terms = model.terms(&nodes).unwrap_or([f64::INFINITY; 5]);
+    Ok(Record {
+        job: job.index,
+        map: label.to_string(),
+        translation_m: None,
+        algo: job.algo.name().to_string(),
+        seed: job.seed,
+        evaluations: state.evaluations,
+        path_length_m: terms[0],
+        cost: model.evaluate(&state.best_position),
+        min_clearance_m: f64::INFINITY,
+        plan_collision_free: model.feasible(&nodes),
+        waypoints_m: model.path_above_sea(&nodes).unwrap_or_default(),
+        flight: None,
+        convergence: if spec.convergence {
+            state.history.iter().map(|h| (h.evaluations, h.best_fitness)).collect()
+        } else {
+            Vec::new()
+        },
+        robust_flights: Vec::new(),
         plan_ms,
     })
 }

@@ -32,7 +32,7 @@
 //! on a suite instance's map: [`super::spso_suite`]): numpy's rounding
 //! (halves to even) and double-precision heights, a finite penalty where
 //! MATLAB gives +inf, and a terrain term J5, the penalty unless 12 points
-//! along each segment clear the ground ([`super::spso_terms::path_clear`]).
+//! along each segment clear the ground (`spso_terms::path_clear`).
 
 use super::spso_terms::{dist_point_segment, norm3, path_clear, smoothness};
 use crate::error::{Error, Result};
@@ -293,6 +293,18 @@ impl SpsoModel {
                 })
             })
             .collect()
+    }
+
+    /// No term at the penalty (or +inf): the path misses every threat by
+    /// the drone's size, its nodes stand above the ground, and (under the
+    /// port's rules) it clears the terrain.
+    pub fn feasible(&self, nodes: &Nodes) -> bool {
+        let worst = match self.rules {
+            Rules::Matlab => f64::INFINITY,
+            Rules::MetaEvoBox { penalty } => penalty,
+        };
+        self.terms(nodes)
+            .is_some_and(|j| j[1] < worst && j[2] < worst && j[4] == 0.0)
     }
 
     /// J1..J4 of `MyCost.m` and the port's J5 (0 under [`Rules::Matlab`]);

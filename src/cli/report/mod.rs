@@ -13,6 +13,7 @@ mod plots_flight;
 mod renders;
 mod robustness;
 mod suite;
+mod suite_bench;
 mod tables;
 
 use std::path::{Path, PathBuf};
@@ -64,6 +65,12 @@ pub struct ReportArgs {
     /// difference and its diagram; plans only, no flights.
     #[arg(long, conflicts_with_all = ["maps", "robust_flights", "shard"])]
     pub suite: Option<PathBuf>,
+    /// With --suite: rank on the paper's J (planned lengths), or on each
+    /// map's SPSO-family benchmark cost (a folder of instances such as
+    /// maps/suite-sk): mean relative errors, best-found counts, Wilcoxon
+    /// tests and convergence as well.
+    #[arg(long, value_enum, default_value_t = super::plan::ObjectiveArg::Paper, requires = "suite")]
+    pub objective: super::plan::ObjectiveArg,
     /// Run only shard K of N of the report's jobs (job j runs in shard j mod
     /// N) into the records file --json FILE; `quadplan merge` joins the
     /// shards' files into the report.
@@ -144,7 +151,10 @@ pub fn report_spec(args: &ReportArgs) -> Result<Spec> {
 pub fn run(args: &ReportArgs) -> Result<()> {
     check_runs_and_budget(args)?;
     if let Some(dir) = &args.suite {
-        return suite::run_suite(args, dir);
+        return match args.objective {
+            super::plan::ObjectiveArg::Paper => suite::run_suite(args, dir),
+            super::plan::ObjectiveArg::Spso => suite_bench::run_bench_suite(args, dir),
+        };
     }
     let spec = report_spec(args)?;
     let vehicle = VehicleParams::default();

@@ -75,7 +75,7 @@ pub(super) fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
 }
 
 /// Best cost at `evals` in a history of (evaluations, best): the last record at or before it.
-fn best_at(history: &[(usize, f64)], evals: usize) -> f64 {
+pub(super) fn best_at(history: &[(usize, f64)], evals: usize) -> f64 {
     history
         .iter()
         .take_while(|(e, _)| *e <= evals)

@@ -65,7 +65,7 @@ pub struct SuiteData {
 }
 
 /// The map files of the folder, sorted (at least two).
-fn suite_files(dir: &Path) -> Result<Vec<String>> {
+pub(super) fn suite_files(dir: &Path) -> Result<Vec<String>> {
     let mut files: Vec<_> = std::fs::read_dir(dir)
         .with_context(|| format!("--suite {}: cannot read the folder", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -152,7 +152,13 @@ pub fn run_suite(args: &ReportArgs, dir: &Path) -> Result<()> {
         critical_difference: cd,
     };
     write_atomic(&out.join("results.json"), &serde_json::to_string_pretty(&data)?)?;
-    cd_diagram(&out.join("cd_diagram.png"), &data)?;
+    cd_diagram(
+        &out.join("cd_diagram.png"),
+        &data.friedman,
+        cd,
+        &data.algorithms,
+        "maps",
+    )?;
     let doc = suite_doc(&data, dir);
     write_atomic(&out.join("index.md"), doc.markdown())?;
     write_atomic(&out.join("index.html"), &doc.html_page("quadplan suite ranking"))?;
@@ -246,11 +252,10 @@ fn suite_doc(data: &SuiteData, dir: &Path) -> Doc {
 }
 
 /// The critical-difference diagram: a rank axis from 1 to k, each algorithm
-/// at its mean rank, bars over the groups within one CD, and the CD's length.
-fn cd_diagram(path: &Path, data: &SuiteData) -> Result<()> {
-    let f = &data.friedman;
+/// (`names`, in [`Algorithm::ALL`]'s order) at its mean rank, bars over the
+/// groups within one CD, and the CD's length; `problems` names what was ranked over.
+pub(super) fn cd_diagram(path: &Path, f: &Friedman, cd: f64, names: &[String], problems: &str) -> Result<()> {
     let k = f.k as f64;
-    let cd = data.critical_difference;
     let mut order: Vec<usize> = (0..f.k).collect();
     order.sort_by(|&a, &b| f.mean_ranks[a].total_cmp(&f.mean_ranks[b]));
     // Maximal groups of consecutive algorithms (by mean rank) within one CD.
@@ -268,7 +273,7 @@ fn cd_diagram(path: &Path, data: &SuiteData) -> Result<()> {
     save(path, (1000, 600), |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(
-                format!("Critical difference (Nemenyi, alpha 0.05): {} maps", f.n),
+                format!("Critical difference (Nemenyi, alpha 0.05): {} {problems}", f.n),
                 (FONT, 26),
             )
             .margin(30)
@@ -309,7 +314,7 @@ fn cd_diagram(path: &Path, data: &SuiteData) -> Result<()> {
                 .map_err(err)?;
             chart
                 .draw_series(std::iter::once(Text::new(
-                    format!("{} {:.2}", data.algorithms[a], r),
+                    format!("{} {:.2}", names[a], r),
                     (r + 0.06, y + 0.35),
                     (FONT, 20).into_font(),
                 )))
