@@ -2,10 +2,12 @@
 //! as its authors' MyCost.m computes it, over the reference's own vector
 //! layout, for any Python optimiser. Its DEM (Christmas Island, 1045 x 879
 //! float32, BSD-style licence in the repository's `maps/sites/terrain/`) is
-//! embedded. `quadplan.benchmark("shehadeh-kudela", instance=PATH)`: an
-//! instance map of the Shehadeh–Kůdela suite (`maps/suite-sk/`), its cost as
-//! metaevobox 2.0.2's `Terrain.func` computes it. Batches are scored as the
-//! planning objective's are ([`crate::problem::scores`]).
+//! embedded. `quadplan.benchmark("shehadeh-kudela", instance=K,
+//! cylinders=N)`: instance K (1-4) with N (15 or 30) threats of the
+//! Shehadeh–Kůdela suite shipped in `maps/suite-sk/` (embedded, 5.9 MB of
+//! terrains), or `instance=PATH`, any instance map; its cost as metaevobox
+//! 2.0.2's `Terrain.func` computes it. Batches are scored as the planning
+//! objective's are ([`crate::problem::scores`]).
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -16,12 +18,45 @@ use pyo3::types::PyDict;
 
 use quadplan::planning::Map;
 use quadplan::planning::spso::{DIMENSION, Rules, SpsoModel};
+use quadplan::world::TerrainFiles;
 
 use crate::arrays;
 use crate::errors::{IntoPy, invalid};
 
 /// SPSO's DEM, as shipped with the site map.
 const DEM: &[u8] = include_bytes!("../../maps/sites/terrain/ChrismasTerrain.tif");
+
+/// The shipped suite instances: ((terrain, threats), map text).
+const SK_MAPS: [((i64, i64), &str); 8] = [
+    ((1, 15), include_str!("../../maps/suite-sk/sk-01-15.toml")),
+    ((1, 30), include_str!("../../maps/suite-sk/sk-01-30.toml")),
+    ((2, 15), include_str!("../../maps/suite-sk/sk-02-15.toml")),
+    ((2, 30), include_str!("../../maps/suite-sk/sk-02-30.toml")),
+    ((3, 15), include_str!("../../maps/suite-sk/sk-03-15.toml")),
+    ((3, 30), include_str!("../../maps/suite-sk/sk-03-30.toml")),
+    ((4, 15), include_str!("../../maps/suite-sk/sk-04-15.toml")),
+    ((4, 30), include_str!("../../maps/suite-sk/sk-04-30.toml")),
+];
+
+/// Their terrains, as the maps name them.
+const SK_TERRAINS: [(&str, &[u8]); 4] = [
+    (
+        "terrain/sk-01.tif",
+        include_bytes!("../../maps/suite-sk/terrain/sk-01.tif"),
+    ),
+    (
+        "terrain/sk-02.tif",
+        include_bytes!("../../maps/suite-sk/terrain/sk-02.tif"),
+    ),
+    (
+        "terrain/sk-03.tif",
+        include_bytes!("../../maps/suite-sk/terrain/sk-03.tif"),
+    ),
+    (
+        "terrain/sk-04.tif",
+        include_bytes!("../../maps/suite-sk/terrain/sk-04.tif"),
+    ),
+];
 
 /// SPSO's benchmark problem: cost 5 J1 + J2 + 10 J3 + J4 of a vector
 /// [r1, psi1, phi1, ..., r10, psi10, phi10] (+inf where the reference gives
@@ -34,11 +69,27 @@ pub struct PySpsoProblem {
 }
 
 /// The benchmark problem called `name`: "spso" (SPSO's Christmas Island
-/// scenario, its cost and encoding), or "shehadeh-kudela" on the suite's
-/// instance map `instance` (a path, `maps/suite-sk/sk-01-15.toml`).
+/// scenario, its cost and encoding), or "shehadeh-kudela": the shipped
+/// instance `instance` (1-4) with `cylinders` (15 or 30) threats, or the
+/// instance map at the path `instance`.
 #[pyfunction]
-#[pyo3(signature = (name, instance = None))]
-pub fn benchmark(name: &str, instance: Option<PathBuf>) -> PyResult<PySpsoProblem> {
+#[pyo3(signature = (name, instance = None, cylinders = None))]
+pub fn benchmark(name: &str, instance: Option<&Bound<'_, PyAny>>, cylinders: Option<i64>) -> PyResult<PySpsoProblem> {
+    if name == "shehadeh-kudela"
+        && let Some(k) = instance.and_then(|i| i.extract::<i64>().ok())
+    {
+        return Ok(PySpsoProblem {
+            model: Arc::new(shipped(k, cylinders)?),
+            name: name.to_string(),
+        });
+    }
+    if cylinders.is_some() {
+        return Err(invalid(
+            "cylinders",
+            "goes with a shipped instance's number: benchmark(\"shehadeh-kudela\", instance=1, cylinders=30)",
+        ));
+    }
+    let instance: Option<PathBuf> = instance.map(|i| i.extract()).transpose()?;
     let model = match (name, &instance) {
         ("spso", None) => SpsoModel::christmas_island_tiff(DEM).py_err()?,
         ("spso", Some(_)) => {
@@ -63,7 +114,7 @@ pub fn benchmark(name: &str, instance: Option<PathBuf>) -> PyResult<PySpsoProble
         ("shehadeh-kudela", None) => {
             return Err(invalid(
                 "instance",
-                "\"shehadeh-kudela\" needs instance=PATH, an instance map such as maps/suite-sk/sk-01-15.toml",
+                "\"shehadeh-kudela\" needs instance=K (1-4, with cylinders=15 or 30) or instance=PATH, an instance map",
             ));
         }
         _ => {
@@ -77,6 +128,24 @@ pub fn benchmark(name: &str, instance: Option<PathBuf>) -> PyResult<PySpsoProble
         model: Arc::new(model),
         name: name.to_string(),
     })
+}
+
+/// Shipped instance `k` with `cylinders` threats.
+fn shipped(k: i64, cylinders: Option<i64>) -> PyResult<SpsoModel> {
+    let n = cylinders.ok_or_else(|| invalid("cylinders", "give 15 or 30 with a shipped instance's number"))?;
+    let text = SK_MAPS
+        .iter()
+        .find(|(key, _)| *key == (k, n))
+        .map(|(_, text)| *text)
+        .ok_or_else(|| {
+            invalid(
+                "instance",
+                format!("no shipped instance {k} with {n} cylinders: instances 1-4, with 15 or 30"),
+            )
+        })?;
+    let map = Map::parse_from(text, TerrainFiles::Embedded(&SK_TERRAINS)).py_err()?;
+    map.validate(crate::map::uav_radius_m()).py_err()?;
+    SpsoModel::from_map(&map).py_err()
 }
 
 #[pymethods]

@@ -17,6 +17,7 @@ over their own vector layout (r, psi, phi per node)::
 
     spso = quadplan.benchmark("spso")
     cost = spso.evaluate(X)            # X: (n, 30) -> (n,)
+    sk = quadplan.benchmark("shehadeh-kudela", instance=1, cylinders=30)   # its suite, as metaevobox computes it
 
 Plan, fly and study a mission::
 

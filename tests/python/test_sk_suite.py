@@ -22,7 +22,9 @@ PENALTY = 1e4
 
 
 def instance(name):
-    return quadplan.benchmark("shehadeh-kudela", instance=str(SUITE / f"{name}.toml"))
+    """A shipped instance, as the installed package embeds it (sk-01-30: instance 1, 30 cylinders)."""
+    k, n = name.split("-")[1:]
+    return quadplan.benchmark("shehadeh-kudela", instance=int(k), cylinders=int(n))
 
 
 @pytest.mark.parametrize("name", ["sk-01-15", "sk-01-30"])
@@ -57,9 +59,12 @@ def test_terms_add_up_to_the_cost_with_the_terrain_term():
 def test_every_shipped_instance_loads_with_the_papers_layout():
     maps = sorted(SUITE.glob("sk-*.toml"))
     assert len(maps) >= 8
+    x = np.load(FIXTURE)["sk-01-15/x"][:50]
     for path in maps:
         p = quadplan.benchmark("shehadeh-kudela", instance=str(path))
         assert p.dim == 30
+        # The map file and the embedded copy are the same instance.
+        assert np.array_equal(p.evaluate(x), instance(path.stem).evaluate(x))
         text = path.read_text()
         threats = text.count("[[cylinders]]")
         assert threats == (15 if path.stem.endswith("-15") else 30), path
@@ -76,6 +81,12 @@ def test_bad_use_is_refused_by_field():
         quadplan.benchmark("shehadeh-kudela", instance=str(ROOT / "maps" / "map1.toml"))
     with pytest.raises(quadplan.InvalidInput, match="name"):
         quadplan.benchmark("cec2017")
+    with pytest.raises(quadplan.InvalidInput, match="no shipped instance 5 with 30"):
+        quadplan.benchmark("shehadeh-kudela", instance=5, cylinders=30)
+    with pytest.raises(quadplan.InvalidInput, match="cylinders"):
+        quadplan.benchmark("shehadeh-kudela", instance=1)
+    with pytest.raises(quadplan.InvalidInput, match="cylinders"):
+        quadplan.benchmark("spso", cylinders=15)
     text = (SUITE / "sk-01-15.toml").read_text().replace("penalty = 10000.0", "penalty = -1.0")
     bad = ROOT / "target" / "sk-bad-penalty.toml"
     bad.parent.mkdir(exist_ok=True)

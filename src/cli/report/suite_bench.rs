@@ -283,7 +283,11 @@ fn convergence(path: &Path, data: &BenchSuiteData, records: &[Record], per_cell:
         .collect();
     let hi = curves.iter().flatten().map(|p| p.1).fold(floor, f64::max) * 1.5;
     let lo = (curves.iter().flatten().map(|p| p.1).fold(hi, f64::min) * 0.7).max(floor);
+    let ticks = quadplan::ticks::log_ticks(lo, hi);
+    let bold: Vec<f64> = ticks.iter().filter(|t| t.labelled()).map(|t| t.value).collect();
+    let light: Vec<f64> = ticks.iter().filter(|t| !t.labelled()).map(|t| t.value).collect();
     save(path, (W, 700), |root| {
+        let y_axis = (lo..hi).log_scale().with_key_points(bold).with_light_points(light);
         let mut chart = ChartBuilder::on(root)
             .caption(
                 format!(
@@ -295,14 +299,15 @@ fn convergence(path: &Path, data: &BenchSuiteData, records: &[Record], per_cell:
             )
             .margin(16)
             .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(0f64..budget as f64, (lo..hi).log_scale())
+            .y_label_area_size(90)
+            .build_cartesian_2d(0f64..budget as f64, y_axis)
             .map_err(err)?;
         chart
             .configure_mesh()
             .x_desc("objective evaluations")
             .y_desc("mean relative error to the best found (log)")
             .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| quadplan::ticks::plain_number(*y, 4))
             .label_style((FONT, 18))
             .axis_desc_style((FONT, 20))
             .draw()
