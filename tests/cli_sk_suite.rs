@@ -130,6 +130,11 @@ fn bad_instances_are_refused_by_field() {
             "start = [0.0, 119.0, 150.0]",
             "benchmark.start",
         ),
+        (
+            "goal = [841.0, 807.0, 150.0]",
+            "goal = [23.0, 119.0, 150.0]",
+            "benchmark.goal",
+        ),
     ] {
         assert!(good.contains(from), "{from}");
         std::fs::write(&path, good.replace(from, to)).unwrap();
@@ -140,6 +145,20 @@ fn bad_instances_are_refused_by_field() {
     std::fs::remove_dir_all(&dir).ok();
     let (ok, text) = quadplan(&["bench", "spso", "--suite", "maps/sites", "--seeds", "1"]);
     assert!(!ok && text.contains("no [benchmark] table"), "{text}");
+    let (ok, text) = quadplan(&[
+        "report",
+        "--suite",
+        "maps/sites",
+        "--objective",
+        "spso",
+        "--runs",
+        "1",
+        "--out",
+        "-",
+    ]);
+    assert!(!ok && text.contains("no [benchmark] table"), "{text}");
+    let (ok, text) = quadplan(&["bench", "quality", "--suite", "maps/suite-sk"]);
+    assert!(!ok && text.contains("--suite applies to bench spso only"), "{text}");
 }
 
 /// A spec of two instances under the spso objective, in `dir`.
@@ -363,5 +382,5 @@ fn a_path_through_a_shape_is_refused_with_its_segment() {
     let m = quadplan::autopilot::path_mission::through_points(&map, &clear, &options).unwrap();
     assert_eq!(m.items.len(), 3);
     assert_eq!(m.waypoint_count(), 1);
-    assert_eq!(m.path_m, vec![map.takeoff_m(), clear[0], clear[1]]);
+    assert_eq!(m.path_m, vec![DVec3::new(start.x, start.y, 0.0), clear[0], clear[1]]);
 }

@@ -75,6 +75,18 @@ pub struct PySpsoProblem {
 #[pyfunction]
 #[pyo3(signature = (name, instance = None, cylinders = None))]
 pub fn benchmark(name: &str, instance: Option<&Bound<'_, PyAny>>, cylinders: Option<i64>) -> PyResult<PySpsoProblem> {
+    if instance.is_some_and(|i| i.is_instance_of::<pyo3::types::PyBool>()) {
+        return Err(invalid(
+            "instance",
+            "a shipped instance's number (1-4) or a map's path, not a bool",
+        ));
+    }
+    if name == "spso" && instance.is_some() {
+        return Err(invalid(
+            "instance",
+            "\"spso\" is SPSO's own scenario; instances belong to \"shehadeh-kudela\"",
+        ));
+    }
     if name == "shehadeh-kudela"
         && let Some(k) = instance.and_then(|i| i.extract::<i64>().ok())
     {
@@ -91,13 +103,7 @@ pub fn benchmark(name: &str, instance: Option<&Bound<'_, PyAny>>, cylinders: Opt
     }
     let instance: Option<PathBuf> = instance.map(|i| i.extract()).transpose()?;
     let model = match (name, &instance) {
-        ("spso", None) => SpsoModel::christmas_island_tiff(DEM).py_err()?,
-        ("spso", Some(_)) => {
-            return Err(invalid(
-                "instance",
-                "\"spso\" is SPSO's own scenario; instances belong to \"shehadeh-kudela\"",
-            ));
-        }
+        ("spso", _) => SpsoModel::christmas_island_tiff(DEM).py_err()?,
         ("shehadeh-kudela", Some(path)) => {
             let map = Map::load(path, crate::map::uav_radius_m()).py_err()?;
             if map.benchmark.is_none() {

@@ -8,17 +8,19 @@ and a finite penalty J_pen = 1e4. Their Python reference is metaevobox 2.0.2
 (`metaevobox.environment.problem.SOO.UAV`): `utils.createmodel` draws an
 instance, `uav_numpy.Terrain.func` is its cost. This script:
 
-1. installs metaevobox==2.0.2 (pinned, with tifffile and imagecodecs to write
-   the terrains) into a venv of its own, and runs itself there. The package
+1. installs metaevobox==2.0.2 (pinned, with numpy, scipy and pycma as they
+   were, and tifffile and imagecodecs to write the terrains) into a venv of
+   its own, and runs itself there. The package
    pulls in torch with the CUDA libraries: about 7 GB and 5 minutes. Not for
    CI: run it once, by hand;
 2. draws terrain k (1..=--terrains) with numpy's RandomState(--seed + k): r and
    rr as metaevobox's `get_datasets` draws them (r in [-200, 400], rr in
    [100, 900]), then `createmodel(900, r, rr, n, rng)` for n = 15 and for
    n = 30 from the same generator state, so the two instances share the
-   terrain and the 30 threats hold the 15. A draw whose goal lies in a
-   threat's danger zone (the generator checks the start only) is skipped, the
-   next seed taken; the seed used is in the map;
+   terrain and the 30 threats hold the 15 (their starts and goals differ: the
+   generator draws them after the threats). A draw where either instance's
+   goal lies in a threat's danger zone (the generator checks the start only)
+   is skipped, the next seed taken; the seed used is in the map;
 3. rounds the heights to 1/256 m (so that a compressed float64 GeoTIFF of
    about 1.2 MB holds them exactly) and writes `maps/suite-sk/sk-KK-N.toml`
    with `terrain/sk-KK.tif`. The instance is that rounded terrain: the
@@ -43,7 +45,17 @@ import os
 import subprocess
 import sys
 
-PINS = ["metaevobox==2.0.2", "tifffile==2025.10.16", "imagecodecs==2025.8.2"]
+# The reference and what it ran with when the shipped files were made: numpy's
+# linspace and scipy's interpolator shape the costs to the last bit, and pycma
+# finds the "good" vectors.
+PINS = [
+    "metaevobox==2.0.2",
+    "numpy==1.26.4",
+    "scipy==1.17.1",
+    "cma==4.6.0",
+    "tifffile==2025.10.16",
+    "imagecodecs==2025.8.2",
+]
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 QUANTUM = 1.0 / 256.0
 MAP_SIZE = 900
@@ -90,8 +102,8 @@ def goal_clear(model):
 
 
 def hold_point(model):
-    """quadplan's pick-up: the grid point nearest the start-goal midpoint that
-    stands 15 m clear of every threat's danger zone."""
+    """quadplan's pick-up: on a 5-unit lattice about the start-goal midpoint,
+    the point nearest it that stands 15 m clear of every threat's danger zone."""
     import numpy as np
 
     t = model["threats"]
@@ -227,6 +239,8 @@ def main():
     ap.add_argument("--maps", default=os.path.join(ROOT, "maps", "suite-sk"))
     ap.add_argument("--fixture", default=os.path.join(ROOT, "tests", "fixtures", "sk_reference.npz"))
     args = ap.parse_args()
+    if not 1 <= args.fixture_terrain <= args.terrains:
+        sys.exit(f"--fixture-terrain {args.fixture_terrain} is not among terrains 1..={args.terrains}")
     ensure_venv(args.venv)
 
     import numpy as np
@@ -239,7 +253,7 @@ def main():
         while True:
             seed += 1
             r, rr, m15, m30 = draw(seed)
-            if goal_clear(m30):
+            if goal_clear(m15) and goal_clear(m30):
                 break
             print(f"terrain {k}: seed {seed} skipped, its goal lies in a threat's danger zone", flush=True)
         H = np.round(m15["H"] / QUANTUM) * QUANTUM

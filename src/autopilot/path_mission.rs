@@ -1,7 +1,7 @@
 //! A benchmark's path as an autopilot mission: the straight lines through
 //! its points (SPSO's start, nodes and goal, as `plan --objective spso`
 //! finds them), flown as they are. The mission: take-off from the ground
-//! below the first point up to it; a speed item at the cruise speed; a
+//! straight below the first point (the mission's home) up to it; a speed item at the cruise speed; a
 //! waypoint at each further point; the end (hover at the last point, land
 //! below it, or return to launch). No pick-up or release: a benchmark path
 //! has none.
@@ -56,7 +56,7 @@ pub fn through_points(map: &Map, points: &[DVec3], o: &Options) -> Result<Missio
             ));
         }
     }
-    let home = map.takeoff_m();
+    let home = DVec3::new(points[0].x, points[0].y, map.ground_height_m(points[0].truncate()));
     let (first, last) = (points[0], points[points.len() - 1]);
     let p = &o.reference;
     let mut items = vec![

@@ -28,8 +28,7 @@ pub struct BenchArgs {
     /// Algorithms for `quality` and `spso` (default: all five) and `plan` (default: cma-es and hho-gwo).
     #[arg(long, num_args = 1.., value_parser = super::common::parse_algorithm)]
     pub algos: Vec<Algorithm>,
-    /// `quality` only: also run every map moved as a whole by DX,DY,DZ metres
-    /// and print both medians (a translation-invariant method gives the same).
+    /// `quality` only: also run every map moved by DX,DY,DZ metres and print both medians.
     #[arg(long, allow_hyphen_values = true)]
     pub translate: Option<String>,
     /// Starts for `best-known`, at most 10 000.
@@ -38,14 +37,12 @@ pub struct BenchArgs {
     /// Moving-obstacle scenarios for `replan`, at most 10 000.
     #[arg(long, default_value_t = 100)]
     pub scenarios: usize,
-    /// `replan` only: fly only this family's scenarios (crossing, orbit_hold,
-    /// orbit_release, orbit_leg, zigzag, reversal, stop_and_leave, pop_up,
-    /// multi, sweep); default: every family in turn.
+    /// `replan` only: fly only this family's scenarios (crossing, orbit_hold, orbit_release, orbit_leg,
+    /// zigzag, reversal, stop_and_leave, pop_up, multi, sweep); default: every family in turn.
     #[arg(long)]
     pub family: Option<String>,
-    /// `replan` only: the largest acceleration assumed of a moving obstacle
-    /// (m/s^2) by the replanning, periodic and oracle flights (the `cv`
-    /// baseline assumes none); default: the replanner's.
+    /// `replan` only: the largest acceleration assumed of a moving obstacle (m/s^2) by the replanning,
+    /// periodic and oracle flights (the `cv` baseline assumes none); default: the replanner's.
     #[arg(long, value_name = "A")]
     pub obstacle_accel: Option<f64>,
     /// `replan` only: write its figures as JSON to FILE, or to stdout with `-`.
@@ -91,10 +88,11 @@ pub enum BenchKind {
 
 /// Runs `bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
+    let runs = args.runs;
+    anyhow::ensure!((1..=100_000).contains(&runs), "--runs must be 1..=100000, got {runs}");
     anyhow::ensure!(
-        (1..=100_000).contains(&args.runs),
-        "--runs must be 1..=100000, got {}",
-        args.runs
+        args.suite.is_none() || args.kind == BenchKind::Spso,
+        "--suite applies to bench spso only"
     );
     match args.kind {
         BenchKind::Flight => bench_flight(args.runs),

@@ -22,11 +22,12 @@ use super::common::{load_map, problem_for};
 /// The site SPSO's scenario is laid on.
 const SITE: &str = "maps/sites/spso-christmas-island.toml";
 
-/// One planner's runs: cost (or length) per seed, wall time per run (ms),
-/// and the best seed's vector (empty where not kept).
+/// One planner's runs: cost (or length) per seed, how many are feasible,
+/// wall time per run (ms), and the best seed's vector (empty where not kept).
 struct Runs {
     name: String,
     values: Vec<f64>,
+    feasible: usize,
     ms: Vec<f64>,
     best: Vec<f64>,
 }
@@ -43,7 +44,11 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Opt
     let model = SpsoModel::from_map(&map)?;
     let algos = if algos.is_empty() { &Algorithm::ALL[..] } else { algos };
     let spso = SpsoPsoSettings::default();
-    let each = |name: &str, run: &(dyn Fn(u64) -> Outcome + Sync)| -> Result<Runs> {
+    // A run on the benchmark is feasible with no term at the penalty (or +inf);
+    // on J, with a finite (collision-free) length.
+    let on_benchmark = |_: f64, x: &[f64]| model.feasible(&model.decode(x));
+    let on_paper = |v: f64, _: &[f64]| v.is_finite();
+    let each = |name: &str, run: &(dyn Fn(u64) -> Outcome + Sync), ok: &dyn Fn(f64, &[f64]) -> bool| -> Result<Runs> {
         let out: Vec<(f64, Vec<f64>, f64)> = (1..=seeds)
             .into_par_iter()
             .map(|s| {
@@ -60,6 +65,7 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Opt
         Ok(Runs {
             name: name.to_string(),
             values: out.iter().map(|o| o.0).collect(),
+            feasible: out.iter().filter(|o| ok(o.0, &o.1)).count(),
             ms: out.iter().map(|o| o.2).collect(),
             best,
         })
@@ -75,15 +81,23 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Opt
                 .seed(s)
                 .parallel(false)
         };
-        on_spso.push(each(a.name(), &|s| {
-            let state = Run::new(&model, space.clone(), config(s), None)?.run();
-            Ok((model.evaluate(&state.best_position), state.best_position))
-        })?);
+        on_spso.push(each(
+            a.name(),
+            &|s| {
+                let state = Run::new(&model, space.clone(), config(s), None)?.run();
+                Ok((model.evaluate(&state.best_position), state.best_position))
+            },
+            &on_benchmark,
+        )?);
     }
-    on_spso.push(each("SPSO's PSO", &|s| {
-        let r = spso_pso(&model, &space, 3, spso, s)?;
-        Ok((r.best_cost, r.best))
-    })?);
+    on_spso.push(each(
+        "SPSO's PSO",
+        &|s| {
+            let r = spso_pso(&model, &space, 3, spso, s)?;
+            Ok((r.best_cost, r.best))
+        },
+        &on_benchmark,
+    )?);
     outln!(
         "{} on {}: seeds 1..={seeds}, {} x {} (SPSO_MAIN.m's budget)",
         model.objective_name().1,
@@ -91,12 +105,7 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Opt
         spso.particles,
         spso.iterations
     );
-    // Under the suite's rules every cost is finite: a run is feasible below the penalty.
-    let below = match model.rules {
-        quadplan::planning::spso::Rules::Matlab => f64::INFINITY,
-        quadplan::planning::spso::Rules::MetaEvoBox { penalty } => penalty,
-    };
-    table("cost", &on_spso, below)?;
+    table("cost", &on_spso)?;
     if let Some(path) = shot {
         shot_paths(&map, &model, &on_spso, algos, path)?;
     }
@@ -104,35 +113,43 @@ pub fn bench_spso(seeds: u64, algos: &[Algorithm], map: Option<&Path>, shot: Opt
     let problem = problem_for(map.clone(), &vehicle)?;
     let mut on_j = Vec::new();
     for &a in algos {
-        on_j.push(each(a.name(), &|s| {
-            let config = OptimizerConfig::new(a)
-                .agents(30)
-                .iterations(500)
-                .seed(s)
-                .parallel(false);
-            Ok((plan_length(&problem, config)?, Vec::new()))
-        })?);
+        on_j.push(each(
+            a.name(),
+            &|s| {
+                let config = OptimizerConfig::new(a)
+                    .agents(30)
+                    .iterations(500)
+                    .seed(s)
+                    .parallel(false);
+                Ok((plan_length(&problem, config)?, Vec::new()))
+            },
+            &on_paper,
+        )?);
     }
     let small = SpsoPsoSettings {
         particles: 30,
         iterations: 500,
         ..spso
     };
-    on_j.push(each("SPSO's PSO", &|s| {
-        let r = spso_pso(&problem, &problem.space(), 3, small, s)?;
-        let summary = problem.summarize(&r.best);
-        let length = if summary.collision_free {
-            summary.length_m
-        } else {
-            f64::INFINITY
-        };
-        Ok((length, Vec::new()))
-    })?);
+    on_j.push(each(
+        "SPSO's PSO",
+        &|s| {
+            let r = spso_pso(&problem, &problem.space(), 3, small, s)?;
+            let summary = problem.summarize(&r.best);
+            let length = if summary.collision_free {
+                summary.length_m
+            } else {
+                f64::INFINITY
+            };
+            Ok((length, Vec::new()))
+        },
+        &on_paper,
+    )?);
     outln!(
         "quadplan's objective J on the same site (the terrain along every segment, a UAV radius of {:.3} m, a pick-up on the ground): 30 x 500",
         problem.uav_radius_m()
     );
-    table("length m", &on_j, f64::INFINITY)
+    table("length m", &on_j)
 }
 
 /// Renders SPSO's site with each planner's best path on SPSO's cost, in its
@@ -185,10 +202,10 @@ fn plan_length(problem: &PlanningProblem, config: OptimizerConfig) -> Result<f64
     Ok(if s.collision_free { s.length_m } else { f64::INFINITY })
 }
 
-/// Prints one row per planner: how many runs found a value below `below`, then the
+/// Prints one row per planner: how many runs are feasible, then the
 /// best, median and worst over all runs (an infeasible run counts as +inf),
 /// and the median wall time.
-fn table(what: &str, rows: &[Runs], below: f64) -> Result<()> {
+fn table(what: &str, rows: &[Runs]) -> Result<()> {
     outln!(
         "  {:<12} {:>9} {:>12} {:>12} {:>12} {:>10}",
         "planner",
@@ -199,7 +216,7 @@ fn table(what: &str, rows: &[Runs], below: f64) -> Result<()> {
         "median ms"
     );
     for r in rows {
-        let finite = r.values.iter().filter(|&&v| v < below).count();
+        let finite = r.feasible;
         // Order statistics that keep +inf (an infeasible run) as the largest value.
         let mut sorted = r.values.clone();
         sorted.sort_by(f64::total_cmp);

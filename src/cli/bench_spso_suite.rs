@@ -45,7 +45,8 @@ pub fn bench_spso_suite(seeds: u64, algos: &[Algorithm], dir: &Path) -> Result<(
     let mut names: Vec<String> = algos.iter().map(|a| a.name().to_string()).collect();
     names.push("SPSO's PSO".into());
     let spso = SpsoPsoSettings::default();
-    let mut instances = Vec::new();
+    // Every instance is loaded and checked before any runs.
+    let mut models = Vec::new();
     for path in &paths {
         let map = load_map(path, VehicleParams::default().uav_radius_m())?;
         anyhow::ensure!(
@@ -53,7 +54,10 @@ pub fn bench_spso_suite(seeds: u64, algos: &[Algorithm], dir: &Path) -> Result<(
             "{}: no [benchmark] table, not a suite instance",
             path.display()
         );
-        let model = SpsoModel::from_map(&map)?;
+        models.push(SpsoModel::from_map(&map).with_context(|| path.display().to_string())?);
+    }
+    let mut instances = Vec::new();
+    for (path, model) in paths.iter().zip(&models) {
         let space = model.search_space();
         let mut costs = Vec::new();
         for &a in algos {
@@ -66,7 +70,7 @@ pub fn bench_spso_suite(seeds: u64, algos: &[Algorithm], dir: &Path) -> Result<(
                             .iterations(spso.iterations)
                             .seed(s)
                             .parallel(false);
-                        let state = Run::new(&model, space.clone(), config, None)?.run();
+                        let state = Run::new(model, space.clone(), config, None)?.run();
                         Ok(model.evaluate(&state.best_position))
                     })
                     .collect::<Result<Vec<f64>>>()?,
@@ -75,7 +79,7 @@ pub fn bench_spso_suite(seeds: u64, algos: &[Algorithm], dir: &Path) -> Result<(
         costs.push(
             (1..=seeds)
                 .into_par_iter()
-                .map(|s| Ok(spso_pso(&model, &space, 3, spso, s)?.best_cost))
+                .map(|s| Ok(spso_pso(model, &space, 3, spso, s)?.best_cost))
                 .collect::<Result<Vec<f64>>>()?,
         );
         let stem = path

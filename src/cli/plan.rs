@@ -139,7 +139,8 @@ pub struct PlanArgs {
 pub enum ObjectiveArg {
     /// The paper's J: length and energy, times 1 + zeta x the obstacle violation.
     Paper,
-    /// SPSO's 5 J1 + J2 + 10 J3 + J4 over 10 nodes in spherical coordinates.
+    /// SPSO's 5 J1 + J2 + 10 J3 + J4 over 10 nodes in spherical coordinates
+    /// (+ J5 on a Shehadeh–Kůdela instance, whose map has a [benchmark] table).
     Spso,
 }
 

@@ -332,7 +332,13 @@ impl SpsoModel {
         let mut j2 = 0.0;
         for t in &self.threats {
             for i in 0..n - 1 {
-                let dist = dist_point_segment([t.x, t.y], [path[i][0], path[i][1]], [path[i + 1][0], path[i + 1][1]]);
+                let numpy = matches!(self.rules, Rules::MetaEvoBox { .. });
+                let dist = dist_point_segment(
+                    [t.x, t.y],
+                    [path[i][0], path[i][1]],
+                    [path[i + 1][0], path[i + 1][1]],
+                    numpy,
+                );
                 j2 += if dist > t.radius + DRONE_SIZE + DANGER_DIST {
                     0.0
                 } else if dist < t.radius + DRONE_SIZE {

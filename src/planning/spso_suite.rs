@@ -59,6 +59,13 @@ impl BenchmarkSpec {
         finite("benchmark.start", &self.start)?;
         finite("benchmark.goal", &self.goal)?;
         finite("benchmark.z_band_m", &self.z_band_m)?;
+        let d: f64 = (0..3).map(|k| (self.goal[k] - self.start[k]).powi(2)).sum();
+        if d == 0.0 {
+            return Err(Error::invalid(
+                "benchmark.goal",
+                "lies on the start: the step length's range, 2 |SE| / 10, would be empty",
+            ));
+        }
         if self.z_band_m[0] >= self.z_band_m[1] {
             return Err(Error::invalid(
                 "benchmark.z_band_m",
@@ -97,6 +104,7 @@ pub(super) fn model(map: &super::Map, spec: &BenchmarkSpec) -> Result<SpsoModel>
         ("obstacles", map.obstacles.len()),
         ("boxes", map.boxes.len()),
         ("no_fly", map.no_fly.len()),
+        ("moving_obstacles", map.moving_obstacles.len()),
     ];
     if let Some((field, _)) = others.iter().find(|(_, n)| *n > 0) {
         return Err(Error::invalid(

@@ -34,7 +34,8 @@ pub(super) fn smoothness(path: &[[f64; 3]], z_abs: &[f64]) -> f64 {
         let climb1 = atan2d(z_abs[i + 1] - z_abs[i], norm3(s1));
         let climb2 = atan2d(z_abs[i + 2] - z_abs[i + 1], norm3(s2));
         let cross_z = s1[0] * s2[1] - s1[1] * s2[0];
-        let turning = atan2d(norm3([0.0, 0.0, cross_z]), s1[0] * s2[0] + s1[1] * s2[1]);
+        // The references' dot of [x, y, 0] vectors: + 0 * 0 makes a -0 sum +0.
+        let turning = atan2d(norm3([0.0, 0.0, cross_z]), s1[0] * s2[0] + s1[1] * s2[1] + 0.0);
         if turning.abs() > TURNING_MAX_DEG {
             j4 += turning.abs();
         }
@@ -55,9 +56,11 @@ pub(super) fn norm3(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
-/// `DistP2S.m` (and the port's `DistP2S`): the distance from `x` to the
-/// segment `a`-`b`, the line's distance where the foot falls on the segment.
-pub(super) fn dist_point_segment(x: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+/// `DistP2S.m` (and, with `numpy`, the port's `DistP2S`): the distance
+/// from `x` to the segment `a`-`b`, the line's distance where the foot
+/// falls on the segment. MATLAB tests the product of the two dot products,
+/// the port each one; they differ only on segments shorter than rounding.
+pub(super) fn dist_point_segment(x: [f64; 2], a: [f64; 2], b: [f64; 2], numpy: bool) -> f64 {
     let sub = |p: [f64; 2], q: [f64; 2]| [p[0] - q[0], p[1] - q[1]];
     let norm = |p: [f64; 2]| (p[0] * p[0] + p[1] * p[1]).sqrt();
     let dot = |p: [f64; 2], q: [f64; 2]| p[0] * q[0] + p[1] * q[1];
@@ -65,7 +68,9 @@ pub(super) fn dist_point_segment(x: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     if d_ab == 0.0 {
         return d_ax;
     }
-    if dot(sub(a, b), sub(x, b)) * dot(sub(b, a), sub(x, a)) >= 0.0 {
+    let (d1, d2) = (dot(sub(a, b), sub(x, b)), dot(sub(b, a), sub(x, a)));
+    let on_segment = if numpy { d1 >= 0.0 && d2 >= 0.0 } else { d1 * d2 >= 0.0 };
+    if on_segment {
         let (u, w) = (sub(b, a), sub(x, a));
         (u[0] * w[1] - u[1] * w[0]).abs() / d_ab
     } else {
@@ -140,9 +145,11 @@ mod tests {
 
     #[test]
     fn a_point_to_segment_distance_is_the_lines_or_an_ends() {
-        assert_eq!(dist_point_segment([0.0, 1.0], [-1.0, 0.0], [1.0, 0.0]), 1.0);
-        assert_eq!(dist_point_segment([3.0, 4.0], [-1.0, 0.0], [0.0, 0.0]), 5.0);
-        assert_eq!(dist_point_segment([3.0, 4.0], [0.0, 0.0], [0.0, 0.0]), 5.0);
+        for numpy in [false, true] {
+            assert_eq!(dist_point_segment([0.0, 1.0], [-1.0, 0.0], [1.0, 0.0], numpy), 1.0);
+            assert_eq!(dist_point_segment([3.0, 4.0], [-1.0, 0.0], [0.0, 0.0], numpy), 5.0);
+            assert_eq!(dist_point_segment([3.0, 4.0], [0.0, 0.0], [0.0, 0.0], numpy), 5.0);
+        }
     }
 
     #[test]

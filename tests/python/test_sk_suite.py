@@ -87,6 +87,10 @@ def test_bad_use_is_refused_by_field():
         quadplan.benchmark("shehadeh-kudela", instance=1)
     with pytest.raises(quadplan.InvalidInput, match="cylinders"):
         quadplan.benchmark("spso", cylinders=15)
+    with pytest.raises(quadplan.InvalidInput, match="instance"):
+        quadplan.benchmark("spso", instance=1)
+    with pytest.raises(quadplan.InvalidInput, match="not a bool"):
+        quadplan.benchmark("shehadeh-kudela", instance=True, cylinders=15)
     text = (SUITE / "sk-01-15.toml").read_text().replace("penalty = 10000.0", "penalty = -1.0")
     bad = ROOT / "target" / "sk-bad-penalty.toml"
     bad.parent.mkdir(exist_ok=True)

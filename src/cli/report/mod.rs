@@ -68,7 +68,7 @@ pub struct ReportArgs {
     /// With --suite: rank on the paper's J (planned lengths), or on each
     /// map's SPSO-family benchmark cost (a folder of instances such as
     /// maps/suite-sk): mean relative errors, best-found counts, Wilcoxon
-    /// tests and convergence as well.
+    /// tests and convergence as well (SPSO's budget: --agents 500 --iters 200).
     #[arg(long, value_enum, default_value_t = super::plan::ObjectiveArg::Paper, requires = "suite")]
     pub objective: super::plan::ObjectiveArg,
     /// Run only shard K of N of the report's jobs (job j runs in shard j mod

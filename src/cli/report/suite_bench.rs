@@ -84,6 +84,13 @@ pub fn run_bench_suite(args: &ReportArgs, dir: &Path) -> Result<()> {
     spec.objective = SpecObjective::Spso;
     spec.validate().context("report --suite --objective spso")?;
     let maps = spec_maps(&spec, &vehicle)?;
+    // Every map an instance of a suite, checked before any runs: costs of one kind, all finite.
+    if let Some((label, _)) = maps.iter().find(|(_, p)| p.map().benchmark.is_none()) {
+        anyhow::bail!(
+            "--suite {}: {label} has no [benchmark] table, not a suite instance",
+            dir.display()
+        );
+    }
     let problems = Problems::new(&spec, maps.clone())?;
     let staging = staging_for(&args.out, args.force)?;
     let out = staging.path().to_path_buf();
