@@ -147,7 +147,8 @@ impl Strategy {
     /// Updates mean, paths, covariance and step size from all lambda steps
     /// ranked best first (Hansen 2016, Eq. 39-47).
     /// Stops early, the state half updated, once `interrupted` says so
-    /// (each rank-one term is O(n^2); the run is then over).
+    /// (each whole-matrix step and rank-one term is O(n^2), a tenth of a
+    /// second in 10^4 dimensions: it is asked before each; the run is then over).
     pub(super) fn update(&mut self, ranked: &[&DVector<f64>], interrupted: &dyn Fn() -> bool) {
         debug_assert_eq!(ranked.len(), self.k.lambda);
         let k = &self.k;
@@ -172,7 +173,13 @@ impl Strategy {
         // The weights sum to 1 + sum(neg_weights); Eq. 47's factor keeps C's scale.
         let weight_sum = 1.0 + k.neg_weights.iter().sum::<f64>();
         let old_weight = 1.0 - k.c1 - k.cmu * weight_sum + if hsig { 0.0 } else { k.c1 * k.cc * (2.0 - k.cc) };
+        if interrupted() {
+            return;
+        }
         self.cov *= old_weight;
+        if interrupted() {
+            return;
+        }
         self.cov.ger(k.c1, &self.pc, &self.pc, 1.0);
         for (w, y) in k.weights.iter().zip(ranked) {
             if interrupted() {
@@ -185,6 +192,9 @@ impl Strategy {
         let worst_steps = ranked.iter().skip(k.weights.len());
         let mut whitened = DVector::zeros(self.mean.len());
         for (w, y) in k.neg_weights.iter().zip(worst_steps) {
+            if interrupted() {
+                return;
+            }
             self.basis.tr_mul_to(y, &mut whitened);
             whitened.component_div_assign(&self.scales);
             let rescale = n / whitened.norm_squared().max(1e-300);
@@ -201,6 +211,9 @@ impl Strategy {
     /// decomposition (the run is then over).
     pub(super) fn refresh_eigen(&mut self, interrupted: &dyn Fn() -> bool) {
         self.eigen_generation = self.generation;
+        if interrupted() {
+            return;
+        }
         // Symmetrise against round-off before decomposing.
         let sym = 0.5 * (&self.cov + self.cov.transpose());
         let Some(eig) = eigen::symmetric_eigen(sym, interrupted) else {
