@@ -89,13 +89,18 @@ pub(super) struct Strategy {
     pub(super) eigen_generation: usize,
     /// Best value of each generation, for the convergence test.
     pub(super) recent_best: Vec<f64>,
+    /// Generations between eigendecompositions: lambda / ((c1 + c_mu) n 10)
+    /// (the tutorial's bound, counted in generations; see `cmaes`).
+    pub(super) lazy_gap: f64,
 }
 
 impl Strategy {
     pub(super) fn new(mean: DVector<f64>, sigma: f64, lambda: usize, active: bool) -> Self {
         let n = mean.len();
+        let k = Constants::new(n, lambda, active);
         Self {
-            k: Constants::new(n, lambda, active),
+            lazy_gap: k.lambda as f64 / ((k.c1 + k.cmu) * n as f64 * 10.0),
+            k,
             mean,
             sigma,
             cov: DMatrix::identity(n, n),
@@ -201,8 +206,7 @@ impl Strategy {
             self.cov.ger(k.cmu * w * rescale, y, y, 1.0);
         }
         self.sigma *= ((k.cs / k.damps) * (ps_norm / k.chi_n - 1.0)).exp();
-        let lazy_gap = k.lambda as f64 / ((k.c1 + k.cmu) * n * 10.0);
-        if (self.generation - self.eigen_generation) as f64 >= lazy_gap {
+        if (self.generation - self.eigen_generation) as f64 >= self.lazy_gap {
             self.refresh_eigen(interrupted);
         }
     }

@@ -14,12 +14,14 @@
 use rand_chacha::ChaCha8Rng;
 
 use super::best::Best;
+use super::bipop::BlackBoxCmaes;
+use super::bipop_params::BlackBoxParams;
 use super::cmaes::{Cmaes, CmaesParams};
 use super::gwo::{Gwo, GwoLeaderRule};
 use super::hho::Hho;
 use super::problem::{Evaluate, SearchSpace};
 use super::pso::{Pso, PsoParams};
-use super::state::{Leaders, Population};
+use super::state::{Leaders, Population, RunRecord};
 
 /// What one iteration of an engine works on.
 pub struct Step<'s> {
@@ -50,6 +52,15 @@ pub trait Engine: Send + std::fmt::Debug {
     fn step(&mut self, step: Step<'_>);
     /// The agents that steer the others, for drawing them highlighted.
     fn leaders(&self, best: &Best, space: &SearchSpace) -> Leaders;
+    /// Why the engine has ended the search before the budget (`ftarget`,
+    /// `restarts`), once it has; the others never do.
+    fn finished(&self) -> Option<&'static str> {
+        None
+    }
+    /// The runs of a restarted engine, the current one last.
+    fn runs(&self) -> &[RunRecord] {
+        &[]
+    }
 }
 
 /// A single optimiser with its settings: what [`Method::start`] turns into an engine.
@@ -61,8 +72,11 @@ pub enum Method {
     Gwo(GwoLeaderRule),
     /// Harris hawks optimisation.
     Hho,
-    /// Cooperative CMA-ES with restarts.
+    /// Cooperative CMA-ES with restarts: the planner's.
     Cmaes(CmaesParams),
+    /// CMA-ES with pycma's termination, IPOP / BIPOP restarts and bound
+    /// transform: the black-box optimiser's.
+    BlackBox(BlackBoxParams),
 }
 
 impl Method {
@@ -72,7 +86,7 @@ impl Method {
             Method::Pso(_) => "pso",
             Method::Gwo(_) => "gwo",
             Method::Hho => "hho",
-            Method::Cmaes(_) => "cma-es",
+            Method::Cmaes(_) | Method::BlackBox(_) => "cma-es",
         }
     }
 
@@ -92,6 +106,7 @@ impl Method {
             Method::Hho => Box::new(Hho),
             // Boxed like the rest; its covariance and eigenbasis are the largest state.
             Method::Cmaes(p) => Box::new(Cmaes::new(p, space, best)),
+            Method::BlackBox(p) => Box::new(BlackBoxCmaes::new(p, space, best)),
         }
     }
 }
@@ -150,5 +165,13 @@ impl Engine for Sequence {
 
     fn leaders(&self, best: &Best, space: &SearchSpace) -> Leaders {
         self.current.leaders(best, space)
+    }
+
+    fn finished(&self) -> Option<&'static str> {
+        self.current.finished()
+    }
+
+    fn runs(&self) -> &[RunRecord] {
+        self.current.runs()
     }
 }

@@ -26,9 +26,14 @@
 //! ```
 
 mod best;
+pub mod bipop;
+mod bipop_params;
+mod bound_transform;
 pub mod cmaes;
 mod cmaes_params;
+mod cmaes_stop;
 mod cmaes_strategy;
+pub mod config;
 mod eigen;
 pub mod engine;
 pub mod gwo;
@@ -39,6 +44,8 @@ pub mod run;
 pub mod state;
 
 pub use best::Best;
+pub use bipop_params::{BlackBoxParams, Restarts, Sigma0};
+pub use bound_transform::LinQuad;
 pub use cmaes::CmaesParams;
 pub use engine::{Engine, Method, Sequence, Step};
 pub use gwo::GwoLeaderRule;
@@ -46,7 +53,7 @@ pub use hho::HhoSchedule;
 pub use problem::{Evaluate, Evaluator, Objective, SearchSpace};
 pub use pso::PsoParams;
 pub use run::{Algorithm, OptimizerConfig, Run};
-pub use state::{IterationRecord, Leaders, Population, Snapshot, State};
+pub use state::{IterationRecord, Leaders, Population, RunRecord, Snapshot, State};
 
 /// Minimises `objective` over `space` and returns the final state: best point
 /// and value, evaluations used, best value per iteration.

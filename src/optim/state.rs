@@ -68,6 +68,26 @@ pub struct IterationRecord {
     pub best_fitness: f64,
 }
 
+/// One run of a restarted optimiser (the black-box CMA-ES): how it started
+/// and why it stopped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunRecord {
+    /// `first`, then BIPOP's `large` or `small`, or IPOP's `ipop`.
+    pub regime: &'static str,
+    /// Population size (lambda).
+    pub popsize: usize,
+    /// First step size, in unit coordinates of the box (its largest coordinate's).
+    pub sigma0: f64,
+    /// Evaluations of its complete generations.
+    pub evaluations: usize,
+    /// Generations done.
+    pub generations: usize,
+    /// Its best value.
+    pub best: f64,
+    /// The termination criteria it met (pycma's names), empty while it goes on.
+    pub stop: Vec<&'static str>,
+}
+
 /// Everything observable about a run after an iteration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
@@ -90,6 +110,12 @@ pub struct State {
     pub best_fitness: f64,
     /// Best value after each iteration, starting with the initial population.
     pub history: Vec<IterationRecord>,
+    /// The restarted optimiser's runs so far, the current one last (empty for the others).
+    pub runs: Vec<RunRecord>,
+    /// Why the search is over once it is: `maxfevals` (the budget is spent),
+    /// `ftarget`, `restarts` (none left), `iterations` (HHO the paper's
+    /// way) or `interrupted`; `None` while it goes on.
+    pub stop: Option<&'static str>,
 }
 
 impl State {
@@ -130,6 +156,8 @@ impl State {
                 best_position: self.best_position.clone(),
                 best_fitness: self.best_fitness,
                 history: self.history[start..].to_vec(),
+                runs: self.runs.clone(),
+                stop: self.stop,
             },
             history_start: start,
         }
@@ -171,6 +199,8 @@ mod tests {
                     best_fitness: 1.0 / (k as f64 + 1.0),
                 })
                 .collect(),
+            runs: Vec::new(),
+            stop: None,
         }
     }
 
