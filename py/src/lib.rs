@@ -19,6 +19,7 @@ mod interrupt;
 mod map;
 mod objective;
 mod optimizer;
+mod options;
 mod plan;
 mod problem;
 mod replan;

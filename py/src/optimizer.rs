@@ -9,127 +9,17 @@ use std::sync::{Arc, Mutex};
 use numpy::PyArray2;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 
 use quadplan::optim::problem::ObjectiveRef;
-use quadplan::optim::{
-    Algorithm, CmaesParams, GwoLeaderRule, HhoSchedule, Leaders, Objective, OptimizerConfig, PsoParams, Run,
-    SearchSpace, State,
-};
+use quadplan::optim::{Leaders, Objective, Run, SearchSpace, State};
 
 use crate::arrays;
 use crate::asktell::Driver;
 use crate::errors::{IntoPy, invalid};
 use crate::objective::PyObjective;
+use crate::options::config;
 use crate::problem::PyPlanningProblem;
-
-/// The options each algorithm takes beyond agents, iterations and seed.
-const OPTIONS: &str = "hho_share (hho-gwo); gwo_leaders = 'authors' | 'best-distinct' (gwo, hho-gwo); \
-hho_paper_iterations (hho); w_start, w_end, c1, c2, v_max_fraction (pso); sigma0_fraction, lambda0, \
-lambda_growth, tol_fun_rel, tol_x, active, cooperative, restart_sigma_fraction, refine_share (cma-es)";
-
-/// The optimiser configuration of the Python arguments; an option the
-/// algorithm does not take, or an unknown one, raises `InvalidInput` naming it.
-pub fn config(
-    algorithm: &str,
-    agents: usize,
-    iterations: usize,
-    seed: u64,
-    options: Option<&Bound<'_, PyDict>>,
-) -> PyResult<OptimizerConfig> {
-    let algo: Algorithm = algorithm.parse().py_err()?;
-    let mut c = OptimizerConfig::new(algo)
-        .agents(agents)
-        .iterations(iterations)
-        .seed(seed);
-    let mut pso = PsoParams::default();
-    let mut cmaes = CmaesParams::default();
-    let (mut pso_set, mut cmaes_set) = (false, false);
-    let Some(options) = options else {
-        return Ok(c);
-    };
-    for (key, value) in options.iter() {
-        let key: String = key.extract()?;
-        let takers: &[Algorithm] = match key.as_str() {
-            "hho_share" => &[Algorithm::HhoGwo],
-            "gwo_leaders" => &[Algorithm::Gwo, Algorithm::HhoGwo],
-            "hho_paper_iterations" => &[Algorithm::Hho],
-            "w_start" | "w_end" | "c1" | "c2" | "v_max_fraction" => &[Algorithm::Pso],
-            "sigma0_fraction"
-            | "lambda0"
-            | "lambda_growth"
-            | "tol_fun_rel"
-            | "tol_x"
-            | "active"
-            | "cooperative"
-            | "restart_sigma_fraction"
-            | "refine_share" => &[Algorithm::Cmaes],
-            _ => return Err(invalid(&key, format!("unknown option; the options are {OPTIONS}"))),
-        };
-        if !takers.contains(&algo) {
-            let names: Vec<&str> = takers.iter().map(|a| a.name()).collect();
-            return Err(invalid(
-                &key,
-                format!("applies to {} only, not to {algo}", names.join(" and ")),
-            ));
-        }
-        let number = || -> PyResult<f64> {
-            value
-                .extract::<f64>()
-                .map_err(|_| invalid(&key, format!("must be a number, got {value}")))
-        };
-        let flag = || -> PyResult<bool> {
-            value
-                .extract::<bool>()
-                .map_err(|_| invalid(&key, format!("must be True or False, got {value}")))
-        };
-        match key.as_str() {
-            "hho_share" => c = c.hho_share(number()?).py_err()?,
-            "gwo_leaders" => {
-                let rule: String = value.extract().map_err(|_| invalid(&key, "must be a string"))?;
-                c = c.gwo_leaders(match rule.as_str() {
-                    "authors" => GwoLeaderRule::default(),
-                    "best-distinct" => GwoLeaderRule::BestDistinct,
-                    _ => return Err(invalid(&key, format!("use 'authors' or 'best-distinct', got {rule:?}"))),
-                });
-            }
-            "hho_paper_iterations" => {
-                if flag()? {
-                    c = c.hho_schedule(HhoSchedule::Iterations);
-                }
-            }
-            "w_start" => pso.w_start = number()?,
-            "w_end" => pso.w_end = number()?,
-            "c1" => pso.c1 = number()?,
-            "c2" => pso.c2 = number()?,
-            "v_max_fraction" => pso.v_max_fraction = number()?,
-            "sigma0_fraction" => cmaes.sigma0_fraction = number()?,
-            "lambda0" => {
-                cmaes.lambda0 = Some(
-                    value
-                        .extract::<usize>()
-                        .map_err(|_| invalid(&key, format!("must be a whole number, got {value}")))?,
-                )
-            }
-            "lambda_growth" => cmaes.lambda_growth = number()?,
-            "tol_fun_rel" => cmaes.tol_fun_rel = number()?,
-            "tol_x" => cmaes.tol_x = number()?,
-            "active" => cmaes.active = flag()?,
-            "cooperative" => cmaes.cooperative = flag()?,
-            "restart_sigma_fraction" => cmaes.restart_sigma_fraction = number()?,
-            _ => cmaes.refine_share = number()?,
-        }
-        pso_set |= algo == Algorithm::Pso;
-        cmaes_set |= algo == Algorithm::Cmaes;
-    }
-    if pso_set {
-        c = c.pso(pso).py_err()?;
-    }
-    if cmaes_set {
-        c = c.cmaes(cmaes).py_err()?;
-    }
-    Ok(c)
-}
 
 /// A run whose objective the Rust side calls.
 struct Direct {
@@ -157,7 +47,7 @@ pub struct PyOptimizer {
 impl PyOptimizer {
     /// `fun`: a Python callable, a PlanningProblem, or None for ask and tell.
     #[new]
-    #[pyo3(signature = (fun, lower, upper, algorithm, agents, iterations, seed, vectorized, initial = None, options = None))]
+    #[pyo3(signature = (fun, lower, upper, algorithm, agents, iterations, seed, vectorized, initial = None, maxfevals = None, options = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         fun: Option<&Bound<'_, PyAny>>,
@@ -169,13 +59,14 @@ impl PyOptimizer {
         seed: u64,
         vectorized: bool,
         initial: Option<&Bound<'_, PyAny>>,
+        maxfevals: Option<usize>,
         options: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let lower = arrays::read("bounds", lower)?.values;
         let upper = arrays::read("bounds", upper)?.values;
         let space = SearchSpace::new(lower, upper).py_err()?;
         let dim = space.dim();
-        let config = config(algorithm, agents, iterations, seed, options)?;
+        let config = config(algorithm, agents, iterations, seed, maxfevals, options, true)?;
         config.validate_for_dim(dim).py_err()?;
         let initial = match initial {
             Some(x0) => Some(arrays::rows("x0", x0, dim, true)?.0),
@@ -375,5 +266,19 @@ pub fn state_dict<'py>(py: Python<'py>, s: &State, dim: usize) -> PyResult<Bound
     let nfev: Vec<i64> = s.history.iter().map(|h| h.evaluations as i64).collect();
     d.set_item("history", arrays::array1(py, &best))?;
     d.set_item("history_nfev", numpy::PyArray1::from_vec(py, nfev))?;
+    d.set_item("stop", s.stop)?;
+    let runs = PyList::empty(py);
+    for r in &s.runs {
+        let run = PyDict::new(py);
+        run.set_item("regime", r.regime)?;
+        run.set_item("popsize", r.popsize)?;
+        run.set_item("sigma0_fraction", r.sigma0)?;
+        run.set_item("nfev", r.evaluations)?;
+        run.set_item("generations", r.generations)?;
+        run.set_item("fun", r.best)?;
+        run.set_item("stop", r.stop.clone())?;
+        runs.append(run)?;
+    }
+    d.set_item("runs", runs)?;
     Ok(d)
 }

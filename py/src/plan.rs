@@ -16,7 +16,8 @@ use crate::arrays;
 use crate::errors::IntoPy;
 use crate::interrupt::interruptible;
 use crate::map::PyMap;
-use crate::optimizer::{config, state_dict};
+use crate::optimizer::state_dict;
+use crate::options::config;
 use crate::problem::{PyPlanningProblem, summary_into};
 
 /// Plans on `map` and returns the plan as a dict (the Python package's `Plan`).
@@ -39,7 +40,7 @@ pub fn plan<'py>(
     options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let problem = PyPlanningProblem::build(&map, margin_m, payload_kg, vehicle)?;
-    let config = config(algorithm, agents, iterations, seed, options)?.parallel(parallel);
+    let config = config(algorithm, agents, iterations, seed, None, options, false)?.parallel(parallel);
     config.validate_for_dim(DECISION_DIM).py_err()?;
     let initial = match x0 {
         Some(x) => Some(arrays::rows("x0", x, DECISION_DIM, true)?.0),

@@ -159,6 +159,7 @@ class NativeOptimizer:
         seed: int,
         vectorized: bool,
         initial: ArrayLike | None = None,
+        maxfevals: int | None = None,
         options: dict[str, Any] | None = None,
     ) -> NativeOptimizer: ...
     def step(self) -> bool: ...
