@@ -1,11 +1,11 @@
 //! CMA-ES for black-box objectives, as pycma runs it: one distribution over
 //! all coordinates (Hansen's tutorial defaults with active CMA,
-//! [`super::cmaes_strategy`]), pycma's termination criteria
-//! ([`super::cmaes_stop`]), IPOP or BIPOP restarts until the budget or the
+//! `cmaes_strategy`), pycma's termination criteria
+//! (`cmaes_stop`), IPOP or BIPOP restarts until the budget or the
 //! target is reached (Auger and Hansen 2005; Hansen, "Benchmarking a
 //! BI-population CMA-ES on the BBOB-2009 function testbed", GECCO 2009,
 //! with the bookkeeping of pycma's `fmin`), and the box handled by pycma's
-//! `BoundTransform` ([`super::bound_transform`]).
+//! `BoundTransform` ([`LinQuad`]).
 //!
 //! The distribution lives in the box's unit coordinates
 //! u = (x - lower) / (upper - lower), so the default first step, 0.2 of
@@ -43,7 +43,13 @@ pub struct BlackBoxCmaes {
     transform: LinQuad,
     /// The first run's standard deviation of each unit coordinate.
     sd0: Vec<f64>,
-    run: Strategy,
+    /// The current run; made at its first generation (its n x n matrices
+    /// take a second to allocate in 10^4 dimensions, where Ctrl-C is looked for).
+    run: Option<Strategy>,
+    /// The next run's mean, step factor and population, until it is made.
+    pending: Option<(DVector<f64>, f64, usize)>,
+    /// Dimension of the search.
+    dim: usize,
     history: RunHistory,
     /// This run's first standard deviations and sigma, and its generation limit.
     start_sd: Vec<f64>,
@@ -77,7 +83,9 @@ impl BlackBoxCmaes {
         let popsize0 = p.first_popsize(n);
         let mut engine = Self {
             transform: LinQuad::new(space.lower(), space.upper()),
-            run: Strategy::new(mean.clone(), 1.0, popsize0, p.active),
+            run: None,
+            pending: None,
+            dim: n,
             history: RunHistory::new(),
             start_sd: Vec::new(),
             start_sigma: 1.0,
@@ -99,25 +107,17 @@ impl BlackBoxCmaes {
         engine
     }
 
-    /// Starts a run at `mean` with the first run's steps times `factor`.
+    /// Starts a run at `mean` with the first run's steps times `factor`
+    /// (its distribution is made by [`BlackBoxCmaes::make_run`]).
     fn begin(&mut self, mean: DVector<f64>, factor: f64, lambda: usize, regime: &'static str) {
         let n = mean.len();
         let sd: Vec<f64> = self.sd0.iter().map(|s| s * factor).collect();
         let sigma = sd.iter().copied().fold(0.0, f64::max);
-        let mut run = Strategy::new(mean, sigma, lambda, self.p.active);
-        // Per-coordinate steps as a diagonal first covariance (the identity
-        // when every coordinate starts alike).
-        let rel = DVector::from_fn(n, |j, _| sd[j] / sigma);
-        if rel.iter().any(|r| *r != 1.0) {
-            run.cov = DMatrix::from_diagonal(&rel.map(|r| r * r));
-            run.scales = rel;
-        }
-        // The tutorial's lazy eigendecomposition counted in evaluations, as pycma does.
-        run.lazy_gap /= lambda as f64;
         self.start_sd = sd;
         self.start_sigma = sigma;
         self.max_generations = self.p.max_generations(n, lambda);
-        self.run = run;
+        self.run = None;
+        self.pending = Some((mean, factor, lambda));
         self.history = RunHistory::new();
         self.runs.push(RunRecord {
             regime,
@@ -128,6 +128,35 @@ impl BlackBoxCmaes {
             best: f64::INFINITY,
             stop: Vec::new(),
         });
+    }
+
+    /// The pending run's distribution.
+    fn make_run(&mut self) {
+        let Some((mean, _, lambda)) = self.pending.take() else {
+            return;
+        };
+        let n = mean.len();
+        let (sd, sigma) = (&self.start_sd, self.start_sigma);
+        let mut run = Strategy::new(mean, sigma, lambda, self.p.active);
+        // Per-coordinate steps as a diagonal first covariance (the identity
+        // when every coordinate starts alike).
+        let rel = DVector::from_fn(n, |j, _| sd[j] / sigma);
+        if rel.iter().any(|r| *r != 1.0) {
+            run.cov = DMatrix::from_diagonal(&rel.map(|r| r * r));
+            run.scales = rel;
+        }
+        // The tutorial's lazy eigendecomposition counted in evaluations, as pycma does.
+        run.lazy_gap /= lambda as f64;
+        self.run = Some(run);
+    }
+
+    /// The current run's mean (unit coordinates), made or pending.
+    fn mean(&self) -> &DVector<f64> {
+        match (&self.run, &self.pending) {
+            (Some(run), _) => &run.mean,
+            (None, Some((mean, _, _))) => mean,
+            (None, None) => unreachable!("a run is always made or pending"),
+        }
     }
 
     /// The next run after the current one stopped, as pycma's `fmin` picks
@@ -148,7 +177,7 @@ impl BlackBoxCmaes {
             self.finished = Some("restarts");
             return;
         }
-        let n = self.run.mean.len();
+        let n = self.dim;
         let mean = DVector::from_fn(n, |_, _| rng.random::<f64>());
         let inc = self.p.incpopsize;
         let bipop_small = self.p.restarts == Restarts::Bipop && self.small_evaluations < self.large_evaluations.max(1);
@@ -191,7 +220,7 @@ impl Engine for BlackBoxCmaes {
     /// The current run's mean, mapped into the box.
     fn leaders(&self, _best: &Best, _space: &SearchSpace) -> Leaders {
         let mut x = Vec::new();
-        self.to_box(&self.run.mean, &mut x);
+        self.to_box(self.mean(), &mut x);
         Leaders::Mean(x)
     }
 
@@ -207,18 +236,25 @@ impl Engine for BlackBoxCmaes {
             interrupted,
             ..
         } = step;
-        if self.finished.is_some() {
+        if self.finished.is_some() || interrupted() {
             return;
         }
+        self.make_run();
+        if interrupted() {
+            return;
+        }
+        let Some(run) = self.run.as_ref() else {
+            return;
+        };
         let mut steps = std::mem::take(&mut self.steps);
         let mut z = std::mem::take(&mut self.z);
-        let sampled = self.run.sample_into(rng, &mut steps, &mut z, interrupted);
+        let sampled = run.sample_into(rng, &mut steps, &mut z, interrupted);
         self.z = z;
         if !sampled {
             self.steps = steps;
             return;
         }
-        let (mean, sigma) = (&self.run.mean, self.run.sigma);
+        let (mean, sigma) = (&run.mean, run.sigma);
         let mut candidates = Vec::with_capacity(steps.len());
         for y in &steps {
             let mut x = Vec::with_capacity(mean.len());
@@ -243,20 +279,23 @@ impl Engine for BlackBoxCmaes {
         let mut order: Vec<usize> = (0..steps.len()).collect();
         order.sort_by(|&a, &b| fitness[a].total_cmp(&fitness[b]));
         let ranked: Vec<&DVector<f64>> = order.iter().map(|&i| &steps[i]).collect();
-        self.run.update(&ranked, interrupted);
-        let n = self.run.mean.len();
-        self.history.record(&fitness, self.run.generation, n);
+        let Some(run) = self.run.as_mut() else {
+            return;
+        };
+        run.update(&ranked, interrupted);
+        let run = &*run;
+        self.history.record(&fitness, run.generation, self.dim);
         let scale = Scale {
             range: &self.range,
             start_sd: &self.start_sd,
             sigma0: self.start_sigma,
             max_generations: self.max_generations,
         };
-        let stop = stop_reasons(&self.run, &self.history, &self.p, &scale);
+        let stop = stop_reasons(run, &self.history, &self.p, &scale);
         let stopped = !stop.is_empty();
         if let Some(r) = self.runs.last_mut() {
             r.evaluations = self.history.evaluations;
-            r.generations = self.run.generation;
+            r.generations = run.generation;
             r.best = self.history.best;
             r.stop = stop;
         }

@@ -103,8 +103,8 @@ impl Strategy {
             k,
             mean,
             sigma,
-            cov: DMatrix::identity(n, n),
-            basis: DMatrix::identity(n, n),
+            cov: identity(n),
+            basis: identity(n),
             scales: DVector::from_element(n, 1.0),
             pc: DVector::zeros(n),
             ps: DVector::zeros(n),
@@ -253,6 +253,16 @@ impl Strategy {
         }
         false
     }
+}
+
+/// The n x n identity, allocated zeroed (`vec![0.0; _]`: pages the system
+/// maps lazily), so that in 10^4 dimensions its 800 MB are touched by the
+/// first whole-matrix steps, between which Ctrl-C is looked for, and not all
+/// at once here.
+fn identity(n: usize) -> DMatrix<f64> {
+    let mut m = DMatrix::from_vec(n, n, vec![0.0; n * n]);
+    m.fill_diagonal(1.0);
+    m
 }
 
 #[cfg(test)]
