@@ -167,14 +167,14 @@ def benchmark(name, dims, instances, functions, budget_factor, out):
     """Runs one optimiser over the suite; returns one record per problem."""
     import cocoex
 
-    suite = cocoex.Suite("bbob", f"instances: {instances}",
-                         f"dimensions: {','.join(map(str, dims))} function_indices: {functions}")
+    chosen = (f"instances: {instances}", f"dimensions: {','.join(map(str, dims))} function_indices: {functions}")
+    suite = cocoex.Suite("bbob", *chosen)
     # cocoex writes under ./exdata/ of the working folder when it writes: run from OUT.
     here = os.getcwd()
     os.chdir(out)
     try:
         observer = cocoex.Observer("bbob", f"result_folder: {name} algorithm_name: {name}")
-        reference = cocoex.Suite("bbob", "", "")
+        reference = cocoex.Suite("bbob", *chosen)
         records = []
         for k, problem in enumerate(suite):
             fopt = optimum(reference, problem.id)

@@ -29,7 +29,7 @@ use super::best::Best;
 use super::bipop_params::{BlackBoxParams, Restarts, Sigma0};
 use super::bound_transform::LinQuad;
 use super::cmaes_stop::{RunHistory, Scale, stop_reasons};
-use super::cmaes_strategy::Strategy;
+use super::cmaes_strategy::{Constants, Strategy};
 use super::engine::{Engine, Step};
 use super::problem::SearchSpace;
 use super::state::{Leaders, RunRecord};
@@ -138,6 +138,7 @@ impl BlackBoxCmaes {
         let n = mean.len();
         let (sd, sigma) = (&self.start_sd, self.start_sigma);
         let mut run = Strategy::new(mean, sigma, lambda, self.p.active);
+        run.k = Constants::pycma(n, lambda, self.p.active);
         // Per-coordinate steps as a diagonal first covariance (the identity
         // when every coordinate starts alike).
         let rel = DVector::from_fn(n, |j, _| sd[j] / sigma);
@@ -146,7 +147,7 @@ impl BlackBoxCmaes {
             run.scales = rel;
         }
         // The tutorial's lazy eigendecomposition counted in evaluations, as pycma does.
-        run.lazy_gap /= lambda as f64;
+        run.lazy_gap = 1.0 / ((run.k.c1 + run.k.cmu) * n as f64 * 10.0);
         self.run = Some(run);
     }
 

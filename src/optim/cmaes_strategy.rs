@@ -27,6 +27,9 @@ pub(super) struct Constants {
     pub(super) cmu: f64,
     pub(super) damps: f64,
     pub(super) chi_n: f64,
+    /// pycma's update rules (the black-box CMA-ES): its hsig test on the
+    /// squared path length and its clip of log sigma's change to [-1, 1].
+    pub(super) pycma: bool,
 }
 
 impl Constants {
@@ -69,7 +72,38 @@ impl Constants {
             cmu,
             damps,
             chi_n,
+            pycma: false,
         }
+    }
+
+    /// pycma 4.6's constants where they differ from the tutorial's: c1
+    /// times min(1, lambda / 6), c_mu with its rank-mu offset 0.25
+    /// (`interfaces.StatisticalModelSamplerWithZeroMeanBaseClass.parameters`),
+    /// c_sigma = (mu_eff + 2) / (n + mu_eff + 3) capped at 1/2 and its damping
+    /// (`sigma_adaptation.CMAAdaptSigmaCSA`, no mirrored samples), the negative
+    /// weights rescaled to these rates.
+    pub(super) fn pycma(n: usize, lambda: usize, active: bool) -> Self {
+        let mut k = Self::new(n, lambda, active);
+        let nf = n as f64;
+        let mueff = k.mueff;
+        k.c1 = (lambda as f64 / 6.0).min(1.0) * 2.0 / ((nf + 1.3).powi(2) + mueff);
+        k.cmu = (1.0 - k.c1).min(2.0 * (0.25 + mueff - 2.0 + 1.0 / mueff) / ((nf + 2.0).powi(2) + mueff));
+        k.cs = ((mueff + 2.0) / (nf + mueff + 3.0)).min(0.5);
+        let inner = (3.0 * (1.0 - 0.5f64.powf(nf / 9.0))).max(1.0);
+        k.damps = 1.0 + 2.0 * (inner * ((mueff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + k.cs;
+        if !k.neg_weights.is_empty() {
+            let sum_neg: f64 = k.neg_weights.iter().map(|w| w.abs()).sum();
+            let raw_sq: f64 = k.neg_weights.iter().map(|w| w * w).sum();
+            let mueff_neg = sum_neg.powi(2) / raw_sq;
+            let target = (1.0 + k.c1 / k.cmu)
+                .min((1.0 - k.c1 - k.cmu) / (nf * k.cmu))
+                .min(1.0 + 2.0 * mueff_neg / (mueff + 2.0));
+            for w in &mut k.neg_weights {
+                *w *= target / sum_neg;
+            }
+        }
+        k.pycma = true;
+        k
     }
 }
 
@@ -170,7 +204,11 @@ impl Strategy {
         self.generation += 1;
         let ps_norm = self.ps.norm();
         let decay = 1.0 - (1.0 - k.cs).powi(2 * self.generation as i32);
-        let hsig = ps_norm / decay.sqrt() / k.chi_n < 1.4 + 2.0 / (n + 1.0);
+        let hsig = if k.pycma {
+            self.ps.norm_squared() / decay / n - 1.0 < 1.0 + 4.0 / (n + 1.0)
+        } else {
+            ps_norm / decay.sqrt() / k.chi_n < 1.4 + 2.0 / (n + 1.0)
+        };
         self.pc *= 1.0 - k.cc;
         if hsig {
             self.pc.axpy((k.cc * (2.0 - k.cc) * k.mueff).sqrt(), &y_w, 1.0);
@@ -205,7 +243,13 @@ impl Strategy {
             let rescale = n / whitened.norm_squared().max(1e-300);
             self.cov.ger(k.cmu * w * rescale, y, y, 1.0);
         }
-        self.sigma *= ((k.cs / k.damps) * (ps_norm / k.chi_n - 1.0)).exp();
+        let log_change = (k.cs / k.damps) * (ps_norm / k.chi_n - 1.0);
+        self.sigma *= if k.pycma {
+            log_change.clamp(-1.0, 1.0)
+        } else {
+            log_change
+        }
+        .exp();
         if (self.generation - self.eigen_generation) as f64 >= self.lazy_gap {
             self.refresh_eigen(interrupted);
         }
