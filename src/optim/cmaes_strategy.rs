@@ -92,15 +92,18 @@ impl Constants {
         let inner = (3.0 * (1.0 - 0.5f64.powf(nf / 9.0))).max(1.0);
         k.damps = 1.0 + 2.0 * (inner * ((mueff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + k.cs;
         if !k.neg_weights.is_empty() {
-            let sum_neg: f64 = k.neg_weights.iter().map(|w| w.abs()).sum();
-            let raw_sq: f64 = k.neg_weights.iter().map(|w| w * w).sum();
-            let mueff_neg = sum_neg.powi(2) / raw_sq;
+            // From the raw log weights (the tutorial's may have been scaled to zero).
+            let mu = lambda / 2;
+            let raw: Vec<f64> = (mu + 1..=lambda)
+                .map(|i| ((lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln())
+                .collect();
+            let sum_neg: f64 = raw.iter().map(|w| w.abs()).sum();
+            let mueff_neg = sum_neg.powi(2) / raw.iter().map(|w| w * w).sum::<f64>().max(1e-300);
             let target = (1.0 + k.c1 / k.cmu)
                 .min((1.0 - k.c1 - k.cmu) / (nf * k.cmu))
-                .min(1.0 + 2.0 * mueff_neg / (mueff + 2.0));
-            for w in &mut k.neg_weights {
-                *w *= target / sum_neg;
-            }
+                .min(1.0 + 2.0 * mueff_neg / (mueff + 2.0))
+                .max(0.0);
+            k.neg_weights = raw.iter().map(|w| w * target / sum_neg.max(1e-300)).collect();
         }
         k.pycma = true;
         k
@@ -332,5 +335,21 @@ mod tests {
         // Eq. 53's alpha_posdef keeps C positive definite: c1 + c_mu sum|w-| <= 1 - c_mu... bound.
         let neg_sum: f64 = k.neg_weights.iter().map(|w| w.abs()).sum();
         assert!(k.cmu * neg_sum <= (1.0 - k.c1 - k.cmu) / 18.0 + 1e-12);
+    }
+
+    #[test]
+    fn pycma_constants_stay_finite_when_c_mu_takes_all_the_rate() {
+        // In 3-D with 112 points, c_mu = 1 - c1: no room for negative weights.
+        for lambda in [6, 14, 56, 112, 224, 4000] {
+            let k = Constants::pycma(3, lambda, true);
+            assert!(k.c1 + k.cmu <= 1.0 + 1e-15, "lambda {lambda}");
+            assert!(
+                k.neg_weights.iter().all(|w| w.is_finite() && *w <= 0.0),
+                "lambda {lambda}: {:?}",
+                k.neg_weights
+            );
+            let neg: f64 = -k.neg_weights.iter().sum::<f64>();
+            assert!(k.cmu * neg <= (1.0 - k.c1 - k.cmu) / 3.0 + 1e-12, "lambda {lambda}");
+        }
     }
 }

@@ -23,7 +23,8 @@ def test_bbob_subset_against_pycma(tmp_path):
                    "--out", str(tmp_path)])
     ours, peer = s["quadplan"]["2"], s["pycma"]["2"]
     assert ours["runs"] == peer["runs"] == 24
-    # Measured: 0.794 against pycma's 0.803 (one instance: a run more or less moves it by 0.02).
+    # Measured: 0.775 against pycma's 0.803; aRT to 1e-8 on f1, f2, f10 267, 477, 486 against 296, 463, 511
+    # (one instance and a short budget: a run more or less moves the share by 0.02; the seeds are fixed).
     assert ours["targets"] >= peer["targets"] - 0.05, (ours["targets"], peer["targets"])
     for f in ("1", "2", "10"):
         assert ours["aRT_1e-8"][f] <= 1.5 * peer["aRT_1e-8"][f], (f, ours["aRT_1e-8"][f], peer["aRT_1e-8"][f])
