@@ -13,6 +13,11 @@ the runs that reached it) to 1e-8 per function.
   python3 python/benchmarks/bbob.py --dims 2 3 5 --instances 1-15 \\
       --budget 1e4 --algorithms quadplan pycma --out out/bbob
 
+Runs made apart (one process per optimiser or dimension, on several cores)
+are put together from their ``summary.json`` files:
+
+  python3 python/benchmarks/bbob.py --merge out/bbob-* --out out/bbob
+
 Every optimiser gets the same budget of BUDGET x D evaluations per
 problem, starts at a uniform random point of BBOB's box [-5, 5]^D with a
 first step of 2 (0.2 of the range) and restarts until the budget is spent
@@ -249,6 +254,29 @@ def markdown(s, budget_factor):
     return "\n".join(lines) + "\n"
 
 
+def merged(folders):
+    """The records of earlier runs, by optimiser; refuses runs of different budgets
+    or a problem met twice."""
+    results, settings, seen = {}, None, set()
+    for folder in folders:
+        with open(os.path.join(folder, "summary.json")) as f:
+            data = json.load(f)
+        these = (data["budget_per_dim"], data["instances"], data["functions"])
+        if settings is not None and these[0] != settings[0]:
+            raise SystemExit(f"{folder}: budget {these[0]} x D, not {settings[0]} x D as the others")
+        settings = these if settings is None else settings
+        for name, records in data["records"].items():
+            for r in records:
+                key = (name, r["dim"], r["function"], r["instance"])
+                if key in seen:
+                    raise SystemExit(f"{folder}: {name} f{r['function']} i{r['instance']} D={r['dim']} is in two runs")
+                seen.add(key)
+            results.setdefault(name, []).extend(records)
+    if settings is None:
+        raise SystemExit("--merge: no folder given")
+    return results, *settings
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--dims", type=int, nargs="+", default=[2, 3, 5])
@@ -257,11 +285,15 @@ def main(argv=None):
     ap.add_argument("--budget", type=float, default=1e4, help="evaluations per dimension")
     ap.add_argument("--algorithms", nargs="+", default=["quadplan", "pycma", "cmaes"], choices=list(RUNNERS))
     ap.add_argument("--out", default="out/bbob")
+    ap.add_argument("--merge", nargs="+", metavar="DIR",
+                    help="put together the summary.json of earlier runs (same budget) and run nothing")
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     args.out = os.path.abspath(args.out)
     results = {}
-    for name in args.algorithms:
+    if args.merge:
+        results, args.budget, args.instances, args.functions = merged(args.merge)
+    for name in [] if args.merge else args.algorithms:
         if not available(name):
             print(f"{name}: not installed, skipped", file=sys.stderr)
             continue

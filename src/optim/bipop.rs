@@ -20,6 +20,22 @@
 //! This is `quadplan.minimize`'s CMA-ES. The planner's own
 //! ([`super::cmaes`]) keeps its cooperative runs, roadmap starts and local
 //! phase, tuned on the maps.
+//!
+//! ```
+//! use quadplan::optim::{minimize, Algorithm, BlackBoxParams, OptimizerConfig, SearchSpace};
+//!
+//! let space = SearchSpace::uniform(10, -5.0, 5.0)?;
+//! let rastrigin = |x: &[f64]| {
+//!     x.iter().map(|v| v * v - 10.0 * (2.0 * std::f64::consts::PI * v).cos() + 10.0).sum::<f64>()
+//! };
+//! let params = BlackBoxParams { ftarget: 1e-8, ..BlackBoxParams::default() };
+//! let config = OptimizerConfig::new(Algorithm::Cmaes).agents(1).max_evaluations(100_000).seed(1)
+//!     .cmaes_black_box(params)?;
+//! let state = minimize(&rastrigin, space, config)?;
+//! println!("{:e} after {} runs, stopped on {:?}", state.best_fitness, state.runs.len(), state.stop);
+//! assert!(state.evaluations <= 100_000 && state.stop.is_some());
+//! # Ok::<(), quadplan::Error>(())
+//! ```
 
 use nalgebra::{DMatrix, DVector};
 use rand::Rng;
@@ -115,7 +131,8 @@ impl BlackBoxCmaes {
         let sigma = sd.iter().copied().fold(0.0, f64::max);
         self.start_sd = sd;
         self.start_sigma = sigma;
-        self.max_generations = self.p.max_generations(n, lambda);
+        // pycma's fmin keeps the first run's evaluated limits for its restarts.
+        self.max_generations = self.p.max_generations(n, self.popsize0);
         self.run = None;
         self.pending = Some((mean, factor, lambda));
         self.history = RunHistory::new();
@@ -195,8 +212,6 @@ impl BlackBoxCmaes {
             let lambda = (self.popsize0 as f64 * inc.powi((done - self.runs_with_small) as i32)) as usize;
             if self.p.restarts == Restarts::Bipop {
                 self.begin(mean, 1.0, lambda, "large");
-                // pycma's fmin gives large runs the first run's generation limit.
-                self.max_generations = self.p.max_generations(n, self.popsize0);
             } else {
                 self.begin(mean, 1.0, lambda, "ipop");
             }
@@ -291,6 +306,7 @@ impl Engine for BlackBoxCmaes {
             start_sd: &self.start_sd,
             sigma0: self.start_sigma,
             max_generations: self.max_generations,
+            stagnation: self.p.stagnation(self.dim, self.popsize0),
         };
         let stop = stop_reasons(run, &self.history, &self.p, &scale);
         let stopped = !stop.is_empty();

@@ -56,7 +56,9 @@ pub struct BlackBoxParams {
     /// are below this, in the objective's units.
     pub tolx: f64,
     /// ... or after this many generations without improvement of the median
-    /// and the best; `None` = 100 + 100 n^1.5 / lambda, pycma's default.
+    /// and the best; `None` = 100 + 100 n^1.5 / lambda, pycma's default,
+    /// with the first run's lambda for every run (pycma's `fmin` passes the
+    /// first run's evaluated options on to its restarts).
     pub tolstagnation: Option<usize>,
     /// ... or when the covariance's condition number exceeds this.
     pub tolconditioncov: f64,
@@ -72,7 +74,8 @@ pub struct BlackBoxParams {
     pub noeffectaxis: bool,
     /// ... or when 0.2 standard deviations along a coordinate leave it unchanged.
     pub noeffectcoord: bool,
-    /// Most generations of one run; `None` = 100 + 150 (n + 3)^2 / sqrt(lambda).
+    /// Most generations of one run; `None` = 100 + 150 (n + 3)^2 / sqrt(lambda)
+    /// with the first run's lambda (BIPOP's small runs get fewer).
     pub maxiter: Option<usize>,
 }
 

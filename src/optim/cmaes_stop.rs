@@ -94,6 +94,8 @@ pub(super) struct Scale<'a> {
     pub(super) sigma0: f64,
     /// The largest number of generations of this run (BIPOP shortens small runs).
     pub(super) max_generations: f64,
+    /// The run's `tolstagnation` in generations.
+    pub(super) stagnation: usize,
 }
 
 /// The names of pycma's criteria that `run` meets after its latest update.
@@ -133,7 +135,7 @@ pub(super) fn stop_reasons(run: &Strategy, h: &RunHistory, p: &BlackBoxParams, s
     if h.recent_best.len() > 9 && historic < p.tolfunhist {
         out.push("tolfunhist");
     }
-    let stagnation = p.stagnation(n, lambda);
+    let stagnation = s.stagnation;
     let l = (stagnation as f64 / 10.0).max(h.sparse_best.len() as f64 / 10.0);
     if stagnation > 0 && l <= g as f64 {
         let l = l as usize;

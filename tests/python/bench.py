@@ -106,20 +106,24 @@ def bench_minimize(rounds: int) -> None:
 
     x = np.zeros(dim)
     fun_alone = median_time(lambda: [trivial(x) for _ in range(budget)], 5) / budget
-    ours, theirs = [], []
+    ours, planner, theirs = [], [], []
     for _ in range(rounds):
         t0 = time.perf_counter()
-        r = quadplan.minimize(trivial, [(-1.0, 1.0)] * dim, algorithm="cma-es", agents=agents,
-                              iterations=iterations)
+        r = quadplan.minimize(trivial, [(-1.0, 1.0)] * dim, algorithm="cma-es", maxfevals=budget, seed=1)
         ours.append((time.perf_counter() - t0) / r.nfev - fun_alone)
+        t0 = time.perf_counter()
+        r = quadplan.minimize(trivial, [(-1.0, 1.0)] * dim, algorithm="cma-es", agents=agents,
+                              iterations=iterations, preset="planner")
+        planner.append((time.perf_counter() - t0) / r.nfev - fun_alone)
         t0 = time.perf_counter()
         _, es = cma.fmin2(trivial, np.zeros(dim), 0.5, {"bounds": [-1.0, 1.0], "maxfevals": budget,
                                                          "verbose": -9, "seed": 1, "tolfun": 0, "tolx": 0,
                                                          "tolflatfitness": 10**9, "tolstagnation": 10**9})
         theirs.append((time.perf_counter() - t0) / es.result.evaluations - fun_alone)
-    a, b = statistics.median(ours), statistics.median(theirs)
+    a, b, p = statistics.median(ours), statistics.median(theirs), statistics.median(planner)
     print(f"3. cost per evaluation beyond the function itself ({fun_alone * 1e6:.2f} us), {dim}-D, budget {budget}")
-    print(f"   quadplan.minimize(algorithm='cma-es')  {a * 1e6:8.2f} us")
+    print(f"   quadplan.minimize(algorithm='cma-es')  {a * 1e6:8.2f} us   (black-box preset, maxfevals={budget})")
+    print(f"   ... preset='planner'                   {p * 1e6:8.2f} us   ({agents} x {iterations} iterations)")
     print(f"   cma.fmin2 (pycma {cma.__version__})            {b * 1e6:8.2f} us   {b / a:6.1f} x quadplan's")
 
 
