@@ -25,6 +25,7 @@
 //! println!("best {} after {} iterations", result.best_fitness, result.history.len() - 1);
 //! ```
 
+mod algorithm;
 mod best;
 pub mod bipop;
 mod bipop_params;
