@@ -4,11 +4,13 @@
 //! planning or rendering.
 
 pub mod cascade;
+pub mod hover_thrust;
 pub mod kalman;
 pub mod mixer;
 pub mod pid;
 pub mod sensors;
 
 pub use cascade::{ControllerGains, FlightController, Setpoint};
+pub use hover_thrust::{HoverThrustEkf, HoverThrustEstimator, HoverThrustSettings};
 pub use mixer::MixOutput;
 pub use sensors::{SensorNoise, SensorRng, Sensors};
