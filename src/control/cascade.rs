@@ -15,11 +15,16 @@
 //! The controller knows only the **empty** vehicle's mass and inertia. When the
 //! payload is picked up, the altitude integrator (allowed up to 5 m/s^2 of
 //! extra acceleration command, enough for a payload of 1.5 kg on this airframe)
-//! absorbs the missing m g; no mass is passed in for free.
+//! absorbs the missing m g; no mass is passed in for free. With the
+//! hover-thrust estimator on ([`FlightController::with_hover_thrust_estimator`],
+//! [`super::hover_thrust`]), the altitude loop's feed-forward is the estimated
+//! hover thrust once the estimate is valid, and each new estimate moves the
+//! integrator so that the thrust does not jump (PX4's `updateHoverThrust`).
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use super::hover_thrust::{HoverThrustEstimator, HoverThrustSettings};
 use super::kalman::{FilterTuning, RotationFilter, TranslationFilter, wrap_angle};
 use super::mixer::{MixOutput, Mixer};
 use super::pid::{Pid, PidGains};
@@ -116,6 +121,35 @@ pub struct FlightController {
     /// more than the rate loop's arithmetic.
     att_countdown: u32,
     pos_countdown: u32,
+    /// The hover-thrust estimator, when it is on.
+    hover: Option<HoverEstimation>,
+}
+
+/// The hover-thrust estimator's state in the controller.
+#[derive(Clone, Debug)]
+struct HoverEstimation {
+    estimator: HoverThrustEstimator,
+    /// The collective thrust of normalised thrust 1 (N).
+    max_thrust_n: f64,
+    /// The hover thrust the altitude loop feeds forward (N).
+    hover_thrust_n: f64,
+    /// The last vertical acceleration measured (m/s^2, world, up).
+    acc_z_m_s2: f64,
+    /// cos(roll) cos(pitch) at the last attitude update.
+    cos_tilt: f64,
+    /// The collective thrust the mixer produced at the last step (N).
+    achieved_thrust_n: f64,
+}
+
+/// What the hover-thrust estimator says at one instant, for telemetry.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HoverThrustReading {
+    /// The estimate (normalised thrust).
+    pub estimate: f64,
+    /// Its standard deviation (normalised thrust).
+    pub std: f64,
+    /// Whether the controller uses it.
+    pub valid: bool,
 }
 
 impl FlightController {
@@ -149,7 +183,36 @@ impl FlightController {
             att_countdown: 0,
             pos_countdown: 0,
             mixer: Mixer::new(&params),
+            hover: None,
         }
+    }
+
+    /// The same controller with PX4's hover-thrust estimator, started at the
+    /// nominal (empty) hover thrust of `params`.
+    pub fn with_hover_thrust_estimator(mut self, params: &VehicleParams, settings: HoverThrustSettings) -> Self {
+        let max_thrust_n = params.max_thrust_n();
+        let hover_thrust_n = self.nominal.mass_kg * GRAVITY_M_S2;
+        self.hover = Some(HoverEstimation {
+            estimator: HoverThrustEstimator::new(hover_thrust_n / max_thrust_n, settings),
+            max_thrust_n,
+            hover_thrust_n,
+            acc_z_m_s2: 0.0,
+            cos_tilt: 1.0,
+            achieved_thrust_n: hover_thrust_n,
+        });
+        self
+    }
+
+    /// The hover-thrust estimate, when the estimator is on.
+    pub fn hover_thrust(&self) -> Option<HoverThrustReading> {
+        self.hover.as_ref().map(|h| {
+            let ekf = h.estimator.ekf();
+            HoverThrustReading {
+                estimate: ekf.hover_thrust(),
+                std: ekf.hover_thrust_var().sqrt(),
+                valid: h.estimator.is_valid(),
+            }
+        })
     }
 
     /// Estimated position (m).
@@ -195,6 +258,10 @@ impl FlightController {
             cos_tilt = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
             let acc_world = world_from_body * sensors.accelerometer(quad, truth) - DVec3::new(0.0, 0.0, GRAVITY_M_S2);
             self.translation.predict(&self.tuning, acc_world, dt_att);
+            if let Some(h) = &mut self.hover {
+                h.acc_z_m_s2 = acc_world.z;
+                h.cos_tilt = cos_tilt;
+            }
         }
         if pos_due {
             self.translation.update_position(&self.tuning, sensors.position(truth));
@@ -205,6 +272,7 @@ impl FlightController {
         let rates = self.rotation.rates_body_rad_s();
 
         if pos_due {
+            self.update_hover_thrust(vel, dt_pos);
             self.position_loop(sp, pos, vel, euler.z, dt_pos);
         }
         if att_due {
@@ -225,6 +293,9 @@ impl FlightController {
         };
         let mut out = self.mixer.mix(&demand);
         out.saturated |= self.altitude_limited;
+        if let Some(h) = &mut self.hover {
+            h.achieved_thrust_n = out.achieved.thrust_n;
+        }
         // The filter's input is what the motors were actually asked for.
         self.ang_accel_cmd = out.achieved.torque_body_nm * self.inv_nominal_inertia;
         out
@@ -267,7 +338,10 @@ impl FlightController {
         self.altitude_limited = az_pid.abs() >= g.pos_z.out_limit
             || self.pid_pos[2].integral_term().abs() >= g.pos_z.i_limit * (1.0 - 1e-9);
         let tilt = cos_tilt.max(0.5);
-        self.thrust_cmd_n = (self.nominal.mass_kg * (GRAVITY_M_S2 + az) / tilt).max(0.0);
+        self.thrust_cmd_n = match &self.hover {
+            None => (self.nominal.mass_kg * (GRAVITY_M_S2 + az) / tilt).max(0.0),
+            Some(h) => (h.hover_thrust_n / GRAVITY_M_S2 * (GRAVITY_M_S2 + az) / tilt).max(0.0),
+        };
         // Attitude (Eq. 13-15).
         let e = DVec3::new(
             self.euler_cmd_rad.x - euler.x,
@@ -279,6 +353,29 @@ impl FlightController {
             self.pid_att[1].update(&g.att_rp, e.y, 0.0, dt),
             self.pid_att[2].update(&g.att_yaw, e.z, 0.0, dt),
         );
+    }
+}
+
+impl FlightController {
+    /// The estimator's 50 Hz step: the vertical acceleration against the
+    /// thrust produced, projected on the vertical; once valid, its estimate
+    /// becomes the feed-forward and the altitude integrator takes the
+    /// difference, as PX4's `updateHoverThrust` does:
+    /// (g + a') Th' = (g + a) Th, so the integrator moves by a' - a.
+    fn update_hover_thrust(&mut self, vel: DVec3, dt_s: f64) {
+        let Some(h) = &mut self.hover else { return };
+        let thrust = h.achieved_thrust_n * h.cos_tilt / h.max_thrust_n;
+        let speed_xy = vel.truncate().length();
+        h.estimator.update(dt_s, h.acc_z_m_s2, thrust, speed_xy, vel.z);
+        if !h.estimator.is_valid() {
+            return;
+        }
+        let new_n = h.estimator.ekf().hover_thrust() * h.max_thrust_n;
+        let az = self.acc_cmd_world.z;
+        let shifted = (GRAVITY_M_S2 + az) * h.hover_thrust_n / new_n - GRAVITY_M_S2;
+        self.pid_pos[2].shift_integral(&self.gains.pos_z, shifted - az);
+        self.acc_cmd_world.z = shifted;
+        h.hover_thrust_n = new_n;
     }
 }
 

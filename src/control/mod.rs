@@ -10,7 +10,7 @@ pub mod mixer;
 pub mod pid;
 pub mod sensors;
 
-pub use cascade::{ControllerGains, FlightController, Setpoint};
+pub use cascade::{ControllerGains, FlightController, HoverThrustReading, Setpoint};
 pub use hover_thrust::{HoverThrustEkf, HoverThrustEstimator, HoverThrustSettings};
 pub use mixer::MixOutput;
 pub use sensors::{SensorNoise, SensorRng, Sensors};

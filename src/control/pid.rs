@@ -52,6 +52,13 @@ impl Pid {
         self.i_term
     }
 
+    /// Moves the integrator's contribution by `delta`, within its limit: how
+    /// a change of feed-forward elsewhere in the loop is absorbed without a
+    /// jump in the output.
+    pub fn shift_integral(&mut self, g: &PidGains, delta: f64) {
+        self.i_term = (self.i_term + delta).clamp(-g.i_limit, g.i_limit);
+    }
+
     /// Clears the integrator.
     pub fn reset(&mut self) {
         self.i_term = 0.0;

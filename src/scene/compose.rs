@@ -286,6 +286,7 @@ mod replan_drawing_tests {
             world_from_body: glam::DQuat::IDENTITY,
             motor_rad_s: [0.0; 4],
             energy_j: 0.0,
+            hover_thrust: None,
         });
         let mut b = SceneBuilder::new(1.0);
         add_replan(&mut b, &trace(), &flight, 5.0);

@@ -70,6 +70,9 @@ pub struct FlightConfig {
     pub wind: WindConfig,
     /// Seed of the turbulence generator (apart from the sensor noise's `seed`).
     pub wind_seed: u64,
+    /// PX4's hover-thrust estimator in the controller (off: `None`, the
+    /// controller feeds the empty vehicle's weight forward, as it always did).
+    pub hover_thrust: Option<crate::control::HoverThrustSettings>,
 }
 
 impl Default for FlightConfig {
@@ -83,6 +86,7 @@ impl Default for FlightConfig {
             record_every: 10,
             wind: WindConfig::calm(),
             wind_seed: 1,
+            hover_thrust: None,
         }
     }
 }

@@ -47,6 +47,9 @@ pub struct TelemetryRow {
     pub motor_rad_s: [f64; 4],
     /// Energy used so far (J).
     pub energy_j: f64,
+    /// The hover-thrust estimate, where the estimator is on (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hover_thrust: Option<crate::control::HoverThrustReading>,
 }
 
 /// The mission figures (Table 5 and more), all measured on the simulated flight.

@@ -50,7 +50,10 @@ impl FlightSim {
         let hover = params.hover_speed_rad_s(quad.mass_properties().mass_kg);
         let state = VehicleState::at_rest(start, hover);
         let sensors = Sensors::new(cfg.noise, SensorRng::seed_from_u64(cfg.seed));
-        let fc = FlightController::new(params.clone(), cfg.gains.clone(), &sensors, &state);
+        let mut fc = FlightController::new(params.clone(), cfg.gains.clone(), &sensors, &state);
+        if let Some(settings) = cfg.hover_thrust {
+            fc = fc.with_hover_thrust_estimator(params, settings);
+        }
         // Re-read every step: a replanning flight's reference grows as it flies.
         let steps = (reference.duration_s() / cfg.dt_s).ceil() as u64;
         let record_every = u64::from(cfg.record_every.max(1));
@@ -197,6 +200,7 @@ impl FlightSim {
                 world_from_body: state.world_from_body,
                 motor_rad_s: state.motor_rad_s,
                 energy_j: r.energy_j,
+                hover_thrust: self.fc.hover_thrust(),
             });
         } else {
             self.until_record -= 1;
