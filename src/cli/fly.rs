@@ -51,6 +51,11 @@ pub struct FlyArgs {
     /// Turn sensor noise off.
     #[arg(long)]
     pub no_noise: bool,
+    /// Run PX4's hover-thrust estimator in the controller: once valid, its
+    /// estimate replaces the empty vehicle's weight as the altitude loop's
+    /// feed-forward (PX4's defaults; off: the controller of earlier releases).
+    #[arg(long)]
+    pub hover_thrust_estimator: bool,
     /// Wind.
     #[command(flatten)]
     pub wind: super::wind::WindArgs,
@@ -104,6 +109,7 @@ impl FlyArgs {
             vehicle: None,
             noise_seed: 1,
             no_noise: false,
+            hover_thrust_estimator: false,
             wind: super::wind::WindArgs {
                 wind: None,
                 wind_seed: 1,
@@ -216,6 +222,9 @@ pub fn run(args: &FlyArgs) -> Result<()> {
     let wind = cfg.wind.clone();
     if args.no_noise {
         cfg.noise = quadplan::control::SensorNoise::NONE;
+    }
+    if args.hover_thrust_estimator {
+        cfg.hover_thrust = Some(quadplan::control::HoverThrustSettings::default());
     }
     let mut replan_value = None;
     let spline = if replan_cfg.is_some() || !map.moving_obstacles.is_empty() || scenario.is_some() {
