@@ -98,3 +98,38 @@ fn without_the_estimator_the_flight_is_the_one_it_always_was() {
     // With it on, the flight differs (the estimator does act).
     assert_ne!(fly(1.0, true).telemetry, a.telemetry);
 }
+
+#[test]
+fn the_csv_and_the_ulog_carry_the_estimate_only_when_it_runs() {
+    use quadplan::autopilot::{csv::telemetry_csv, ulog};
+    let on = fly(1.0, true);
+    let off = fly(1.0, false);
+    let csv_on = telemetry_csv(&on).unwrap();
+    let csv_off = telemetry_csv(&off).unwrap();
+    let header = csv_on.lines().next().unwrap();
+    assert!(
+        header.ends_with(",hover_thrust,hover_thrust_std,hover_thrust_valid"),
+        "{header}"
+    );
+    assert!(!csv_off.lines().next().unwrap().contains("hover_thrust"));
+    // The last row's estimate is the telemetry's, to the digits written.
+    let last = csv_on.lines().last().unwrap();
+    let h = on.telemetry.last().unwrap().hover_thrust.unwrap();
+    let cells: Vec<&str> = last.rsplitn(4, ',').collect();
+    assert_eq!(cells[2].parse::<f64>().unwrap(), h.estimate);
+    assert_eq!(cells[1].parse::<f64>().unwrap(), h.std);
+    assert_eq!(cells[0], if h.valid { "true" } else { "false" });
+    let p = VehicleParams::default();
+    let ctx = ulog::LogContext {
+        battery_energy_j: p.energy.battery_energy_j,
+        max_motor_rad_s: p.rotor.max_speed_rad_s,
+        payload_kg: 1.0,
+        origin: None,
+    };
+    let has_topic = |r: &FlightReport| {
+        let bytes = ulog::flight_log(r, &ctx);
+        bytes.windows(22).any(|w| w == b"hover_thrust_estimate:")
+    };
+    assert!(has_topic(&on));
+    assert!(!has_topic(&off));
+}

@@ -38,11 +38,18 @@ struct TelemetryCsv {
     motor4_rad_s: f64,
     mass_kg: f64,
     energy_j: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    hover_thrust: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    hover_thrust_std: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    hover_thrust_valid: Option<bool>,
 }
 
 /// The flight's telemetry (100 Hz rows): time, true position, reference,
 /// velocity, attitude quaternion (world from body, scalar last), motor
-/// speeds, mass and energy used.
+/// speeds, mass and energy used; with the hover-thrust estimator on, its
+/// estimate (normalised thrust), σ and validity.
 pub fn telemetry_csv(report: &FlightReport) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in &report.telemetry {
@@ -69,6 +76,9 @@ pub fn telemetry_csv(report: &FlightReport) -> Result<String> {
             motor4_rad_s: m4,
             mass_kg: r.mass_kg,
             energy_j: r.energy_j,
+            hover_thrust: r.hover_thrust.map(|h| h.estimate),
+            hover_thrust_std: r.hover_thrust.map(|h| h.std),
+            hover_thrust_valid: r.hover_thrust.map(|h| h.valid),
         })
         .map_err(|e| Error::invalid("telemetry csv", e.to_string()))?;
     }

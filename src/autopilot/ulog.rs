@@ -15,8 +15,10 @@
 //! Topics and field names are PX4's (`msg/*.msg`): `vehicle_local_position`
 //! and `vehicle_attitude` (the true state), `trajectory_setpoint` (the
 //! reference), `actuator_motors` (motor speeds as a fraction of the
-//! maximum) at the telemetry's 100 Hz, and `battery_status` (energy) at
-//! 10 Hz. PX4's frames: positions and velocities north-east-down from the
+//! maximum) at the telemetry's 100 Hz, `battery_status` (energy) at
+//! 10 Hz, and, when the flight ran the hover-thrust estimator,
+//! `hover_thrust_estimate` (its estimate, variance and validity) at
+//! 100 Hz. PX4's frames: positions and velocities north-east-down from the
 //! map's origin, the attitude as the rotation from the body's
 //! forward-right-down axes to north-east-down, `q[0]` the scalar. PX4's
 //! fields are single precision: a position of a few tens of metres is kept
@@ -139,6 +141,19 @@ const BATTERY: Topic = Topic {
     ],
 };
 
+/// PX4's `hover_thrust_estimate`: the fields quadplan's estimator has
+/// (written only when it runs).
+const HOVER_THRUST: Topic = Topic {
+    name: "hover_thrust_estimate",
+    fields: &[
+        ("uint64_t", "timestamp"),
+        ("uint64_t", "timestamp_sample"),
+        ("float", "hover_thrust"),
+        ("float", "hover_thrust_var"),
+        ("bool", "valid"),
+    ],
+};
+
 const TOPICS: [&Topic; 5] = [&LOCAL_POSITION, &ATTITUDE, &SETPOINT, &MOTORS, &BATTERY];
 
 /// A ULog being written into memory.
@@ -215,11 +230,13 @@ pub fn flight_log(report: &FlightReport, ctx: &LogContext) -> Vec<u8> {
     w.info("sys_name", "quadplan");
     w.info("ver_sw", concat!("quadplan ", env!("CARGO_PKG_VERSION")));
     w.info("sys_toolchain", "rustc");
-    for t in TOPICS {
+    let estimator = report.telemetry.iter().any(|r| r.hover_thrust.is_some());
+    let topics: Vec<&Topic> = TOPICS.into_iter().chain(estimator.then_some(&HOVER_THRUST)).collect();
+    for t in &topics {
         let fields: String = t.fields.iter().map(|(ty, name)| format!("{ty} {name};")).collect();
         w.message(b'F', format!("{}:{fields}", t.name).as_bytes());
     }
-    for (id, t) in TOPICS.iter().enumerate() {
+    for (id, t) in topics.iter().enumerate() {
         let mut body = vec![0u8];
         body.extend_from_slice(&(id as u16).to_le_bytes());
         body.extend_from_slice(t.name.as_bytes());
@@ -258,6 +275,7 @@ pub fn flight_log(report: &FlightReport, ctx: &LogContext) -> Vec<u8> {
             world_from_body,
             motor_rad_s,
             energy_j,
+            hover_thrust,
             ..
         } = *r;
         let [x, y, z] = ned(pos_m);
@@ -298,6 +316,10 @@ pub fn flight_log(report: &FlightReport, ctx: &LogContext) -> Vec<u8> {
                 .f32((ctx.battery_energy_j / 3600.0) as f32)
                 .f32((left_j / 3600.0) as f32);
             w.message(b'D', &data(4, bat));
+        }
+        if let Some(h) = hover_thrust {
+            let row = Row::default().u64(t).u64(t).f32(h.estimate as f32);
+            w.message(b'D', &data(5, row.f32((h.std * h.std) as f32).bool(h.valid)));
         }
     }
     let end = rows.last().map_or(0, |r| micros(r.t_s));

@@ -77,6 +77,21 @@ def test_pyulog_reads_the_flight_log_and_its_positions(cli, tmp_path, n):
     assert texts == ["payload picked up (1.000 kg)", "payload released"]
 
 
+def test_pyulog_reads_the_hover_thrust_estimate(cli, tmp_path):
+    from pyulog import ULog
+
+    ulg, csv = tmp_path / "f.ulg", tmp_path / "f.csv"
+    subprocess.run([str(cli), "fly", "--map", "maps/map1.toml", "--hover-thrust-estimator", "--ulog", str(ulg),
+                    "--csv", str(csv)], check=True, capture_output=True, cwd=cli.parents[2])
+    est = ULog(str(ulg)).get_dataset("hover_thrust_estimate").data
+    table = np.genfromtxt(csv, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert len(est["hover_thrust"]) == len(table)
+    assert np.max(np.abs(est["hover_thrust"] - table["hover_thrust"])) <= 1e-6
+    assert np.allclose(est["hover_thrust_var"], table["hover_thrust_std"] ** 2, rtol=1e-5, atol=0)
+    # Valid by the end, between the empty vehicle's and the loaded one's hover thrust.
+    assert est["valid"][-1] == 1 and 0.3 < est["hover_thrust"][-1] < 0.6
+
+
 def test_ulog_info_prints_the_log(cli, tmp_path):
     ulg = tmp_path / "f.ulg"
     subprocess.run([str(cli), "fly", "--map", "maps/map2.toml", "--ulog", str(ulg)], check=True, capture_output=True,
