@@ -67,18 +67,21 @@ fn restarts_spend_the_budget_with_bipop_regimes() {
         assert!(!r.stop.is_empty(), "every finished run says why: {r:?}");
     }
     assert!(s.best_fitness < 2.0, "{}", s.best_fitness);
-    // IPOP only grows.
+    // IPOP only grows, from pycma's unrounded first population 4 + 3 ln 4
+    // = 8.16: 8, 16, 32, 65, 130 (a rounded 8 would double to 64, 128).
     let ipop = BlackBoxParams {
         restarts: Restarts::Ipop,
         ..BlackBoxParams::default()
     };
     let space = SearchSpace::uniform(4, -5.0, 5.0).unwrap();
     let s = minimize(&rastrigin, space, config(ipop, 40_000, 1)).unwrap();
-    assert!(
-        s.runs.windows(2).all(|w| w[1].popsize == 2 * w[0].popsize),
-        "{:?}",
-        s.runs
-    );
+    let sizes: Vec<usize> = s.runs.iter().map(|r| r.popsize).collect();
+    assert!(sizes.len() >= 4, "{sizes:?}");
+    assert_eq!(sizes[..4], [8, 16, 32, 65], "{:?}", s.runs);
+    let popsize0 = 4.0 + 3.0 * 4f64.ln();
+    for (k, n) in sizes.iter().enumerate() {
+        assert_eq!(*n, (popsize0 * 2f64.powi(k as i32)) as usize, "run {k}: {sizes:?}");
+    }
     // No restarts: the first run's criteria end the search.
     let none = BlackBoxParams {
         restarts: Restarts::None,

@@ -73,9 +73,11 @@ pub struct BlackBoxCmaes {
     max_generations: f64,
     /// Every run so far, the current one last.
     runs: Vec<RunRecord>,
-    /// BIPOP's bookkeeping: the first population and the evaluations spent
-    /// by each regime's finished runs (the first run counts as small).
-    popsize0: usize,
+    /// BIPOP's bookkeeping: the first population (unrounded, as pycma's
+    /// `fmin` keeps it: 4 + 3 ln 5 = 8.83 in 5-D grows to 17, 35, 70, ...) and
+    /// the evaluations spent by each regime's finished runs (the first run
+    /// counts as small).
+    popsize0: f64,
     small_evaluations: usize,
     large_evaluations: usize,
     runs_with_small: usize,
@@ -96,7 +98,7 @@ impl BlackBoxCmaes {
             Sigma0::Absolute(s) => range.iter().map(|r| s / r).collect(),
         };
         let mean = DVector::from_fn(n, |j, _| (best.position[j] - lower[j]) / range[j]);
-        let popsize0 = p.first_popsize(n);
+        let popsize0 = p.popsize_unrounded(n);
         let mut engine = Self {
             transform: LinQuad::new(space.lower(), space.upper()),
             run: None,
@@ -119,7 +121,7 @@ impl BlackBoxCmaes {
             range,
             p,
         };
-        engine.begin(mean, 1.0, popsize0, "first");
+        engine.begin(mean, 1.0, popsize0 as usize, "first");
         engine
     }
 
@@ -204,12 +206,12 @@ impl BlackBoxCmaes {
             let factor = 0.01f64.powf(rng.random::<f64>());
             let multiplier = inc.powi((done - self.runs_with_small) as i32);
             let u: f64 = rng.random();
-            let lambda = ((self.popsize0 as f64 * multiplier.powf(u * u)) as usize).max(2);
+            let lambda = ((self.popsize0 * multiplier.powf(u * u)) as usize).max(2);
             self.begin(mean, factor, lambda, "small");
             let cap = 0.5 * self.large_evaluations as f64 / lambda as f64;
             self.max_generations = self.p.max_generations(n, self.popsize0).min(cap);
         } else {
-            let lambda = (self.popsize0 as f64 * inc.powi((done - self.runs_with_small) as i32)) as usize;
+            let lambda = (self.popsize0 * inc.powi((done - self.runs_with_small) as i32)) as usize;
             if self.p.restarts == Restarts::Bipop {
                 self.begin(mean, 1.0, lambda, "large");
             } else {

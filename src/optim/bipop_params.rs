@@ -34,7 +34,8 @@ pub enum Restarts {
 pub struct BlackBoxParams {
     /// First step size (default 0.2 of each range, Hansen's 2 on BBOB's [-5, 5]).
     pub sigma0: Sigma0,
-    /// First population size; `None` = 4 + floor(3 ln n).
+    /// First population size; `None` = 4 + floor(3 ln n), and the restarts
+    /// grow pycma's unrounded 4 + 3 ln n (8.83 in 5-D: 8, then 17, 35, ...).
     pub popsize: Option<usize>,
     /// Restart rule (default BIPOP).
     pub restarts: Restarts,
@@ -57,7 +58,7 @@ pub struct BlackBoxParams {
     pub tolx: f64,
     /// ... or after this many generations without improvement of the median
     /// and the best; `None` = 100 + 100 n^1.5 / lambda, pycma's default,
-    /// with the first run's lambda for every run (pycma's `fmin` passes the
+    /// with the first run's unrounded lambda for every run (pycma's `fmin` passes the
     /// first run's evaluated options on to its restarts).
     pub tolstagnation: Option<usize>,
     /// ... or when the covariance's condition number exceeds this.
@@ -75,7 +76,7 @@ pub struct BlackBoxParams {
     /// ... or when 0.2 standard deviations along a coordinate leave it unchanged.
     pub noeffectcoord: bool,
     /// Most generations of one run; `None` = 100 + 150 (n + 3)^2 / sqrt(lambda)
-    /// with the first run's lambda (BIPOP's small runs get fewer).
+    /// with the first run's unrounded lambda (BIPOP's small runs get fewer).
     pub maxiter: Option<usize>,
 }
 
@@ -107,23 +108,32 @@ impl Default for BlackBoxParams {
 }
 
 impl BlackBoxParams {
+    /// The population size pycma evaluates in `dim` dimensions, before it is
+    /// rounded down: `popsize` when given, else 4 + 3 ln(dim). pycma's `fmin`
+    /// grows its restarts' populations from this value, and evaluates
+    /// `maxiter` and `tolstagnation` with it.
+    pub fn popsize_unrounded(&self, dim: usize) -> f64 {
+        self.popsize.map_or_else(|| 4.0 + 3.0 * (dim as f64).ln(), |p| p as f64)
+    }
+
     /// The first population size in `dim` dimensions.
     pub fn first_popsize(&self, dim: usize) -> usize {
-        self.popsize
-            .unwrap_or_else(|| 4 + (3.0 * (dim as f64).ln()).floor() as usize)
+        self.popsize_unrounded(dim) as usize
     }
 
-    /// `tolstagnation` for a run of `lambda` in `dim` dimensions.
-    pub fn stagnation(&self, dim: usize, lambda: usize) -> usize {
+    /// `tolstagnation` for runs whose first population is `lambda` (unrounded)
+    /// in `dim` dimensions.
+    pub fn stagnation(&self, dim: usize, lambda: f64) -> usize {
         self.tolstagnation
-            .unwrap_or_else(|| (100.0 + 100.0 * (dim as f64).powf(1.5) / lambda as f64) as usize)
+            .unwrap_or_else(|| (100.0 + 100.0 * (dim as f64).powf(1.5) / lambda) as usize)
     }
 
-    /// `maxiter` for a run of `lambda` in `dim` dimensions.
-    pub fn max_generations(&self, dim: usize, lambda: usize) -> f64 {
+    /// `maxiter` for runs whose first population is `lambda` (unrounded) in
+    /// `dim` dimensions.
+    pub fn max_generations(&self, dim: usize, lambda: f64) -> f64 {
         match self.maxiter {
             Some(m) => m as f64,
-            None => 100.0 + (150.0 * ((dim + 3) as f64).powi(2) / (lambda as f64).sqrt()).floor(),
+            None => 100.0 + (150.0 * ((dim + 3) as f64).powi(2) / lambda.sqrt()).floor(),
         }
     }
 
