@@ -5,7 +5,9 @@
 //! target is reached (Auger and Hansen 2005; Hansen, "Benchmarking a
 //! BI-population CMA-ES on the BBOB-2009 function testbed", GECCO 2009,
 //! with the bookkeeping of pycma's `fmin`), and the box handled by pycma's
-//! `BoundTransform` ([`LinQuad`]).
+//! `BoundTransform` ([`LinQuad`]). Not yet pycma's: its cap on each
+//! coordinate's standard deviation at a third of the range (`maxstd`, which
+//! pycma sets whenever there are bounds).
 //!
 //! The distribution lives in the box's unit coordinates
 //! u = (x - lower) / (upper - lower), so the default first step, 0.2 of
